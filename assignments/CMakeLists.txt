@@ -1,0 +1,8 @@
+# The student lesson: implements framework/transfer/lesson.h.
+add_library(prtlab_lesson_student STATIC
+  prt/lesson_table.cpp
+)
+target_link_libraries(prtlab_lesson_student PUBLIC prtlab::framework)
+target_compile_definitions(prtlab_lesson_student PRIVATE
+  PRTLAB_LESSON_SHADER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/shaders")
+prtlab_add_cli(prtlab prtlab_lesson_student)

@@ -1,0 +1,26 @@
+# The framework: one static library per module, prtlab::framework links them all.
+# Each module lists its sources explicitly in its own CMakeLists.txt.
+add_subdirectory(core)
+add_subdirectory(sh)
+add_subdirectory(sampling)
+add_subdirectory(envmap)
+add_subdirectory(image)
+add_subdirectory(mesh)
+add_subdirectory(scene)
+add_subdirectory(visibility)
+add_subdirectory(transfer)
+if(PRTLAB_WITH_RENDER)
+  add_subdirectory(render)
+  add_subdirectory(viewer)
+endif()
+
+add_library(prtlab_framework INTERFACE)
+add_library(prtlab::framework ALIAS prtlab_framework)
+target_link_libraries(prtlab_framework INTERFACE
+  prtlab_core prtlab_sh prtlab_sampling prtlab_envmap prtlab_image prtlab_mesh prtlab_scene
+  prtlab_visibility prtlab_transfer)
+if(PRTLAB_WITH_RENDER)
+  target_link_libraries(prtlab_framework INTERFACE prtlab_render prtlab_viewer)
+endif()
+
+add_subdirectory(cli)

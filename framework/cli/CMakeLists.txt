@@ -1,0 +1,15 @@
+# The CLI's commands, compiled once and linked into both binaries.
+add_library(prtlab_cli STATIC
+  args.cpp
+  commands.cpp
+  cmd_info.cpp
+)
+target_link_libraries(prtlab_cli PUBLIC prtlab::framework nlohmann_json::nlohmann_json)
+
+# prtlab_add_cli(EXE LESSON_LIB): the `prtlab` binary for one lesson library.
+# main.cpp is compiled into each executable (it calls lesson()); the lesson library is linked
+# whole so that its lesson() definition is always the one used.
+function(prtlab_add_cli exe lesson_lib)
+  add_executable(${exe} ${PROJECT_SOURCE_DIR}/framework/cli/main.cpp)
+  target_link_libraries(${exe} PRIVATE prtlab_cli "$<LINK_LIBRARY:WHOLE_ARCHIVE,${lesson_lib}>")
+endfunction()

@@ -1,0 +1,83 @@
+#include <algorithm>
+#include <cerrno>
+#include <cstdlib>
+
+#include "cli/command.h"
+
+namespace prt::cli {
+
+Args::Args(const std::vector<std::string>& args, const std::vector<std::string>& value_options,
+           const std::vector<std::string>& switches) {
+  auto contains = [](const std::vector<std::string>& v, const std::string& s) {
+    return std::find(v.begin(), v.end(), s) != v.end();
+  };
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a.size() > 2 && a.compare(0, 2, "--") == 0) {
+      std::string name = a, value;
+      bool inline_value = false;
+      if (auto eq = a.find('='); eq != std::string::npos) {
+        name = a.substr(0, eq);
+        value = a.substr(eq + 1);
+        inline_value = true;
+      }
+      if (contains(value_options, name)) {
+        if (!inline_value) {
+          if (i + 1 >= args.size()) throw UsageError{"option " + name + " needs a value"};
+          value = args[++i];
+        }
+        values_.emplace_back(name, value);
+      } else if (contains(switches, name) && !inline_value) {
+        switches_.push_back(name);
+      } else {
+        throw UsageError{"unknown option " + name};
+      }
+    } else {
+      positional_.push_back(a);
+    }
+  }
+}
+
+bool Args::has(const std::string& opt) const {
+  if (std::find(switches_.begin(), switches_.end(), opt) != switches_.end()) return true;
+  for (auto& [k, v] : values_) if (k == opt) return true;
+  return false;
+}
+
+std::string Args::get(const std::string& opt, const std::string& fallback) const {
+  for (auto it = values_.rbegin(); it != values_.rend(); ++it)
+    if (it->first == opt) return it->second;
+  return fallback;
+}
+
+long Args::get_int(const std::string& opt, long fallback, long lo, long hi) const {
+  if (!has(opt)) return fallback;
+  std::string s = get(opt);
+  errno = 0;
+  char* end = nullptr;
+  long v = std::strtol(s.c_str(), &end, 10);
+  if (s.empty() || *end != '\0' || errno != 0)
+    throw UsageError{"option " + opt + " expects an integer, got '" + s + "'"};
+  if (v < lo || v > hi)
+    throw UsageError{"option " + opt + " must be in [" + std::to_string(lo) + ", " +
+                     std::to_string(hi) + "], got " + s};
+  return v;
+}
+
+double Args::get_double(const std::string& opt, double fallback) const {
+  if (!has(opt)) return fallback;
+  std::string s = get(opt);
+  char* end = nullptr;
+  double v = std::strtod(s.c_str(), &end);
+  if (s.empty() || *end != '\0' || !(v == v))
+    throw UsageError{"option " + opt + " expects a number, got '" + s + "'"};
+  return v;
+}
+
+void Args::expect_positional(size_t n, const char* what) const {
+  if (positional_.size() != n)
+    throw UsageError{std::string("expected ") + what + ", got " + std::to_string(positional_.size()) +
+                     " argument(s)"};
+}
+
+}  // namespace prt::cli

@@ -1,0 +1,50 @@
+// prtlab/cli/command.h — one subcommand of the `prtlab` CLI.
+//
+// Each subcommand lives in its own file (cmd_<name>.cpp) and exposes a `Command` through a
+// function declared in commands.h; commands.cpp lists them in one table, in --help order.
+// Exit codes: 0 ok, 1 a check failed (e.g. `info` found an invalid file), 2 bad arguments or
+// bad input (usage line / InputError printed), 3 internal error, 4 a TODO under
+// PRTLAB_TODO_FATAL=1.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace prt::cli {
+
+struct Command {
+  const char* name;
+  const char* summary;  ///< one line for `prtlab --help`
+  const char* usage;    ///< "prtlab info PATH", printed with the help and on bad arguments
+  const char* help;     ///< the long help: options and what is written
+  int (*run)(const std::vector<std::string>& args);  ///< args after the subcommand name
+};
+
+/// Thrown by commands for bad arguments; main prints "prtlab <cmd>: <msg>" and the usage line.
+struct UsageError {
+  std::string message;
+};
+
+/// Tiny argument parser shared by the commands: positional arguments plus --flag VALUE and
+/// --switch options. Unknown options and missing values are UsageErrors.
+class Args {
+ public:
+  /// value_options take one argument; switches take none.
+  Args(const std::vector<std::string>& args, const std::vector<std::string>& value_options,
+       const std::vector<std::string>& switches);
+  const std::vector<std::string>& positional() const { return positional_; }
+  bool has(const std::string& opt) const;
+  std::string get(const std::string& opt, const std::string& fallback = "") const;
+  /// Parse as an integer in [lo, hi]; UsageError naming the option otherwise.
+  long get_int(const std::string& opt, long fallback, long lo, long hi) const;
+  double get_double(const std::string& opt, double fallback) const;
+  /// Exactly n positional arguments, else UsageError("expected …").
+  void expect_positional(size_t n, const char* what) const;
+
+ private:
+  std::vector<std::string> positional_;
+  std::vector<std::pair<std::string, std::string>> values_;
+  std::vector<std::string> switches_;
+};
+
+}  // namespace prt::cli

@@ -1,0 +1,17 @@
+#include "cli/commands.h"
+
+namespace prt::cli {
+
+// Each command_*() is defined in its cmd_<name>.cpp.
+Command command_info();
+Command command_sh_eval();
+
+const std::vector<Command>& all_commands() {
+  static const std::vector<Command> table = {
+      command_info(),
+      command_sh_eval(),
+  };
+  return table;
+}
+
+}  // namespace prt::cli

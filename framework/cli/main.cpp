@@ -1,0 +1,65 @@
+// prtlab — command-line entry point shared by `prtlab` (student lesson) and `prtlab-ref`.
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "cli/commands.h"
+#include "core/error.h"
+#include "transfer/lesson.h"
+
+namespace {
+
+void print_help(const char* argv0) {
+  std::printf("usage: %s <command> [options]   (lesson: %s)\n\ncommands:\n", argv0,
+              prt::lesson().name);
+  for (const auto& c : prt::cli::all_commands()) std::printf("  %-12s %s\n", c.name, c.summary);
+  std::printf("\nRun '%s <command> --help' for a command's options.\n", argv0);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const char* argv0 = "prtlab";
+  if (argc > 0) {
+    const char* slash = std::strrchr(argv[0], '/');
+    argv0 = slash ? slash + 1 : argv[0];
+  }
+  if (argc < 2) {
+    print_help(argv0);
+    return 2;
+  }
+  std::string name = argv[1];
+  if (name == "--help" || name == "-h" || name == "help") {
+    print_help(argv0);
+    return 0;
+  }
+  for (const auto& c : prt::cli::all_commands()) {
+    if (name != c.name) continue;
+    std::vector<std::string> args(argv + 2, argv + argc);
+    for (const auto& a : args)
+      if (a == "--help" || a == "-h") {
+        std::printf("usage: %s\n\n%s\n\n%s\n", c.usage, c.summary, c.help);
+        return 0;
+      }
+    try {
+      return c.run(args);
+    } catch (const prt::cli::UsageError& e) {
+      std::fprintf(stderr, "%s %s: %s\nusage: %s\n", argv0, c.name, e.message.c_str(), c.usage);
+      return 2;
+    } catch (const prt::InputError& e) {
+      std::fprintf(stderr, "%s %s: error: %s\n", argv0, c.name, e.what());
+      return 2;
+    } catch (const prt::NumericError& e) {
+      std::fprintf(stderr, "%s %s: numerical error: %s\n", argv0, c.name, e.what());
+      return 3;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "%s %s: internal error: %s\n", argv0, c.name, e.what());
+      return 3;
+    }
+  }
+  std::fprintf(stderr, "%s: unknown command '%s'\n", argv0, name.c_str());
+  print_help(argv0);
+  return 2;
+}

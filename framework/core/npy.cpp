@@ -1,0 +1,183 @@
+#include "core/npy.h"
+
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "core/error.h"
+#include "core/file_io.h"
+
+namespace prt {
+namespace {
+
+const char* descr(NpyType t) {
+  switch (t) {
+    case NpyType::F32: return "<f4";
+    case NpyType::F64: return "<f8";
+    case NpyType::I32: return "<i4";
+    case NpyType::U32: return "<u4";
+    case NpyType::U8: return "|u1";
+  }
+  return "?";
+}
+
+size_t item_size(NpyType t) {
+  switch (t) {
+    case NpyType::F32: case NpyType::I32: case NpyType::U32: return 4;
+    case NpyType::F64: return 8;
+    case NpyType::U8: return 1;
+  }
+  return 0;
+}
+
+size_t product(const std::vector<size_t>& shape) {
+  size_t n = 1;
+  for (size_t d : shape) n *= d;
+  return n;
+}
+
+void write_raw(const std::string& path, NpyType type, const void* data,
+               const std::vector<size_t>& shape) {
+  std::ostringstream h;
+  h << "{'descr': '" << descr(type) << "', 'fortran_order': False, 'shape': (";
+  for (size_t i = 0; i < shape.size(); ++i) h << shape[i] << (shape.size() == 1 || i + 1 < shape.size() ? "," : "");
+  h << "), }";
+  std::string header = h.str();
+  // Pad so that magic(6) + version(2) + len(2) + header + '\n' is a multiple of 64.
+  size_t total = 10 + header.size() + 1;
+  header.append((64 - total % 64) % 64, ' ');
+  header.push_back('\n');
+  std::string out;
+  out.append("\x93NUMPY", 6);
+  out.push_back('\x01');
+  out.push_back('\x00');
+  uint16_t len = static_cast<uint16_t>(header.size());
+  out.push_back(static_cast<char>(len & 0xff));
+  out.push_back(static_cast<char>(len >> 8));
+  out += header;
+  out.append(static_cast<const char*>(data), product(shape) * item_size(type));
+  write_file_atomic(path, out);
+}
+
+// Minimal parser for the Python dict literal numpy writes.
+std::string dict_value(const std::string& header, const std::string& key, const std::string& path) {
+  auto k = header.find("'" + key + "'");
+  if (k == std::string::npos) throw InputError(path, key, "missing from the .npy header");
+  auto colon = header.find(':', k);
+  if (colon == std::string::npos) throw InputError(path, key, "malformed .npy header");
+  size_t b = colon + 1;
+  while (b < header.size() && header[b] == ' ') ++b;
+  if (b >= header.size()) throw InputError(path, key, "malformed .npy header");
+  size_t e;
+  if (header[b] == '\'') {
+    e = header.find('\'', b + 1);
+    if (e == std::string::npos) throw InputError(path, key, "unterminated string");
+    return header.substr(b + 1, e - b - 1);
+  }
+  if (header[b] == '(') {
+    e = header.find(')', b);
+    if (e == std::string::npos) throw InputError(path, key, "unterminated tuple");
+    return header.substr(b + 1, e - b - 1);
+  }
+  e = header.find_first_of(",}", b);
+  return header.substr(b, e - b);
+}
+
+}  // namespace
+
+size_t NpyArray::size() const { return product(shape); }
+
+template <typename Out>
+static std::vector<Out> convert(const NpyArray& a) {
+  std::vector<Out> v(a.size());
+  const uint8_t* p = a.bytes.data();
+  for (size_t i = 0; i < v.size(); ++i) {
+    switch (a.type) {
+      case NpyType::F32: { float x; std::memcpy(&x, p + 4 * i, 4); v[i] = static_cast<Out>(x); break; }
+      case NpyType::F64: { double x; std::memcpy(&x, p + 8 * i, 8); v[i] = static_cast<Out>(x); break; }
+      case NpyType::I32: { int32_t x; std::memcpy(&x, p + 4 * i, 4); v[i] = static_cast<Out>(x); break; }
+      case NpyType::U32: { uint32_t x; std::memcpy(&x, p + 4 * i, 4); v[i] = static_cast<Out>(x); break; }
+      case NpyType::U8: v[i] = static_cast<Out>(p[i]); break;
+    }
+  }
+  return v;
+}
+std::vector<double> NpyArray::to_f64() const { return convert<double>(*this); }
+std::vector<float> NpyArray::to_f32() const { return convert<float>(*this); }
+
+void write_npy(const std::string& p, const float* d, const std::vector<size_t>& s) { write_raw(p, NpyType::F32, d, s); }
+void write_npy(const std::string& p, const double* d, const std::vector<size_t>& s) { write_raw(p, NpyType::F64, d, s); }
+void write_npy(const std::string& p, const int32_t* d, const std::vector<size_t>& s) { write_raw(p, NpyType::I32, d, s); }
+void write_npy(const std::string& p, const uint32_t* d, const std::vector<size_t>& s) { write_raw(p, NpyType::U32, d, s); }
+void write_npy(const std::string& p, const uint8_t* d, const std::vector<size_t>& s) { write_raw(p, NpyType::U8, d, s); }
+
+NpyArray read_npy(const std::string& path) {
+  std::string data = read_file(path);
+  if (data.size() < 10 || std::memcmp(data.data(), "\x93NUMPY", 6) != 0)
+    throw InputError(path, "", "not a .npy file (missing \\x93NUMPY magic)");
+  int major = static_cast<uint8_t>(data[6]);
+  size_t header_len, offset;
+  if (major == 1) {
+    header_len = static_cast<uint8_t>(data[8]) | (static_cast<uint8_t>(data[9]) << 8);
+    offset = 10;
+  } else if (major == 2 || major == 3) {
+    if (data.size() < 12) throw InputError(path, "", "truncated .npy header");
+    header_len = 0;
+    for (int i = 0; i < 4; ++i) header_len |= size_t(static_cast<uint8_t>(data[8 + i])) << (8 * i);
+    offset = 12;
+  } else {
+    throw InputError(path, "version", "unsupported .npy version " + std::to_string(major));
+  }
+  if (offset + header_len > data.size()) throw InputError(path, "", "truncated .npy header");
+  std::string header = data.substr(offset, header_len);
+  NpyArray a;
+  std::string d = dict_value(header, "descr", path);
+  if (d == "<f4") a.type = NpyType::F32;
+  else if (d == "<f8") a.type = NpyType::F64;
+  else if (d == "<i4") a.type = NpyType::I32;
+  else if (d == "<u4") a.type = NpyType::U32;
+  else if (d == "|u1" || d == "<u1") a.type = NpyType::U8;
+  else throw InputError(path, "descr", "unsupported dtype '" + d + "' (want <f4, <f8, <i4, <u4 or |u1)");
+  if (dict_value(header, "fortran_order", path) != "False")
+    throw InputError(path, "fortran_order", "Fortran-ordered arrays are not supported; save with np.ascontiguousarray");
+  std::string shape = dict_value(header, "shape", path);
+  std::stringstream ss(shape);
+  std::string tok;
+  while (std::getline(ss, tok, ',')) {
+    size_t b = tok.find_first_not_of(' ');
+    if (b == std::string::npos) continue;
+    tok = tok.substr(b);
+    char* end = nullptr;
+    long long v = std::strtoll(tok.c_str(), &end, 10);
+    if (end == tok.c_str() || v < 0) throw InputError(path, "shape", "bad dimension '" + tok + "'");
+    a.shape.push_back(static_cast<size_t>(v));
+  }
+  size_t expected = a.size() * item_size(a.type);
+  size_t have = data.size() - offset - header_len;
+  if (have != expected)
+    throw InputError(path, "shape", "payload has " + std::to_string(have) + " bytes, the shape needs " +
+                                        std::to_string(expected) + " (truncated file?)");
+  a.bytes.assign(data.begin() + static_cast<long>(offset + header_len), data.end());
+  return a;
+}
+
+NpyArray read_npy_checked(const std::string& path, const std::vector<long>& expected) {
+  NpyArray a = read_npy(path);
+  auto shape_str = [](const std::vector<size_t>& s) {
+    std::string r = "(";
+    for (size_t i = 0; i < s.size(); ++i) r += (i ? ", " : "") + std::to_string(s[i]);
+    return r + ")";
+  };
+  bool ok = a.shape.size() == expected.size();
+  for (size_t i = 0; ok && i < expected.size(); ++i)
+    if (expected[i] >= 0 && a.shape[i] != static_cast<size_t>(expected[i])) ok = false;
+  if (!ok) {
+    std::string want = "(";
+    for (size_t i = 0; i < expected.size(); ++i)
+      want += (i ? ", " : "") + (expected[i] < 0 ? std::string("any") : std::to_string(expected[i]));
+    throw InputError(path, "shape", "expected " + want + "), got " + shape_str(a.shape));
+  }
+  return a;
+}
+
+}  // namespace prt

@@ -1,0 +1,41 @@
+// prtlab/core/npy.h — NumPy .npy files (format version 1.0), the arrays on disk between stages.
+//
+// Written arrays are little-endian, C order, dtype <f4, <f8, <i4, <u4 or |u1, and load with
+// numpy.load unchanged. read_npy accepts versions 1.0–3.0, any of those dtypes, C order only,
+// and checks that the payload length matches the shape; every failure is an InputError naming
+// the file and the header field ("descr", "fortran_order", "shape").
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace prt {
+
+enum class NpyType { F32, F64, I32, U32, U8 };
+
+struct NpyArray {
+  NpyType type = NpyType::F64;
+  std::vector<size_t> shape;
+  std::vector<uint8_t> bytes;  ///< payload, little-endian, C order
+
+  size_t size() const;  ///< product of shape (1 for a 0-d array)
+  /// The values converted to double (any dtype).
+  std::vector<double> to_f64() const;
+  /// The values converted to float (any dtype).
+  std::vector<float> to_f32() const;
+};
+
+void write_npy(const std::string& path, const float* data, const std::vector<size_t>& shape);
+void write_npy(const std::string& path, const double* data, const std::vector<size_t>& shape);
+void write_npy(const std::string& path, const int32_t* data, const std::vector<size_t>& shape);
+void write_npy(const std::string& path, const uint32_t* data, const std::vector<size_t>& shape);
+void write_npy(const std::string& path, const uint8_t* data, const std::vector<size_t>& shape);
+
+NpyArray read_npy(const std::string& path);
+
+/// read_npy, then check the rank and any fixed dimensions (-1 = any), e.g. {-1, 3} for DIRS.
+NpyArray read_npy_checked(const std::string& path, const std::vector<long>& expected_shape);
+
+}  // namespace prt

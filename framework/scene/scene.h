@@ -1,0 +1,117 @@
+// prtlab/scene/scene.h — a JSON scene file parsed once into typed structs.
+//
+// Schema (docs/scenes.md is the full reference; every key below is optional unless marked):
+// {
+//   "name": "sphere_on_plane",
+//   "envmap": {                                  // required; exactly one of file / faces / procedural
+//     "file": "envmaps/studio.exr",              // path relative to the scene file
+//     "layout": "latlong" | "cubemap-cross",     // how "file" is laid out (default latlong)
+//     "faces": ["px.exr","nx.exr","py.exr","ny.exr","pz.exr","nz.exr"],  // six face files
+//     "procedural": "constant" | "sky" | "studio" | "colored-faces",
+//     "resolution": 64,                          // face size (procedural; lat-long gets 4r×2r)
+//     "params": { ... },                         // procedural parameters (envmap/procedural_envmap.h)
+//     "clamp_invalid": false                     // replace NaN/Inf/negative texels by 0, warning
+//   },
+//   "materials": { "white": { "type": "diffuse", "albedo": 0.8 } },   // albedo in [0, 1)
+//   "objects": [                                 // required, at least one
+//     { "mesh": "meshes/bunny.glb", "material": "white",
+//       "transform": { "translate": [0,0,0], "rotate_deg": [0,0,0], "scale": 1 } },
+//     { "primitive": "sphere", "params": { "radius": 1 }, "material": "white" }
+//   ],
+//   "prt": { "order": 2, "modes": ["unshadowed","shadowed","interreflected"],
+//            "samples": 1024, "bounces": 2, "seed": 1 },
+//   "camera": { "eye": [0,1,4], "target": [0,0,0], "up": [0,1,0], "fov_deg": 40,
+//               "width": 512, "height": 512 },
+//   "render": { "exposure": 0.0, "light_rotation_deg": [0,0,0] }
+// }
+// Unknown keys are errors. Every error is InputError(scene file, JSON pointer, what), e.g.
+//   scenes/demo.json: /prt/modes/1: unknown transfer mode "shadowd" (expected unshadowed, …)
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+#include <nlohmann/json_fwd.hpp>
+
+#include "envmap/envmap.h"
+#include "mesh/mesh.h"
+
+namespace prt {
+
+enum class TransferMode { Unshadowed, Shadowed, Interreflected };
+const char* to_string(TransferMode m);  ///< "unshadowed", "shadowed", "interreflected"
+bool mode_needs_visibility(TransferMode m);  ///< shadowed and interreflected
+
+struct EnvSpec {
+  std::string file;                  ///< resolved path (absolute or relative to cwd), or ""
+  std::string layout = "latlong";    ///< for file: "latlong" or "cubemap-cross"
+  std::vector<std::string> faces;    ///< six resolved paths, or empty
+  std::string procedural;            ///< procedural name, or ""
+  int resolution = 64;
+  std::map<std::string, double> params;     ///< procedural parameters, numbers only
+  bool clamp_invalid = false;
+};
+
+struct Material {
+  std::string name;
+  std::string type = "diffuse";
+  double albedo = 0.8;  ///< scalar reflectance ρ in [0, 1); the transfer vector contains ρ/π
+};
+
+struct SceneObject {
+  std::string mesh;                       ///< resolved mesh path, or ""
+  std::string primitive;                  ///< procedural mesh name, or ""
+  std::map<std::string, double> params;   ///< primitive parameters
+  int material = 0;                       ///< index into Scene::materials
+  glm::dmat4 transform{1.0};              ///< object → world
+};
+
+struct PrtSettings {
+  int order = 2;  ///< max SH degree N: (N+1)² coefficients
+  std::vector<TransferMode> modes{TransferMode::Unshadowed};
+  int samples = 1024;  ///< sphere samples per vertex (a perfect square is stratified exactly)
+  int bounces = 1;     ///< interreflection bounces on top of the shadowed pass
+  uint64_t seed = 1;
+};
+
+struct Camera {
+  glm::dvec3 eye{0, 1, 4}, target{0, 0, 0}, up{0, 1, 0};
+  double fov_deg = 40;
+  int width = 512, height = 512;
+};
+
+struct RenderSettings {
+  double exposure = 0.0;                 ///< stops: pixel = radiance · 2^exposure before tone map
+  glm::dvec3 light_rotation_deg{0.0};    ///< XYZ Euler angles applied to the environment
+};
+
+struct Scene {
+  std::string path;  ///< the scene file ("" when built in code)
+  std::string name;
+  EnvSpec envmap;
+  std::vector<Material> materials;
+  std::vector<SceneObject> objects;
+  PrtSettings prt;
+  Camera camera;
+  RenderSettings render;
+
+  bool needs_visibility() const;  ///< any mode that shoots rays
+  bool has_mode(TransferMode m) const;
+};
+
+/// Parse and validate. Relative paths are resolved against the scene file's directory.
+Scene load_scene(const std::string& path);
+Scene parse_scene(const nlohmann::json& j, const std::string& path_for_errors,
+                  const std::string& base_dir);
+
+/// All objects flattened into one world-space mesh (vertex_material set), validated.
+Mesh build_scene_mesh(const Scene& scene);
+/// The scene's environment map, loaded or generated.
+EnvMap build_scene_envmap(const Scene& scene);
+
+}  // namespace prt

@@ -1,0 +1,113 @@
+// prtlab/transfer/lesson.h — the student API: exactly the parts of PRT the lesson teaches.
+//
+// Two libraries implement it: reference/ (the solution, → prtlab-ref) and assignments/ (the
+// generated stubs students fill in, → prtlab). The framework supplies everything else —
+// deterministic sample directions with their SH values, visibility from Embree, the parallel
+// loop over vertices, caching, file output — and calls these functions through lesson().
+//
+// Where albedo and 1/π live (the same in every mode, so relighting is one dot product):
+//   the transfer vector T of a vertex maps light coefficients to *outgoing radiance*:
+//       B(x) = Σ_k T_k · L_k        (per colour channel; L from project_light)
+//   unshadowed   T_k = (ρ/π) ∫ max(0, n·ω) Y_k(ω) dω                         [Sloan02, eq. 8]
+//   shadowed     T_k = (ρ/π) ∫ V(x,ω) max(0, n·ω) Y_k(ω) dω                  [Sloan02, eq. 9]
+//   bounce b     T^b_k = (ρ/π) ∫ (1 − V(x,ω)) max(0, n·ω) T^{b−1}_k(hit(x,ω)) dω  [Sloan02, §5]
+//   interreflected = shadowed + Σ_{b=1..bounces} T^b
+// so ρ/π is inside T (never in the shader) and indirect light stays in SH.
+//
+// Monte Carlo estimate used by every mode: ∫ f(ω) dω ≈ SampleSet::weight · Σ_i f(ω_i), with
+// weight = 4π / N for N stratified uniform sphere samples (the same set for every vertex).
+//
+// References
+//   [Sloan02] P.-P. Sloan, J. Kautz, J. Snyder, "Precomputed Radiance Transfer for Real-Time
+//             Rendering in Dynamic, Low-Frequency Lighting Environments", SIGGRAPH 2002.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include <glm/mat3x3.hpp>
+#include <glm/vec3.hpp>
+
+#include "envmap/envmap.h"
+
+namespace prt {
+
+/// The sample directions every vertex integrates over, with their basis values precomputed.
+struct SampleSet {
+  int order = 0;                 ///< max SH degree N
+  int coeffs = 1;                ///< (N+1)²
+  std::vector<glm::dvec3> dirs;  ///< unit directions, uniform over the whole sphere
+  std::vector<double> sh;        ///< dirs.size() × coeffs, row-major: sh[i*coeffs + k] = Y_k(ω_i)
+  double weight = 0;             ///< 4π / dirs.size(): solid angle per sample (1/pdf / N)
+
+  size_t count() const { return dirs.size(); }
+  const double* sh_of(size_t i) const { return sh.data() + i * static_cast<size_t>(coeffs); }
+};
+
+/// The vertex being precomputed (world space). normal is unit length.
+struct TransferVertex {
+  size_t index = 0;
+  glm::dvec3 position{0.0};
+  glm::dvec3 normal{0, 1, 0};
+  double albedo = 0.8;  ///< ρ in [0, 1)
+};
+
+/// What the shadow ray of sample i found: the first triangle hit and the barycentrics (u, v)
+/// of the hit point in it (Embree's convention: p = (1−u−v)·p0 + u·p1 + v·p2).
+struct SampleHit {
+  uint32_t triangle = UINT32_MAX;  ///< UINT32_MAX: the ray escaped (not occluded)
+  float u = 0, v = 0;
+};
+
+/// Visibility of one vertex's samples, shot by the framework before your code runs.
+/// occluded[i] != 0 means the ray towards dirs[i] hit the scene, i.e. V(x, ω_i) = 0.
+/// Samples below the horizon (n·ω ≤ 0) are not traced: occluded[i] = 0 and hits[i] escaped.
+struct VertexVisibility {
+  const uint8_t* occluded = nullptr;  ///< SampleSet::count() entries
+  const SampleHit* hits = nullptr;    ///< SampleSet::count() entries (interreflection only)
+};
+
+/// The previous bounce's per-vertex transfer on the whole mesh, for interreflection.
+class TransferField {
+ public:
+  TransferField(const std::vector<uint32_t>& indices, const std::vector<double>& transfer,
+                int coeffs)
+      : indices_(indices), transfer_(transfer), coeffs_(coeffs) {}
+  /// out[k] = (1−u−v)·T[i0][k] + u·T[i1][k] + v·T[i2][k] for the hit triangle's vertices.
+  void interpolate(const SampleHit& hit, double* out) const;
+  int coeffs() const { return coeffs_; }
+
+ private:
+  const std::vector<uint32_t>& indices_;
+  const std::vector<double>& transfer_;
+  int coeffs_;
+};
+
+/// The functions a lesson library provides. out arrays are zeroed by the caller.
+struct Lesson {
+  const char* name;  ///< "reference" or "student"
+
+  /// Part 1. out[k*3 + c] = Σ_texels L_c(ω) · Y_k(ω) · ΔΩ  (k < (order+1)², c = R, G, B).
+  void (*project_light)(const EnvMap& env, int order, double* out);
+  /// Part 2. out[k] = unshadowed transfer of the vertex (see above), k < samples.coeffs.
+  void (*transfer_unshadowed)(const TransferVertex& v, const SampleSet& samples, double* out);
+  /// Part 3. out[k] = shadowed transfer, using vis.occluded.
+  void (*transfer_shadowed)(const TransferVertex& v, const SampleSet& samples,
+                            const VertexVisibility& vis, double* out);
+  /// Part 4 (bonus). out[k] = one interreflection bounce T^b from prev = T^{b−1}.
+  void (*transfer_bounce)(const TransferVertex& v, const SampleSet& samples,
+                          const VertexVisibility& vis, const TransferField& prev, double* out);
+  /// Part 6 (bonus). Rotate the band-1 and band-2 coefficients of one colour channel by the
+  /// rotation R (the environment turns by R: L'(ω) = L(R⁻¹ω)). in/out have 9 entries; out[0]
+  /// must equal in[0].
+  void (*rotate_sh_bands12)(const glm::dmat3& R, const double* in, double* out);
+
+  /// Directory with this lesson's GLSL (the diffuse shading function, Part 5).
+  const char* shader_dir;
+};
+
+/// Defined by the linked lesson library (reference/ or assignments/).
+const Lesson& lesson();
+
+}  // namespace prt
