@@ -1,0 +1,70 @@
+# prtlab — the two commands of the README (`make demo`, `make test`) and the rest.
+# Every target first runs tools/bootstrap.sh (installs only what is missing), then builds
+# incrementally with CMake + Ninja into build/.
+.PHONY: all setup build build-asan demo test test-cpp test-asan test-python assignments \
+        check-assignments grade report demos envmaps clean help
+
+JOBS   ?= $(shell nproc)
+PYTHON := .venv/bin/python
+PREF   := $(if $(wildcard build/bin/prtlab-ref),build/bin/prtlab-ref,build/bin/prtlab)
+
+all: build
+
+help:
+	@echo "make demo        set up, build, precompute + render the default scene into out/"
+	@echo "make test        set up, build, run every C++ (ctest, also under ASan/UBSan) and Python test"
+	@echo "make grade       self-check: the public rubric on your working tree"
+	@echo "make assignments regenerate assignments/ from reference/ (instructors)"
+	@echo "make report      error-vs-time report; make demos: lecture figures; make envmaps: real HDRs"
+
+setup:
+	@tools/bootstrap.sh
+
+build/build.ninja: | setup
+	@cmake --preset default
+
+build: setup build/build.ninja
+	@cmake --build build -j$(JOBS)
+
+build-asan/build.ninja: | setup
+	@cmake --preset asan
+
+build-asan: setup build-asan/build.ninja
+	@cmake --build build-asan -j$(JOBS)
+
+demo: build
+	@tools/demo.sh
+
+test: build build-asan
+	@$(MAKE) --no-print-directory test-cpp test-asan test-python
+
+test-cpp:
+	@ctest --test-dir build --output-on-failure -j$(JOBS)
+
+test-asan:
+	@ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  ctest --test-dir build-asan --output-on-failure -j$(JOBS)
+
+test-python:
+	@PRTLAB_BUILD=$(CURDIR)/build $(PYTHON) -m pytest -q
+
+assignments: setup
+	@$(PYTHON) tools/make_assignments.py
+
+check-assignments: setup
+	@$(PYTHON) tools/make_assignments.py --check
+
+grade: build
+	@$(PYTHON) -m prtgrade selfcheck
+
+report: build
+	@$(PREF) report --out report
+
+demos: build
+	@$(PREF) demo all --out out/demos
+
+envmaps: setup
+	@tools/fetch_blender_envmaps.sh
+
+clean:
+	rm -rf build build-asan out
