@@ -64,11 +64,13 @@ struct Material {
 };
 
 struct SceneObject {
+  std::string name;                       ///< "name" key, else "object<i>" (for messages)
   std::string mesh;                       ///< resolved mesh path, or ""
   std::string primitive;                  ///< procedural mesh name, or ""
   std::map<std::string, double> params;   ///< primitive parameters
   int material = 0;                       ///< index into Scene::materials
-  glm::dmat4 transform{1.0};              ///< object → world
+  glm::dmat4 transform{1.0};              ///< object → world, scene/transform.h
+  std::string pointer;                    ///< JSON pointer of the object ("/objects/3")
 };
 
 struct PrtSettings {
@@ -105,9 +107,17 @@ struct Scene {
 };
 
 /// Parse and validate. Relative paths are resolved against the scene file's directory.
+/// A file that is not JSON: InputError(path, "line L, column C", …) from the parser's position.
 Scene load_scene(const std::string& path);
+/// The same checks on an already parsed document; base_dir "" leaves relative paths as given
+/// (relative to the cwd). Referenced files must exist.
 Scene parse_scene(const nlohmann::json& j, const std::string& path_for_errors,
                   const std::string& base_dir);
+
+/// The mode names accepted in "prt.modes" and on the command line, in canonical order.
+const std::vector<std::string>& transfer_mode_names();
+/// "unshadowed" → Unshadowed …; false if the name is unknown.
+bool parse_transfer_mode(const std::string& name, TransferMode* out);
 
 /// All objects flattened into one world-space mesh (vertex_material set), validated.
 Mesh build_scene_mesh(const Scene& scene);

@@ -1,0 +1,329 @@
+// Tests for scene parsing (scene_json.cpp), transforms (transform.cpp) and scene building
+// (scene_build.cpp). Expected values are derived by hand in the comments, never taken from the
+// implementation's output.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <unistd.h>
+
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+#include "scene/scene.h"
+#include "scene/transform.h"
+
+namespace prt {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+// Rotations by multiples of 90° are exact up to cos(π/2) ≈ 6e-17 per factor: 1e-12 is ample.
+constexpr double kRotTol = 1e-12;
+
+/// A fresh directory per test under the system temp dir, removed afterwards.
+class SceneDir : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("prtlab_scene_test_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" +
+            std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_ / "meshes");
+    touch(dir_ / "meshes" / "m.obj");
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  static void touch(const fs::path& p, const std::string& text = "") {
+    std::ofstream(p) << text;
+  }
+  std::string write(const std::string& name, const std::string& text) {
+    fs::path p = dir_ / name;
+    fs::create_directories(p.parent_path());
+    touch(p, text);
+    return p.string();
+  }
+
+  /// A valid scene that uses every section; tests break one field at a time.
+  static json full_scene() {
+    return json::parse(R"({
+      "name": "full",
+      "envmap": { "procedural": "sky", "resolution": 32, "params": { "sun_elevation_deg": 40 } },
+      "materials": { "white": { "type": "diffuse", "albedo": 0.8 }, "red": { "albedo": 0.5 } },
+      "objects": [
+        { "name": "ball", "primitive": "sphere", "params": { "radius": 1 }, "material": "white",
+          "transform": { "translate": [0, 1, 0], "rotate_deg": [0, 0, 0], "scale": 1 } },
+        { "mesh": "meshes/m.obj", "material": "red" }
+      ],
+      "prt": { "order": 2, "modes": ["unshadowed", "shadowed", "interreflected"],
+               "samples": 256, "bounces": 2, "seed": 7 },
+      "camera": { "eye": [0, 1, 4], "target": [0, 0, 0], "up": [0, 1, 0], "fov_deg": 40,
+                  "width": 64, "height": 48 },
+      "render": { "exposure": 0.5, "light_rotation_deg": [0, 90, 0] }
+    })");
+  }
+
+  Scene parse(const json& j) { return parse_scene(j, "scene.json", dir_.string()); }
+
+  fs::path dir_;
+};
+
+TEST_F(SceneDir, FullSceneParses) {
+  Scene s = parse(full_scene());
+  EXPECT_EQ(s.name, "full");
+  EXPECT_EQ(s.envmap.procedural, "sky");
+  EXPECT_EQ(s.envmap.resolution, 32);
+  EXPECT_EQ(s.envmap.params.at("sun_elevation_deg"), 40);
+  ASSERT_EQ(s.materials.size(), 2u);
+  ASSERT_EQ(s.objects.size(), 2u);
+  EXPECT_EQ(s.objects[0].name, "ball");
+  EXPECT_EQ(s.objects[1].name, "object1");
+  EXPECT_EQ(s.materials[static_cast<size_t>(s.objects[0].material)].name, "white");
+  EXPECT_EQ(s.materials[static_cast<size_t>(s.objects[1].material)].name, "red");
+  EXPECT_DOUBLE_EQ(s.materials[static_cast<size_t>(s.objects[1].material)].albedo, 0.5);
+  EXPECT_EQ(s.objects[0].params.at("radius"), 1.0);
+  EXPECT_EQ(s.objects[0].transform[3][1], 1.0);  // translation column
+  EXPECT_EQ(s.prt.modes.size(), 3u);
+  EXPECT_TRUE(s.needs_visibility());
+  EXPECT_TRUE(s.has_mode(TransferMode::Interreflected));
+  EXPECT_EQ(s.prt.samples, 256);
+  EXPECT_EQ(s.prt.bounces, 2);
+  EXPECT_EQ(s.prt.seed, 7u);
+  EXPECT_EQ(s.camera.width, 64);
+  EXPECT_EQ(s.camera.height, 48);
+  EXPECT_EQ(s.render.exposure, 0.5);
+  EXPECT_EQ(s.render.light_rotation_deg.y, 90.0);
+}
+
+TEST_F(SceneDir, Defaults) {
+  std::string path = write("minimal.json",
+                           R"({"envmap": {"procedural": "constant"},
+                               "objects": [{"primitive": "sphere"}]})");
+  Scene s = load_scene(path);
+  EXPECT_EQ(s.name, "minimal");  // the file stem
+  EXPECT_EQ(s.path, path);
+  EXPECT_EQ(s.envmap.layout, "latlong");
+  EXPECT_EQ(s.envmap.resolution, 64);
+  EXPECT_FALSE(s.envmap.clamp_invalid);
+  ASSERT_EQ(s.materials.size(), 1u);  // the implicit "default" material
+  EXPECT_EQ(s.materials[0].name, "default");
+  EXPECT_EQ(s.materials[0].type, "diffuse");
+  EXPECT_DOUBLE_EQ(s.materials[0].albedo, 0.8);
+  EXPECT_EQ(s.objects[0].material, 0);
+  EXPECT_EQ(s.objects[0].name, "object0");
+  EXPECT_EQ(s.objects[0].transform, glm::dmat4(1.0));
+  EXPECT_EQ(s.prt.order, 2);
+  ASSERT_EQ(s.prt.modes.size(), 1u);
+  EXPECT_EQ(s.prt.modes[0], TransferMode::Unshadowed);
+  EXPECT_FALSE(s.needs_visibility());
+  EXPECT_EQ(s.prt.samples, 1024);
+  EXPECT_EQ(s.prt.bounces, 1);
+  EXPECT_EQ(s.prt.seed, 1u);
+  EXPECT_EQ(s.camera.eye, glm::dvec3(0, 1, 4));
+  EXPECT_EQ(s.camera.fov_deg, 40);
+  EXPECT_EQ(s.camera.width, 512);
+  EXPECT_EQ(s.render.exposure, 0.0);
+}
+
+TEST_F(SceneDir, IntegralFloatsAreIntegers) {
+  json j = full_scene();
+  j["prt"]["samples"] = 1e6;  // JSON "1e6" is a float; the upper limit itself is allowed
+  EXPECT_EQ(parse(j).prt.samples, 1000000);
+}
+
+struct BadField {
+  const char* name;
+  const char* pointer_to_set;  ///< where to put the bad value ("" = replace the document)
+  const char* bad_value;       ///< JSON text; "DELETE" removes the key
+  const char* expected_field;  ///< the JSON pointer the error must name
+  const char* expected_text;   ///< a substring of the message
+};
+
+const BadField kBadFields[] = {
+    {"order_high", "/prt/order", "31", "/prt/order", "must be in 0..30, got 31"},
+    {"order_negative", "/prt/order", "-1", "/prt/order", "0..30"},
+    {"order_string", "/prt/order", R"("2")", "/prt/order", R"(expected an integer, got string "2")"},
+    {"order_fraction", "/prt/order", "2.5", "/prt/order", "expected an integer, got number 2.5"},
+    {"samples_zero", "/prt/samples", "0", "/prt/samples", "1..1000000"},
+    {"samples_high", "/prt/samples", "1000001", "/prt/samples", "got 1000001"},
+    {"bounces_high", "/prt/bounces", "65", "/prt/bounces", "0..64"},
+    {"seed_negative", "/prt/seed", "-1", "/prt/seed", ">= 0"},
+    {"mode_typo", "/prt/modes/1", R"("shadowd")", "/prt/modes/1", R"(unknown transfer mode "shadowd")"},
+    {"mode_duplicate", "/prt/modes", R"(["shadowed", "unshadowed", "shadowed"])", "/prt/modes/2",
+     R"(duplicate transfer mode "shadowed")"},
+    {"modes_empty", "/prt/modes", "[]", "/prt/modes", "at least one"},
+    {"modes_not_array", "/prt/modes", R"("shadowed")", "/prt/modes", "expected an array"},
+    {"prt_unknown_key", "/prt/sampels", "64", "/prt/sampels", R"(unknown key "sampels")"},
+    {"albedo_one", "/materials/white/albedo", "1.0", "/materials/white/albedo", "converge"},
+    {"albedo_negative", "/materials/white/albedo", "-0.1", "/materials/white/albedo", "[0, 1)"},
+    {"albedo_string", "/materials/white/albedo", R"("abc")", "/materials/white/albedo",
+     R"(expected a number, got string "abc")"},
+    {"material_type", "/materials/red/type", R"("glossy")", "/materials/red/type", "glossy"},
+    {"material_unknown", "/objects/1/material", R"("steel")", "/objects/1/material",
+     R"(unknown material "steel")"},
+    {"material_not_string", "/objects/0/material", "3", "/objects/0/material",
+     "expected a string, got number 3"},
+    {"fov_180", "/camera/fov_deg", "180", "/camera/fov_deg", "(0, 180)"},
+    {"fov_zero", "/camera/fov_deg", "0", "/camera/fov_deg", "(0, 180)"},
+    {"width_zero", "/camera/width", "0", "/camera/width", "1..8192"},
+    {"height_high", "/camera/height", "8193", "/camera/height", "1..8192"},
+    {"eye_short", "/camera/eye", "[0, 1]", "/camera/eye", "array of 3 numbers"},
+    {"eye_component", "/camera/eye/2", "null", "/camera/eye/2", "expected a number, got null"},
+    {"up_parallel", "/camera/up", "[0, 0.25, 1]", "/camera/up", "parallel"},
+    {"target_is_eye", "/camera/target", "[0, 1, 4]", "/camera/target", "differ"},
+    {"scale_zero", "/objects/0/transform/scale", "0", "/objects/0/transform/scale", "> 0"},
+    {"scale_mirror", "/objects/0/transform/scale", "[1, -1, 1]", "/objects/0/transform/scale/1",
+     "mirroring"},
+    {"scale_bool", "/objects/0/transform/scale", "true", "/objects/0/transform/scale",
+     "number or an array"},
+    {"translate_short", "/objects/0/transform/translate", "[1, 2]",
+     "/objects/0/transform/translate", "got array of 2 elements"},
+    {"transform_unknown", "/objects/0/transform/rotate", "[0, 0, 0]",
+     "/objects/0/transform/rotate", "rotate_deg"},
+    {"object_both", "/objects/1/primitive", R"("sphere")", "/objects/1", "both"},
+    {"object_neither", "/objects/0/primitive", "DELETE", "/objects/0", "needs"},
+    {"mesh_missing", "/objects/1/mesh", R"("meshes/nope.glb")", "/objects/1/mesh", "not found"},
+    {"mesh_params", "/objects/1/params", R"({"radius": 1})", "/objects/1/params", "primitive"},
+    {"param_string", "/objects/0/params/radius", R"("big")", "/objects/0/params/radius",
+     "expected a number"},
+    {"objects_empty", "/objects", "[]", "/objects", "at least one"},
+    {"objects_missing", "/objects", "DELETE", "/objects", "missing"},
+    {"envmap_missing", "/envmap", "DELETE", "/envmap", "missing"},
+    {"envmap_two_sources", "/envmap/file", R"("meshes/m.obj")", "/envmap", "exactly one"},
+    {"envmap_layout_procedural", "/envmap/layout", R"("latlong")", "/envmap/layout", "only applies"},
+    {"envmap_faces_five", "/envmap", R"({"faces": ["a", "b", "c", "d", "e"]})", "/envmap/faces",
+     "6 file paths"},
+    {"envmap_resolution", "/envmap/resolution", "0", "/envmap/resolution", "1..8192"},
+    {"exposure_string", "/render/exposure", R"("bright")", "/render/exposure", "expected a number"},
+    {"top_unknown", "/objets", "[]", "/objets", R"(unknown key "objets")"},
+    {"root_array", "", "[]", "", "expected an object, got array"},
+};
+
+class BadFieldTest : public SceneDir, public ::testing::WithParamInterface<BadField> {};
+
+TEST_P(BadFieldTest, NamesThePointer) {
+  const BadField& c = GetParam();
+  json j = full_scene();
+  std::string ptr = c.pointer_to_set;
+  if (std::string(c.bad_value) == "DELETE") {
+    json::json_pointer p(ptr);
+    j.at(p.parent_pointer()).erase(p.back());
+  } else if (ptr.empty()) {
+    j = json::parse(c.bad_value);
+  } else {
+    j[json::json_pointer(ptr)] = json::parse(c.bad_value);
+  }
+  try {
+    parse(j);
+    FAIL() << c.name << ": expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "scene.json");
+    EXPECT_EQ(e.field(), c.expected_field) << e.what();
+    EXPECT_NE(e.reason().find(c.expected_text), std::string::npos)
+        << "message: " << e.what() << "\nexpected to contain: " << c.expected_text;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Scene, BadFieldTest, ::testing::ValuesIn(kBadFields),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+TEST_F(SceneDir, PointerEscapesMaterialNames) {
+  json j = full_scene();
+  j["materials"]["a/b~c"] = json{{"albedo", 2}};  // RFC 6901: '~' → "~0", '/' → "~1"
+  try {
+    parse(j);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "/materials/a~1b~0c/albedo");
+  }
+}
+
+TEST_F(SceneDir, NotJsonGivesLineAndColumn) {
+  // The stray '}' after the trailing comma is the 3rd character of line 4.
+  std::string path = write("bad.json", "{\n  \"prt\": {\n    \"order\": 2,\n  }\n}\n");
+  try {
+    load_scene(path);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), path);
+    EXPECT_EQ(e.field(), "line 4, column 3") << e.what();
+    EXPECT_NE(e.reason().find("not valid JSON"), std::string::npos);
+  }
+  EXPECT_THROW(load_scene(write("empty.json", "")), InputError);
+  EXPECT_THROW(load_scene((dir_ / "does_not_exist.json").string()), InputError);
+}
+
+TEST_F(SceneDir, RelativePathsResolveAgainstTheSceneDir) {
+  fs::create_directories(dir_ / "scenes");
+  std::string path = write("scenes/s.json", R"({
+      "envmap": {"faces": ["../meshes/m.obj", "../meshes/m.obj", "../meshes/m.obj",
+                           "../meshes/m.obj", "../meshes/m.obj", "../meshes/m.obj"]},
+      "objects": [{"mesh": "../meshes/m.obj"}, {"mesh": ")" +
+                                                   (dir_ / "meshes" / "m.obj").string() +
+                                                   R"("}]})");
+  Scene s = load_scene(path);
+  const std::string expected = (dir_ / "meshes" / "m.obj").lexically_normal().string();
+  EXPECT_EQ(s.objects[0].mesh, expected);  // "scenes/../meshes/m.obj" normalised
+  EXPECT_EQ(s.objects[1].mesh, expected);  // absolute paths are kept
+  ASSERT_EQ(s.envmap.faces.size(), 6u);
+  EXPECT_EQ(s.envmap.faces[5], expected);
+
+  // The same file loaded through a relative path from another cwd resolves the same way.
+  const fs::path old = fs::current_path();
+  fs::current_path(dir_);
+  Scene r = load_scene("scenes/s.json");
+  fs::current_path(old);
+  EXPECT_EQ(r.objects[0].mesh, "meshes/m.obj");
+}
+
+TEST(Transform, EulerOrderIsRzRyRx) {
+  // [90, 90, 0]: first about X (+Y → +Z), then about Y (+Z → +X). The opposite order would
+  // leave +Y on +Y after the Y turn and then send it to +Z.
+  glm::dvec3 v = rotation_xyz_deg({90, 90, 0}) * glm::dvec3(0, 1, 0);
+  EXPECT_NEAR(v.x, 1, kRotTol);
+  EXPECT_NEAR(v.y, 0, kRotTol);
+  EXPECT_NEAR(v.z, 0, kRotTol);
+  // Right-handed: +90° about Z takes +X to +Y; about Y takes +Z to +X; about X takes +Y to +Z.
+  glm::dvec3 z = rotation_xyz_deg({0, 0, 90}) * glm::dvec3(1, 0, 0);
+  EXPECT_NEAR(z.y, 1, kRotTol);
+  glm::dvec3 y = rotation_xyz_deg({0, 90, 0}) * glm::dvec3(0, 0, 1);
+  EXPECT_NEAR(y.x, 1, kRotTol);
+  glm::dvec3 x = rotation_xyz_deg({90, 0, 0}) * glm::dvec3(0, 1, 0);
+  EXPECT_NEAR(x.z, 1, kRotTol);
+}
+
+TEST(Transform, ScaleThenRotateThenTranslate) {
+  // (1,0,0) · scale 2 → (2,0,0); Rz(90°) → (0,2,0); + (0,0,5) → (0,2,5).
+  glm::dmat4 m = make_transform({0, 0, 5}, {0, 0, 90}, glm::dvec3(2.0));
+  glm::dvec4 p = m * glm::dvec4(1, 0, 0, 1);
+  EXPECT_NEAR(p.x, 0, kRotTol);
+  EXPECT_NEAR(p.y, 2, kRotTol);
+  EXPECT_NEAR(p.z, 5, kRotTol);
+}
+
+TEST(Transform, NormalsByInverseTranspose) {
+  // The triangle (1,0,0), (0,1,0), (0,0,1) lies in x + y + z = 1, normal (1,1,1)/√3.
+  // Scaling y by 2 moves it to x + y/2 + z = 1, whose normal is (1, 1/2, 1)/1.5. Multiplying the
+  // normal by the matrix itself would give (1, 2, 1)/√6 instead.
+  Mesh mesh;
+  mesh.positions = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  const glm::vec3 n = glm::normalize(glm::vec3(1, 1, 1));
+  mesh.normals = {n, n, n};
+  mesh.indices = {0, 1, 2};
+  transform_mesh(mesh, make_transform({0, 0, 0}, {0, 0, 0}, {1, 2, 1}));
+  // float32 storage: 1e-6 covers the rounding of unit vectors (~6e-8 per component).
+  EXPECT_NEAR(mesh.positions[1].y, 2.0f, 1e-6);
+  for (const auto& t : mesh.normals) {
+    EXPECT_NEAR(t.x, 1 / 1.5, 1e-6);
+    EXPECT_NEAR(t.y, 0.5 / 1.5, 1e-6);
+    EXPECT_NEAR(t.z, 1 / 1.5, 1e-6);
+  }
+}
+
+}  // namespace
+}  // namespace prt
