@@ -1,4 +1,5 @@
 # The student lesson: implements framework/transfer/lesson.h.
+# GENERATED from reference/CMakeLists.txt by tools/make_assignments.py — do not edit.
 add_library(prtlab_lesson_student STATIC
   prt/lesson_table.cpp
 )

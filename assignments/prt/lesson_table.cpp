@@ -1,4 +1,7 @@
 // Placeholder lesson table until the lesson functions land.
+//
+// Student copy, generated from reference/prt/lesson_table.cpp by tools/make_assignments.py.
+// Nothing to implement in this file.
 #include "transfer/lesson.h"
 
 namespace prt {
