@@ -1,0 +1,200 @@
+#include "visibility/visibility.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <embree3/rtcore.h>
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
+
+#include "core/error.h"
+
+namespace prt {
+namespace {
+
+// Embree reports errors through a callback inside the failing API call; throwing through its C
+// frames is undefined, so the callback records the message and check() throws after the call.
+thread_local std::string t_embree_message;
+
+void error_callback(void*, RTCError code, const char* message) {
+  t_embree_message = std::string("Embree error ") + std::to_string(static_cast<int>(code)) +
+                     ": " + (message ? message : "(no message)");
+}
+
+void check(RTCDevice device, const char* what) {
+  RTCError code = rtcGetDeviceError(device);
+  if (code == RTC_ERROR_NONE) return;
+  std::string msg = t_embree_message.empty() ? "Embree error " + std::to_string(int(code))
+                                             : t_embree_message;
+  t_embree_message.clear();
+  throw std::runtime_error(std::string(what) + ": " + msg);
+}
+
+inline void fill_ray(RTCRay& r, const VisRay& in, const glm::dvec3& centre) {
+  glm::dvec3 o = in.origin - centre;
+  r.org_x = static_cast<float>(o.x);
+  r.org_y = static_cast<float>(o.y);
+  r.org_z = static_cast<float>(o.z);
+  r.tnear = 0.0f;
+  r.dir_x = static_cast<float>(in.dir.x);
+  r.dir_y = static_cast<float>(in.dir.y);
+  r.dir_z = static_cast<float>(in.dir.z);
+  r.time = 0.0f;
+  r.tfar = in.tfar >= 3e38 ? std::numeric_limits<float>::infinity() : static_cast<float>(in.tfar);
+  r.mask = 0xFFFFFFFFu;
+  r.id = 0;
+  r.flags = 0;
+}
+
+}  // namespace
+
+Visibility::Visibility(const Mesh& mesh) {
+  triangles_ = mesh.triangle_count();
+  if (triangles_ == 0) throw InputError(mesh.source, "", "visibility needs at least one triangle");
+  glm::dvec3 lo(std::numeric_limits<double>::max()), hi(-std::numeric_limits<double>::max());
+  for (const auto& p : mesh.positions) {
+    glm::dvec3 q(p);
+    lo = glm::min(lo, q);
+    hi = glm::max(hi, q);
+  }
+  centre_ = 0.5 * (lo + hi);
+  double diagonal = glm::length(hi - lo);
+  if (!std::isfinite(diagonal)) throw InputError(mesh.source, "positions", "not finite");
+  // A degenerate (all-points-equal) mesh still gets a positive offset.
+  offset_ = kOffsetUlps * kFloatEpsilon * std::max(diagonal, 1e-30);
+
+  device_ = rtcNewDevice(nullptr);
+  if (!device_) throw std::runtime_error("Embree: rtcNewDevice failed: " + t_embree_message);
+  rtcSetDeviceErrorFunction(device_, error_callback, nullptr);
+  try {
+    scene_ = rtcNewScene(device_);
+    check(device_, "rtcNewScene");
+    rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
+    RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+    check(device_, "rtcNewGeometry");
+    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                          RTC_FORMAT_FLOAT3, 3 * sizeof(float),
+                                                          mesh.positions.size()));
+    auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+        geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), triangles_));
+    if (!v || !idx) {
+      rtcReleaseGeometry(geom);
+      check(device_, "rtcSetNewGeometryBuffer");
+      throw std::runtime_error("Embree: cannot allocate geometry buffers");
+    }
+    for (size_t i = 0; i < mesh.positions.size(); ++i) {
+      glm::dvec3 q = glm::dvec3(mesh.positions[i]) - centre_;
+      v[3 * i + 0] = static_cast<float>(q.x);
+      v[3 * i + 1] = static_cast<float>(q.y);
+      v[3 * i + 2] = static_cast<float>(q.z);
+    }
+    const size_t nv = mesh.positions.size();
+    for (size_t i = 0; i < 3 * triangles_; ++i) {
+      if (mesh.indices[i] >= nv) {
+        rtcReleaseGeometry(geom);
+        throw InputError(mesh.source, "indices/" + std::to_string(i),
+                         "vertex index " + std::to_string(mesh.indices[i]) + " out of range");
+      }
+      idx[i] = mesh.indices[i];
+    }
+    rtcCommitGeometry(geom);
+    rtcAttachGeometry(scene_, geom);
+    rtcReleaseGeometry(geom);
+    rtcCommitScene(scene_);
+    check(device_, "rtcCommitScene");
+  } catch (...) {
+    release();
+    throw;
+  }
+}
+
+Visibility::~Visibility() { release(); }
+
+void Visibility::release() {
+  if (scene_) rtcReleaseScene(scene_);
+  if (device_) rtcReleaseDevice(device_);
+  scene_ = nullptr;
+  device_ = nullptr;
+}
+
+Visibility::Visibility(Visibility&& o) noexcept
+    : device_(std::exchange(o.device_, nullptr)),
+      scene_(std::exchange(o.scene_, nullptr)),
+      centre_(o.centre_),
+      offset_(o.offset_),
+      triangles_(o.triangles_) {}
+
+Visibility& Visibility::operator=(Visibility&& o) noexcept {
+  if (this != &o) {
+    release();
+    device_ = std::exchange(o.device_, nullptr);
+    scene_ = std::exchange(o.scene_, nullptr);
+    centre_ = o.centre_;
+    offset_ = o.offset_;
+    triangles_ = o.triangles_;
+  }
+  return *this;
+}
+
+void Visibility::occluded_stream(const VisRay* rays, size_t n, uint8_t* occluded) const {
+  RTCRay buf[kStreamChunk];
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  for (size_t b = 0; b < n; b += kStreamChunk) {
+    const size_t m = std::min(kStreamChunk, n - b);
+    for (size_t i = 0; i < m; ++i) fill_ray(buf[i], rays[b + i], centre_);
+    rtcOccluded1M(scene_, &ctx, buf, static_cast<unsigned>(m), sizeof(RTCRay));
+    // Embree marks an occluded ray by setting tfar to −inf.
+    for (size_t i = 0; i < m; ++i) occluded[b + i] = buf[i].tfar < 0.0f ? 1 : 0;
+  }
+  check(device_, "rtcOccluded1M");
+}
+
+void Visibility::intersect_stream(const VisRay* rays, size_t n, VisHit* hits) const {
+  RTCRayHit buf[kStreamChunk];
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  for (size_t b = 0; b < n; b += kStreamChunk) {
+    const size_t m = std::min(kStreamChunk, n - b);
+    for (size_t i = 0; i < m; ++i) {
+      fill_ray(buf[i].ray, rays[b + i], centre_);
+      buf[i].hit.geomID = RTC_INVALID_GEOMETRY_ID;
+      buf[i].hit.primID = RTC_INVALID_GEOMETRY_ID;
+      buf[i].hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect1M(scene_, &ctx, buf, static_cast<unsigned>(m), sizeof(RTCRayHit));
+    for (size_t i = 0; i < m; ++i) {
+      VisHit& h = hits[b + i];
+      if (buf[i].hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+        h = VisHit{};
+      } else {
+        h.triangle = buf[i].hit.primID;
+        h.u = buf[i].hit.u;
+        h.v = buf[i].hit.v;
+        h.t = buf[i].ray.tfar;
+      }
+    }
+  }
+  check(device_, "rtcIntersect1M");
+}
+
+bool Visibility::occluded(const VisRay& ray) const {
+  uint8_t o = 0;
+  occluded_stream(&ray, 1, &o);
+  return o != 0;
+}
+
+VisHit Visibility::intersect(const VisRay& ray) const {
+  VisHit h;
+  intersect_stream(&ray, 1, &h);
+  return h;
+}
+
+}  // namespace prt

@@ -1,0 +1,105 @@
+// prtlab/visibility/visibility.h — shadow and hit rays against the scene, through Embree 3.
+//
+// One Visibility object owns an Embree device and a scene built from a prt::Mesh (one triangle
+// geometry, RTC_BUILD_QUALITY_HIGH: built once, traced millions of times). It is immutable after
+// construction and safe to trace from many threads at once.
+//
+// Rays are traced in streams (rtcOccluded1M / rtcIntersect1M with the INCOHERENT flag): PRT
+// rays start at one vertex and fan out over a hemisphere, so they share an origin but not a
+// direction, and Embree's stream path beats single rays by ~1.5x for them while the COHERENT
+// flag makes them ~2.4x slower (measured on these machines, Embree 3.13.5).
+//
+// Precision: two things make a ray from a surface hit that same surface at t ≈ 0
+// ("shadow acne"): float rounding in the triangle test, and positions far from the origin.
+//   1. Recentring. The BVH is built from positions minus the bounds' centre (computed in
+//      double, so the subtraction is exact for float inputs); rays are moved the same way.
+//      A scene 1e5 away from the origin then traces exactly like the same scene at the origin:
+//      float rounding scales with |coordinate| ≤ diagonal/2, not with the translation.
+//   2. Origin offset along the normal (a vertex's own normal, oriented to the ray's side):
+//          origin = p + δ·n,   δ = kOffsetUlps · ε · D,   ε = 2⁻²³ (float epsilon), D = diagonal
+//      with kOffsetUlps = 128: Embree's watertight test errs by a few ulps of the coordinates
+//      (≤ D/2 after recentring), so δ is a ~30x margin, and δ = 1.5e-5·D is far below any
+//      feature a PRT scene resolves (geometry closer than δ above a surface is missed).
+//      tnear = 0. Without the offset a vertex on a flat floor shadows itself on ~half its rays;
+//      with an offset of, say, 1e-2·D a thin wall 1e-3 above the floor no longer shadows it.
+// Only rays with n·ω > 0 should be traced (the caller decides; these functions trace whatever
+// they are given).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include <glm/vec3.hpp>
+
+#include "mesh/mesh.h"
+
+// Embree's handles, without including rtcore.h in every user of this header.
+typedef struct RTCDeviceTy* RTCDevice;
+typedef struct RTCSceneTy* RTCScene;
+
+namespace prt {
+
+/// A ray in world space: origin o (already offset, see offset_origin), unit direction d,
+/// segment [0, tfar).
+struct VisRay {
+  glm::dvec3 origin;
+  glm::dvec3 dir;
+  double tfar = 1e30;
+};
+
+/// The first hit of a ray: triangle index into Mesh::indices/3 and Embree's barycentrics
+/// (p = (1−u−v)·p0 + u·p1 + v·p2), or triangle == UINT32_MAX if it escaped.
+struct VisHit {
+  uint32_t triangle = UINT32_MAX;
+  float u = 0, v = 0;
+  float t = 0;  ///< hit distance (world units), meaningful only if triangle != UINT32_MAX
+};
+
+class Visibility {
+ public:
+  static constexpr double kOffsetUlps = 128.0;
+  static constexpr double kFloatEpsilon = 1.0 / 8388608.0;  // 2⁻²³
+  /// Streams are cut into pieces of this many rays (bounded stack-like scratch per call).
+  static constexpr size_t kStreamChunk = 256;
+
+  /// Builds the BVH (0.1–0.2 s for 100k triangles). Throws InputError(mesh.source, "", …) for a
+  /// mesh with no triangles; Embree errors (e.g. out of memory) become std::runtime_error with
+  /// Embree's message.
+  explicit Visibility(const Mesh& mesh);
+  ~Visibility();
+  Visibility(const Visibility&) = delete;
+  Visibility& operator=(const Visibility&) = delete;
+  Visibility(Visibility&& other) noexcept;
+  Visibility& operator=(Visibility&& other) noexcept;
+
+  /// δ above, in world units.
+  double ray_offset() const { return offset_; }
+  /// p + δ·n (n unit): where a ray leaving the surface at p with normal n starts.
+  glm::dvec3 offset_origin(const glm::dvec3& p, const glm::dvec3& n) const { return p + offset_ * n; }
+  size_t triangle_count() const { return triangles_; }
+
+  /// occluded[i] = 1 if rays[i] hits any triangle in [0, tfar), else 0. Thread safe.
+  void occluded_stream(const VisRay* rays, size_t n, uint8_t* occluded) const;
+  /// hits[i] = the closest hit of rays[i] (or escaped). Thread safe.
+  void intersect_stream(const VisRay* rays, size_t n, VisHit* hits) const;
+
+  /// Single-ray conveniences for tests and brute-force paths (slower: one ray per call).
+  bool occluded(const VisRay& ray) const;
+  VisHit intersect(const VisRay& ray) const;
+
+  /// Raw stream access for `prtlab bench`: rays already in Embree's layout. See visibility.cpp.
+  RTCScene embree_scene() const { return scene_; }
+  /// The translation applied to world positions before they reach Embree (the bounds' centre).
+  const glm::dvec3& embree_origin() const { return centre_; }
+
+ private:
+  void release();
+
+  RTCDevice device_ = nullptr;
+  RTCScene scene_ = nullptr;
+  glm::dvec3 centre_{0.0};
+  double offset_ = 0;
+  size_t triangles_ = 0;
+};
+
+}  // namespace prt
