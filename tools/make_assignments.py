@@ -31,7 +31,7 @@ becomes, at the indentation of BEGIN SOLUTION:
 
     C++:   PRT_TODO("<function>", "<doc>");   then the HINT and STUB lines in their order
     GLSL:  // TODO(<function>): not implemented — see <doc>   then the HINT and STUB lines
-    CMake: only the STUB lines (use it for reference-only lines, e.g. the reference tests)
+    CMake: no TODO line, only the HINT and STUB lines (for reference-only lines, e.g. tests)
 
 PRT_TODO (framework/core/todo.h) warns once per site and returns, so the stub must still be
 valid code: a STUB line supplies the placeholder result (`// STUB: return 0.0;`). A C++ file

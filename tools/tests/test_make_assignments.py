@@ -418,6 +418,10 @@ def test_allowlist_files_exist_and_start_with_their_headers():
     assert allow == sorted(allow) and allow, "ALLOWLIST is sorted and not empty"
     for rel in allow:
         assert re.fullmatch(r"assignments/(prt|shaders)/\S+", rel), rel
+        assert (REPO / rel).is_file(), f"{rel} is in ALLOWLIST but does not exist"
+    if not (REPO / "reference").is_dir():
+        return  # a student release: the student owns these files now, headers included
+    for rel in allow:
         lines = (REPO / rel).read_text(encoding="utf-8").splitlines()
         i = 1 if lines[0].startswith("#version") else 0
         assert lines[i].startswith("//"), f"{rel}: no header comment"
