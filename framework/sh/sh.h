@@ -22,6 +22,8 @@
 //     c = √(3/4π) ≈ 0.488603 (the sign pattern of Sloan's and Google's hard-coded forms).
 #pragma once
 
+#include <vector>
+
 #include <glm/vec3.hpp>
 
 namespace prt {
@@ -35,6 +37,11 @@ constexpr int sh_count(int order) { return (order + 1) * (order + 1); }
 void eval_sh(int lmax, const glm::dvec3& dir, double* out);
 /// Float version: accurate to ≤2e-5 for l ≤ 30.
 void eval_sh(int lmax, const glm::vec3& dir, float* out);
+/// Convenience: the same values in a new vector of sh_count(lmax) entries.
+std::vector<double> eval_sh(int lmax, const glm::dvec3& dir);
+
+/// Σ_k coeffs[k] · Y_k(dir) over k < sh_count(lmax): the band-limited function at dir.
+double eval_sh_sum(int lmax, const double* coeffs, const glm::dvec3& dir);
 
 /// The slow, obvious path kept to test eval_sh: one Y_l^m through the associated Legendre
 /// recurrence in long double with the normalisation accumulated as a product.
