@@ -4,6 +4,12 @@
 // transpose and renormalised). Normals are per vertex and always unit length: loaders that
 // find none compute area-weighted ones. Indices are uint32 triangles (no 16-bit limit).
 // Every vertex carries the index of its material in the scene (0 for a bare mesh).
+// Winding: triangles are counter-clockwise seen from the side their normals point to (the glTF
+// convention), so cross(p1 − p0, p2 − p0) agrees with the vertex normals on every loader and
+// procedural mesh.
+//
+// Loaders: load_mesh() below dispatches on the extension to mesh/gltf_loader.h and
+// mesh/obj_loader.h; procedural shapes are in mesh/procedural_mesh.h.
 #pragma once
 
 #include <cstdint>
@@ -48,5 +54,15 @@ struct MeshStats {
 /// positions or normals, index count not a multiple of 3. Zero-area triangles are counted
 /// (they are legal and harmless to transfer) but not errors.
 MeshStats validate_mesh(const Mesh& mesh);
+
+/// Σ of triangle areas (double accumulation); out-of-range triangles are skipped.
+double surface_area(const Mesh& mesh);
+
+/// Loads a mesh file by extension (case-insensitive): .gltf / .glb (load_gltf) or .obj
+/// (load_obj). Anything else: InputError(path, "", "unsupported mesh format ... (supported:
+/// .gltf, .glb, .obj)"). The result is validated (validate_mesh) and has source = path.
+/// Warnings (skipped primitives, replaced normals, ...) are appended to *warnings when given,
+/// else printed to stderr as "prtlab: warning: <path>: ...".
+Mesh load_mesh(const std::string& path, std::vector<std::string>* warnings = nullptr);
 
 }  // namespace prt
