@@ -1,0 +1,85 @@
+"""python -m prtgrade {grade,selfcheck,release,gradescope} — see docs/instructor-guide.md."""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+
+def _cmd_grade(a) -> int:
+    from .grader import grade_submission
+
+    subs = a.submission
+    for sub in subs:
+        out = Path(a.out) if len(subs) == 1 else Path(a.out) / Path(sub).stem
+        run = grade_submission(Path(sub), out, hidden=a.hidden, seed=a.seed, jobs=a.jobs,
+                               parts=a.parts.split(",") if a.parts else None, keep=a.keep)
+        print(f"{sub}: {run.score:.2f} / {run.max_score:.2f} → {out}/results.json, {out}/report.html")
+        if a.verbose:
+            for t in run.tests:
+                print(f"  [{'PASS' if t.passed else 'FAIL'}] {t.name}\n      " +
+                      t.output.replace("\n", "\n      "))
+    return 0
+
+
+def _cmd_selfcheck(a) -> int:
+    from . import workspace
+    from .grader import grade_submission
+
+    root = workspace.repo_root()
+    out = Path(a.out or root / "out" / "grade")
+    run = grade_submission(root, out, hidden=False, jobs=a.jobs, root=root)
+    for t in run.tests:
+        print(f"[{'PASS' if t.passed else 'FAIL'}] {t.score:5.2f}/{t.max_score:5.2f}  {t.name}")
+        if not t.passed:
+            print("        " + t.output.replace("\n", "\n        "))
+    print(run.output)
+    print(f"Details: {out / 'report.html'}")
+    return 0
+
+
+def _cmd_release(a) -> int:
+    from .release import make_release
+
+    make_release(Path(a.out))
+    return 0
+
+
+def _cmd_gradescope(a) -> int:
+    from .gradescope import make_gradescope_zip
+
+    make_gradescope_zip(Path(a.out), hidden=a.hidden, seed=a.seed)
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(prog="prtgrade", description="prtlab autograder")
+    sub = p.add_subparsers(dest="cmd", required=True)
+    g = sub.add_parser("grade", help="grade submissions (dir or zip) into --out")
+    g.add_argument("submission", nargs="+")
+    g.add_argument("--out", required=True)
+    g.add_argument("--hidden", action="store_true", help="add the hidden cases")
+    g.add_argument("--seed", type=int, default=None, help="seed of the hidden cases")
+    g.add_argument("--jobs", type=int, default=1)
+    g.add_argument("--parts", default="", help="comma-separated part ids (default: all)")
+    g.add_argument("--keep", action="store_true", help="keep the per-case work directories")
+    g.add_argument("-v", "--verbose", action="store_true")
+    g.set_defaults(fn=_cmd_grade)
+    s = sub.add_parser("selfcheck", help="the public rubric on this working tree (make grade)")
+    s.add_argument("--out", default=None)
+    s.add_argument("--jobs", type=int, default=2)
+    s.set_defaults(fn=_cmd_selfcheck)
+    r = sub.add_parser("release", help="write the student repository to OUT")
+    r.add_argument("out")
+    r.set_defaults(fn=_cmd_release)
+    z = sub.add_parser("gradescope", help="write the Gradescope autograder zip")
+    z.add_argument("out")
+    z.add_argument("--hidden", action="store_true")
+    z.add_argument("--seed", type=int, default=None)
+    z.set_defaults(fn=_cmd_gradescope)
+    a = p.parse_args(argv)
+    return a.fn(a)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,88 @@
+"""Compare a student's array with the expected one: structure first, then numbers.
+
+Order of checks (the first that fails decides the message):
+  file missing / unreadable → shape → dtype → NaN/Inf (first index) → all zeros
+  ("not implemented yet") → tolerance. The tolerance is scale-aware:
+      max |s − e| ≤ rtol · max(max |e|, tiny)
+  i.e. relative to the array's largest expected magnitude (entries near zero would make a
+  per-entry relative error meaningless). The worst entries are listed for the report.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+MAX_NPY_BYTES = 256 << 20
+
+
+@dataclass
+class Verdict:
+    ok: bool
+    message: str
+    metrics: dict[str, Any] = field(default_factory=dict)
+    worst: list[dict[str, Any]] = field(default_factory=list)
+    structural: bool = False  # failed before numbers could be compared
+
+
+def load_npy(path: Path) -> tuple[np.ndarray | None, str]:
+    """(array, "") or (None, why). Never unpickles; refuses absurd sizes."""
+    path = Path(path)
+    if not path.is_file():
+        return None, f"{path.name} was not written"
+    if path.stat().st_size > MAX_NPY_BYTES:
+        return None, f"{path.name} is {path.stat().st_size >> 20} MiB, larger than any valid result"
+    try:
+        return np.load(path, allow_pickle=False), ""
+    except Exception as e:  # noqa: BLE001 — any parse failure is the student's file
+        return None, f"{path.name} is not a valid .npy file ({type(e).__name__}: {e})"
+
+
+def _fmt_index(idx: tuple[int, ...], labels: tuple[str, ...]) -> str:
+    return ", ".join(f"{lab} {i}" for lab, i in zip(labels, idx))
+
+
+def worst_entries(got: np.ndarray, exp: np.ndarray, labels: tuple[str, ...], n: int = 8):
+    diff = np.abs(got.astype(np.float64) - exp.astype(np.float64))
+    flat = np.argsort(diff, axis=None)[::-1][:n]
+    rows = []
+    for f in flat:
+        idx = np.unravel_index(f, diff.shape)
+        rows.append({"where": _fmt_index(tuple(int(i) for i in idx), labels),
+                     "expected": float(exp[idx]), "got": float(got[idx]),
+                     "abs_err": float(diff[idx])})
+    return rows
+
+
+def compare_arrays(got: np.ndarray | None, exp: np.ndarray, *, rtol: float, what: str,
+                   dtype: np.dtype | str, labels: tuple[str, ...], load_error: str = "",
+                   tiny: float = 1e-30) -> Verdict:
+    if got is None:
+        return Verdict(False, f"{what}: {load_error}", structural=True)
+    if got.shape != exp.shape:
+        return Verdict(False, f"{what}: wrong shape {tuple(got.shape)}, expected "
+                              f"{tuple(exp.shape)} ({' × '.join(labels)})", structural=True)
+    if got.dtype != np.dtype(dtype):
+        return Verdict(False, f"{what}: wrong dtype {got.dtype}, expected {np.dtype(dtype)}",
+                       structural=True)
+    bad = ~np.isfinite(got)
+    if bad.any():
+        idx = tuple(int(i) for i in np.argwhere(bad)[0])
+        kind = "NaN" if np.isnan(got[idx]) else "Inf"
+        return Verdict(False, f"{what}: your result contains {kind} at {_fmt_index(idx, labels)}"
+                              f" ({int(bad.sum())} non-finite entries in all)", structural=True)
+    scale = max(float(np.abs(exp).max(initial=0.0)), tiny)
+    if not np.any(got) and np.any(exp):
+        return Verdict(False, f"{what}: all zeros — not implemented yet?",
+                       metrics={"scale": scale}, structural=True)
+    err = float(np.abs(got.astype(np.float64) - exp.astype(np.float64)).max(initial=0.0))
+    rel = err / scale
+    metrics = {"max_abs_err": err, "scale": scale, "rel_err": rel, "rtol": rtol}
+    worst = worst_entries(got, exp, labels)
+    if rel <= rtol:
+        return Verdict(True, f"{what}: matches (max error {rel:.2e} of the largest value, "
+                             f"tolerance {rtol:.0e})", metrics, worst)
+    return Verdict(False, f"{what}: max error {rel:.3e} of the largest value exceeds the "
+                          f"tolerance {rtol:.0e}", metrics, worst)

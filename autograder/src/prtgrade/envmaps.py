@@ -1,0 +1,115 @@
+"""Test environment maps written by the grader (OpenEXR, float32 RGB, lat-long).
+
+Every map is an analytic function of direction sampled at the lat-long texel centres of
+docs/conventions.md, so a rotated map is the same function at R⁻¹ω, and every map is
+positive (the envmap loader rejects genuinely negative radiance).
+Specs are plain dicts (they appear in rubric.toml and in cache keys):
+  {"kind": "constant", "rgb": [r, g, b]}
+  {"kind": "sh_basis", "k": K, "rgb": [r, g, b]}     1 + 0.9 Y_k(ω)/max|Y_k|, per channel × rgb
+  {"kind": "lobes", "seed": S, "count": n}            a sky gradient + n random coloured lobes
+  optional "rotate_deg": [x, y, z] (L'(ω) = L(R⁻¹ω)), "width", "height"
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from . import shmath
+
+DEFAULT_W, DEFAULT_H = 64, 32
+
+
+def _lobes(seed: int, count: int):
+    rng = np.random.default_rng(seed)
+    axes = rng.normal(size=(count, 3))
+    axes /= np.linalg.norm(axes, axis=1, keepdims=True)
+    sharp = rng.uniform(2.0, 12.0, size=count)
+    colour = rng.uniform(0.2, 3.0, size=(count, 3))
+    sky = rng.uniform(0.05, 0.6, size=(2, 3))
+    return axes, sharp, colour, sky
+
+
+def radiance(spec: dict, dirs: np.ndarray) -> np.ndarray:
+    """[N, 3] linear RGB radiance of spec in the (unit) directions dirs [N, 3]."""
+    d = np.asarray(dirs, dtype=np.float64).reshape(-1, 3)
+    if spec.get("rotate_deg"):
+        d = d @ shmath.rotation_xyz_deg(spec["rotate_deg"])  # rows (Rᵀ d)ᵀ = R⁻¹ω
+    kind = spec["kind"]
+    rgb = np.asarray(spec.get("rgb", [1.0, 1.0, 1.0]), dtype=np.float64)
+    if kind == "constant":
+        return np.tile(rgb, (d.shape[0], 1))
+    if kind == "sh_basis":
+        k = int(spec["k"])
+        order = shmath.band_of(k)
+        y = shmath.sh_eval(order, d)[:, k]
+        # max |Y_k| over the sphere, numerically on a fine grid (only used to stay positive)
+        g_dirs, _ = shmath.latlong_texels(256, 128)
+        peak = np.abs(shmath.sh_eval(order, g_dirs)[:, k]).max()
+        return (1.0 + 0.9 * y / peak)[:, None] * rgb[None, :]
+    if kind == "lobes":
+        axes, sharp, colour, sky = _lobes(int(spec["seed"]), int(spec.get("count", 3)))
+        up = (d[:, 1:2] + 1) / 2
+        out = sky[0][None, :] * (1 - up) + sky[1][None, :] * up
+        for a, s, c in zip(axes, sharp, colour):
+            out = out + c[None, :] * np.exp(s * (d @ a - 1.0))[:, None]
+        return out
+    raise ValueError(f"unknown envmap kind {kind!r}")
+
+
+def image(spec: dict) -> np.ndarray:
+    """The [H, W, 3] float32 lat-long image of spec."""
+    w = int(spec.get("width", DEFAULT_W))
+    h = int(spec.get("height", DEFAULT_H))
+    dirs, _ = shmath.latlong_texels(w, h)
+    return radiance(spec, dirs).reshape(h, w, 3).astype(np.float32)
+
+
+def write_exr(path: Path, img: np.ndarray) -> Path:
+    import OpenEXR  # local: only the writers need it
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    header = {"compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage}
+    with OpenEXR.File(header, {"RGB": np.ascontiguousarray(img, dtype=np.float32)}) as f:
+        f.write(str(path))
+    return path
+
+
+def read_exr(path: Path) -> np.ndarray:
+    """[H, W, 3] float32 (R, G, B; a missing channel is an error)."""
+    import OpenEXR
+
+    with OpenEXR.File(str(path)) as f:
+        ch = f.channels()
+        if "RGB" in ch:
+            return np.asarray(ch["RGB"].pixels, dtype=np.float32)[..., :3]
+        if "RGBA" in ch:
+            return np.asarray(ch["RGBA"].pixels, dtype=np.float32)[..., :3]
+        planes = [np.asarray(ch[c].pixels, dtype=np.float32) for c in ("R", "G", "B")]
+        return np.stack(planes, axis=-1)
+
+
+def write_envmap(spec: dict, path: Path) -> Path:
+    return write_exr(path, image(spec))
+
+
+def random_rotation_deg(rng: np.random.Generator) -> list[float]:
+    return [float(round(v, 3)) for v in rng.uniform([-180, -90, -180], [180, 90, 180])]
+
+
+def spec_label(spec: dict) -> str:
+    kind = spec["kind"]
+    if kind == "constant":
+        s = "constant " + ",".join(f"{v:g}" for v in spec.get("rgb", [1, 1, 1]))
+    elif kind == "sh_basis":
+        k = int(spec["k"])
+        l = shmath.band_of(k)
+        s = f"1 + SH basis Y_{l},{k - l * (l + 1)}"
+    else:
+        s = f"{spec.get('count', 3)} random lobes (seed {spec['seed']})"
+    if spec.get("rotate_deg"):
+        s += " rotated " + ",".join(f"{v:g}" for v in spec["rotate_deg"]) + "°"
+    return s
+
+

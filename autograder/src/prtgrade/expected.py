@@ -1,0 +1,72 @@
+"""Where expected results come from.
+
+live     the reference binary (prtlab-ref, built from the trusted repo) runs each case at
+         grading time; results are cached under <state>/expected/<ref-binary-hash>/<case-key>,
+         a 0700 directory the sandboxed student process cannot enter.
+shipped  a student release has no reference: `release` runs the public cases once and ships
+         their inputs and outputs in autograder/expected/<case-key>/ (public cases only).
+"""
+from __future__ import annotations
+
+import hashlib
+import os
+import shutil
+import tempfile
+import threading
+from pathlib import Path
+
+from . import sandbox, workspace
+from .parts import MODULES
+from .runner import Binary, GraderError
+
+SHIPPED_DIR = Path("autograder") / "expected"
+
+
+def file_hash(path: Path) -> str:
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for chunk in iter(lambda: f.read(1 << 20), b""):
+            h.update(chunk)
+    return h.hexdigest()[:16]
+
+
+class Expected:
+    def __init__(self, root: Path, mode: str | None = None):
+        self.root = root
+        self.mode = mode or os.environ.get("PRTGRADE_EXPECTED") or (
+            "live" if (root / "reference" / "CMakeLists.txt").is_file() else "shipped")
+        self._lock = threading.Lock()
+        self.ref: Binary | None = None
+        if self.mode == "live":
+            self.ref = Binary(workspace.reference_binary(root), trusted=True, lesson="reference")
+            base = workspace.state_dir(root) / "expected"
+            sandbox.protect(base)
+            self.dir = base / file_hash(self.ref.path)
+            self.dir.mkdir(exist_ok=True)
+        else:
+            self.dir = root / SHIPPED_DIR
+
+    def get(self, case) -> Path:
+        d = self.dir / case.key()
+        if (d / ".done").is_file():
+            return d
+        if self.mode != "live":
+            raise GraderError(f"no shipped expected data for {case.name!r} in {self.dir} "
+                              "(hidden cases need the reference: grade with the instructor repo)")
+        tmp = Path(tempfile.mkdtemp(prefix=".tmp-", dir=self.dir))
+        try:
+            mod = MODULES[case.part]
+            mod.prepare(case, tmp)
+            mod.expected(case, self.ref, tmp)
+            (tmp / ".done").write_text(case.name + "\n")
+            with self._lock:
+                if (d / ".done").is_file():
+                    shutil.rmtree(tmp)
+                else:
+                    if d.exists():
+                        shutil.rmtree(d)
+                    os.replace(tmp, d)
+        except BaseException:
+            shutil.rmtree(tmp, ignore_errors=True)
+            raise
+        return d

@@ -1,0 +1,136 @@
+"""Grade one submission: collect → build → run every case → results.json + report.html.
+
+results.json is written whatever happens: a failure before the cases run fails every planned
+test with the reason; a failure inside one case fails that case only.
+"""
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import tempfile
+import time
+import traceback
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+from . import cases as cases_mod
+from . import report, sandbox, workspace
+from .expected import Expected
+from .parts import MODULES
+from .results import RunResult, TestResult, write_failed_everything, write_results
+from .runner import Binary, GraderError
+from .submission import SubmissionError, collect, read_allowlist
+
+
+def _planned(rubric) -> list[TestResult]:
+    out = []
+    for c in rubric.cases:
+        part = rubric.parts[c.part]
+        tags = [c.part] + (["bonus"] if part.bonus else []) + (["hidden"] if c.hidden else [])
+        out.append(TestResult(name=f"{part.title}: {c.name}", max_score=c.points, number=c.number,
+                              tags=tags, part=c.part,
+                              visibility="after_due_date" if c.hidden else "visible"))
+    return out
+
+
+def compile_errors(log: str, tree: Path) -> str:
+    """The compiler's complaints about the student's files, with paths made relative."""
+    text = log.replace(str(tree) + "/", "")
+    lines = text.splitlines()
+    keep = [ln for ln in lines if re.search(r"(error|Error|undefined reference|fatal)", ln)]
+    body = "\n".join(keep[:40]) if keep else "\n".join(lines[-40:])
+    return body[:6000]
+
+
+def grade_submission(submission: Path, out_dir: Path, *, hidden: bool = False,
+                     seed: int | None = None, jobs: int = 1, root: Path | None = None,
+                     rubric_path: Path | None = None, parts: list[str] | None = None,
+                     keep: bool = False, expected_mode: str | None = None) -> RunResult:
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    run = RunResult()
+    planned: list[TestResult] = []
+    scratch = None
+    slot = None
+    try:
+        root = Path(root or workspace.repo_root()).resolve()
+        rubric = cases_mod.build_rubric(hidden=hidden, seed=seed, path=rubric_path, parts=parts)
+        planned = _planned(rubric)
+        run.meta.update({"submission": str(submission), "hidden": hidden,
+                         "seed": seed if seed is not None else rubric.default_seed,
+                         "sandbox_user": sandbox.sandbox_user(), "network_isolated":
+                         sandbox.unshare_works()})
+        scratch = Path(tempfile.mkdtemp(prefix="run-", dir=workspace.state_dir(root)))
+        os.chmod(scratch, 0o755)
+        try:
+            collected = collect(Path(submission), read_allowlist(root), scratch)
+        except SubmissionError as e:
+            run = _fail_all(planned, f"the submission could not be read: {e}")
+            return run
+        notes = list(collected.notes)
+        if collected.missing:
+            notes.append("not in the submission (the stub is graded instead): " +
+                         ", ".join(collected.missing))
+        log: list[str] = []
+        slot = workspace.Slot(root, 0)
+        t0 = time.monotonic()
+        slot.prepare(log)
+        slot.overlay(collected.files)
+        build = slot.build_student(log)
+        run.meta["build_seconds"] = round(time.monotonic() - t0, 1)
+        if not build.ok:
+            reason = ("your code does not compile" if not build.timed_out
+                      else f"the build {build.describe()}")
+            run = _fail_all(planned, reason + ":\n" + compile_errors("\n".join(log), slot.tree))
+            run.output = "\n".join(notes + [run.output])
+            return run
+        student = Binary(slot.student_binary, trusted=False, lesson="student")
+        expected = Expected(root, expected_mode)
+        run.meta["expected"] = expected.mode
+
+        def one(i: int) -> None:
+            c, t = rubric.cases[i], planned[i]
+            work = scratch / f"{c.number}-{c.slug}"
+            work.mkdir(parents=True)
+            try:
+                exp_dir = expected.get(c)
+                MODULES[c.part].prepare(c, work)
+                ok, msg, det = MODULES[c.part].grade(c, rubric.parts[c.part], student, exp_dir, work)
+                t.score = c.points if ok else 0.0
+                t.output, t.details = msg, det
+            except GraderError as e:
+                t.score, t.output = 0.0, f"grader error (not your fault; tell the staff): {e}"
+            except Exception as e:  # noqa: BLE001 — one case never takes the others down
+                t.score = 0.0
+                t.output = f"grader error (not your fault; tell the staff): {type(e).__name__}: {e}"
+                t.details = {"traceback": traceback.format_exc()}
+
+        with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+            list(pool.map(one, range(len(planned))))
+        run.tests = planned
+        bonus = sum(t.score for t in planned if "bonus" in t.tags)
+        run.output = "\n".join(notes + [f"Score {run.score:.2f} / {run.max_score:.2f} "
+                                        f"(bonus parts included: {bonus:.2f})"])
+        return run
+    except Exception as e:  # noqa: BLE001 — whatever happens, results.json is written
+        detail = e.log[-4000:] if isinstance(e, workspace.BuildError) else traceback.format_exc(limit=4)
+        run = _fail_all(planned, f"internal grader error: {type(e).__name__}: {e}")
+        run.meta["traceback"] = detail
+        return run
+    finally:
+        try:
+            write_results(run, out_dir)
+            report.write_report(run, out_dir)
+        except Exception as e:  # noqa: BLE001
+            write_failed_everything(out_dir, f"could not write the results: {e}")
+        if slot is not None:
+            slot.restore()
+        if scratch is not None and not keep:
+            shutil.rmtree(scratch, ignore_errors=True)
+
+
+def _fail_all(planned: list[TestResult], reason: str) -> RunResult:
+    from .results import failed_everything
+
+    return failed_everything(reason, planned or None)

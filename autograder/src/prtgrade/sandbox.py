@@ -1,0 +1,241 @@
+"""Run untrusted programs (the student's build and binary) as limited subprocesses.
+
+What a step gets (Gradescope's best practices: a timeout per test, a separate non-root
+process, no network):
+  * a wall-clock timeout; the whole process group is SIGKILLed when it expires;
+  * rlimits (prlimit(1) in front of the command): RLIMIT_AS (address space), RLIMIT_FSIZE (largest
+    file it may write: also bounds stdout/stderr, which go to files), RLIMIT_NPROC (only when
+    the step runs as an unprivileged user: it counts that user's threads), RLIMIT_CORE = 0;
+  * a clean environment (only what the step lists, plus PATH/HOME/LANG);
+  * `unshare -n` (an empty network namespace) when the grader is root and it works here;
+  * uid/gid of `nobody` when the grader is root, so the expected data (chmod 700, root) and
+    the trusted trees (root-owned, not writable) are out of its reach.
+Captured output is truncated to Limits.keep_output bytes for the report.
+"""
+from __future__ import annotations
+
+import os
+import pwd
+import resource
+import shutil
+import signal
+import subprocess
+import tempfile
+import time
+from dataclasses import dataclass, field
+from functools import lru_cache
+from pathlib import Path
+
+MiB = 1 << 20
+GiB = 1 << 30
+
+
+@dataclass
+class Limits:
+    timeout_s: float = 120.0
+    address_space: int = 8 * GiB  # lavapipe + embree + TBB reserve a lot of virtual memory
+    file_size: int = 256 * MiB  # any single file, stdout included
+    nproc: int = 512  # threads of the unprivileged user, all its processes together
+    keep_output: int = 16 * 1024
+
+
+@dataclass
+class StepResult:
+    argv: list[str]
+    returncode: int | None  # None: timed out
+    stdout: str
+    stderr: str
+    seconds: float
+    timed_out: bool = False
+    signal_name: str = ""
+    notes: list[str] = field(default_factory=list)
+
+    @property
+    def ok(self) -> bool:
+        return self.returncode == 0 and not self.timed_out
+
+    def describe(self) -> str:
+        """One line for a student: what happened to the process."""
+        if self.timed_out:
+            return f"timed out after {self.seconds:.0f} s (killed)"
+        if self.signal_name == "SIGXFSZ":
+            return "killed: it tried to write a file larger than the output limit (SIGXFSZ)"
+        if self.signal_name:
+            what = {"SIGABRT": "aborted (abort/assert)", "SIGSEGV": "crashed (segmentation fault)",
+                    "SIGKILL": "killed (out of memory?)", "SIGFPE": "crashed (floating point)",
+                    "SIGBUS": "crashed (bus error)"}.get(self.signal_name, "killed")
+            return f"{what}: {self.signal_name}"
+        if self.returncode == 4:
+            return "stopped at a TODO that is not implemented yet (exit 4)"
+        return f"exit status {self.returncode}"
+
+    def tail(self, n: int = 1500) -> str:
+        text = (self.stderr.strip() + "\n" + self.stdout.strip()).strip()
+        return text if len(text) <= n else "…" + text[-n:]
+
+
+def is_root() -> bool:
+    return os.geteuid() == 0
+
+
+@lru_cache(maxsize=1)
+def unshare_works() -> bool:
+    """`unshare -n` needs CAP_SYS_ADMIN; containers often allow it for root."""
+    exe = shutil.which("unshare")
+    if not exe or not is_root():
+        return False
+    try:
+        return subprocess.run([exe, "-n", "true"], timeout=10,
+                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL).returncode == 0
+    except (OSError, subprocess.SubprocessError):
+        return False
+
+
+@lru_cache(maxsize=1)
+def sandbox_user() -> tuple[int, int] | None:
+    """(uid, gid) to drop to, or None when the grader is not root (then it stays itself)."""
+    if not is_root() or os.environ.get("PRTGRADE_NO_DROP") == "1":
+        return None
+    try:
+        pw = pwd.getpwnam(os.environ.get("PRTGRADE_USER", "nobody"))
+    except KeyError:
+        return None
+    return pw.pw_uid, pw.pw_gid
+
+
+def give_to_sandbox(path: Path) -> None:
+    """Make path (recursively) owned by the sandbox user, so steps can write there."""
+    user = sandbox_user()
+    if user is None:
+        return
+    uid, gid = user
+    os.chown(path, uid, gid)
+    for root, dirs, files in os.walk(path):
+        for name in dirs + files:
+            try:
+                os.chown(os.path.join(root, name), uid, gid, follow_symlinks=False)
+            except FileNotFoundError:
+                pass
+
+
+def protect(path: Path) -> None:
+    """Expected data: only the grader (its owner) may enter."""
+    path.mkdir(parents=True, exist_ok=True)
+    os.chmod(path, 0o700)
+
+
+def clean_env(extra: dict[str, str] | None = None, home: str = "/tmp") -> dict[str, str]:
+    env = {"PATH": "/usr/local/bin:/usr/bin:/bin", "HOME": home, "LANG": "C.UTF-8",
+           "LC_ALL": "C.UTF-8", "TMPDIR": home}
+    for key in ("VK_ICD_FILENAMES", "VK_DRIVER_FILES", "LP_NUM_THREADS"):
+        if key in os.environ:
+            env[key] = os.environ[key]
+    env.update(extra or {})
+    return env
+
+
+def _preexec(limits: Limits):
+    """Fallback when prlimit(1) is missing (only used without privilege drop)."""
+    def fn() -> None:
+        resource.setrlimit(resource.RLIMIT_CORE, (0, 0))
+        resource.setrlimit(resource.RLIMIT_AS, (limits.address_space, limits.address_space))
+        resource.setrlimit(resource.RLIMIT_FSIZE, (limits.file_size, limits.file_size))
+    return fn
+
+
+def wrap_command(argv: list[str], limits: Limits, drop: tuple[int, int] | None,
+                 isolate_net: bool) -> tuple[list[str], bool]:
+    """The command chain  [unshare -n --] [setpriv --reuid U --regid G --clear-groups --]
+    prlimit --as --fsize [--nproc] --core=0 -- argv.  Done with util-linux tools rather than
+    a preexec_fn: preexec_fn is unsafe while the grader runs cases in threads, and the network
+    namespace must be entered while still root (nobody lacks CAP_SYS_ADMIN).
+    Returns (argv, needs_preexec_fallback)."""
+    cmd: list[str] = []
+    if isolate_net:
+        cmd += ["unshare", "-n", "--"]
+    if drop is not None:
+        cmd += ["setpriv", f"--reuid={drop[0]}", f"--regid={drop[1]}", "--clear-groups", "--"]
+    if shutil.which("prlimit"):
+        cmd += ["prlimit", f"--as={limits.address_space}", f"--fsize={limits.file_size}",
+                "--core=0"]
+        if drop is not None:
+            cmd.append(f"--nproc={limits.nproc}")
+        cmd.append("--")
+        return cmd + list(argv), False
+    return cmd + list(argv), True
+
+
+def _read_capped(path: Path, cap: int) -> str:
+    size = path.stat().st_size
+    with open(path, "rb") as f:
+        if size > cap:
+            f.seek(size - cap)
+        data = f.read(cap)
+    text = data.decode("utf-8", errors="replace")
+    return ("[… output truncated …]\n" + text) if size > cap else text
+
+
+def run_step(argv: list[str], cwd: Path, limits: Limits | None = None,
+             env: dict[str, str] | None = None, network: bool = False,
+             trusted: bool = False) -> StepResult:
+    """Run argv in cwd under the limits. trusted=True (the reference binary, cmake on the
+    trusted tree) keeps the grader's user and network but still gets timeout and capture."""
+    limits = limits or Limits()
+    user = None if trusted else sandbox_user()
+    if user is not None and not shutil.which("setpriv"):
+        raise RuntimeError("setpriv(1) is needed to drop privileges (util-linux)")
+    isolate = not trusted and not network and unshare_works()
+    cmd, fallback = wrap_command(argv, limits, user, isolate)
+    full_env = clean_env(env, home=str(cwd))
+    with tempfile.TemporaryDirectory(prefix="prtgrade-io-") as io_dir:
+        out_p, err_p = Path(io_dir) / "stdout", Path(io_dir) / "stderr"
+        start = time.monotonic()
+        with open(out_p, "wb") as out_f, open(err_p, "wb") as err_f:
+            try:
+                proc = subprocess.Popen(cmd, cwd=cwd, env=full_env, stdin=subprocess.DEVNULL,
+                                        stdout=out_f, stderr=err_f, close_fds=True,
+                                        start_new_session=True,  # the timeout kills the group
+                                        preexec_fn=_preexec(limits) if fallback else None)
+            except OSError as e:
+                return StepResult(list(argv), 127, "", f"could not start: {e}", 0.0)
+            timed_out = False
+            try:
+                proc.wait(timeout=limits.timeout_s)
+            except subprocess.TimeoutExpired:
+                timed_out = True
+                try:
+                    os.killpg(proc.pid, signal.SIGKILL)
+                except ProcessLookupError:
+                    pass
+                proc.wait()
+            else:
+                # Leftover children of a finished step (a fork bomb's survivors) die too.
+                try:
+                    os.killpg(proc.pid, signal.SIGKILL)
+                except (ProcessLookupError, PermissionError):
+                    pass
+        seconds = time.monotonic() - start
+        rc = proc.returncode
+        sig = ""
+        if rc is not None and rc < 0:
+            sig = signal.Signals(-rc).name
+        elif rc is not None and 128 < rc < 128 + 32:
+            try:  # a shell (or a wrapper) reports its child's death as 128 + N
+                sig = signal.Signals(rc - 128).name
+            except ValueError:
+                pass
+        return StepResult(list(argv), None if timed_out else rc,
+                          _read_capped(out_p, limits.keep_output),
+                          _read_capped(err_p, limits.keep_output), seconds,
+                          timed_out=timed_out, signal_name="" if timed_out else sig)
+
+
+def dir_size(path: Path) -> int:
+    total = 0
+    for root, _, files in os.walk(path):
+        for name in files:
+            try:
+                total += os.lstat(os.path.join(root, name)).st_size
+            except FileNotFoundError:
+                pass
+    return total

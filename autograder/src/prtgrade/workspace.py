@@ -1,0 +1,219 @@
+"""Trusted trees and builds: compile the framework once, rebuild only the lesson per submission.
+
+Layout under the state directory ($PRTGRADE_STATE, default <repo>/.cache/prtgrade):
+  ref/            0700  trusted build of prtlab-ref from the trusted repo (student can't exec it)
+  expected/       0700  reference outputs, keyed by case and reference binary (expected.py)
+  slot-<i>/tree   the trusted tree minus reference/, autograder/, .git and build outputs,
+                  with the submission's allowlisted files written over the stubs
+  slot-<i>/build.template  the pristine build of `prtlab` from the stubs (root-owned)
+  slot-<i>/build  a fresh copy of the template per submission (same path: CMake caches it),
+                  owned by the sandbox user, where ninja rebuilds only what the student touched
+"""
+from __future__ import annotations
+
+import hashlib
+import os
+import shutil
+import subprocess
+from pathlib import Path
+
+from . import sandbox
+
+EXCLUDE_TOP = {"reference", "autograder", ".git", ".venv", "build", "out", "report", ".cache",
+               "shared"}
+EXCLUDE_ANY = {"__pycache__", ".pytest_cache"}
+BUILD_TIMEOUT_S = 1800  # the first build of the whole framework on 2 cores
+STUDENT_BUILD_TIMEOUT_S = 300
+
+
+def repo_root() -> Path:
+    env = os.environ.get("PRTGRADE_ROOT")
+    if env:
+        return Path(env).resolve()
+    here = Path(__file__).resolve()
+    for p in here.parents:
+        if (p / "framework").is_dir() and (p / "CMakeLists.txt").is_file():
+            return p
+    raise RuntimeError("cannot find the prtlab repository root; set PRTGRADE_ROOT")
+
+
+def state_dir(root: Path) -> Path:
+    d = Path(os.environ.get("PRTGRADE_STATE", root / ".cache" / "prtgrade"))
+    d.mkdir(parents=True, exist_ok=True)
+    os.chmod(d, 0o755)
+    return d
+
+
+def trusted_files(root: Path) -> list[str]:
+    """Repo-relative files of the trusted tree that a student build needs."""
+    rels: list[str] = []
+    if (root / ".git").exists():
+        try:
+            out = subprocess.run(["git", "-C", str(root), "ls-files", "-co", "--exclude-standard", "-z"],
+                                 check=True, capture_output=True, timeout=60).stdout
+            rels = [r for r in out.decode().split("\0") if r]
+        except (OSError, subprocess.SubprocessError):
+            rels = []
+    if not rels:
+        for dirpath, dirs, files in os.walk(root):
+            rel_dir = os.path.relpath(dirpath, root)
+            if rel_dir == ".":
+                dirs[:] = [d for d in dirs if d not in EXCLUDE_TOP and not d.startswith("build")]
+            dirs[:] = [d for d in dirs if d not in EXCLUDE_ANY]
+            for f in files:
+                rels.append(os.path.normpath(os.path.join(rel_dir, f)))
+    keep = []
+    for r in rels:
+        top = r.split("/", 1)[0]
+        if top in EXCLUDE_TOP or top.startswith("build") or any(p in EXCLUDE_ANY for p in r.split("/")):
+            continue
+        if (root / r).is_file():
+            keep.append(r)
+    return sorted(keep)
+
+
+def fingerprint(root: Path, rels: list[str]) -> str:
+    h = hashlib.sha256()
+    for r in rels:
+        st = (root / r).stat()
+        h.update(f"{r}\0{st.st_size}\0{st.st_mtime_ns}\n".encode())
+    return h.hexdigest()[:16]
+
+
+def _same(a: Path, b: Path) -> bool:
+    try:
+        sa, sb = a.stat(), b.stat()
+    except FileNotFoundError:
+        return False
+    return sa.st_size == sb.st_size and sa.st_mtime_ns == sb.st_mtime_ns
+
+
+def sync_tree(root: Path, tree: Path, rels: list[str]) -> None:
+    """Make tree an exact copy of root's rels (mtimes preserved, so ninja sees no change)."""
+    tree.mkdir(parents=True, exist_ok=True)
+    wanted = set(rels)
+    for r in rels:
+        src, dst = root / r, tree / r
+        if not _same(src, dst):
+            dst.parent.mkdir(parents=True, exist_ok=True)
+            if dst.exists() or dst.is_symlink():
+                dst.unlink()
+            shutil.copy2(src, dst)
+    for dirpath, _, files in os.walk(tree):
+        for f in files:
+            rel = os.path.relpath(os.path.join(dirpath, f), tree)
+            if rel not in wanted:
+                os.unlink(os.path.join(dirpath, f))
+
+
+def cmake_configure(src: Path, build: Path, log: list[str]) -> sandbox.StepResult:
+    args = ["cmake", "-S", str(src), "-B", str(build), "-G", "Ninja",
+            "-DCMAKE_BUILD_TYPE=Release"]
+    r = sandbox.run_step(args, cwd=src, trusted=True,
+                         limits=sandbox.Limits(timeout_s=600, address_space=sandbox.GiB * 64))
+    log.append(f"$ {' '.join(args)}\n{r.tail(3000)}")
+    return r
+
+
+def ninja(build: Path, targets: list[str], log: list[str], trusted: bool,
+          timeout_s: float = BUILD_TIMEOUT_S, jobs: int | None = None) -> sandbox.StepResult:
+    args = ["ninja", "-C", str(build), f"-j{jobs or max(1, os.cpu_count() or 1)}"] + targets
+    r = sandbox.run_step(args, cwd=build, trusted=trusted,
+                         limits=sandbox.Limits(timeout_s=timeout_s, address_space=sandbox.GiB * 64,
+                                               file_size=sandbox.GiB * 2, nproc=4096))
+    log.append(f"$ {' '.join(args)}\n{r.tail(6000)}")
+    return r
+
+
+class BuildError(Exception):
+    def __init__(self, message: str, log: str):
+        super().__init__(message)
+        self.log = log
+
+
+def reference_binary(root: Path) -> Path:
+    """prtlab-ref built from the trusted repo (or $PRTGRADE_REF_BIN), in a 0700 directory."""
+    env = os.environ.get("PRTGRADE_REF_BIN")
+    if env:
+        return Path(env)
+    ref = state_dir(root) / "ref"
+    sandbox.protect(ref)
+    build = ref / "build"
+    log: list[str] = []
+    if not (build / "build.ninja").is_file():
+        r = cmake_configure(root, build, log)
+        if not r.ok:
+            raise BuildError("configuring the reference build failed", "\n".join(log))
+    r = ninja(build, ["prtlab-ref"], log, trusted=True)
+    if not r.ok:
+        raise BuildError("building prtlab-ref failed", "\n".join(log))
+    return build / "bin" / "prtlab-ref"
+
+
+class Slot:
+    """One grading slot: a tree + build the student's code is compiled in."""
+
+    def __init__(self, root: Path, index: int = 0):
+        self.root = root
+        self.dir = state_dir(root) / f"slot-{index}"
+        self.tree = self.dir / "tree"
+        self.build = self.dir / "build"
+        self.template = self.dir / "build.template"
+        self.rels = trusted_files(root)
+        self.overlaid: list[str] = []
+
+    def prepare(self, log: list[str]) -> None:
+        """Sync the tree and (re)build the pristine template when the trusted tree changed."""
+        self.dir.mkdir(parents=True, exist_ok=True)
+        sync_tree(self.root, self.tree, self.rels)
+        fp = fingerprint(self.root, self.rels)
+        stamp = self.template / ".prtgrade-fingerprint"
+        if stamp.is_file() and stamp.read_text() == fp:
+            return
+        if self.build.exists():
+            shutil.rmtree(self.build)
+        if self.template.exists() and (self.template / "build.ninja").is_file():
+            shutil.copytree(self.template, self.build, symlinks=True)  # incremental rebuild
+        if not (self.build / "build.ninja").is_file():
+            r = cmake_configure(self.tree, self.build, log)
+            if not r.ok:
+                raise BuildError("configuring the framework failed", "\n".join(log))
+        r = ninja(self.build, ["prtlab"], log, trusted=True)
+        if not r.ok:
+            raise BuildError("building the framework with the stubs failed", "\n".join(log))
+        if self.template.exists():
+            shutil.rmtree(self.template)
+        os.replace(self.build, self.template)
+        stamp.write_text(fp)
+
+    def overlay(self, files: dict[str, bytes]) -> None:
+        """Write the student's files over the stubs (fresh mtimes ⇒ ninja rebuilds them)."""
+        self.restore()
+        for rel, data in files.items():
+            dst = self.tree / rel
+            dst.parent.mkdir(parents=True, exist_ok=True)
+            if dst.exists():
+                dst.unlink()
+            dst.write_bytes(data)
+            self.overlaid.append(rel)
+
+    def restore(self) -> None:
+        for rel in self.overlaid:
+            src, dst = self.root / rel, self.tree / rel
+            if dst.exists():
+                dst.unlink()
+            if src.is_file():
+                shutil.copy2(src, dst)
+        self.overlaid = []
+
+    def build_student(self, log: list[str], timeout_s: float = STUDENT_BUILD_TIMEOUT_S) -> sandbox.StepResult:
+        """Fresh copy of the template, then ninja prtlab as the sandbox user."""
+        if self.build.exists():
+            shutil.rmtree(self.build)
+        shutil.copytree(self.template, self.build, symlinks=True)
+        sandbox.give_to_sandbox(self.build)
+        return ninja(self.build, ["prtlab"], log, trusted=False, timeout_s=timeout_s, jobs=2)
+
+    @property
+    def student_binary(self) -> Path:
+        return self.build / "bin" / "prtlab"

@@ -1,0 +1,89 @@
+import os
+import sys
+
+import pytest
+
+from prtgrade import sandbox
+from prtgrade.sandbox import Limits, run_step
+
+PY = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable  # nobody cannot enter /root (pyenv)
+
+
+def py(code, tmp_path, **kw):
+    return run_step([PY, "-c", code], cwd=tmp_path, **kw)
+
+
+def test_ok_and_output(tmp_path):
+    r = py("print('hello')", tmp_path)
+    assert r.ok and r.stdout.strip() == "hello"
+
+
+def test_timeout_kills_process_group(tmp_path):
+    r = py("import subprocess,time; subprocess.Popen(['sleep','100']); time.sleep(100)", tmp_path,
+           limits=Limits(timeout_s=1))
+    assert r.timed_out and not r.ok and "timed out" in r.describe()
+    assert r.seconds < 10
+
+
+def test_abort_is_reported(tmp_path):
+    r = py("import os; os.abort()", tmp_path)
+    assert r.signal_name == "SIGABRT" and "abort" in r.describe()
+
+
+def test_file_size_limit(sandbox_dir):
+    # a shell, not Python: Python ignores SIGXFSZ, C++ programs are killed by it
+    r = run_step(["sh", "-c", "head -c 8000000 /dev/zero > big"], cwd=sandbox_dir,
+                 limits=Limits(file_size=1 << 20))
+    assert not r.ok and r.signal_name == "SIGXFSZ"
+    assert "output limit" in r.describe()
+
+
+def test_output_is_truncated(tmp_path):
+    r = py("print('y'*1000000)", tmp_path, limits=Limits(keep_output=1000))
+    assert r.ok and len(r.stdout) < 1200 and "truncated" in r.stdout
+
+
+def test_clean_env(tmp_path, monkeypatch):
+    monkeypatch.setenv("SECRET_TOKEN", "x")
+    r = py("import os; print(sorted(os.environ))", tmp_path, env={"PRTLAB_CACHE": "/c"})
+    assert "SECRET_TOKEN" not in r.stdout and "PRTLAB_CACHE" in r.stdout
+
+
+def test_memory_limit(tmp_path):
+    r = py("x = bytearray(3 << 30)", tmp_path, limits=Limits(address_space=1 << 30))
+    assert not r.ok
+
+
+@pytest.mark.skipif(os.geteuid() != 0, reason="privilege drop needs root")
+def test_drops_to_nobody_and_no_network(sandbox_dir):
+    tmp_path = sandbox_dir
+    r = py("import os, socket\nprint(os.getuid())\n"
+           "s = socket.socket()\ns.settimeout(2)\n"
+           "try:\n  s.connect(('1.1.1.1', 80)); print('NET')\nexcept OSError as e: print('nonet')",
+           tmp_path)
+    uid = int(r.stdout.split()[0])
+    assert uid == sandbox.sandbox_user()[0] != 0
+    if sandbox.unshare_works():
+        assert "nonet" in r.stdout
+
+
+@pytest.mark.skipif(os.geteuid() != 0, reason="privilege drop needs root")
+def test_protected_dir_is_unreadable(sandbox_dir):
+    tmp_path = sandbox_dir
+    secret = tmp_path / "expected"
+    sandbox.protect(secret)
+    (secret / "light.npy").write_text("answer")
+    work = tmp_path / "work"
+    work.mkdir()
+    sandbox.give_to_sandbox(work)
+    r = py(f"print(open({str(secret / 'light.npy')!r}).read())", work)
+    assert not r.ok and "Permission" in r.stderr
+
+
+@pytest.mark.skipif(os.geteuid() != 0, reason="privilege drop needs root")
+def test_cannot_write_trusted_tree(sandbox_dir, tmp_path):
+    trusted = sandbox_dir / "tree"
+    trusted.mkdir()
+    os.chown(trusted, 0, 0)
+    r = run_step(["sh", "-c", f"echo x > {trusted}/evil"], cwd=sandbox_dir)
+    assert not r.ok and not (trusted / "evil").exists()
