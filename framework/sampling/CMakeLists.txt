@@ -1,3 +1,10 @@
-# Placeholder until the module's sources land: an interface target so the build configures.
-add_library(prtlab_sampling INTERFACE)
-target_link_libraries(prtlab_sampling INTERFACE prtlab_core)
+# Sampling: the PCG32 generator, stratified sphere/hemisphere directions, the SampleSet.
+add_library(prtlab_sampling STATIC
+  sphere_sampling.cpp
+  sample_set.cpp
+)
+target_link_libraries(prtlab_sampling PUBLIC prtlab_core prtlab_sh)
+
+prtlab_add_test(test_sampling
+  SOURCES tests/sampling_test.cpp
+  LIBS prtlab_sampling)
