@@ -4,8 +4,10 @@ add_library(prtlab_scene STATIC
   json_reader.cpp
   scene_json.cpp
   transform.cpp
+  scene_build.cpp
+  scene_envmap.cpp
 )
-target_link_libraries(prtlab_scene PUBLIC prtlab_core prtlab_mesh prtlab_envmap
+target_link_libraries(prtlab_scene PUBLIC prtlab_core prtlab_sh prtlab_mesh prtlab_envmap
                       nlohmann_json::nlohmann_json glm::glm)
 
 prtlab_add_test(test_scene

@@ -2,20 +2,23 @@
 //
 // Schema (docs/scenes.md is the full reference; every key below is optional unless marked):
 // {
-//   "name": "sphere_on_plane",
+//   "name": "sphere_on_plane",                   // default: the file name without .json
+//   "description": "free text",
 //   "envmap": {                                  // required; exactly one of file / faces / procedural
 //     "file": "envmaps/studio.exr",              // path relative to the scene file
 //     "layout": "latlong" | "cubemap-cross",     // how "file" is laid out (default latlong)
 //     "faces": ["px.exr","nx.exr","py.exr","ny.exr","pz.exr","nz.exr"],  // six face files
 //     "procedural": "constant" | "sky" | "studio" | "colored-faces",
-//     "resolution": 64,                          // face size (procedural; lat-long gets 4r×2r)
+//     "resolution": 64,                          // procedural only: cube-face size, 1..4096
 //     "params": { ... },                         // procedural parameters (envmap/procedural_envmap.h)
 //     "clamp_invalid": false                     // replace NaN/Inf/negative texels by 0, warning
 //   },
 //   "materials": { "white": { "type": "diffuse", "albedo": 0.8 } },   // albedo in [0, 1)
+//                                                // no "material" → "default" (albedo 0.8)
 //   "objects": [                                 // required, at least one
-//     { "mesh": "meshes/bunny.glb", "material": "white",
+//     { "name": "bunny", "mesh": "meshes/bunny.glb", "material": "white",
 //       "transform": { "translate": [0,0,0], "rotate_deg": [0,0,0], "scale": 1 } },
+//                                                // M = T·R·S, R = Rz·Ry·Rx (scene/transform.h)
 //     { "primitive": "sphere", "params": { "radius": 1 }, "material": "white" }
 //   ],
 //   "prt": { "order": 2, "modes": ["unshadowed","shadowed","interreflected"],
@@ -119,8 +122,13 @@ const std::vector<std::string>& transfer_mode_names();
 /// "unshadowed" → Unshadowed …; false if the name is unknown.
 bool parse_transfer_mode(const std::string& name, TransferMode* out);
 
-/// All objects flattened into one world-space mesh (vertex_material set), validated.
-Mesh build_scene_mesh(const Scene& scene);
+/// Object i in world space: loaded (mesh/mesh.h load_mesh) or generated (mesh/procedural_mesh.h
+/// make_primitive, errors naming "/objects/i/params/…"), transformed (scene/transform.h),
+/// vertex_material = the object's material index. Mesh warnings go to *warnings when given.
+Mesh build_object_mesh(const Scene& scene, size_t i, std::vector<std::string>* warnings = nullptr);
+/// All objects flattened into one world-space mesh (vertex_material set), validated; vertices
+/// in object order, so vertex v of the result is stable for a given scene file.
+Mesh build_scene_mesh(const Scene& scene, std::vector<std::string>* warnings = nullptr);
 /// The scene's environment map, loaded or generated.
 EnvMap build_scene_envmap(const Scene& scene);
 

@@ -24,7 +24,7 @@ constexpr int64_t kMaxOrder = 30;
 constexpr int64_t kMaxSamples = 1000000;
 constexpr int64_t kMaxBounces = 64;
 constexpr int64_t kMaxImageSize = 8192;
-constexpr int64_t kMaxEnvResolution = 8192;
+constexpr int64_t kMaxEnvResolution = 4096;  // make_procedural_envmap's limit
 
 /// The material an object without "material" gets (created on demand when not defined).
 constexpr const char* kDefaultMaterial = "default";

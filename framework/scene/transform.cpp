@@ -1,32 +1,16 @@
 #include "scene/transform.h"
 
-#include <cmath>
 
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 
+#include "sh/sh_rotation.h"
+
 namespace prt {
 
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-double radians(double deg) { return deg * (kPi / 180.0); }
-}  // namespace
-
 glm::dmat3 rotation_xyz_deg(const glm::dvec3& deg) {
-  const double cx = std::cos(radians(deg.x)), sx = std::sin(radians(deg.x));
-  const double cy = std::cos(radians(deg.y)), sy = std::sin(radians(deg.y));
-  const double cz = std::cos(radians(deg.z)), sz = std::sin(radians(deg.z));
-  // glm is column-major: m[c][r]. Written out as rows for readability, then transposed.
-  const glm::dmat3 rx = glm::transpose(glm::dmat3(1, 0, 0,  //
-                                                  0, cx, -sx,  //
-                                                  0, sx, cx));
-  const glm::dmat3 ry = glm::transpose(glm::dmat3(cy, 0, sy,  //
-                                                  0, 1, 0,  //
-                                                  -sy, 0, cy));
-  const glm::dmat3 rz = glm::transpose(glm::dmat3(cz, -sz, 0,  //
-                                                  sz, cz, 0,  //
-                                                  0, 0, 1));
-  return rz * ry * rx;
+  // One implementation for objects and the light (docs/conventions.md): sh/sh_rotation.h.
+  return rotation_from_euler_xyz_deg(deg);
 }
 
 glm::dmat4 make_transform(const glm::dvec3& translate, const glm::dvec3& rotate_deg,

@@ -20,7 +20,8 @@
 
 namespace prt {
 
-/// Rx(x), Ry(y), Rz(z) composed as R = Rz · Ry · Rx; angles in degrees.
+/// Rx(x), Ry(y), Rz(z) composed as R = Rz · Ry · Rx; angles in degrees. The same matrix as
+/// sh/sh_rotation.h rotation_from_euler_xyz_deg (the light's rotation), which computes it.
 glm::dmat3 rotation_xyz_deg(const glm::dvec3& deg);
 
 /// M = T(translate) · R(rotate_deg) · S(scale). scale components must be non-zero.

@@ -198,7 +198,7 @@ const BadField kBadFields[] = {
     {"envmap_layout_procedural", "/envmap/layout", R"("latlong")", "/envmap/layout", "only applies"},
     {"envmap_faces_five", "/envmap", R"({"faces": ["a", "b", "c", "d", "e"]})", "/envmap/faces",
      "6 file paths"},
-    {"envmap_resolution", "/envmap/resolution", "0", "/envmap/resolution", "1..8192"},
+    {"envmap_resolution", "/envmap/resolution", "0", "/envmap/resolution", "1..4096"},
     {"exposure_string", "/render/exposure", R"("bright")", "/render/exposure", "expected a number"},
     {"top_unknown", "/objets", "[]", "/objets", R"(unknown key "objets")"},
     {"root_array", "", "[]", "", "expected an object, got array"},
@@ -322,6 +322,68 @@ TEST(Transform, NormalsByInverseTranspose) {
     EXPECT_NEAR(t.x, 1 / 1.5, 1e-6);
     EXPECT_NEAR(t.y, 0.5 / 1.5, 1e-6);
     EXPECT_NEAR(t.z, 1 / 1.5, 1e-6);
+  }
+}
+
+TEST(SceneBuild, TranslatedSphereBounds) {
+  // A UV sphere of radius 0.5 (make_primitive "sphere") moved to (3, -2, 1) and scaled by 2:
+  // radius 1 in world space. Its vertices lie on the sphere and include both poles (±Y), so the
+  // bounds are [c − 1, c + 1] in y exactly and within 1 − cos(π/segments) of it in x and z
+  // (segments = 16 → 0.0193; we allow 0.02).
+  json j = json::parse(R"({
+      "envmap": {"procedural": "constant"},
+      "materials": {"a": {"albedo": 0.3}, "b": {"albedo": 0.6}},
+      "objects": [
+        {"primitive": "sphere", "params": {"radius": 0.5, "segments": 16, "rings": 8},
+         "material": "b",
+         "transform": {"translate": [3, -2, 1], "rotate_deg": [0, 0, 0], "scale": 2}},
+        {"primitive": "plane", "params": {"size": 2, "divisions": 1}, "material": "a"}
+      ]})");
+  Scene s = parse_scene(j, "t.json", "");
+  Mesh sphere = build_object_mesh(s, 0);
+  Bounds b = sphere.bounds();
+  // float32 positions: 1e-6 relative covers rounding of values of magnitude ≤ 4.
+  constexpr double kPosTol = 4e-6;
+  EXPECT_NEAR(b.lo.y, -3.0, kPosTol);
+  EXPECT_NEAR(b.hi.y, -1.0, kPosTol);
+  EXPECT_LE(b.hi.x, 4.0 + kPosTol);
+  EXPECT_GE(b.hi.x, 4.0 - 0.02);
+  EXPECT_GE(b.lo.x, 2.0 - kPosTol);
+  EXPECT_LE(b.lo.x, 2.0 + 0.02);
+  EXPECT_GE(b.lo.z, 0.0 - kPosTol);
+  EXPECT_LE(b.hi.z, 2.0 + kPosTol);
+  // Every normal is unit and points away from the translated centre.
+  for (size_t i = 0; i < sphere.positions.size(); ++i) {
+    glm::dvec3 d = glm::normalize(glm::dvec3(sphere.positions[i]) - glm::dvec3(3, -2, 1));
+    EXPECT_NEAR(glm::length(glm::dvec3(sphere.normals[i])), 1.0, 1e-6);
+    EXPECT_GT(glm::dot(d, glm::dvec3(sphere.normals[i])), 0.999);
+  }
+
+  Mesh all = build_scene_mesh(s);
+  // Materials are sorted by name: "a" = 0, "b" = 1. The sphere comes first, then the plane.
+  ASSERT_EQ(all.vertex_count(), sphere.vertex_count() + 4);  // a 1×1 plane has 2×2 vertices
+  EXPECT_EQ(all.vertex_material.front(), 1u);
+  EXPECT_EQ(all.vertex_material.back(), 0u);
+  EXPECT_EQ(all.triangle_count(), sphere.triangle_count() + 2);
+}
+
+TEST(SceneBuild, PrimitiveErrorsNameTheSceneField) {
+  json j = json::parse(R"({"envmap": {"procedural": "constant"},
+      "objects": [{"primitive": "sphere"}, {"primitive": "sphere", "params": {"radius": -1}}]})");
+  Scene s = parse_scene(j, "t.json", "");
+  try {
+    build_scene_mesh(s);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "t.json");
+    EXPECT_EQ(e.field(), "/objects/1/params/radius") << e.what();
+  }
+  j["objects"][1] = json{{"primitive", "sphear"}};
+  try {
+    build_scene_mesh(parse_scene(j, "t.json", ""));
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "/objects/1/primitive") << e.what();
   }
 }
 

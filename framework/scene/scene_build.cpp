@@ -1,0 +1,45 @@
+// The scene's geometry: every object loaded or generated, moved into world space, flattened.
+#include "core/error.h"
+#include "mesh/mesh.h"
+#include "mesh/procedural_mesh.h"
+#include "scene/scene.h"
+#include "scene/transform.h"
+
+namespace prt {
+
+Mesh build_object_mesh(const Scene& scene, size_t i, std::vector<std::string>* warnings) {
+  PRT_ASSERT(i < scene.objects.size(), "object index out of range");
+  const SceneObject& obj = scene.objects[i];
+  Mesh m;
+  if (!obj.mesh.empty()) {
+    m = load_mesh(obj.mesh, warnings);
+  } else {
+    // make_primitive splits "<file>: <pointer>" back into InputError(file, pointer/params/…).
+    const std::string pointer = obj.pointer.empty() ? "/objects/" + std::to_string(i) : obj.pointer;
+    m = make_primitive(obj.primitive, obj.params,
+                       (scene.path.empty() ? std::string("<scene>") : scene.path) + ": " + pointer);
+  }
+  transform_mesh(m, obj.transform);
+  PRT_ASSERT(obj.material >= 0 && static_cast<size_t>(obj.material) < scene.materials.size(),
+             "object material index out of range");
+  m.vertex_material.assign(m.positions.size(), static_cast<uint32_t>(obj.material));
+  return m;
+}
+
+Mesh build_scene_mesh(const Scene& scene, std::vector<std::string>* warnings) {
+  Mesh all;
+  all.source = scene.path.empty() ? "scene" : scene.path;
+  for (size_t i = 0; i < scene.objects.size(); ++i) {
+    Mesh m = build_object_mesh(scene, i, warnings);
+    // A uint32 index buffer addresses at most 2^32 − 1 vertices.
+    if (all.positions.size() + m.positions.size() > 0xffffffffull)
+      throw InputError(scene.path, scene.objects[i].pointer,
+                       "the scene has more than 2^32 - 1 vertices");
+    all.append(m);
+  }
+  all.source = scene.path.empty() ? "scene" : scene.path;
+  validate_mesh(all);
+  return all;
+}
+
+}  // namespace prt
