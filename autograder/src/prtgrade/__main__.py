@@ -13,7 +13,8 @@ def _cmd_grade(a) -> int:
     for sub in subs:
         out = Path(a.out) if len(subs) == 1 else Path(a.out) / Path(sub).stem
         run = grade_submission(Path(sub), out, hidden=a.hidden, seed=a.seed, jobs=a.jobs,
-                               parts=a.parts.split(",") if a.parts else None, keep=a.keep)
+                               parts=a.parts.split(",") if a.parts else None, keep=a.keep,
+                               student_binary=Path(a.binary) if a.binary else None)
         print(f"{sub}: {run.score:.2f} / {run.max_score:.2f} → {out}/results.json, {out}/report.html")
         if a.verbose:
             for t in run.tests:
@@ -35,6 +36,21 @@ def _cmd_selfcheck(a) -> int:
             print("        " + t.output.replace("\n", "\n        "))
     print(run.output)
     print(f"Details: {out / 'report.html'}")
+    return 0
+
+
+def _cmd_warmup(a) -> int:
+    """Build the reference and the stub template and fill the expected-data cache."""
+    from . import cases, workspace
+    from .expected import Expected
+
+    root = workspace.repo_root()
+    log: list[str] = []
+    workspace.Slot(root, 0).prepare(log)
+    exp = Expected(root)
+    for c in cases.build_rubric(hidden=a.hidden, seed=a.seed).cases:
+        exp.get(c)
+    print(f"warm: {exp.dir}")
     return 0
 
 
@@ -63,12 +79,18 @@ def main(argv: list[str] | None = None) -> int:
     g.add_argument("--jobs", type=int, default=1)
     g.add_argument("--parts", default="", help="comma-separated part ids (default: all)")
     g.add_argument("--keep", action="store_true", help="keep the per-case work directories")
+    g.add_argument("--binary", default=None,
+                   help="grade this already built prtlab instead of building the submission")
     g.add_argument("-v", "--verbose", action="store_true")
     g.set_defaults(fn=_cmd_grade)
     s = sub.add_parser("selfcheck", help="the public rubric on this working tree (make grade)")
     s.add_argument("--out", default=None)
     s.add_argument("--jobs", type=int, default=2)
     s.set_defaults(fn=_cmd_selfcheck)
+    w = sub.add_parser("warmup", help="build everything and precompute the expected data")
+    w.add_argument("--hidden", action="store_true")
+    w.add_argument("--seed", type=int, default=None)
+    w.set_defaults(fn=_cmd_warmup)
     r = sub.add_parser("release", help="write the student repository to OUT")
     r.add_argument("out")
     r.set_defaults(fn=_cmd_release)

@@ -31,7 +31,7 @@ def file_hash(path: Path) -> str:
 
 
 class Expected:
-    def __init__(self, root: Path, mode: str | None = None):
+    def __init__(self, root: Path, mode: str | None = None, shipped_dir: Path | None = None):
         self.root = root
         self.mode = mode or os.environ.get("PRTGRADE_EXPECTED") or (
             "live" if (root / "reference" / "CMakeLists.txt").is_file() else "shipped")
@@ -44,7 +44,7 @@ class Expected:
             self.dir = base / file_hash(self.ref.path)
             self.dir.mkdir(exist_ok=True)
         else:
-            self.dir = root / SHIPPED_DIR
+            self.dir = Path(shipped_dir) if shipped_dir else root / SHIPPED_DIR
 
     def get(self, case) -> Path:
         d = self.dir / case.key()

@@ -46,7 +46,12 @@ def compile_errors(log: str, tree: Path) -> str:
 def grade_submission(submission: Path, out_dir: Path, *, hidden: bool = False,
                      seed: int | None = None, jobs: int = 1, root: Path | None = None,
                      rubric_path: Path | None = None, parts: list[str] | None = None,
-                     keep: bool = False, expected_mode: str | None = None) -> RunResult:
+                     keep: bool = False, expected_mode: str | None = None,
+                     expected_dir: Path | None = None,
+                     student_binary: Path | None = None) -> RunResult:
+    """student_binary: grade an already built prtlab instead of building the submission
+    (instructor debugging and the grader's own tests); expected_dir: where shipped expected
+    data lives (default <root>/autograder/expected)."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     run = RunResult()
@@ -73,20 +78,24 @@ def grade_submission(submission: Path, out_dir: Path, *, hidden: bool = False,
             notes.append("not in the submission (the stub is graded instead): " +
                          ", ".join(collected.missing))
         log: list[str] = []
-        slot = workspace.Slot(root, 0)
-        t0 = time.monotonic()
-        slot.prepare(log)
-        slot.overlay(collected.files)
-        build = slot.build_student(log)
-        run.meta["build_seconds"] = round(time.monotonic() - t0, 1)
-        if not build.ok:
+        if student_binary is None:
+            slot = workspace.Slot(root, 0)
+            t0 = time.monotonic()
+            slot.prepare(log)
+            slot.overlay(collected.files)
+            build = slot.build_student(log)
+            run.meta["build_seconds"] = round(time.monotonic() - t0, 1)
+            binary = slot.student_binary
+        else:
+            build, binary = None, Path(student_binary)
+        if build is not None and not build.ok:
             reason = ("your code does not compile" if not build.timed_out
                       else f"the build {build.describe()}")
             run = _fail_all(planned, reason + ":\n" + compile_errors("\n".join(log), slot.tree))
             run.output = "\n".join(notes + [run.output])
             return run
-        student = Binary(slot.student_binary, trusted=False, lesson="student")
-        expected = Expected(root, expected_mode)
+        student = Binary(binary, trusted=False, lesson="student")
+        expected = Expected(root, expected_mode, expected_dir)
         run.meta["expected"] = expected.mode
 
         def one(i: int) -> None:

@@ -29,7 +29,10 @@ class Binary:
         cache.mkdir(exist_ok=True)
         if not self.trusted:
             sandbox.give_to_sandbox(cwd)
-        limits = sandbox.Limits(timeout_s=timeout_s or STEP_TIMEOUT_S.get(command, 120))
+        timeout = timeout_s or STEP_TIMEOUT_S.get(command, 120)
+        if not self.trusted and os.environ.get("PRTGRADE_STEP_TIMEOUT"):
+            timeout = float(os.environ["PRTGRADE_STEP_TIMEOUT"])  # tests: hang cases
+        limits = sandbox.Limits(timeout_s=timeout)
         env = {"PRTLAB_CACHE": str(cache)}
         if os.environ.get("PRTGRADE_LP_THREADS"):
             env["LP_NUM_THREADS"] = os.environ["PRTGRADE_LP_THREADS"]
