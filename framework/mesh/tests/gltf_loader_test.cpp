@@ -153,6 +153,25 @@ TEST(GltfLoader, NormalizedIntegerAttributes) {
   expect_vec(m.normals[2], {-1, 0, 0}, kNrmTol);
 }
 
+TEST(GltfLoader, NormalizedSignedIntegerPositions) {
+  // BYTE: max(c/127, −1); SHORT: max(c/32767, −1) [glTF §3.11]. Renormalised normals cannot
+  // show these formulas, positions can.
+  GltfWriter w;
+  const std::vector<int8_t> p8 = {-128, 0, 0, 127, 0, 0, 0, 64, 0, 0, 0, 0};  // 3 × VEC3 + pad
+  const int a8 = w.add_accessor(w.add_view(bytes_of(p8)), kByte, 3, "VEC3", 0, true);
+  const std::vector<int16_t> p16 = {-32768, 0, 0, 32767, 0, 0, 0, -16384, 0, 0};
+  const int a16 = w.add_accessor(w.add_view(bytes_of(p16)), kShort, 3, "VEC3", 0, true);
+  w.add_mesh(json::array({{{"attributes", {{"POSITION", a8}}}}, {{"attributes", {{"POSITION", a16}}}}}));
+  w.set_scene({w.add_node({{"mesh", 0}})});
+  const Mesh m = load_gltf(w.write_embedded(tmp("snorm.gltf")));
+  ASSERT_EQ(m.vertex_count(), 6u);
+  expect_vec(m.positions[0], {-1, 0, 0}, 0);
+  expect_vec(m.positions[1], {1, 0, 0}, 0);
+  expect_vec(m.positions[2], {0, float(64.0 / 127.0), 0}, 1e-7f);
+  expect_vec(m.positions[3], {-1, 0, 0}, 0);
+  expect_vec(m.positions[5], {0, float(-16384.0 / 32767.0), 0}, 1e-7f);
+}
+
 TEST(GltfLoader, NodeHierarchyTrsAndMatrix) {
   // parent: T = (1,2,3), R = 90° about Z (x,y,z → −y,x,z), S = (2,1,1);
   // child:  matrix = [Rx(90°) | (0,0,5)] (x,y,z → x,−z,y), column-major.
