@@ -21,10 +21,11 @@
 //
 // Validation (every texel of what is used):
 //   * NaN and ±Inf are bad.
-//   * Negative values: lossy EXR compression (DWAA/DWAB, also B44) leaves small negatives
-//     around dark texels — Blender's CC0 studio lights have values down to −4e-3 with mean
-//     radiance ~1. Rule: with τ = 1e-2 · max(1, mean luminance) (Rec. 709 luminance, mean over
-//     the finite texels of the file), a texel whose most negative channel is ≥ −τ is taken as
+//   * Negative values: lossy EXR compression (DWAA/DWAB) leaves small negatives
+//     around dark texels — Blender's CC0 studio lights (`make envmaps`) have values down to
+//     −3.9e-3 with mean radiance 0.2–1.1 (measured: 3 to 5053 such texels per 1024×512
+//     file). Rule: with τ = 1e-2 · max(1, mean luminance) (Rec. 709 luminance, mean over the
+//     finite texels of the file), a texel whose most negative channel is ≥ −τ is taken as
 //     compression noise: its negative channels are set to 0 silently and counted in
 //     EnvMap::cleanup(). A channel below −τ is bad data (a signed test image, a broken
 //     conversion): 1% of the map's mean or of unit radiance is far above codec noise and far

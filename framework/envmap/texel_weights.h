@@ -1,10 +1,8 @@
 // prtlab/envmap/texel_weights.h — exact solid angles of cubemap and lat-long texels.
 //
 // References
-//   [Driscoll]  M. Driscoll, "Cubemap texel solid angle" (2012) — the arctangent form below.
-//   [Mazonka]   O. Mazonka, "Solid Angle of Conical Surfaces, Polyhedral Cones, and
-//               Intersecting Spherical Caps" (2012), eq. for a rectangle seen from a point
-//               on its normal.
+//   [Driscoll12]  R. Driscoll, "Cubemap Texel Solid Angle" (blog post, 2012) — the
+//                 arctangent form below and the inclusion–exclusion over texel corners.
 //
 // Why exact weights (Σ L(ω_i) Y(ω_i) ΔΩ_i is the lesson's light projection):
 //   * The uniform weight 4π/(6N²) ignores that corner texels subtend ~5.2x less than centre
@@ -26,8 +24,9 @@
 //        y0 +-----------+                    (signed), seen from the cube's centre
 //           x0          x1
 //
-// by inclusion–exclusion of four rectangles anchored at the face centre (0, 0). f is the
-// integral of dΩ = dx dy / (1 + x² + y²)^{3/2} over [0,x]×[0,y] [Mazonka].
+// by inclusion–exclusion of four rectangles anchored at the face centre (0, 0) [Driscoll12].
+// f is the integral of dΩ = dx dy / (1 + x² + y²)^{3/2} over [0,x]×[0,y] (differentiate:
+// ∂²f/∂x∂y is that integrand), which is what the tests integrate numerically.
 // Rounding: each f is O(π/6) with error ≲ eps·π/6, so Ω has an absolute error ≲ 2.5e-16 sr:
 // relative ≲ 3e-16·N² (1e-10 at N = 512, 5e-9 at N = 4096) — fine in double, fatal in float.
 //

@@ -168,6 +168,22 @@ TEST(ExrIo, CompressionNoiseIsAcceptedAndCounted) {
   EXPECT_NE(format_envmap_stats(envmap_stats(m), p).find("compression noise"), std::string::npos);
 }
 
+TEST(ExrIo, RealDwabNoiseIsAccepted) {
+  // Hard edges through the lossy DWAB codec (half channels): 8×8 DCT blocks ring below 0
+  // next to bright texels (OpenEXR 3.1.5: 361 texels, min −8e-6). The file must load; what
+  // came out negative is counted as noise.
+  const std::string p = temp_path("dwab.exr");
+  write_test_exr(p, 64, 32, {"R", "G", "B"}, Imf::HALF, [](int x, int y, int c) {
+    if (x >= 20 && x < 23 && y >= 10 && y < 13) return 40.0f;  // a small bright light
+    return (x / 5 + y / 3) % 2 ? 0.0f : 1.5f;                   // a sharp checker
+  }, 0, 0, Imf::DWAB_COMPRESSION);
+  const EnvMap m = load_latlong_exr(p);
+  RecordProperty("dwab_noise_texels", std::to_string(m.cleanup().noise_clamped));
+  RecordProperty("dwab_noise_min", std::to_string(m.cleanup().noise_min));
+  EXPECT_GE(m.cleanup().noise_min, -1e-2);
+  for (float v : m.pixels()) EXPECT_GE(v, 0.0f);
+}
+
 TEST(ExrIo, NegativesBeyondTheNoiseThresholdAreRejected) {
   const std::string p = temp_path("neg.exr");
   // Mean 1 → τ = 1e-2; −0.05 is five times that.
