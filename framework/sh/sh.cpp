@@ -70,27 +70,36 @@ const RecurrenceTable<T>& cached_table() {
 
 template <typename T>
 void eval_with(const RecurrenceTable<T>& tab, int lmax, T x, T y, T z, T* out) {
-  T cm = 1, sm = 0;  // Re, Im of (x + iy)^m
-  for (int m = 0; m <= lmax; ++m) {
-    if (m > 0) {  // (x+iy)^m = (x+iy)^{m−1} (x+iy): the Chebyshev recurrence for cos/sin(mφ)
-      const T c = cm * x - sm * y;
-      sm = cm * y + sm * x;
-      cm = c;
+  const T* a = tab.a.data();
+  const T* b = tab.b.data();
+  {  // m = 0: Y_l^0 = P̃_l^0
+    T p2 = 0, p1 = tab.diag[0];
+    out[0] = p1;
+    for (int l = 1; l <= lmax; ++l) {
+      const int k = l * (l + 1);
+      const T p = a[k] * (z * p1 - b[k] * p2);
+      p2 = p1;
+      p1 = p;
+      out[k] = p;
     }
+  }
+  T cm = 1, sm = 0;  // Re, Im of (x + iy)^m
+  for (int m = 1; m <= lmax; ++m) {
+    // (x+iy)^m = (x+iy)^{m−1} (x+iy): the Chebyshev recurrence for cos(mφ), sin(mφ) times s^m.
+    const T c = cm * x - sm * y;
+    sm = cm * y + sm * x;
+    cm = c;
     T p2 = 0, p1 = tab.diag[static_cast<size_t>(m)];
-    for (int l = m; l <= lmax; ++l) {
-      if (l > m) {
-        const size_t k = static_cast<size_t>(sh_index(l, m));
-        const T p = tab.a[k] * (z * p1 - tab.b[k] * p2);
-        p2 = p1;
-        p1 = p;
-      }
-      if (m == 0) {
-        out[sh_index(l, 0)] = p1;
-      } else {
-        out[sh_index(l, m)] = p1 * cm;
-        out[sh_index(l, -m)] = p1 * sm;
-      }
+    int k = m * (m + 1);  // sh_index(l, 0) for l = m
+    out[k + m] = p1 * cm;
+    out[k - m] = p1 * sm;
+    for (int l = m + 1; l <= lmax; ++l) {
+      k += 2 * l;  // l(l+1) from (l−1)l
+      const T p = a[k + m] * (z * p1 - b[k + m] * p2);
+      p2 = p1;
+      p1 = p;
+      out[k + m] = p * cm;
+      out[k - m] = p * sm;
     }
   }
 }

@@ -33,9 +33,12 @@ constexpr int sh_count(int order) { return (order + 1) * (order + 1); }
 
 /// All (lmax+1)² basis values at a unit direction, by normalised three-term recurrences
 /// (no factorials: exact to l = 100 and beyond in double). Precondition: |dir| = 1 within 1e-6
-/// (not checked in release builds); out has sh_count(lmax) entries.
+/// (not checked in release builds); out has sh_count(lmax) entries. dir is used as given, not
+/// renormalised (sh.cpp, Note [1]: the values are the polynomial form of Y in x, y, z).
+/// At ±Z every m ≠ 0 value is exactly 0. Measured against mpmath (tests/data): max |error|
+/// 4e-14 for l ≤ 30, 2e-13 for l ≤ 100 (near the poles the recurrence's error grows as l²).
 void eval_sh(int lmax, const glm::dvec3& dir, double* out);
-/// Float version: accurate to ≤2e-5 for l ≤ 30.
+/// Float version: accurate to ≤2e-5 for l ≤ 30 (measured 4.4e-6).
 void eval_sh(int lmax, const glm::vec3& dir, float* out);
 /// Convenience: the same values in a new vector of sh_count(lmax) entries.
 std::vector<double> eval_sh(int lmax, const glm::dvec3& dir);

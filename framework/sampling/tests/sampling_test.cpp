@@ -152,7 +152,9 @@ TEST(SphereSampling, LowOrderShIntegralsWithinStratificationBound) {
       } else {
         EXPECT_NEAR(integral, expect, tol) << "l=" << l << " m=" << m;
       }
-      if (m == l) std::printf("l=%d: |integral| %.3g, 6-sigma bound %.3g\n", l, std::abs(integral - expect), tol);
+      if (m == l && l > 0)
+        std::printf("l=%d m=%d: |error| %.3g, 6-sigma bound %.3g\n", l, m,
+                    std::abs(integral - expect), tol);
     }
   }
   // The mean direction: (x, y, z) are √(4π/3)·(−Y_11, −Y_1-1, Y_10), so the bound of l = 1.
