@@ -9,6 +9,7 @@
 
 #include <tiny_gltf.h>
 
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -31,6 +32,7 @@ namespace {
 constexpr uint32_t kGlbMagic = 0x46546C67;      // "glTF"
 constexpr uint32_t kGlbChunkJson = 0x4E4F534A;  // "JSON"
 constexpr uint32_t kGlbChunkBin = 0x004E4942;   // "BIN\0"
+constexpr size_t kMaxAccessorCount = size_t(1) << 26;
 
 std::string idx(const char* what, size_t i) { return std::string(what) + "[" + std::to_string(i) + "]"; }
 
@@ -319,23 +321,29 @@ std::vector<double> GltfReader::read_accessor(int index, const std::string& usag
   const size_t csize = size_t(component_size(a.componentType));
   const size_t elem = ncomp * csize;
   const size_t count = a.count;
-  // Cap before allocating: the largest sensible accessor still fits in 2^32 bytes of buffer.
-  if (count > (uint64_t(1) << 32))
-    fail(field, "count " + std::to_string(count) + " is implausibly large");
-  std::vector<double> out(count * ncomp, 0.0);  // bufferView absent: zeros [glTF §3.6.2.3]
-  if (a.bufferView >= 0 && count > 0) {
+  // An accessor without a bufferView has no bytes to bound its count: cap it before allocating
+  // (2^26 elements = 1.5 GiB of doubles for a VEC3, far beyond a PRT mesh).
+  if (count > kMaxAccessorCount)
+    fail(field, "count " + std::to_string(count) + " exceeds the supported " +
+                    std::to_string(kMaxAccessorCount) + used);
+  const unsigned char* base = nullptr;
+  int stride = 0;
+  if (a.bufferView >= 0 && count > 0) {  // check the whole byte range before reading anything
     if (size_t(a.bufferView) >= model_.bufferViews.size())
       fail(field + ".bufferView", "bufferView " + std::to_string(a.bufferView) +
                                       " out of range (file has " +
                                       std::to_string(model_.bufferViews.size()) + ")");
-    const int stride = a.ByteStride(model_.bufferViews[a.bufferView]);
+    stride = a.ByteStride(model_.bufferViews[a.bufferView]);
     if (stride <= 0 || size_t(stride) < elem)
       fail(idx("bufferViews", a.bufferView) + ".byteStride",
            "byteStride " + std::to_string(model_.bufferViews[a.bufferView].byteStride) +
                " is invalid for " + std::to_string(elem) + "-byte elements" + used);
-    const uint64_t need = uint64_t(stride) * (count - 1) + elem;
-    const unsigned char* base = view_range(a.bufferView, a.byteOffset, need, field,
-                                           "accessor (count " + std::to_string(count) + ")");
+    const uint64_t need = uint64_t(stride) * (count - 1) + elem;  // count ≤ 2^26: no overflow
+    base = view_range(a.bufferView, a.byteOffset, need, field,
+                      "accessor (count " + std::to_string(count) + ")");
+  }
+  std::vector<double> out(count * ncomp, 0.0);  // bufferView absent: zeros [glTF §3.6.2.3]
+  if (base) {
     for (size_t i = 0; i < count; ++i)
       for (size_t c = 0; c < ncomp; ++c)
         out[i * ncomp + c] =

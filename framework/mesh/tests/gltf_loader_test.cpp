@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <random>
 
 #include <glm/geometric.hpp>
 
@@ -446,6 +448,65 @@ TEST(GltfLoaderErrors, SparseIndexOutOfRangeAndNodeCycle) {
   GltfWriter c = triangle_writer();
   c.j["nodes"] = json::array({{{"mesh", 0}, {"children", {1}}}, {{"children", {0}}}});
   expect_input_error([&] { load_gltf(c.write_embedded(tmp("cycle.gltf"))); }, "nodes[0]");
+}
+
+TEST(GltfLoaderErrors, CorruptedNumbersNeverCrash) {
+  // A structured fuzzer: a valid file (indices, sparse, strides, nodes) with one or two numeric
+  // fields replaced by hostile values. Every load must succeed or throw InputError; under the
+  // sanitizer build an out-of-bounds read would abort. Fixed seed: the same 400 files each run.
+  GltfWriter w;
+  const int pa = w.add_vec3({0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0});
+  const int iv = w.add_view(bytes_of(std::vector<uint16_t>{1, 3}));
+  const int vv = w.add_view(bytes_of(std::vector<float>{2, 0, 0, 0, 0, 7}));
+  w.j["accessors"][pa]["sparse"] = {{"count", 2},
+                                    {"indices", {{"bufferView", iv}, {"componentType", kUShort}}},
+                                    {"values", {{"bufferView", vv}}}};
+  const int ia = w.add_indices(std::vector<uint8_t>{0, 1, 2, 0, 2, 3}, kUByte);
+  w.add_mesh(json::array({{{"attributes", {{"POSITION", pa}}}, {"indices", ia}}}));
+  const int child = w.add_node({{"mesh", 0}, {"scale", {1, 2, 3}}});
+  w.set_scene({w.add_node({{"children", {child}}, {"translation", {1, 0, 0}}})});
+  const json base = w.with_buffer("");
+  std::vector<json::json_pointer> leaves;
+  std::function<void(const json&, const json::json_pointer&)> walk =
+      [&](const json& v, const json::json_pointer& at) {
+        if (v.is_number()) leaves.push_back(at);
+        if (v.is_object())
+          for (auto it = v.begin(); it != v.end(); ++it) walk(it.value(), at / it.key());
+        if (v.is_array())
+          for (size_t k = 0; k < v.size(); ++k) walk(v[k], at / k);
+      };
+  walk(base, json::json_pointer());
+  ASSERT_GT(leaves.size(), 30u);
+  const std::vector<double> hostile = {-1, 0, 1, 2, 3, 4, 7, 13, 255, 5121, 5123, 5126,
+                                       65535, 2147483647.0, 4294967295.0, 1e18, -1e9};
+  std::mt19937 rng(20240601u);
+  int loaded = 0, rejected = 0;
+  std::vector<std::string> warnings;
+  for (int iter = 0; iter < 400; ++iter) {
+    GltfWriter f = w;
+    json j = base;
+    const int edits = 1 + int(rng() % 2);
+    for (int e = 0; e < edits; ++e)
+      j[leaves[rng() % leaves.size()]] = hostile[rng() % hostile.size()];
+    f.j = j;
+    f.j.erase("buffers");  // glb() adds buffer 0 from f.bin
+    const std::string path = tmp("fuzz.glb");
+    if (iter % 2) {
+      f.write_glb(path);
+    } else {
+      write_bytes(tmp("fuzz.gltf"), f.with_buffer("data:application/octet-stream;base64," +
+                                                   base64(f.bin)).dump());
+    }
+    try {
+      const Mesh m = load_gltf(iter % 2 ? path : tmp("fuzz.gltf"), &warnings);
+      (void)m;
+      ++loaded;
+    } catch (const InputError&) {
+      ++rejected;
+    }
+  }
+  EXPECT_GT(rejected, 70);  // most edits break something
+  EXPECT_GT(loaded, 10);     // some are harmless (a translation, a scale)
 }
 
 }  // namespace
