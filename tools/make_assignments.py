@@ -35,7 +35,8 @@ becomes, at the indentation of BEGIN SOLUTION:
 
 PRT_TODO (framework/core/todo.h) warns once per site and returns, so the stub must still be
 valid code: a STUB line supplies the placeholder result (`// STUB: return 0.0;`). A C++ file
-with a block gets `#include "core/todo.h"` after its last #include if it lacks it. The GLSL
+with a block gets `#include "core/todo.h"` if it lacks it (sorted into its last group of
+quoted includes, else after its last #include). The GLSL
 marker line is what the renderer looks for to warn that the shader is still a stub.
 
   <function>  `name=` on the BEGIN line, else the function whose body encloses the block
@@ -308,13 +309,22 @@ def file_doc(header: list[str]) -> str | None:
 
 
 def insert_todo_include(body: list[str], before: int) -> None:
-    """Add #include "core/todo.h" after the last #include above line `before` (or on top)."""
+    """Add #include "core/todo.h" above line `before`: in sorted position in the last group of
+    quoted includes there (clang-format's order), else after the last #include, else on top."""
     if TODO_INCLUDE in body:
         return
     top = body[:before]
+    quoted = [i for i, line in enumerate(top) if line.startswith('#include "')]
+    if quoted:
+        first = last = quoted[-1]
+        while first - 1 in quoted:
+            first -= 1
+        at = next((i for i in range(first, last + 1) if body[i] > TODO_INCLUDE), last + 1)
+        body.insert(at, TODO_INCLUDE)
+        return
     incs = [i for i, line in enumerate(top) if line.startswith("#include")]
     if incs:
-        body.insert(incs[-1] + 1, TODO_INCLUDE)
+        body[incs[-1] + 1:incs[-1] + 1] = ["", TODO_INCLUDE]
         return
     pragma = [i for i, line in enumerate(top) if line.strip() == "#pragma once"]
     at = pragma[0] + 1 if pragma else 0

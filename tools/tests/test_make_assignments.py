@@ -6,6 +6,8 @@ docstring (and docs/instructor-guide.md), not produced by the generator.
 from __future__ import annotations
 
 import importlib.util
+import json
+import os
 import re
 import subprocess
 import sys
@@ -94,10 +96,10 @@ LIGHT_EXPECTED = """\
 //
 // Student copy, generated from reference/prt/light.cpp by tools/make_assignments.py.
 // Edit it: replace the 2 TODOs below with your code.
+#include "core/todo.h"
 #include "transfer/lesson.h"
 
 #include <cmath>
-#include "core/todo.h"
 
 namespace prt {
 namespace {
@@ -302,7 +304,27 @@ def test_lambda_and_namespace_scope():
         }  // namespace prt
     """)
     assert 'PRT_TODO("transfer_unshadowed", "docs/handout.md#part-2");' in out
-    assert out.index('#include <vector>\n#include "core/todo.h"\n') > 0
+    assert out.index('#include <vector>\n\n#include "core/todo.h"\nnamespace prt {') > 0
+
+
+def test_include_is_sorted_into_the_last_quoted_group():
+    out = gen("""
+        // docs/handout.md#part-1
+        #include "transfer/lesson.h"
+
+        #include <vector>
+
+        #include "a/b.h"
+        #include "envmap/envmap.h"
+        #include "sh/sh.h"
+        void f() {
+          // BEGIN SOLUTION
+          // END SOLUTION
+        }
+    """)
+    assert ('#include <vector>\n\n#include "a/b.h"\n#include "core/todo.h"\n'
+            '#include "envmap/envmap.h"\n#include "sh/sh.h"\nvoid f() {') in out
+    assert out.count('#include "core/todo.h"') == 1
 
 
 def test_include_goes_after_pragma_once_without_includes():
@@ -442,3 +464,66 @@ def test_todo_doc_anchors_exist_in_the_handout():
         text = (REPO / rel).read_text(encoding="utf-8")
         for doc in re.findall(r"docs/handout\.md#([\w-]+)", text):
             assert doc in anchors, f"{rel}: docs/handout.md#{doc} is not an anchor of the handout"
+
+
+def _student_binary() -> Path | None:
+    build = Path(os.environ.get("PRTLAB_BUILD", REPO / "build"))
+    exe = build / "bin" / "prtlab"
+    return exe if exe.is_file() else None
+
+
+def _todo_sites() -> dict[str, tuple[str, str]]:
+    """{"assignments/prt/f.cpp:LINE": (function, doc)} for every PRT_TODO in the stubs."""
+    sites = {}
+    for rel in (REPO / "assignments/ALLOWLIST").read_text().splitlines():
+        for no, line in enumerate((REPO / rel).read_text(encoding="utf-8").splitlines(), 1):
+            if m := re.search(r'PRT_TODO\("(\w+)", "([^"]+)"\);', line):
+                sites[f"{rel}:{no}"] = m.groups()
+    return sites
+
+
+def test_untouched_stubs_run_end_to_end(tmp_path: Path):
+    """The generated stubs, unedited, run the whole precompute: one warning per TODO reached,
+    every array written with its shape and all zeros; rotate-light warns for Part 6."""
+    np = pytest.importorskip("numpy")
+    exe = _student_binary()
+    scene = REPO / "assignments/scenes/default.json"
+    if exe is None or not scene.is_file():
+        pytest.skip("needs build/bin/prtlab (PRTLAB_BUILD) and assignments/scenes/default.json")
+    if not (REPO / "reference").is_dir() or run(REPO, "--check").returncode != 0:
+        pytest.skip("only for the untouched generated stubs (instructor tree)")
+    sites = _todo_sites()
+    env = {k: v for k, v in os.environ.items() if k != "PRTLAB_TODO_FATAL"}
+    out = tmp_path / "prt"
+    r = subprocess.run([str(exe), "precompute", str(scene), "--out", str(out), "--no-cache"],
+                       cwd=REPO, env=env, capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    warned = re.findall(r"prtlab: TODO not implemented: (\w+) \((\S+)\), see (\S+)", r.stderr)
+    assert len(warned) == len(set(warned)), "each TODO site warns once"
+    for function, site, doc in warned:
+        assert sites.get(site) == (function, doc), f"warning for {site} matches no PRT_TODO"
+    expected = {s for s, (_, doc) in sites.items() if not doc.endswith("#part-6")}
+    assert {site for _, site, _ in warned} == expected
+
+    meta = json.loads((out / "meta.json").read_text())
+    assert meta["lesson"] == "student"
+    k = (meta["order"] + 1) ** 2
+    light = np.load(out / "light.npy")
+    assert light.shape == (k, 3) and light.dtype == np.float64 and not light.any()
+    for mode in meta["modes"]:
+        t = np.load(out / f"transfer_{mode}.npy")
+        assert t.shape == (meta["vertices"], k) and t.dtype == np.float32, mode
+        assert not t.any(), f"{mode}: a stub left a non-zero result"
+
+    r = subprocess.run([str(exe), "rotate-light", str(out / "light.npy"), "--rotate-deg", "0,90,0",
+                        "--out", str(tmp_path / "rot.npy")],
+                       cwd=REPO, env=env, capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    part6 = {s for s, (_, doc) in sites.items() if doc.endswith("#part-6")}
+    assert {site for _, site, _ in re.findall(
+        r"TODO not implemented: (\w+) \((\S+)\), see (\S+)", r.stderr)} >= part6
+
+    fatal = subprocess.run([str(exe), "precompute", str(scene), "--out", str(tmp_path / "f"),
+                            "--no-cache"], cwd=REPO, env={**env, "PRTLAB_TODO_FATAL": "1"},
+                           capture_output=True, text=True, timeout=600)
+    assert fatal.returncode == 4, fatal.stderr
