@@ -457,13 +457,25 @@ def test_allowlist_files_exist_and_start_with_their_headers():
 
 
 def test_todo_doc_anchors_exist_in_the_handout():
-    """Every PRT_TODO / TODO( doc string points at a heading anchor of docs/handout.md."""
+    """Every PRT_TODO / TODO( doc string points at an anchor of docs/handout.md, and that
+    part's section names the function the TODO is in."""
     handout = (REPO / "docs/handout.md").read_text(encoding="utf-8")
-    anchors = set(re.findall(r'<a id="(part-\d+)"></a>', handout))
+    parts = re.split(r'<a id="(part-\d+)"></a>', handout)
+    sections = dict(zip(parts[1::2], parts[2::2]))
+    assert sorted(sections) == [f"part-{n}" for n in range(1, 7)]
+    seen = 0
     for rel in (REPO / "assignments/ALLOWLIST").read_text().splitlines():
         text = (REPO / rel).read_text(encoding="utf-8")
         for doc in re.findall(r"docs/handout\.md#([\w-]+)", text):
-            assert doc in anchors, f"{rel}: docs/handout.md#{doc} is not an anchor of the handout"
+            assert doc in sections, f"{rel}: docs/handout.md#{doc} is not an anchor of the handout"
+        todos = re.findall(r'PRT_TODO\("(\w+)", "docs/handout\.md#([\w-]+)"\)', text)
+        todos += re.findall(r"// TODO\((\w+)\): not implemented — see docs/handout\.md#([\w-]+)",
+                            text)
+        for function, doc in todos:
+            seen += 1
+            assert re.search(rf"\b{function}\(", sections[doc]), \
+                f"{rel}: {doc} of the handout never names {function}()"
+    assert seen > 0 or not (REPO / "reference").is_dir()
 
 
 def _student_binary() -> Path | None:
