@@ -49,7 +49,8 @@ Errors (printed as `reference/<file>:<line>: <what>`, exit 2, nothing written): 
 inside a block (nesting), an END or STUB/HINT outside a block, a block never closed, a marker
 that does not stand alone on its line, an unknown BEGIN option, no function name or doc, a
 block in a function that returns a value when the stubbed function is left without a
-`return` (add a STUB line), a reference file without a header comment.
+`return` (add a STUB line), a reference file without a header comment; and no reference/prt/
+at all (a student checkout: the generator then touches nothing, so it never deletes work).
 
 Headers. Every generated student file starts with its reference file's header comment (the
 leading `//` lines, after a `#version` line in GLSL: what the file is for, what students may
@@ -104,7 +105,7 @@ class GenerateError(Exception):
     """A problem in a reference file, reported as `path:line: what`."""
 
     def __init__(self, path: str, line: int, what: str):
-        super().__init__(f"{path}:{line}: {what}")
+        super().__init__(f"{path}:{line}: {what}" if line else f"{path}: {what}")
         self.path, self.line, self.what = path, line, what
 
 
@@ -416,6 +417,9 @@ def generate_cmake(rel: str, text: str) -> str:
 def generate(root: Path) -> dict[str, str]:
     """All generated files: {repository-relative path: text}. Raises GenerateError."""
     ref, files = root / "reference", {}
+    if not (ref / "prt").is_dir():  # a student checkout: never touch (or delete) their files
+        raise GenerateError("reference/prt", 0, "not found: this is a student checkout, "
+                            "there is nothing to generate assignments/ from")
     allow: list[str] = []
     for src in sorted((ref / "prt").glob("*")):
         if src.is_file() and src.suffix in CPP_SUFFIXES:

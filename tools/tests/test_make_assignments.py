@@ -231,6 +231,16 @@ def test_write_then_check_then_stale(ref: Path):
     assert run(ref, "--check").returncode == 0
 
 
+def test_student_checkout_is_never_touched(tmp_path: Path):
+    """Without reference/ (a student release) the generator refuses and deletes nothing."""
+    root = tree(tmp_path, {"assignments/prt/light.cpp": "// my work\n",
+                           "assignments/ALLOWLIST": "assignments/prt/light.cpp\n"})
+    for args in ((), ("--check",)):
+        r = run(root, *args)
+        assert r.returncode == 2 and "student checkout" in r.stderr
+    assert (root / "assignments/prt/light.cpp").read_text() == "// my work\n"
+
+
 def test_readme_and_scenes_are_left_alone(ref: Path):
     tree(ref, {"assignments/README.md": "hand written\n",
                "assignments/scenes/default.json": "{}\n"})
