@@ -1,6 +1,7 @@
 # Mesh IO (glTF, OBJ), validation, area-weighted normals and procedural shapes.
 add_library(prtlab_mesh STATIC
   mesh.cpp
+  gltf_accessor.cpp
   gltf_loader.cpp
   obj_loader.cpp
   procedural_mesh.cpp

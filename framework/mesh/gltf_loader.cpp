@@ -24,6 +24,7 @@
 
 #include "core/error.h"
 #include "core/file_io.h"
+#include "mesh/gltf_accessor.h"
 #include "mesh/mesh_warning.h"
 
 namespace prt {
@@ -32,9 +33,9 @@ namespace {
 constexpr uint32_t kGlbMagic = 0x46546C67;      // "glTF"
 constexpr uint32_t kGlbChunkJson = 0x4E4F534A;  // "JSON"
 constexpr uint32_t kGlbChunkBin = 0x004E4942;   // "BIN\0"
-constexpr size_t kMaxAccessorCount = size_t(1) << 26;
 
-std::string idx(const char* what, size_t i) { return std::string(what) + "[" + std::to_string(i) + "]"; }
+using gltf::AccessorRule;
+std::string idx(const char* what, size_t i) { return gltf::index_path(what, i); }
 
 uint32_t read_u32le(const std::string& b, size_t off) {
   const auto* p = reinterpret_cast<const unsigned char*>(b.data() + off);
@@ -129,7 +130,8 @@ void precheck_json(const std::string& path, const std::string& json_text, bool b
       throw InputError(path, idx("buffers", i) + ".uri",
                        "missing (only a .glb's first buffer may omit it)");
     }
-    if (!b["uri"].is_string()) throw InputError(path, idx("buffers", i) + ".uri", "must be a string");
+    if (!b["uri"].is_string())
+      throw InputError(path, idx("buffers", i) + ".uri", "must be a string");
     const std::string uri = b["uri"].get<std::string>();
     if (uri.rfind("data:", 0) == 0) continue;
     const std::filesystem::path file = std::filesystem::path(base_dir) / percent_decode(uri);
@@ -152,114 +154,18 @@ bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, in
   return true;
 }
 
-/// Which encodings an accessor may use for one purpose.
-struct AccessorRule {
-  int type;                       ///< TINYGLTF_TYPE_*
-  std::vector<int> components;    ///< allowed TINYGLTF_COMPONENT_TYPE_*
-  bool allow_unnormalized_int;    ///< integer values read as-is (indices, [Quant] positions)
-  bool allow_normalized_int;      ///< integer values mapped by [glTF §3.11]
-};
-
-int component_size(int ct) {
-  switch (ct) {
-    case TINYGLTF_COMPONENT_TYPE_BYTE:
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
-    case TINYGLTF_COMPONENT_TYPE_SHORT:
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
-    case TINYGLTF_COMPONENT_TYPE_INT:
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
-    case TINYGLTF_COMPONENT_TYPE_DOUBLE: return 8;
-    default: return 0;
-  }
-}
-
-const char* component_name(int ct) {
-  switch (ct) {
-    case TINYGLTF_COMPONENT_TYPE_BYTE: return "BYTE";
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return "UNSIGNED_BYTE";
-    case TINYGLTF_COMPONENT_TYPE_SHORT: return "SHORT";
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return "UNSIGNED_SHORT";
-    case TINYGLTF_COMPONENT_TYPE_INT: return "INT";
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return "UNSIGNED_INT";
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: return "FLOAT";
-    case TINYGLTF_COMPONENT_TYPE_DOUBLE: return "DOUBLE";
-    default: return "unknown";
-  }
-}
-
-int type_components(int type) {
-  switch (type) {
-    case TINYGLTF_TYPE_SCALAR: return 1;
-    case TINYGLTF_TYPE_VEC2: return 2;
-    case TINYGLTF_TYPE_VEC3: return 3;
-    case TINYGLTF_TYPE_VEC4: return 4;
-    case TINYGLTF_TYPE_MAT2: return 4;
-    case TINYGLTF_TYPE_MAT3: return 9;
-    case TINYGLTF_TYPE_MAT4: return 16;
-    default: return 0;
-  }
-}
-
-const char* type_name(int type) {
-  switch (type) {
-    case TINYGLTF_TYPE_SCALAR: return "SCALAR";
-    case TINYGLTF_TYPE_VEC2: return "VEC2";
-    case TINYGLTF_TYPE_VEC3: return "VEC3";
-    case TINYGLTF_TYPE_VEC4: return "VEC4";
-    default: return "a matrix or unknown type";
-  }
-}
-
-/// One component at p (memcpy: glTF data need not be aligned in memory), as double.
-/// Normalised integers by [glTF §3.11, "Animations", normalised integer table].
-double read_component(const unsigned char* p, int ct, bool normalized) {
-  switch (ct) {
-    case TINYGLTF_COMPONENT_TYPE_BYTE: {
-      int8_t v;
-      std::memcpy(&v, p, 1);
-      return normalized ? std::max(v / 127.0, -1.0) : v;
-    }
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return normalized ? p[0] / 255.0 : p[0];
-    case TINYGLTF_COMPONENT_TYPE_SHORT: {
-      int16_t v;
-      std::memcpy(&v, p, 2);
-      return normalized ? std::max(v / 32767.0, -1.0) : v;
-    }
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
-      uint16_t v;
-      std::memcpy(&v, p, 2);
-      return normalized ? v / 65535.0 : v;
-    }
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
-      uint32_t v;
-      std::memcpy(&v, p, 4);
-      return v;
-    }
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: {
-      float v;
-      std::memcpy(&v, p, 4);
-      return v;
-    }
-    default: return 0.0;  // excluded by the rule check
-  }
-}
-
 class GltfReader {
  public:
   GltfReader(const std::string& path, tinygltf::Model& model, std::vector<std::string>* warnings)
-      : path_(path), model_(model), warnings_(warnings) {}
+      : path_(path), model_(model), accessors_(path, model), warnings_(warnings) {}
 
   Mesh read_scene();
 
  private:
-  /// Reads accessor `index`, referenced from `usage`, as count × components doubles.
   std::vector<double> read_accessor(int index, const std::string& usage, const AccessorRule& rule,
-                                    size_t* count_out);
-  /// Byte pointer to [offset, offset + need) of bufferView `bv_index`, after checking the view
-  /// against its buffer and the range against the view.
-  const unsigned char* view_range(int bv_index, uint64_t offset, uint64_t need,
-                                  const std::string& field, const std::string& what);
+                                    size_t* count_out) const {
+    return accessors_.read(index, usage, rule, count_out);
+  }
   void read_primitive(int mesh_index, int prim_index, const glm::dmat4& world, Mesh& out);
   void add_mesh(int mesh_index, const glm::dmat4& world, int node_index, Mesh& out);
   glm::dmat4 local_matrix(int node_index) const;
@@ -271,121 +177,9 @@ class GltfReader {
 
   const std::string& path_;
   tinygltf::Model& model_;
+  gltf::AccessorReader accessors_;
   std::vector<std::string>* warnings_;
 };
-
-const unsigned char* GltfReader::view_range(int bv_index, uint64_t offset, uint64_t need,
-                                            const std::string& field, const std::string& what) {
-  if (bv_index < 0 || size_t(bv_index) >= model_.bufferViews.size())
-    fail(field, "bufferView " + std::to_string(bv_index) + " out of range (file has " +
-                    std::to_string(model_.bufferViews.size()) + ")");
-  const tinygltf::BufferView& bv = model_.bufferViews[bv_index];
-  const std::string bv_field = idx("bufferViews", bv_index);
-  if (bv.buffer < 0 || size_t(bv.buffer) >= model_.buffers.size())
-    fail(bv_field + ".buffer", "buffer " + std::to_string(bv.buffer) + " out of range (file has " +
-                                   std::to_string(model_.buffers.size()) + ")");
-  const uint64_t buf_size = model_.buffers[bv.buffer].data.size();
-  if (uint64_t(bv.byteOffset) > buf_size || uint64_t(bv.byteLength) > buf_size - bv.byteOffset)
-    fail(bv_field, "byteOffset " + std::to_string(bv.byteOffset) + " + byteLength " +
-                       std::to_string(bv.byteLength) + " exceeds buffer " +
-                       std::to_string(bv.buffer) + " (" + std::to_string(buf_size) + " bytes)");
-  if (offset > bv.byteLength || need > bv.byteLength - offset)
-    fail(field, what + " reads bytes [" + std::to_string(offset) + ", " +
-                    std::to_string(offset + need) + ") of bufferView " + std::to_string(bv_index) +
-                    ", which has " + std::to_string(bv.byteLength));
-  return model_.buffers[bv.buffer].data.data() + bv.byteOffset + offset;
-}
-
-std::vector<double> GltfReader::read_accessor(int index, const std::string& usage,
-                                              const AccessorRule& rule, size_t* count_out) {
-  if (index < 0 || size_t(index) >= model_.accessors.size())
-    fail(usage, "accessor " + std::to_string(index) + " out of range (file has " +
-                    std::to_string(model_.accessors.size()) + " accessors)");
-  const tinygltf::Accessor& a = model_.accessors[index];
-  const std::string field = idx("accessors", index);
-  const std::string used = " (used as " + usage + ")";
-  if (a.type != rule.type)
-    fail(field, std::string("type must be ") + type_name(rule.type) + ", got " + type_name(a.type) +
-                    used);
-  bool allowed = false;
-  for (int c : rule.components) allowed |= (c == a.componentType);
-  const bool is_float = a.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT;
-  if (allowed && !is_float) {
-    allowed = a.normalized ? rule.allow_normalized_int : rule.allow_unnormalized_int;
-  }
-  if (allowed && is_float && a.normalized) allowed = false;  // [glTF §3.6.2.1]: not for FLOAT
-  if (!allowed)
-    fail(field, std::string("componentType ") + component_name(a.componentType) +
-                    (a.normalized ? " (normalized)" : "") + " is not allowed" + used);
-  const size_t ncomp = size_t(type_components(a.type));
-  const size_t csize = size_t(component_size(a.componentType));
-  const size_t elem = ncomp * csize;
-  const size_t count = a.count;
-  // An accessor without a bufferView has no bytes to bound its count: cap it before allocating
-  // (2^26 elements = 1.5 GiB of doubles for a VEC3, far beyond a PRT mesh).
-  if (count > kMaxAccessorCount)
-    fail(field, "count " + std::to_string(count) + " exceeds the supported " +
-                    std::to_string(kMaxAccessorCount) + used);
-  const unsigned char* base = nullptr;
-  int stride = 0;
-  if (a.bufferView >= 0 && count > 0) {  // check the whole byte range before reading anything
-    if (size_t(a.bufferView) >= model_.bufferViews.size())
-      fail(field + ".bufferView", "bufferView " + std::to_string(a.bufferView) +
-                                      " out of range (file has " +
-                                      std::to_string(model_.bufferViews.size()) + ")");
-    stride = a.ByteStride(model_.bufferViews[a.bufferView]);
-    if (stride <= 0 || size_t(stride) < elem)
-      fail(idx("bufferViews", a.bufferView) + ".byteStride",
-           "byteStride " + std::to_string(model_.bufferViews[a.bufferView].byteStride) +
-               " is invalid for " + std::to_string(elem) + "-byte elements" + used);
-    const uint64_t need = uint64_t(stride) * (count - 1) + elem;  // count ≤ 2^26: no overflow
-    base = view_range(a.bufferView, a.byteOffset, need, field,
-                      "accessor (count " + std::to_string(count) + ")");
-  }
-  std::vector<double> out(count * ncomp, 0.0);  // bufferView absent: zeros [glTF §3.6.2.3]
-  if (base) {
-    for (size_t i = 0; i < count; ++i)
-      for (size_t c = 0; c < ncomp; ++c)
-        out[i * ncomp + c] =
-            read_component(base + i * size_t(stride) + c * csize, a.componentType, a.normalized);
-  }
-  if (a.sparse.isSparse) {
-    // [glTF §3.6.2.3]: `count` indices (tightly packed) name the elements replaced by `count`
-    // tightly packed values of the accessor's own type.
-    const std::string sfield = field + ".sparse";
-    if (a.sparse.count < 1 || size_t(a.sparse.count) > count)
-      fail(sfield + ".count", "must be in [1, " + std::to_string(count) + "], got " +
-                                  std::to_string(a.sparse.count));
-    const size_t n = size_t(a.sparse.count);
-    const int ict = a.sparse.indices.componentType;
-    if (ict != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
-        ict != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT && ict != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
-      fail(sfield + ".indices.componentType",
-           std::string("must be UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT, got ") +
-               component_name(ict));
-    if (a.sparse.indices.byteOffset < 0 || a.sparse.values.byteOffset < 0)
-      fail(sfield, "negative byteOffset");
-    const size_t isize = size_t(component_size(ict));
-    const unsigned char* ip = view_range(a.sparse.indices.bufferView,
-                                         uint64_t(a.sparse.indices.byteOffset), n * isize,
-                                         sfield + ".indices", "sparse indices");
-    const unsigned char* vp = view_range(a.sparse.values.bufferView,
-                                         uint64_t(a.sparse.values.byteOffset), n * elem,
-                                         sfield + ".values", "sparse values");
-    for (size_t k = 0; k < n; ++k) {
-      const double target = read_component(ip + k * isize, ict, false);
-      if (target >= double(count))
-        fail(sfield + ".indices", "index " + std::to_string(uint64_t(target)) + " at position " +
-                                      std::to_string(k) + " out of range (accessor count " +
-                                      std::to_string(count) + ")");
-      for (size_t c = 0; c < ncomp; ++c)
-        out[size_t(target) * ncomp + c] =
-            read_component(vp + k * elem + c * csize, a.componentType, a.normalized);
-    }
-  }
-  *count_out = count;
-  return out;
-}
 
 glm::dmat4 GltfReader::local_matrix(int n) const {
   const tinygltf::Node& node = model_.nodes[n];
@@ -443,7 +237,8 @@ void GltfReader::read_primitive(int mi, int pi, const glm::dmat4& world, Mesh& o
   using C = std::vector<int>;
   const AccessorRule pos_rule{TINYGLTF_TYPE_VEC3,
                               C{TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE,
-                                TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_SHORT,
+                                TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                                TINYGLTF_COMPONENT_TYPE_SHORT,
                                 TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
                               true, true};
   const AccessorRule nrm_rule{TINYGLTF_TYPE_VEC3,
@@ -543,7 +338,8 @@ void GltfReader::read_primitive(int mi, int pi, const glm::dmat4& world, Mesh& o
     prim.normals[i] = len > 0.0 && std::isfinite(len) ? glm::vec3(wn / len) : glm::vec3(0, 1, 0);
   }
   if (det < 0.0)  // a mirror turns counter-clockwise triangles clockwise [glTF §3.7.2.1]
-    for (size_t t = 0; t + 2 < prim.indices.size(); t += 3) std::swap(prim.indices[t + 1], prim.indices[t + 2]);
+    for (size_t t = 0; t + 2 < prim.indices.size(); t += 3)
+      std::swap(prim.indices[t + 1], prim.indices[t + 2]);
   prim.vertex_material.assign(nv, 0);
   out.append(prim);
 }
@@ -593,7 +389,8 @@ Mesh GltfReader::read_scene() {
   }
   if (nn == 0 && !model_.meshes.empty()) {
     warn("no nodes; each mesh loaded once, untransformed");
-    for (size_t mi = 0; mi < model_.meshes.size(); ++mi) add_mesh(int(mi), glm::dmat4(1.0), -1, out);
+    for (size_t mi = 0; mi < model_.meshes.size(); ++mi)
+      add_mesh(int(mi), glm::dmat4(1.0), -1, out);
   }
   // Depth-first over the node forest with an explicit stack (no recursion depth limit);
   // a node reached twice means the hierarchy is not a set of trees (or has a cycle).

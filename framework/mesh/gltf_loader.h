@@ -38,7 +38,8 @@
 // wrong type) or "accessors[3]" / "bufferViews[2]" (data that reads past its bufferView or
 // buffer, bad component types, NaN), "buffers[0].uri" (missing .bin), "extensionsRequired".
 // An accessor may hold at most 2^26 elements (a cap so that a count without data behind it
-// cannot exhaust memory). Structural errors tinygltf itself reports keep its message with field "". No read ever goes out
+// cannot exhaust memory). Structural errors tinygltf itself reports keep its message with
+// field "". No read ever goes out
 // of bounds: every offset is checked against the bytes actually loaded.
 #pragma once
 

@@ -178,9 +178,9 @@ Mesh load_mesh(const std::string& path, std::vector<std::string>* warnings) {
   const std::string ext = lower_extension(path);
   if (ext == ".gltf" || ext == ".glb") return load_gltf(path, warnings);
   if (ext == ".obj") return load_obj(path, warnings);
+  const std::string shown = ext.empty() ? std::string("(no extension)") : ext;
   throw InputError(path, "",
-                   "unsupported mesh format '" + (ext.empty() ? std::string("(no extension)") : ext) +
-                       "' (supported: .gltf, .glb, .obj)");
+                   "unsupported mesh format '" + shown + "' (supported: .gltf, .glb, .obj)");
 }
 
 }  // namespace prt

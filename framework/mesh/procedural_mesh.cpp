@@ -81,7 +81,8 @@ Mesh make_sphere(double radius, int segments, int rings) {
   const uint32_t south = uint32_t(m.positions.size() - 1);
   auto ring = [&](int r, int s) { return uint32_t(1 + (r - 1) * segments + (s % segments)); };
   // φ increases counter-clockwise seen from +Y (x → −z), so (pole, s, s+1) faces outward.
-  for (int s = 0; s < segments; ++s) m.indices.insert(m.indices.end(), {0u, ring(1, s), ring(1, s + 1)});
+  for (int s = 0; s < segments; ++s)
+    m.indices.insert(m.indices.end(), {0u, ring(1, s), ring(1, s + 1)});
   for (int r = 1; r + 1 < rings; ++r)
     for (int s = 0; s < segments; ++s) {
       const uint32_t a = ring(r, s), b = ring(r + 1, s), c = ring(r + 1, s + 1), d = ring(r, s + 1);
@@ -191,7 +192,9 @@ const std::vector<Entry>& entries() {
     t.push_back({{"sphere", "UV sphere centred at the origin",
                   {R("radius", 1, "sphere radius"), I("segments", 64, 3, "vertices around Y"),
                    I("rings", 32, 2, "latitude bands, pole to pole")}},
-                 [=](const auto& p) { return make_sphere(p.at("radius"), i(p, "segments"), i(p, "rings")); }});
+                 [=](const auto& p) {
+                   return make_sphere(p.at("radius"), i(p, "segments"), i(p, "rings"));
+                 }});
     t.push_back({{"plane", "square in y = 0, normal +Y",
                   {R("size", 4, "side length"), I("divisions", 32, 1, "grid cells per side")}},
                  [=](const auto& p) { return make_plane(p.at("size"), i(p, "divisions")); }});
