@@ -1,3 +1,30 @@
-# Placeholder until the module's sources land: an interface target so the build configures.
-add_library(prtlab_render INTERFACE)
-target_link_libraries(prtlab_render INTERFACE prtlab_core)
+# The Vulkan renderer (headless): RAII wrappers, run-time GLSL compilation, the mesh and sky
+# passes, and HeadlessRenderer (renderer.h, the only header the CLI needs).
+find_package(Vulkan REQUIRED)
+find_package(glslang REQUIRED)  # needs Threads, found by the top-level CMakeLists
+
+add_library(prtlab_render STATIC
+  vk_check.cpp
+  vk_context.cpp
+  vk_resources.cpp
+  vk_pipeline.cpp
+  shader_compiler.cpp
+  shader_paths.cpp
+  camera.cpp
+  prt_arrays.cpp
+  mesh_pass.cpp
+  sky_pass.cpp
+  renderer.cpp
+)
+target_link_libraries(prtlab_render
+  PUBLIC prtlab_core prtlab_sh prtlab_envmap prtlab_image prtlab_mesh prtlab_scene Vulkan::Vulkan
+  PRIVATE glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits)
+# `VkFooCreateInfo ci{VK_STRUCTURE_TYPE_...}` (sType set, the rest zero) is the Vulkan idiom.
+target_compile_options(prtlab_render PRIVATE -Wno-missing-field-initializers)
+target_compile_definitions(prtlab_render PRIVATE
+  PRTLAB_FRAMEWORK_SHADER_DIR="${CMAKE_CURRENT_SOURCE_DIR}/shaders")
+
+prtlab_add_test(test_render
+  SOURCES tests/shader_compiler_test.cpp tests/render_test.cpp
+  LIBS prtlab_render)
+target_compile_options(test_render PRIVATE -Wno-missing-field-initializers)

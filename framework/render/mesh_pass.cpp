@@ -1,0 +1,190 @@
+#include "render/mesh_pass.h"
+
+#include <sys/stat.h>
+
+#include <cstring>
+
+#include <glm/gtc/type_ptr.hpp>
+
+#include "core/error.h"
+#include "render/vk_check.h"
+
+namespace prt::vk {
+namespace {
+
+// The C++ mirror of MeshPush in shaders/prt_mesh_common.glsl (std430 push-constant layout).
+struct MeshPushConstants {
+  float view_proj[16];
+  float lambert_dir[4];
+  uint32_t coeffs;
+  uint32_t stride;
+  float scale;
+};
+static_assert(sizeof(MeshPushConstants) == 92, "must match prt_mesh_common.glsl");
+
+const std::vector<VkDescriptorType> kBindings = {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                                                 VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                                                 VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
+
+std::string mib(size_t bytes) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f MiB", static_cast<double>(bytes) / (1024.0 * 1024.0));
+  return buf;
+}
+
+}  // namespace
+
+long long file_mtime_ns(const std::string& path) {
+  struct stat st{};
+  if (stat(path.c_str(), &st) != 0) return 0;
+  return static_cast<long long>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec;
+}
+
+void check_storage_buffer_size(size_t bytes, size_t limit, const std::string& device_name,
+                               const char* what, const std::string& source) {
+  if (bytes <= limit) return;
+  throw InputError(source, "shape",
+                   std::string("the ") + what + " buffer is " + mib(bytes) + " (" +
+                       std::to_string(bytes) + " bytes) but this Vulkan device (" + device_name +
+                       ") binds at most " + mib(limit) +
+                       " as one storage buffer (maxStorageBufferRange); use a lower --order "
+                       "(or precompute with one) or a mesh with fewer vertices");
+}
+
+MeshPass::MeshPass(const Device& device, const CommandPool& pool, VkRenderPass render_pass,
+                   ShaderPaths paths)
+    : device_(device), pool_(pool), render_pass_(render_pass), paths_(std::move(paths)) {
+  set_layout_ = make_set_layout(device_, kBindings);
+  layout_ = make_pipeline_layout(device_, set_layout_.get(), sizeof(MeshPushConstants));
+  set_ = make_descriptor_set(device_, set_layout_.get(), kBindings);
+  // Placeholders so the set is always complete (Lambert reads none of them).
+  float zeros[4] = {0, 0, 0, 0};
+  transfer_ = make_storage(zeros, sizeof zeros, "transfer", "");
+  transfer_ref_ = make_storage(zeros, sizeof zeros, "transfer", "");
+  light_ = make_storage(zeros, sizeof zeros, "light", "");
+  write_storage_buffer(device_, set_.set, 0, transfer_.handle());
+  write_storage_buffer(device_, set_.set, 1, light_.handle());
+  write_storage_buffer(device_, set_.set, 2, transfer_ref_.handle());
+}
+
+Buffer MeshPass::make_storage(const void* data, size_t bytes, const char* what,
+                              const std::string& source) const {
+  check_storage_buffer_size(bytes, device_.limits().maxStorageBufferRange,
+                            device_.properties().deviceName, what, source);
+  Buffer b(device_, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+           false);
+  upload_buffer(device_, pool_, b, data, bytes);
+  return b;
+}
+
+void MeshPass::set_mesh(const Mesh& mesh) {
+  PRT_ASSERT(mesh.normals.size() == mesh.positions.size(), "mesh normals/positions mismatch");
+  vertices_ = mesh.vertex_count();
+  index_count_ = static_cast<uint32_t>(mesh.indices.size());
+  auto upload = [&](const void* data, size_t bytes, VkBufferUsageFlags usage) {
+    Buffer b(device_, bytes, usage | VK_BUFFER_USAGE_TRANSFER_DST_BIT, false);
+    upload_buffer(device_, pool_, b, data, bytes);
+    return b;
+  };
+  positions_ = upload(mesh.positions.data(), vertices_ * sizeof(glm::vec3),
+                      VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+  normals_ = upload(mesh.normals.data(), vertices_ * sizeof(glm::vec3),
+                    VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+  indices_ = upload(mesh.indices.data(), mesh.indices.size() * sizeof(uint32_t),
+                    VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+  coeffs_ = 0;
+}
+
+void MeshPass::set_transfer(const std::vector<float>& transfer, int coeffs,
+                            const std::string& source, const std::vector<float>* reference) {
+  PRT_ASSERT(coeffs > 0 && transfer.size() == vertices_ * static_cast<size_t>(coeffs),
+             "transfer size must be V*K (checked by the caller against the mesh)");
+  transfer_ = make_storage(transfer.data(), transfer.size() * sizeof(float), "transfer", source);
+  write_storage_buffer(device_, set_.set, 0, transfer_.handle());
+  has_reference_ = reference != nullptr;
+  if (reference) {
+    PRT_ASSERT(reference->size() == transfer.size(), "reference transfer shape mismatch");
+    transfer_ref_ =
+        make_storage(reference->data(), reference->size() * sizeof(float), "transfer", source);
+    write_storage_buffer(device_, set_.set, 2, transfer_ref_.handle());
+  }
+  coeffs_ = coeffs;
+}
+
+void MeshPass::set_light(const std::vector<float>& light) {
+  PRT_ASSERT(light.size() == static_cast<size_t>(coeffs_) * 3, "light must be [K, 3]");
+  light_ = make_storage(light.data(), light.size() * sizeof(float), "light", "light.npy");
+  write_storage_buffer(device_, set_.set, 1, light_.handle());
+}
+
+MeshPass::Variant MeshPass::build(MeshShading shading) const {
+  ShaderDefines defines;
+  switch (shading) {
+    case MeshShading::Prt: defines.push_back({"SHADING_PRT", "1"}); break;
+    case MeshShading::Lambert: defines.push_back({"SHADING_LAMBERT", "1"}); break;
+    case MeshShading::PrtDifference: defines.push_back({"PRT_DIFFERENCE", "1"}); break;
+  }
+  const std::vector<std::string> dirs{paths_.lesson_dir};
+  ShaderSource vs = load_shader_source(paths_.framework_dir + "/prt_mesh.vert", dirs, defines);
+  ShaderSource fs = load_shader_source(paths_.framework_dir + "/prt_mesh.frag", dirs, defines);
+  if (shading != MeshShading::Lambert) warn_shader_todos(vs);
+  ShaderModule vm = make_shader_module(device_, compile_glsl(vs, ShaderStage::Vertex));
+  ShaderModule fm = make_shader_module(device_, compile_glsl(fs, ShaderStage::Fragment));
+  GraphicsPipelineDesc d;
+  d.render_pass = render_pass_;
+  d.layout = layout_.get();
+  d.vertex = vm.get();
+  d.fragment = fm.get();
+  d.vertex_strides = {sizeof(glm::vec3), sizeof(glm::vec3)};
+  d.attributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT}, {1, 1, VK_FORMAT_R32G32B32_SFLOAT}};
+  d.depth_test = true;
+  Variant v;
+  v.pipeline = make_graphics_pipeline(device_, d);
+  v.files = vs.files;
+  v.files.insert(v.files.end(), fs.files.begin(), fs.files.end());
+  for (const auto& f : v.files) v.mtimes.push_back(file_mtime_ns(f));
+  return v;
+}
+
+bool MeshPass::shaders_changed() const {
+  for (const auto& v : variants_)
+    for (size_t i = 0; i < v.files.size(); ++i)
+      if (file_mtime_ns(v.files[i]) != v.mtimes[i]) return true;
+  return false;
+}
+
+void MeshPass::invalidate_pipelines() {
+  for (auto& v : variants_) v = Variant{};
+}
+
+void MeshPass::draw(VkCommandBuffer cmd, MeshShading shading, const MeshDrawParams& p) {
+  PRT_ASSERT(index_count_ > 0, "MeshPass::draw before set_mesh");
+  if (shading != MeshShading::Lambert) PRT_ASSERT(coeffs_ > 0, "PRT draw before set_transfer");
+  if (shading == MeshShading::PrtDifference)
+    PRT_ASSERT(has_reference_, "difference view without a reference transfer");
+  Variant& v = variants_[static_cast<int>(shading)];
+  if (!v.pipeline) v = build(shading);
+
+  MeshPushConstants pc{};
+  std::memcpy(pc.view_proj, glm::value_ptr(p.view_proj), sizeof pc.view_proj);
+  pc.lambert_dir[0] = p.lambert_dir.x;
+  pc.lambert_dir[1] = p.lambert_dir.y;
+  pc.lambert_dir[2] = p.lambert_dir.z;
+  pc.lambert_dir[3] = p.lambert_radiance;
+  pc.stride = static_cast<uint32_t>(std::max(coeffs_, 1));
+  pc.coeffs = static_cast<uint32_t>(std::min(std::max(p.coeffs, 0), coeffs_));
+  pc.scale = p.scale;
+
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, v.pipeline.get());
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.get(), 0, 1, &set_.set,
+                          0, nullptr);
+  vkCmdPushConstants(cmd, layout_.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT,
+                     0, sizeof pc, &pc);
+  VkBuffer vbs[2] = {positions_.handle(), normals_.handle()};
+  VkDeviceSize offsets[2] = {0, 0};
+  vkCmdBindVertexBuffers(cmd, 0, 2, vbs, offsets);
+  vkCmdBindIndexBuffer(cmd, indices_.handle(), 0, VK_INDEX_TYPE_UINT32);
+  vkCmdDrawIndexed(cmd, index_count_, 1, 0, 0, 0);
+}
+
+}  // namespace prt::vk

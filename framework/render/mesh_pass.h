@@ -1,0 +1,94 @@
+// prtlab/render/mesh_pass.h — the mesh pass: per-vertex PRT diffuse (or Lambert) shading.
+//
+// Buffers: positions and normals (vertex attributes, vec3 float each), indices (uint32),
+// transfer T [V, K] float32 and light L [K, 3] float32 as storage buffers (set 0, bindings 0
+// and 1; binding 2 = the reference transfer for the difference view). Shaders:
+// framework/render/shaders/prt_mesh.vert + .frag, the variant chosen by a define.
+// A storage buffer larger than the device's maxStorageBufferRange (128 MiB on lavapipe:
+// 1M vertices at order 5 is 144 MiB) is refused with an InputError giving the size, the
+// limit and what to change, instead of a silently truncated binding.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+#include "mesh/mesh.h"
+#include "render/shader_compiler.h"
+#include "render/shader_paths.h"
+#include "render/vk_pipeline.h"
+
+namespace prt::vk {
+
+enum class MeshShading { Prt, Lambert, PrtDifference };
+
+struct MeshDrawParams {
+  glm::mat4 view_proj{1.0f};
+  int coeffs = 1;                    ///< K' ≤ K coefficients used
+  float scale = 1.0f;                ///< 2^exposure for display; 1 for radiance output
+  glm::vec3 lambert_dir{0, 1, 0};    ///< Lambert variant: unit direction to the light
+  float lambert_radiance = 1.0f;     ///< Lambert variant: B = max(0, n·l) · this
+};
+
+class MeshPass {
+ public:
+  MeshPass(const Device& device, const CommandPool& pool, VkRenderPass render_pass,
+           ShaderPaths paths);
+
+  /// Upload the geometry (device-local). Resets the transfer (must be set again).
+  void set_mesh(const Mesh& mesh);
+  /// Transfer [V, K] row-major; V must equal the mesh's vertex count. reference: optional
+  /// second transfer of the same shape for the difference view. source: the file, for errors.
+  void set_transfer(const std::vector<float>& transfer, int coeffs, const std::string& source,
+                    const std::vector<float>* reference = nullptr);
+  /// Light [K, 3] row-major (already rotated), K = the transfer's K.
+  void set_light(const std::vector<float>& light);
+
+  int coeffs() const { return coeffs_; }
+  size_t vertex_count() const { return vertices_; }
+  bool has_reference() const { return has_reference_; }
+
+  /// Compile (on first use) the variant's pipeline and record the draw.
+  void draw(VkCommandBuffer cmd, MeshShading shading, const MeshDrawParams& params);
+  /// Drop the compiled pipelines if a shader file changed since they were built; the next
+  /// draw() recompiles. Returns true if anything changed. A compile error on reload is thrown
+  /// by draw() (the viewer catches it, shows it and keeps the previous pipeline).
+  bool shaders_changed() const;
+  void invalidate_pipelines();
+
+ private:
+  struct Variant {
+    Pipeline pipeline;
+    std::vector<std::string> files;
+    std::vector<long long> mtimes;
+  };
+  Variant build(MeshShading shading) const;
+  Buffer make_storage(const void* data, size_t bytes, const char* what,
+                      const std::string& source) const;
+
+  const Device& device_;
+  const CommandPool& pool_;
+  VkRenderPass render_pass_;
+  ShaderPaths paths_;
+  DescriptorSetLayout set_layout_;
+  PipelineLayout layout_;
+  DescriptorSet set_;
+  Buffer positions_, normals_, indices_, transfer_, transfer_ref_, light_;
+  size_t vertices_ = 0;
+  uint32_t index_count_ = 0;
+  int coeffs_ = 0;
+  bool has_reference_ = false;
+  Variant variants_[3];
+};
+
+/// InputError(source, "shape", …) if bytes > limit: the size, the limit, the device and the
+/// remedies (lower --order, fewer vertices).
+void check_storage_buffer_size(size_t bytes, size_t limit, const std::string& device_name,
+                               const char* what, const std::string& source);
+
+/// Modification time of a file in nanoseconds (0 if missing), for hot reload.
+long long file_mtime_ns(const std::string& path);
+
+}  // namespace prt::vk

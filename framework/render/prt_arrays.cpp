@@ -1,0 +1,81 @@
+#include "render/prt_arrays.h"
+
+#include <cmath>
+
+#include "core/error.h"
+#include "core/npy.h"
+#include "sh/sh_rotation.h"
+
+namespace prt {
+namespace {
+
+int square_order(size_t k) {
+  int n = static_cast<int>(std::lround(std::sqrt(static_cast<double>(k)))) - 1;
+  return (n >= 0 && static_cast<size_t>((n + 1) * (n + 1)) == k) ? n : -1;
+}
+
+template <typename T>
+void check_finite(const std::vector<T>& v, size_t row, const std::string& file) {
+  for (size_t i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v[i]))
+      throw InputError(file, "data", "value [" + std::to_string(i / row) + ", " +
+                                         std::to_string(i % row) + "] is " +
+                                         (std::isnan(v[i]) ? "NaN" : "Inf"));
+}
+
+}  // namespace
+
+void validate_prt_arrays(const PrtArrays& a, size_t expected_vertices) {
+  const std::string rerun = "; re-run `prtlab precompute` for this scene";
+  if (a.coeffs <= 0 || square_order(static_cast<size_t>(a.coeffs)) < 0)
+    throw InputError(a.light_file, "shape",
+                     "K = " + std::to_string(a.coeffs) + " is not a square (N+1)^2" + rerun);
+  if (a.light.size() != static_cast<size_t>(a.coeffs) * 3)
+    throw InputError(a.light_file, "shape", "expected [K, 3] with K = " +
+                                                std::to_string(a.coeffs) + rerun);
+  if (a.transfer.size() != a.vertices * static_cast<size_t>(a.coeffs))
+    throw InputError(a.transfer_file, "shape",
+                     "expected [V, " + std::to_string(a.coeffs) + "] (K of light.npy), got " +
+                         std::to_string(a.transfer.size()) + " values for V = " +
+                         std::to_string(a.vertices) + rerun);
+  if (a.vertices != expected_vertices)
+    throw InputError(a.transfer_file, "shape",
+                     "has " + std::to_string(a.vertices) + " vertices but the scene mesh has " +
+                         std::to_string(expected_vertices) +
+                         " (precomputed for another mesh or scene?)" + rerun);
+  check_finite(a.light, 3, a.light_file);
+  check_finite(a.transfer, static_cast<size_t>(a.coeffs), a.transfer_file);
+}
+
+PrtArrays load_prt_arrays(const std::string& dir, const std::string& mode,
+                          size_t expected_vertices) {
+  PrtArrays a;
+  a.light_file = dir + "/light.npy";
+  a.transfer_file = dir + "/transfer_" + mode + ".npy";
+  NpyArray light = read_npy_checked(a.light_file, {-1, 3});
+  NpyArray transfer = read_npy_checked(a.transfer_file, {-1, -1});
+  a.coeffs = static_cast<int>(light.shape[0]);
+  if (transfer.shape[1] != light.shape[0])
+    throw InputError(a.transfer_file, "shape",
+                     "has K = " + std::to_string(transfer.shape[1]) + " coefficients but " +
+                         a.light_file + " has K = " + std::to_string(light.shape[0]) +
+                         " (both must come from the same precompute run)");
+  a.vertices = transfer.shape[0];
+  a.light = light.to_f64();
+  a.transfer = transfer.to_f32();
+  validate_prt_arrays(a, expected_vertices);
+  return a;
+}
+
+std::vector<float> rotated_light_f32(const PrtArrays& a, const glm::dmat3& R) {
+  std::vector<double> l = a.light;
+  if (R != glm::dmat3(1.0)) {
+    const int order = square_order(static_cast<size_t>(a.coeffs));
+    PRT_ASSERT(order >= 0, "validated light");
+    ShRotation rot(R, order);
+    rot.apply_rgb(a.light.data(), l.data());
+  }
+  return std::vector<float>(l.begin(), l.end());
+}
+
+}  // namespace prt

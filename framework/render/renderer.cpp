@@ -1,0 +1,272 @@
+#include "render/renderer.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <optional>
+
+#include <glm/geometric.hpp>
+
+#include "core/error.h"
+#include "render/camera.h"
+#include "render/mesh_pass.h"
+#include "render/sky_pass.h"
+#include "render/vk_check.h"
+
+namespace prt {
+namespace {
+
+constexpr VkFormat kColorFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
+constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
+
+vk::RenderPass make_offscreen_render_pass(const vk::Device& device) {
+  VkAttachmentDescription att[2]{};
+  att[0].format = kColorFormat;
+  att[0].samples = VK_SAMPLE_COUNT_1_BIT;
+  att[0].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+  att[0].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+  att[0].stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+  att[0].stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+  att[0].initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+  att[0].finalLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+  att[1] = att[0];
+  att[1].format = kDepthFormat;
+  att[1].storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+  att[1].finalLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
+  VkAttachmentReference color_ref{0, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
+  VkAttachmentReference depth_ref{1, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL};
+  VkSubpassDescription sub{};
+  sub.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
+  sub.colorAttachmentCount = 1;
+  sub.pColorAttachments = &color_ref;
+  sub.pDepthStencilAttachment = &depth_ref;
+  VkSubpassDependency deps[2]{};
+  deps[0].srcSubpass = VK_SUBPASS_EXTERNAL;
+  deps[0].dstSubpass = 0;
+  deps[0].srcStageMask = VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
+  deps[0].srcAccessMask = VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
+  deps[0].dstStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT |
+                         VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT;
+  deps[0].dstAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT |
+                          VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
+  deps[1].srcSubpass = 0;
+  deps[1].dstSubpass = VK_SUBPASS_EXTERNAL;
+  deps[1].srcStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
+  deps[1].srcAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
+  deps[1].dstStageMask = VK_PIPELINE_STAGE_TRANSFER_BIT;
+  deps[1].dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
+  VkRenderPassCreateInfo ci{VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO};
+  ci.attachmentCount = 2;
+  ci.pAttachments = att;
+  ci.subpassCount = 1;
+  ci.pSubpasses = &sub;
+  ci.dependencyCount = 2;
+  ci.pDependencies = deps;
+  VkRenderPass rp = VK_NULL_HANDLE;
+  PRT_VK(vkCreateRenderPass(device.handle(), &ci, nullptr, &rp));
+  return vk::RenderPass(device.handle(), rp);
+}
+
+/// Colour + depth attachments, framebuffer and readback buffer of one size.
+struct Target {
+  int width = 0, height = 0;
+  vk::Image color, depth;
+  vk::Framebuffer framebuffer;
+  vk::Buffer readback;
+};
+
+}  // namespace
+
+struct HeadlessRenderer::Impl {
+  vk::HeadlessContext ctx;
+  vk::CommandPool pool;
+  vk::RenderPass render_pass;
+  vk::MeshPass mesh_pass;
+  vk::SkyPass sky_pass;
+  std::optional<Target> target;
+  PrtArrays prt;
+  bool has_mesh = false, has_prt = false;
+  size_t mesh_vertices = 0;
+  double scene_radius = 1.0;
+  std::optional<glm::dmat3> uploaded_rotation;
+
+  explicit Impl(const RendererOptions& o)
+      : ctx(o.validate),
+        pool(ctx.device),
+        render_pass(make_offscreen_render_pass(ctx.device)),
+        mesh_pass(ctx.device, pool, render_pass.get(), o.shaders),
+        sky_pass(ctx.device, pool, render_pass.get(), o.shaders) {
+    ctx.instance.check_validation("while setting up the renderer");
+  }
+
+  void ensure_target(int w, int h) {
+    if (target && target->width == w && target->height == h) return;
+    if (w <= 0 || h <= 0 || w > 16384 || h > 16384)
+      throw InputError("--width/--height", "", "image size " + std::to_string(w) + "x" +
+                                                  std::to_string(h) + " not in 1..16384");
+    vkDeviceWaitIdle(ctx.device.handle());
+    Target t;
+    t.width = w;
+    t.height = h;
+    t.color = vk::Image(ctx.device, w, h, kColorFormat,
+                        VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                        VK_IMAGE_ASPECT_COLOR_BIT);
+    t.depth = vk::Image(ctx.device, w, h, kDepthFormat,
+                        VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, VK_IMAGE_ASPECT_DEPTH_BIT);
+    VkImageView views[2] = {t.color.view(), t.depth.view()};
+    VkFramebufferCreateInfo fi{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
+    fi.renderPass = render_pass.get();
+    fi.attachmentCount = 2;
+    fi.pAttachments = views;
+    fi.width = static_cast<uint32_t>(w);
+    fi.height = static_cast<uint32_t>(h);
+    fi.layers = 1;
+    VkFramebuffer fb = VK_NULL_HANDLE;
+    PRT_VK(vkCreateFramebuffer(ctx.device.handle(), &fi, nullptr, &fb));
+    t.framebuffer = vk::Framebuffer(ctx.device.handle(), fb);
+    t.readback = vk::Buffer(ctx.device, static_cast<VkDeviceSize>(w) * h * 16,
+                            VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
+    target = std::move(t);
+  }
+
+  int coeffs_for(const FrameSettings& f) const {
+    if (f.order < 0) return prt.coeffs;
+    const long k = static_cast<long>(f.order + 1) * (f.order + 1);
+    if (k > prt.coeffs)
+      throw InputError("--order", "",
+                       "order " + std::to_string(f.order) + " needs " + std::to_string(k) +
+                           " coefficients but " + prt.light_file + " has " +
+                           std::to_string(prt.coeffs) + " (order " +
+                           std::to_string(static_cast<int>(std::lround(std::sqrt(prt.coeffs))) - 1) +
+                           ")");
+    return static_cast<int>(k);
+  }
+
+  /// Record the frame into cmd; with_readback adds the copy into target->readback.
+  void record(VkCommandBuffer cmd, const FrameSettings& f, bool with_readback) {
+    const Target& t = *target;
+    VkClearValue clears[2]{};
+    clears[1].depthStencil = {1.0f, 0};
+    VkRenderPassBeginInfo bi{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
+    bi.renderPass = render_pass.get();
+    bi.framebuffer = t.framebuffer.get();
+    bi.renderArea = {{0, 0}, {static_cast<uint32_t>(t.width), static_cast<uint32_t>(t.height)}};
+    bi.clearValueCount = 2;
+    bi.pClearValues = clears;
+    vkCmdBeginRenderPass(cmd, &bi, VK_SUBPASS_CONTENTS_INLINE);
+    VkViewport vp{0, 0, static_cast<float>(t.width), static_cast<float>(t.height), 0, 1};
+    VkRect2D sc{{0, 0}, {static_cast<uint32_t>(t.width), static_cast<uint32_t>(t.height)}};
+    vkCmdSetViewport(cmd, 0, 1, &vp);
+    vkCmdSetScissor(cmd, 0, 1, &sc);
+
+    vk::SkyDrawParams sky;
+    sky.ray_from_ndc = camera_ray_from_ndc(f.camera, t.width, t.height);
+    sky.env_from_world = glm::mat3(glm::transpose(f.light_rotation));
+    sky_pass.draw(cmd, sky);
+    if (!f.background_only) {
+      vk::MeshDrawParams m;
+      CameraClip clip = camera_clip_for(f.camera, scene_radius);
+      m.view_proj = camera_projection(f.camera, t.width, t.height, clip) * camera_view(f.camera);
+      m.coeffs = f.shading == Shading::Prt ? coeffs_for(f) : 0;
+      m.lambert_dir = glm::vec3(glm::normalize(f.lambert_dir));
+      mesh_pass.draw(cmd, f.shading == Shading::Prt ? vk::MeshShading::Prt
+                                                    : vk::MeshShading::Lambert, m);
+    }
+    vkCmdEndRenderPass(cmd);
+    if (!with_readback) return;
+    VkBufferImageCopy region{};
+    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+    region.imageExtent = {static_cast<uint32_t>(t.width), static_cast<uint32_t>(t.height), 1};
+    vkCmdCopyImageToBuffer(cmd, t.color.handle(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                           t.readback.handle(), 1, &region);
+    VkBufferMemoryBarrier b{VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER};
+    b.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+    b.dstAccessMask = VK_ACCESS_HOST_READ_BIT;
+    b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    b.buffer = t.readback.handle();
+    b.size = VK_WHOLE_SIZE;
+    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_HOST_BIT, 0, 0,
+                         nullptr, 1, &b, 0, nullptr);
+  }
+
+  void prepare(const FrameSettings& f) {
+    if (!sky_pass.has_envmap()) throw std::logic_error("HeadlessRenderer: set_envmap first");
+    if (!f.background_only) {
+      if (!has_mesh) throw std::logic_error("HeadlessRenderer: set_mesh first");
+      if (f.shading == Shading::Prt) {
+        if (!has_prt) throw std::logic_error("HeadlessRenderer: set_prt first");
+        coeffs_for(f);
+        if (!uploaded_rotation || *uploaded_rotation != f.light_rotation) {
+          mesh_pass.set_light(rotated_light_f32(prt, f.light_rotation));
+          uploaded_rotation = f.light_rotation;
+        }
+      }
+    }
+    ensure_target(f.width, f.height);
+  }
+};
+
+HeadlessRenderer::HeadlessRenderer(const RendererOptions& options)
+    : impl_(std::make_unique<Impl>(options)) {}
+
+HeadlessRenderer::~HeadlessRenderer() = default;
+
+std::string HeadlessRenderer::device_name() const {
+  return impl_->ctx.device.properties().deviceName;
+}
+
+void HeadlessRenderer::set_mesh(const Mesh& mesh) {
+  vkDeviceWaitIdle(impl_->ctx.device.handle());
+  impl_->mesh_pass.set_mesh(mesh);
+  impl_->has_mesh = true;
+  impl_->has_prt = false;
+  impl_->mesh_vertices = mesh.vertex_count();
+  Bounds b = mesh.bounds();
+  impl_->scene_radius = std::max(0.5 * b.diagonal(), 1e-3);
+}
+
+void HeadlessRenderer::set_envmap(const EnvMap& env) {
+  vkDeviceWaitIdle(impl_->ctx.device.handle());
+  impl_->sky_pass.set_envmap(env);
+  impl_->ctx.instance.check_validation("while uploading the envmap");
+}
+
+void HeadlessRenderer::set_prt(const PrtArrays& prt) {
+  if (!impl_->has_mesh) throw std::logic_error("HeadlessRenderer: set_mesh before set_prt");
+  validate_prt_arrays(prt, impl_->mesh_vertices);
+  vkDeviceWaitIdle(impl_->ctx.device.handle());
+  impl_->prt = prt;
+  impl_->mesh_pass.set_transfer(prt.transfer, prt.coeffs, prt.transfer_file);
+  impl_->uploaded_rotation.reset();
+  impl_->has_prt = true;
+}
+
+Image HeadlessRenderer::render(const FrameSettings& f) {
+  Impl& m = *impl_;
+  m.prepare(f);
+  m.pool.submit_and_wait([&](VkCommandBuffer cmd) { m.record(cmd, f, true); });
+  m.ctx.instance.check_validation("while rendering");
+  const Target& t = *m.target;
+  Image img(t.width, t.height);
+  const float* src = static_cast<const float*>(t.readback.mapped());
+  for (size_t i = 0; i < img.pixel_count(); ++i) {
+    img.rgb[i * 3 + 0] = src[i * 4 + 0];
+    img.rgb[i * 3 + 1] = src[i * 4 + 1];
+    img.rgb[i * 3 + 2] = src[i * 4 + 2];
+  }
+  return img;
+}
+
+double HeadlessRenderer::time_frames(const FrameSettings& f, int frames) {
+  Impl& m = *impl_;
+  m.prepare(f);
+  m.pool.submit_and_wait([&](VkCommandBuffer cmd) { m.record(cmd, f, false); });  // warm-up
+  auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < frames; ++i)
+    m.pool.submit_and_wait([&](VkCommandBuffer cmd) { m.record(cmd, f, false); });
+  auto t1 = std::chrono::steady_clock::now();
+  m.ctx.instance.check_validation("while benchmarking");
+  return std::chrono::duration<double, std::milli>(t1 - t0).count() / std::max(frames, 1);
+}
+
+}  // namespace prt

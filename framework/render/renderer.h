@@ -1,0 +1,79 @@
+// prtlab/render/renderer.h — headless rendering of a PRT scene into an Image.
+//
+// The renderer the CLI, the tests and the grader use: no window, no Vulkan types in this header
+// (Sascha Willems' renderheadless pattern: instance → device → offscreen attachments → draw →
+// fence → copy to host-visible memory). One frame:
+//   1. background: the envmap cube along each view ray, turned by the light rotation R
+//      (sky_pass.h), drawn without depth;
+//   2. the mesh: per-vertex B = Σ_{k<K'} T_k L'_k with L' = the light rotated by R
+//      (sh/sh_rotation.h, all bands), Gouraud-interpolated (mesh_pass.h).
+// Output: linear radiance, RGB float, row 0 at the top (image/image.h). Exposure and the tone
+// map are the PNG writer's business (image/png_io.h); nothing is clamped here.
+// Determinism: the same inputs give the same bytes (no time-dependent state; lavapipe
+// rasterises deterministically; tests/render_test.cpp checks it).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include <glm/mat3x3.hpp>
+#include <glm/vec3.hpp>
+
+#include "envmap/envmap.h"
+#include "image/image.h"
+#include "mesh/mesh.h"
+#include "render/prt_arrays.h"
+#include "render/shader_paths.h"
+#include "scene/scene.h"
+
+namespace prt {
+
+enum class Shading {
+  Prt,      ///< PRT diffuse (the lesson's prt_shade_diffuse)
+  Lambert,  ///< max(0, n·l) with a fixed light direction: the bench's baseline
+};
+
+struct FrameSettings {
+  Camera camera;                     ///< eye, target, up, vertical fov
+  int width = 512, height = 512;
+  Shading shading = Shading::Prt;
+  int order = -1;                    ///< SH order truncation N' (K' = (N'+1)²); -1 = all of K
+  glm::dmat3 light_rotation{1.0};    ///< R: environment and light SH turned by R
+  bool background_only = false;      ///< skip the mesh
+  glm::dvec3 lambert_dir{0.0, 1.0, 0.0};  ///< Lambert: direction to the light (normalised here)
+};
+
+struct RendererOptions {
+  bool validate = false;   ///< VK_LAYER_KHRONOS_validation; any message throws (exit 3)
+  ShaderPaths shaders;     ///< resolve_shader_paths(lesson().shader_dir) in the CLI
+};
+
+class HeadlessRenderer {
+ public:
+  explicit HeadlessRenderer(const RendererOptions& options);
+  ~HeadlessRenderer();
+  HeadlessRenderer(const HeadlessRenderer&) = delete;
+  HeadlessRenderer& operator=(const HeadlessRenderer&) = delete;
+
+  /// The Vulkan device in use ("llvmpipe (LLVM 15.0.6, 256 bits)" on lavapipe).
+  std::string device_name() const;
+
+  void set_mesh(const Mesh& mesh);
+  void set_envmap(const EnvMap& env);
+  /// Validated against the mesh set before (validate_prt_arrays).
+  void set_prt(const PrtArrays& prt);
+
+  /// Render one frame and read it back. Needs set_envmap; set_mesh and (for Shading::Prt)
+  /// set_prt unless background_only. order > the data's order is an InputError.
+  Image render(const FrameSettings& frame);
+
+  /// Bench: `frames` frames back to back (each submitted and waited for, no readback), after
+  /// one warm-up frame. Returns the mean milliseconds per frame.
+  double time_frames(const FrameSettings& frame, int frames);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace prt

@@ -1,0 +1,56 @@
+// prtlab/render/vk_pipeline.h — graphics pipelines from SPIR-V, the few states the passes use.
+//
+// Both passes draw triangles into one colour + one depth attachment with dynamic viewport and
+// scissor (so a window resize does not rebuild them). What differs is spelled out in
+// GraphicsPipelineDesc; everything else is fixed here (no blending, no MSAA, CCW front faces
+// after the projection's Y flip, back faces not culled — imported meshes are not always
+// consistently wound, and the PRT look does not depend on it).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "render/vk_resources.h"
+
+namespace prt::vk {
+
+ShaderModule make_shader_module(const Device& device, const std::vector<uint32_t>& spirv);
+
+struct VertexAttribute {
+  uint32_t location, binding;
+  VkFormat format;
+};
+
+struct GraphicsPipelineDesc {
+  VkRenderPass render_pass = VK_NULL_HANDLE;
+  VkPipelineLayout layout = VK_NULL_HANDLE;
+  VkShaderModule vertex = VK_NULL_HANDLE, fragment = VK_NULL_HANDLE;
+  std::vector<uint32_t> vertex_strides;  ///< one per binding, per-vertex rate
+  std::vector<VertexAttribute> attributes;
+  bool depth_test = true;  ///< test LESS and write; false: neither
+};
+
+Pipeline make_graphics_pipeline(const Device& device, const GraphicsPipelineDesc& desc);
+
+/// A pipeline layout with one descriptor set layout (may be null) and one push-constant range
+/// visible to the vertex and fragment stages.
+PipelineLayout make_pipeline_layout(const Device& device, VkDescriptorSetLayout set_layout,
+                                    uint32_t push_constant_bytes);
+
+/// A descriptor set layout of `types[i]` at binding i, visible to vertex + fragment stages.
+DescriptorSetLayout make_set_layout(const Device& device,
+                                    const std::vector<VkDescriptorType>& types);
+
+/// A pool holding exactly one set of the given layout's types, and that set allocated.
+struct DescriptorSet {
+  DescriptorPool pool;
+  VkDescriptorSet set = VK_NULL_HANDLE;
+};
+DescriptorSet make_descriptor_set(const Device& device, VkDescriptorSetLayout layout,
+                                  const std::vector<VkDescriptorType>& types);
+void write_storage_buffer(const Device& device, VkDescriptorSet set, uint32_t binding,
+                          VkBuffer buffer);
+void write_combined_image(const Device& device, VkDescriptorSet set, uint32_t binding,
+                          VkImageView view, VkSampler sampler);
+
+}  // namespace prt::vk

@@ -1,0 +1,24 @@
+// prt_diffuse.glsl — Part 5 (docs/handout.md#part-5): PRT diffuse shading, one dot product per
+// colour channel. Edit only the body of prt_shade_diffuse.
+//
+// Included by the framework's vertex shader (framework/render/shaders/prt_mesh.vert), which
+// provides
+//   float prt_transfer(uint vertex, uint k)  transfer coefficient T_k of the vertex
+//   vec3  prt_light(uint k)                  light coefficient L_k, linear RGB
+// The outgoing radiance of a diffuse vertex is [Sloan02, eq. 8 and §4]
+//   B_c = Σ_{k < coeffs} T_k · L_{k,c}      for c = R, G, B
+// with ρ/π already inside T (framework/transfer/lesson.h). Return linear radiance: no tone
+// mapping, no clamping (the framework's EXR output keeps negative ringing visible).
+// The edit-reload loop: `prtlab view SCENE --prt DIR` reloads this file when you save it.
+
+/// Outgoing radiance of `vertex` with the first `coeffs` SH coefficients.
+vec3 prt_shade_diffuse(uint vertex, uint coeffs) {
+  // BEGIN SOLUTION
+  // STUB: return vec3(0.0);
+  // HINT: one loop over k < coeffs; prt_transfer(vertex, k) is a float, prt_light(k) a vec3.
+  // HINT: the three channels share T_k — no matrix product, no per-channel transfer.
+  vec3 radiance = vec3(0.0);
+  for (uint k = 0u; k < coeffs; ++k) radiance += prt_transfer(vertex, k) * prt_light(k);
+  return radiance;
+  // END SOLUTION
+}
