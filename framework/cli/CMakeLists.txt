@@ -3,6 +3,8 @@ add_library(prtlab_cli STATIC
   args.cpp
   commands.cpp
   cmd_info.cpp
+  cmd_sh_eval.cpp
+  cmd_rotate_light.cpp
 )
 target_link_libraries(prtlab_cli PUBLIC prtlab::framework nlohmann_json::nlohmann_json)
 

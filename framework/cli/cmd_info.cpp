@@ -1,8 +1,377 @@
-// Placeholder until `prtlab info` lands.
+// prtlab info: validate one input file and summarise it — a scene (.json, validated fully:
+// its meshes loaded and its envmap built), a mesh (.gltf/.glb/.obj), an envmap (.exr) or an
+// array (.npy). Exit 0: valid; 1: invalid (the InputError is printed); 2: bad arguments.
+//
+// Every summary is built once as JSON; --json prints it, the text form is rendered from it.
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <glm/geometric.hpp>
+#include <nlohmann/json.hpp>
+
 #include "cli/command.h"
+#include "core/error.h"
+#include "core/npy.h"
+#include "envmap/envmap.h"
+#include "envmap/exr_io.h"
+#include "mesh/mesh.h"
+#include "scene/scene.h"
+#include "sh/sh.h"
+
 namespace prt::cli {
-static int run_info(const std::vector<std::string>& args) { throw UsageError{"not implemented yet"}; }
-Command command_info() { return {"info", "validate and summarise a mesh, envmap or scene", "prtlab info PATH", "", run_info}; }
-static int run_sh_eval(const std::vector<std::string>& args) { throw UsageError{"not implemented yet"}; }
-Command command_sh_eval() { return {"sh-eval", "evaluate the SH basis at directions", "prtlab sh-eval --lmax L --dirs DIRS.npy --out Y.npy", "", run_sh_eval}; }
+namespace {
+
+using json = nlohmann::json;
+
+json vec_json(const glm::dvec3& v) { return json::array({v.x, v.y, v.z}); }
+
+json bounds_json(const Bounds& b) {
+  return {{"min", vec_json(b.lo)}, {"max", vec_json(b.hi)}, {"diagonal", b.diagonal()}};
+}
+
+/// How the normals came about. The Mesh does not record whether the file had normals, so
+/// compare with the area-weighted normals a loader computes when it finds none.
+json normals_json(const Mesh& mesh) {
+  Mesh computed;
+  computed.positions = mesh.positions;
+  computed.indices = mesh.indices;
+  compute_area_weighted_normals(computed);
+  double max_deg = 0;
+  for (size_t i = 0; i < mesh.normals.size() && i < computed.normals.size(); ++i) {
+    double c = glm::dot(glm::dvec3(mesh.normals[i]), glm::dvec3(computed.normals[i]));
+    max_deg = std::max(max_deg, std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / M_PI);
+  }
+  // float32 normals agree with a recomputation to ~1e-3 degrees; 0.01° separates "the same".
+  const bool same = max_deg < 0.01;
+  return {{"source", same ? "area-weighted" : "file"},
+          {"max_deviation_from_area_weighted_deg", max_deg},
+          {"note", same ? "equal to area-weighted vertex normals (computed, or the file's agree)"
+                        : "read from the file (they differ from area-weighted normals)"}};
+}
+
+json mesh_json(const Mesh& mesh) {
+  MeshStats st = validate_mesh(mesh);
+  return {{"vertices", st.vertices},
+          {"triangles", st.triangles},
+          {"zero_area_triangles", st.zero_area_triangles},
+          {"unreferenced_vertices", st.unreferenced_vertices},
+          {"bounds", bounds_json(st.bounds)},
+          {"surface_area", surface_area(mesh)}};
+}
+
+json info_mesh(const std::string& path) {
+  std::vector<std::string> warnings;
+  Mesh mesh = load_mesh(path, &warnings);
+  json j = mesh_json(mesh);
+  j["type"] = "mesh";
+  j["normals"] = normals_json(mesh);
+  j["warnings"] = warnings;
+  return j;
+}
+
+json envmap_json(const EnvMap& env) {
+  EnvMapStats st = envmap_stats(env);
+  const bool cube = st.layout == EnvLayout::Cubemap;
+  return {{"source", env.source()},
+          {"layout", cube ? "cubemap" : "latlong"},
+          {"width", st.width},
+          {"height", st.height},
+          {"texels", st.texels},
+          {"min", vec_json(st.min)},
+          {"max", vec_json(st.max)},
+          {"mean", vec_json(st.mean)},
+          {"power", vec_json(st.power)},
+          {"noise_clamped", st.cleanup.noise_clamped},
+          {"noise_min", st.cleanup.noise_min},
+          {"invalid_clamped", st.cleanup.invalid_clamped}};
+}
+
+/// A standalone .exr: lat-long or cross by aspect ratio (envmap/exr_io.h). Bad texels (NaN,
+/// Inf, negatives beyond compression noise) make the file invalid; the error counts them.
+json info_envmap(const std::string& path) {
+  json j = envmap_json(load_envmap(path, "auto"));
+  j["type"] = "envmap";
+  return j;
+}
+
+const char* dtype_name(NpyType t) {
+  switch (t) {
+    case NpyType::F32: return "float32";
+    case NpyType::F64: return "float64";
+    case NpyType::I32: return "int32";
+    case NpyType::U32: return "uint32";
+    case NpyType::U8: return "uint8";
+  }
+  return "?";
+}
+
+json info_npy(const std::string& path) {
+  NpyArray a = read_npy(path);
+  std::vector<double> v = a.to_f64();
+  size_t nan = 0, inf = 0;
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (double x : v) {
+    if (std::isnan(x)) ++nan;
+    else if (std::isinf(x)) ++inf;
+    else { lo = std::min(lo, x); hi = std::max(hi, x); }
+  }
+  json j = {{"type", "array"}, {"dtype", dtype_name(a.type)}, {"shape", a.shape},
+            {"size", a.size()}, {"nan", nan}, {"inf", inf}};
+  j["min"] = lo <= hi ? json(lo) : json(nullptr);  // null when there is no finite value
+  j["max"] = lo <= hi ? json(hi) : json(nullptr);
+  // What the array looks like to the other stages: [(N+1)², 3] is a light, [V, (N+1)²] transfer.
+  if (a.shape.size() == 2) {
+    auto order_of = [](size_t k) {
+      long n = std::lround(std::sqrt(static_cast<double>(k))) - 1;
+      return n >= 0 && static_cast<size_t>(sh_count(static_cast<int>(n))) == k ? n : -1L;
+    };
+    if (a.shape[1] == 3 && order_of(a.shape[0]) >= 0)
+      j["looks_like"] = "SH light of order " + std::to_string(order_of(a.shape[0]));
+    else if (order_of(a.shape[1]) >= 0 && a.shape[1] > 1)
+      j["looks_like"] = "transfer of " + std::to_string(a.shape[0]) + " vertices, order " +
+                        std::to_string(order_of(a.shape[1]));
+  }
+  return j;
+}
+
+std::string join_modes(const std::vector<TransferMode>& modes) {
+  std::string s;
+  for (TransferMode m : modes) s += (s.empty() ? "" : ", ") + std::string(to_string(m));
+  return s;
+}
+
+/// Which precompute stages the scene's modes ask for (docs/cli.md, "precompute details"), with
+/// the stage names precompute writes to meta.json.
+json stages_json(const Scene& s) {
+  const std::string modes = "modes: " + join_modes(s.prt.modes);
+  auto stage = [](const std::string& name, bool run, const std::string& reason) {
+    return json{{"name", name}, {"status", run ? "run" : "skip"}, {"reason", reason}};
+  };
+  std::vector<TransferMode> tracing;
+  for (TransferMode m : s.prt.modes)
+    if (mode_needs_visibility(m)) tracing.push_back(m);
+  const bool un = s.has_mode(TransferMode::Unshadowed);
+  const bool sh = s.has_mode(TransferMode::Shadowed);
+  const bool ir = s.has_mode(TransferMode::Interreflected);
+  json st = json::array();
+  st.push_back(stage("light", true,
+                     "order " + std::to_string(s.prt.order) + ": " +
+                         std::to_string(sh_count(s.prt.order)) + " coefficients x RGB"));
+  st.push_back(stage("samples", true, std::to_string(s.prt.samples) + " directions, seed " +
+                                          std::to_string(s.prt.seed)));
+  st.push_back(stage("visibility", !tracing.empty(),
+                     tracing.empty() ? "not needed (" + modes + ")"
+                                     : "needed by " + join_modes(tracing)));
+  st.push_back(stage("transfer_unshadowed", un, un ? "requested" : "not requested"));
+  st.push_back(stage("transfer_shadowed", sh || ir,
+                     sh ? "requested" : ir ? "bounce 0 of interreflected" : "not requested"));
+  if (ir && s.prt.bounces > 0)
+    st.push_back(stage(s.prt.bounces == 1 ? "bounce_1" : "bounce_1..bounce_" + std::to_string(s.prt.bounces),
+                       true, std::to_string(s.prt.bounces) + " interreflection bounce(s)"));
+  st.push_back(stage("transfer_interreflected", ir,
+                     ir ? "shadowed + " + std::to_string(s.prt.bounces) + " bounce(s)"
+                        : "not requested"));
+  return st;
+}
+
+json info_scene(const std::string& path) {
+  Scene s = load_scene(path);
+  std::vector<std::string> warnings;
+  json j = {{"type", "scene"}, {"name", s.name}};
+
+  json mats = json::array();
+  for (const auto& m : s.materials)
+    mats.push_back({{"name", m.name}, {"type", m.type}, {"albedo", m.albedo}});
+  j["materials"] = mats;
+
+  json objs = json::array();
+  Mesh all;
+  for (size_t i = 0; i < s.objects.size(); ++i) {
+    const SceneObject& o = s.objects[i];
+    Mesh m = build_object_mesh(s, i, &warnings);
+    json oj = mesh_json(m);
+    oj["name"] = o.name;
+    oj["source"] = o.mesh.empty() ? "primitive:" + o.primitive : o.mesh;
+    oj["material"] = s.materials[static_cast<size_t>(o.material)].name;
+    objs.push_back(oj);
+    all.append(m);
+  }
+  all.source = path;
+  j["objects"] = objs;
+  j["mesh"] = mesh_json(all);
+
+  EnvMap env = build_scene_envmap(s);
+  j["envmap"] = envmap_json(env);
+
+  json modes = json::array();
+  for (TransferMode m : s.prt.modes) modes.push_back(to_string(m));
+  j["prt"] = {{"order", s.prt.order}, {"coeffs", sh_count(s.prt.order)}, {"modes", modes},
+              {"samples", s.prt.samples}, {"bounces", s.prt.bounces}, {"seed", s.prt.seed}};
+  j["stages"] = stages_json(s);
+  j["camera"] = {{"eye", vec_json(s.camera.eye)}, {"target", vec_json(s.camera.target)},
+                 {"up", vec_json(s.camera.up)}, {"fov_deg", s.camera.fov_deg},
+                 {"width", s.camera.width}, {"height", s.camera.height}};
+  j["render"] = {{"exposure", s.render.exposure},
+                 {"light_rotation_deg", vec_json(s.render.light_rotation_deg)}};
+  j["warnings"] = warnings;
+  return j;
+}
+
+// ---- text rendering of the JSON summaries ----
+
+std::string num(const json& v) {
+  if (v.is_null()) return "-";
+  if (v.is_number_float()) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.6g", v.get<double>());
+    return buf;
+  }
+  return v.dump();
+}
+
+std::string vec_text(const json& v) {
+  return "(" + num(v[0]) + ", " + num(v[1]) + ", " + num(v[2]) + ")";
+}
+
+void print_mesh_text(const json& m, const char* indent) {
+  std::printf("%svertices %s, triangles %s, zero-area triangles %s, unreferenced vertices %s\n",
+              indent, num(m["vertices"]).c_str(), num(m["triangles"]).c_str(),
+              num(m["zero_area_triangles"]).c_str(), num(m["unreferenced_vertices"]).c_str());
+  std::printf("%sbounds %s .. %s (diagonal %s), surface area %s\n", indent,
+              vec_text(m["bounds"]["min"]).c_str(), vec_text(m["bounds"]["max"]).c_str(),
+              num(m["bounds"]["diagonal"]).c_str(), num(m["surface_area"]).c_str());
+}
+
+void print_envmap_text(const json& e, const char* indent) {
+  const bool cube = e["layout"] == "cubemap";
+  std::printf("%ssource %s, %s %sx%s%s (%s texels)\n", indent,
+              e["source"].get<std::string>().c_str(), cube ? "cubemap" : "lat-long",
+              num(e["width"]).c_str(), num(e["height"]).c_str(), cube ? " per face" : "",
+              num(e["texels"]).c_str());
+  for (const char* k : {"min", "max", "mean"})
+    std::printf("%s%-5s radiance RGB %s\n", indent, k, vec_text(e[k]).c_str());
+  std::printf("%spower (radiance x sr) RGB %s\n", indent, vec_text(e["power"]).c_str());
+  std::printf("%sinvalid texels zeroed by clamp_invalid: %s; compression-noise texels set to 0: %s%s\n",
+              indent, num(e["invalid_clamped"]).c_str(), num(e["noise_clamped"]).c_str(),
+              e["noise_clamped"] == 0 ? "" : (" (min " + num(e["noise_min"]) + ")").c_str());
+}
+
+void print_warnings(const json& j) {
+  for (const auto& w : j.value("warnings", json::array()))
+    std::printf("warning: %s\n", w.get<std::string>().c_str());
+}
+
+void print_text(const std::string& path, const json& j) {
+  const std::string type = j["type"];
+  std::printf("%s: valid %s\n", path.c_str(), type.c_str());
+  if (type == "mesh") {
+    print_mesh_text(j, "  ");
+    std::printf("  normals: %s\n", j["normals"]["note"].get<std::string>().c_str());
+  } else if (type == "envmap") {
+    print_envmap_text(j, "  ");
+  } else if (type == "array") {
+    std::string shape;
+    for (const auto& d : j["shape"]) shape += (shape.empty() ? "" : ", ") + d.dump();
+    std::printf("  dtype %s, shape [%s], min %s, max %s, NaN %s, Inf %s\n",
+                j["dtype"].get<std::string>().c_str(), shape.c_str(), num(j["min"]).c_str(),
+                num(j["max"]).c_str(), num(j["nan"]).c_str(), num(j["inf"]).c_str());
+    if (j.contains("looks_like"))
+      std::printf("  looks like: %s\n", j["looks_like"].get<std::string>().c_str());
+  } else if (type == "scene") {
+    std::printf("  name: %s\n", j["name"].get<std::string>().c_str());
+    std::printf("  materials:\n");
+    for (const auto& m : j["materials"])
+      std::printf("    %s: %s, albedo %s\n", m["name"].get<std::string>().c_str(),
+                  m["type"].get<std::string>().c_str(), num(m["albedo"]).c_str());
+    std::printf("  objects:\n");
+    for (const auto& o : j["objects"]) {
+      std::printf("    %s: %s, material %s\n", o["name"].get<std::string>().c_str(),
+                  o["source"].get<std::string>().c_str(), o["material"].get<std::string>().c_str());
+      print_mesh_text(o, "      ");
+    }
+    std::printf("  scene mesh:\n");
+    print_mesh_text(j["mesh"], "    ");
+    std::printf("  envmap:\n");
+    print_envmap_text(j["envmap"], "    ");
+    const json& p = j["prt"];
+    std::string modes;
+    for (const auto& m : p["modes"]) modes += (modes.empty() ? "" : ", ") + m.get<std::string>();
+    std::printf("  prt: order %s (%s coefficients), samples %s, bounces %s, seed %s\n",
+                num(p["order"]).c_str(), num(p["coeffs"]).c_str(), num(p["samples"]).c_str(),
+                num(p["bounces"]).c_str(), num(p["seed"]).c_str());
+    std::printf("  modes: %s\n", modes.c_str());
+    std::printf("  precompute stages:\n");
+    for (const auto& s : j["stages"])
+      std::printf("    %s: %s%s\n", s["name"].get<std::string>().c_str(),
+                  s["status"] == "run" ? "" : "skip, ", s["reason"].get<std::string>().c_str());
+    const json& c = j["camera"];
+    std::printf("  camera: eye %s, target %s, up %s, fov %s deg, %sx%s\n",
+                vec_text(c["eye"]).c_str(), vec_text(c["target"]).c_str(),
+                vec_text(c["up"]).c_str(), num(c["fov_deg"]).c_str(), num(c["width"]).c_str(),
+                num(c["height"]).c_str());
+    std::printf("  render: exposure %s, light rotation %s deg\n", num(j["render"]["exposure"]).c_str(),
+                vec_text(j["render"]["light_rotation_deg"]).c_str());
+  }
+  print_warnings(j);
+}
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+int run_info(const std::vector<std::string>& argv) {
+  Args args(argv, {}, {"--json"});
+  args.expect_positional(1, "one PATH");
+  const std::string path = args.positional()[0];
+  const std::string ext = lower_extension(path);
+  json (*summarise)(const std::string&) = nullptr;
+  if (ext == ".json") summarise = info_scene;
+  else if (ext == ".gltf" || ext == ".glb" || ext == ".obj") summarise = info_mesh;
+  else if (ext == ".exr") summarise = info_envmap;
+  else if (ext == ".npy") summarise = info_npy;
+  else
+    throw UsageError{"cannot tell the file type of '" + path +
+                     "' (expected .json, .gltf, .glb, .obj, .exr or .npy)"};
+  json j;
+  try {
+    j = summarise(path);
+  } catch (const InputError& e) {
+    if (args.has("--json")) {
+      json err = {{"file", path}, {"valid", false},
+                  {"error", {{"file", e.file()}, {"field", e.field()}, {"what", e.reason()}}},
+                  {"message", e.what()}};
+      std::printf("%s\n", err.dump(2).c_str());
+    }
+    std::fprintf(stderr, "prtlab info: invalid: %s\n", e.what());
+    return 1;
+  }
+  j["file"] = path;
+  j["valid"] = true;
+  if (args.has("--json")) std::printf("%s\n", j.dump(2).c_str());
+  else print_text(path, j);
+  return 0;
+}
+
+}  // namespace
+
+Command command_info() {
+  return {"info", "validate and summarise a scene, mesh, envmap or array",
+          "prtlab info PATH [--json]",
+          "  PATH     a scene (.json: validated fully, meshes loaded and envmap built), a mesh\n"
+          "           (.gltf, .glb, .obj), an environment map (.exr) or an array (.npy)\n"
+          "  --json   print the summary as one JSON object (on an invalid file:\n"
+          "           {\"valid\": false, \"error\": {\"file\", \"field\", \"what\"}})\n"
+          "Exit status: 0 valid, 1 invalid (the error is printed), 2 bad arguments.",
+          run_info};
+}
+
 }  // namespace prt::cli
