@@ -118,8 +118,9 @@ TEST(ProceduralMesh, SphereTopologyNormalsArea) {
   }
   const double area = surface_area(m);
   EXPECT_NEAR(area, uv_sphere_area(2.0, 64, 32), kAreaRel * area);
-  // Inscribed polyhedron: below 4πr², by ≈ (Δθ² + ⟨sin²θ⟩Δφ²)/12 ≈ (0.0096 + 0.0048)/12 ≈ 1.2e-3
-  // relative at 64 × 32 (second-order chord error); 5e-3 leaves a factor 4.
+  // Inscribed polyhedron: below 4πr² by a second-order chord error, O(Δθ² + Δφ²) with
+  // Δθ = π/32, Δφ = 2π/64 here; the closed form above gives 2.0e-3 relative at 64 × 32.
+  // 5e-3 leaves a factor 2.5 and still fails a shape that is visibly too small or large.
   const double exact = 4 * kPi * 4.0;
   EXPECT_LT(area, exact);
   EXPECT_GT(area, exact * (1 - 5e-3));
