@@ -1,0 +1,16 @@
+# prtlab_analysis: error metrics, analytic test lights, projection variants (float/double,
+# Monte Carlo), irradiance-map comparisons, ringing and deringing, and the report's sweeps.
+add_library(prtlab_analysis STATIC
+  error_metrics.cpp
+  analytic_envmap.cpp
+  sh_projection.cpp
+  irradiance_compare.cpp
+  ringing.cpp
+  report_sweeps.cpp
+)
+target_link_libraries(prtlab_analysis PUBLIC
+  prtlab_core prtlab_sh prtlab_sampling prtlab_envmap nlohmann_json::nlohmann_json)
+
+prtlab_add_test(test_analysis
+  SOURCES tests/analysis_test.cpp
+  LIBS prtlab_analysis)
