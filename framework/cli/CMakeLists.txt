@@ -3,10 +3,14 @@ add_library(prtlab_cli STATIC
   args.cpp
   commands.cpp
   cmd_info.cpp
+  cmd_project.cpp
+  cmd_precompute.cpp
+  cmd_bench.cpp
   cmd_sh_eval.cpp
   cmd_rotate_light.cpp
 )
 target_link_libraries(prtlab_cli PUBLIC prtlab::framework nlohmann_json::nlohmann_json)
+target_link_libraries(prtlab_cli PRIVATE embree)  # cmd_bench.cpp times raw rtcOccluded1M
 
 # prtlab_add_cli(EXE LESSON_LIB): the `prtlab` binary for one lesson library.
 # main.cpp is compiled into each executable (it calls lesson()); the lesson library is linked

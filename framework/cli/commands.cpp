@@ -4,12 +4,18 @@ namespace prt::cli {
 
 // Each command_*() is defined in its cmd_<name>.cpp.
 Command command_info();
+Command command_project();
+Command command_precompute();
+Command command_bench();
 Command command_sh_eval();
 Command command_rotate_light();
 
 const std::vector<Command>& all_commands() {
   static const std::vector<Command> table = {
       command_info(),
+      command_project(),
+      command_precompute(),
+      command_bench(),
       command_sh_eval(),
       command_rotate_light(),
   };

@@ -111,6 +111,45 @@ Visibility::Visibility(const Mesh& mesh) {
     release();
     throw;
   }
+  compute_vertex_origins(mesh);
+}
+
+void Visibility::compute_vertex_origins(const Mesh& mesh) {
+  const size_t nv = mesh.positions.size();
+  std::vector<glm::dvec3> mean(nv, glm::dvec3(0.0));
+  std::vector<double> spread(nv, 0.0);
+  std::vector<uint32_t> count(nv, 0);
+  for (size_t t = 0; t < triangles_; ++t) {
+    const uint32_t* i = &mesh.indices[3 * t];
+    const glm::dvec3 c =
+        (glm::dvec3(mesh.positions[i[0]]) + glm::dvec3(mesh.positions[i[1]]) + glm::dvec3(mesh.positions[i[2]])) / 3.0;
+    for (int k = 0; k < 3; ++k) {
+      mean[i[k]] += c;
+      spread[i[k]] += glm::length(c - glm::dvec3(mesh.positions[i[k]]));
+      ++count[i[k]];
+    }
+  }
+  vertex_origins_.resize(nv);
+  for (size_t v = 0; v < nv; ++v) {
+    const glm::dvec3 p(mesh.positions[v]);
+    glm::dvec3 n = v < mesh.normals.size() ? glm::dvec3(mesh.normals[v]) : glm::dvec3(0, 1, 0);
+    n = glm::length(n) > 0 ? glm::normalize(n) : glm::dvec3(0, 1, 0);
+    glm::dvec3 o = p + offset_ * n;
+    if (count[v] > 0) {
+      // Tangential part of (mean centroid − p); ignored when it is small against the fan's
+      // size (a symmetric fan: a grid's interior, a sphere's pole), where it is only rounding.
+      glm::dvec3 d = mean[v] / double(count[v]) - p;
+      d -= glm::dot(d, n) * n;
+      const double len = glm::length(d), size = spread[v] / count[v];
+      if (len > 0.05 * size) o += offset_ * (d / len);
+    }
+    vertex_origins_[v] = o;
+  }
+}
+
+glm::dvec3 Visibility::vertex_origin(size_t v) const {
+  PRT_ASSERT(v < vertex_origins_.size(), "vertex index in range");
+  return vertex_origins_[v];
 }
 
 Visibility::~Visibility() { release(); }
@@ -126,6 +165,7 @@ Visibility::Visibility(Visibility&& o) noexcept
     : device_(std::exchange(o.device_, nullptr)),
       scene_(std::exchange(o.scene_, nullptr)),
       centre_(o.centre_),
+      vertex_origins_(std::move(o.vertex_origins_)),
       offset_(o.offset_),
       triangles_(o.triangles_) {}
 
@@ -135,6 +175,7 @@ Visibility& Visibility::operator=(Visibility&& o) noexcept {
     device_ = std::exchange(o.device_, nullptr);
     scene_ = std::exchange(o.scene_, nullptr);
     centre_ = o.centre_;
+    vertex_origins_ = std::move(o.vertex_origins_);
     offset_ = o.offset_;
     triangles_ = o.triangles_;
   }

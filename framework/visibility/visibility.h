@@ -22,12 +22,19 @@
 //      feature a PRT scene resolves (geometry closer than δ above a surface is missed).
 //      tnear = 0. Without the offset a vertex on a flat floor shadows itself on ~half its rays;
 //      with an offset of, say, 1e-2·D a thin wall 1e-3 above the floor no longer shadows it.
+//   3. Concave edges (vertex_origin only). A vertex on the edge where a floor meets a wall lies
+//      in the wall's plane, so its rays into the wall would start on the wall and, hitting it
+//      at t = 0, not count: light leaks along every inner corner (a closed box let ~20% of
+//      its rays out). Vertex rays therefore also start δ into the vertex's own triangle fan:
+//          origin_v = p + δ·n + δ·t̂,   t̂ = the unit tangent towards the mean of the centroids
+//      of the triangles around v (0 where the fan is symmetric, e.g. inside a grid).
 // Only rays with n·ω > 0 should be traced (the caller decides; these functions trace whatever
 // they are given).
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include <glm/vec3.hpp>
 
@@ -74,8 +81,10 @@ class Visibility {
 
   /// δ above, in world units.
   double ray_offset() const { return offset_; }
-  /// p + δ·n (n unit): where a ray leaving the surface at p with normal n starts.
+  /// p + δ·n (n unit): where a ray leaving the surface at an arbitrary point p starts.
   glm::dvec3 offset_origin(const glm::dvec3& p, const glm::dvec3& n) const { return p + offset_ * n; }
+  /// Where the rays of mesh vertex v start: p + δ·n + δ·t̂ (point 3 above; n = the mesh normal).
+  glm::dvec3 vertex_origin(size_t v) const;
   size_t triangle_count() const { return triangles_; }
 
   /// occluded[i] = 1 if rays[i] hits any triangle in [0, tfar), else 0. Thread safe.
@@ -94,10 +103,12 @@ class Visibility {
 
  private:
   void release();
+  void compute_vertex_origins(const Mesh& mesh);
 
   RTCDevice device_ = nullptr;
   RTCScene scene_ = nullptr;
   glm::dvec3 centre_{0.0};
+  std::vector<glm::dvec3> vertex_origins_;  ///< origin_v for every mesh vertex
   double offset_ = 0;
   size_t triangles_ = 0;
 };

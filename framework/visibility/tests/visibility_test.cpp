@@ -149,6 +149,49 @@ TEST(Visibility, FarFromOriginSingleQuad) {
 }
 TEST(Visibility, FarFromOriginThinGap) { check_thin_gap_shadows({1e5, 1e5, -1e5}, 0.05, 0.03); }
 
+// A floor y = 0 meeting a wall x = 0 (an inner corner). The floor's vertices on the shared
+// edge lie in the wall's plane: rays from them into the wall (x < 0) must be blocked, rays
+// away from it free. Offsetting along the normal alone leaves such origins on the wall,
+// where the hit at t = 0 does not count and the corner leaks light.
+TEST(Visibility, ConcaveEdgeVerticesSeeTheAdjacentWall) {
+  Mesh m;
+  const int n = 4;
+  auto grid = [&](glm::dvec3 o, glm::dvec3 du, glm::dvec3 dv, glm::vec3 normal) {
+    const uint32_t base = static_cast<uint32_t>(m.positions.size());
+    for (int j = 0; j <= n; ++j)
+      for (int i = 0; i <= n; ++i) {
+        m.positions.emplace_back(glm::vec3(o + du * (double(i) / n) + dv * (double(j) / n)));
+        m.normals.push_back(normal);
+      }
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const uint32_t a = base + j * (n + 1) + i;
+        for (uint32_t t : {a, a + 1, a + n + 2, a, a + n + 2, a + n + 1}) m.indices.push_back(t);
+      }
+  };
+  grid({0, 0, -1}, {2, 0, 0}, {0, 0, 2}, {0, 1, 0});   // floor x ∈ [0, 2], vertices 0..24
+  grid({0, 0, -1}, {0, 2, 0}, {0, 0, 2}, {1, 0, 0});   // wall y ∈ [0, 2]
+  m.vertex_material.assign(m.positions.size(), 0);
+  Visibility vis(m);
+  for (int j = 1; j < n; ++j) {  // floor vertices on the edge x = 0 (not the corners)
+    const size_t v = static_cast<size_t>(j * (n + 1));
+    ASSERT_EQ(m.positions[v].x, 0.0f);
+    const glm::dvec3 o = vis.vertex_origin(v);
+    EXPECT_GT(o.x, 0.0);  // moved into the floor's fan, off the wall
+    EXPECT_GT(o.y, 0.0);  // and above the floor
+    for (double a : {0.1, 0.5, 0.9}) {
+      const glm::dvec3 into_wall = glm::normalize(glm::dvec3(-1, a, 0.2));
+      const glm::dvec3 away = glm::normalize(glm::dvec3(1, a, 0.2));
+      EXPECT_TRUE(vis.occluded({o, into_wall, 1e30})) << "vertex " << v << " a " << a;
+      EXPECT_FALSE(vis.occluded({o, away, 1e30})) << "vertex " << v << " a " << a;
+    }
+  }
+  // Inside the floor the fan is symmetric: the origin is p + δ·n exactly.
+  const size_t inner = 2 * (n + 1) + 2;
+  const glm::dvec3 p(m.positions[inner]);
+  EXPECT_EQ(vis.vertex_origin(inner), p + vis.ray_offset() * glm::dvec3(0, 1, 0));
+}
+
 TEST(Visibility, IntersectReturnsTriangleAndBarycentrics) {
   Mesh m;
   m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 0, 1}};

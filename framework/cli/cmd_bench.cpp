@@ -1,0 +1,222 @@
+// prtlab bench transfer|project [--scene S] --json: throughput figures as one JSON object.
+//
+// transfer: the same rays, in the same process, traced twice —
+//   raw_embree  the rays prebuilt in Embree's layout, rtcOccluded1M (INCOHERENT) over them in
+//               parallel: the ceiling for this mesh and sample set;
+//   shadowed    TransferSolver::shadowed with the lesson: ray generation + tracing + the
+//               lesson's per-vertex sums, i.e. what `precompute` spends.
+//   ratio = shadowed rays/s ÷ raw rays/s (target ≥ 0.9). Then the interreflection path:
+//   shadowed with hit records (rtcIntersect1M), and each bounce (a gather over stored hits,
+//   no rays) relative to the shadowed pass (target ≤ 0.25).
+// Default mesh (no --scene): an open box with a sphere inside, ~100k triangles.
+// project: lesson().project_light at several cubemap / lat-long sizes and orders.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <embree3/rtcore.h>
+#include <nlohmann/json.hpp>
+
+#include "cli/command.h"
+#include "core/parallel.h"
+#include "mesh/procedural_mesh.h"
+#include "sampling/sample_set.h"
+#include "scene/scene.h"
+#include "transfer/light.h"
+#include "transfer/precompute.h"
+#include "transfer/transfer_solver.h"
+#include "visibility/visibility.h"
+
+namespace prt::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+/// Raw Embree: every ray of every vertex prebuilt, then traced in streams of 1024.
+double raw_embree_seconds(const Visibility& vis, const TransferSolver& solver, uint64_t* rays_out) {
+  std::vector<RTCRay> rays;
+  std::vector<VisRay> tmp;
+  std::vector<uint32_t> idx;
+  const glm::dvec3 c = vis.embree_origin();
+  for (size_t v = 0; v < solver.vertex_count(); ++v) {
+    tmp.clear();
+    idx.clear();
+    solver.vertex_rays(v, tmp, idx);
+    for (const VisRay& r : tmp) {
+      RTCRay e{};
+      e.org_x = float(r.origin.x - c.x), e.org_y = float(r.origin.y - c.y),
+      e.org_z = float(r.origin.z - c.z);
+      e.dir_x = float(r.dir.x), e.dir_y = float(r.dir.y), e.dir_z = float(r.dir.z);
+      e.tnear = 0, e.tfar = INFINITY, e.mask = 0xFFFFFFFFu;
+      rays.push_back(e);
+    }
+  }
+  *rays_out = rays.size();
+  constexpr size_t kStream = 1024;
+  RTCScene scene = vis.embree_scene();
+  auto t0 = Clock::now();
+  parallel_for((rays.size() + kStream - 1) / kStream, 4, [&](size_t b, size_t e, int) {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+    for (size_t s = b; s < e; ++s) {
+      const size_t first = s * kStream, m = std::min(kStream, rays.size() - first);
+      rtcOccluded1M(scene, &ctx, &rays[first], static_cast<unsigned>(m), sizeof(RTCRay));
+    }
+  });
+  return since(t0);
+}
+
+nlohmann::json bench_transfer(const std::string& scene_path, int samples_n, int order) {
+  Mesh mesh;
+  std::vector<double> albedo;
+  std::string name;
+  if (!scene_path.empty()) {
+    PrecomputeInputs in = load_precompute_inputs(load_scene(scene_path));
+    mesh = std::move(in.mesh);
+    albedo = std::move(in.albedo);
+    name = scene_path;
+  } else {
+    // 5 faces × 2·84² + 2·176·87 ≈ 101k triangles.
+    mesh = make_open_box_with_object(2.0, 84, 0.5, 176, 88);
+    albedo.assign(mesh.vertex_count(), 0.8);
+    name = "procedural:open-box(84) + sphere(176x88)";
+  }
+  const Lesson& L = lesson();
+  nlohmann::json j;
+  j["bench"] = "transfer";
+  j["scene"] = name;
+  j["lesson"] = L.name;
+  j["threads"] = num_threads();
+  j["vertices"] = mesh.vertex_count();
+  j["triangles"] = mesh.triangle_count();
+  j["order"] = order;
+
+  auto t0 = Clock::now();
+  Visibility vis(mesh);
+  j["bvh_seconds"] = since(t0);
+  const SampleSet samples = make_sample_set(order, samples_n, 1);
+  j["samples"] = samples.count();
+  TransferSolver solver(mesh, albedo, samples, &vis);
+
+  solver.shadowed(L, false);  // warm-up: page in the BVH, the allocator, the threads
+  uint64_t raw_rays = 0;
+  const double raw_s = raw_embree_seconds(vis, solver, &raw_rays);
+  t0 = Clock::now();
+  solver.shadowed(L, false);
+  const double sh_s = since(t0);
+  const uint64_t rays = solver.rays_traced();
+  j["rays"] = rays;
+  j["rays_equal"] = rays == raw_rays;
+  j["raw_embree"] = {{"seconds", raw_s}, {"rays_per_s", raw_rays / raw_s}};
+  j["shadowed"] = {{"seconds", sh_s}, {"rays_per_s", rays / sh_s}};
+  const double ratio = (rays / sh_s) / (raw_rays / raw_s);
+  j["ratio"] = ratio;
+  j["ratio_target"] = 0.9;
+
+  t0 = Clock::now();
+  std::vector<double> prev = solver.shadowed(L, true);
+  const double hits_s = since(t0);
+  j["shadowed_with_hits"] = {{"seconds", hits_s}, {"rays_per_s", rays / hits_s},
+                             {"occluded", solver.rays_occluded()}};
+  nlohmann::json bounces = nlohmann::json::array();
+  double worst = 0;
+  for (int b = 1; b <= 2; ++b) {
+    t0 = Clock::now();
+    prev = solver.bounce(L, prev, "bounce_" + std::to_string(b));
+    const double s = since(t0);
+    worst = std::max(worst, s / sh_s);
+    bounces.push_back({{"bounce", b}, {"seconds", s}, {"relative_to_shadowed", s / sh_s}});
+  }
+  j["bounces"] = bounces;
+  j["bounce_relative_max"] = worst;
+  j["bounce_target"] = 0.25;
+  j["meets_targets"] = ratio >= 0.9 && worst <= 0.25;
+  return j;
+}
+
+EnvMap bench_envmap(bool cubemap, int res) {
+  // Smooth positive radiance with some structure; the values do not matter for timing.
+  auto radiance = [](double a, double b) { return 1.0 + 0.5 * std::sin(7 * a) * std::cos(5 * b); };
+  if (cubemap) {
+    std::array<std::vector<float>, 6> faces;
+    for (int f = 0; f < 6; ++f) {
+      faces[f].resize(size_t(res) * res * 3);
+      for (size_t i = 0; i < faces[f].size(); ++i)
+        faces[f][i] = float(radiance(double(i % (3 * res)) / res, double(f) + i / (3.0 * res * res)));
+    }
+    return EnvMap::cubemap(res, std::move(faces), "procedural:bench");
+  }
+  std::vector<float> rgb(size_t(2 * res) * res * 3);
+  for (size_t i = 0; i < rgb.size(); ++i) rgb[i] = float(radiance(double(i) / res, double(i) / rgb.size()));
+  return EnvMap::latlong(2 * res, res, std::move(rgb), "procedural:bench");
+}
+
+nlohmann::json bench_project() {
+  nlohmann::json j;
+  j["bench"] = "project";
+  j["lesson"] = lesson().name;
+  nlohmann::json runs = nlohmann::json::array();
+  struct Case { bool cube; int res; };
+  for (Case c : {Case{true, 64}, Case{true, 256}, Case{false, 256}, Case{false, 512}}) {
+    const EnvMap env = bench_envmap(c.cube, c.res);
+    for (int order : {2, 4, 8}) {
+      compute_light(lesson(), env, order);  // warm-up
+      int reps = 0;
+      auto t0 = Clock::now();
+      do {
+        compute_light(lesson(), env, order);
+        ++reps;
+      } while (since(t0) < 0.3);
+      const double s = since(t0) / reps;
+      runs.push_back({{"layout", c.cube ? "cubemap" : "latlong"},
+                      {"size", c.cube ? std::to_string(c.res) + "x" + std::to_string(c.res) + "x6"
+                                      : std::to_string(2 * c.res) + "x" + std::to_string(c.res)},
+                      {"texels", env.texel_count()},
+                      {"order", order},
+                      {"ms", 1e3 * s},
+                      {"mtexels_per_s", env.texel_count() / s / 1e6}});
+    }
+  }
+  j["runs"] = runs;
+  j["threads"] = 1;  // project_light is one serial loop in the lesson
+  return j;
+}
+
+int run_bench(const std::vector<std::string>& argv) {
+  Args args(argv, {"--scene", "--samples", "--order"}, {"--json"});
+  args.expect_positional(1, "one of: transfer, project");
+  const std::string what = args.positional()[0];
+  nlohmann::json j;
+  if (what == "transfer") {
+    j = bench_transfer(args.get("--scene"), static_cast<int>(args.get_int("--samples", 256, 1, 1 << 20)),
+                       static_cast<int>(args.get_int("--order", 2, 0, 30)));
+  } else if (what == "project") {
+    j = bench_project();
+  } else {
+    throw UsageError{"unknown benchmark '" + what + "' (expected transfer or project)"};
+  }
+  std::printf("%s\n", j.dump(args.has("--json") ? -1 : 2).c_str());
+  return 0;
+}
+
+}  // namespace
+
+Command command_bench() {
+  return {"bench", "throughput benchmarks (transfer, project) as JSON",
+          "prtlab bench transfer|project [--scene S] [--samples N] [--order N] --json",
+          "transfer  raw Embree rtcOccluded1M vs the full shadowed transfer on the same rays\n"
+          "          (ratio, target >= 0.9), and each interreflection bounce relative to the\n"
+          "          shadowed pass (target <= 0.25). Default mesh: open box + sphere, ~100k\n"
+          "          triangles; --scene uses a scene's mesh. --samples (default 256), --order (2).\n"
+          "project   the lesson's project_light at several cube-map / lat-long sizes and orders\n"
+          "--json    one JSON object on one line (default: indented)",
+          run_bench};
+}
+
+}  // namespace prt::cli

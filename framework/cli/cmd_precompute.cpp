@@ -1,0 +1,82 @@
+// prtlab precompute: scene → DIR/light.npy, DIR/transfer_<mode>.npy, DIR/meta.json.
+// The driver is transfer/precompute.h; this file only turns options into PrecomputeOptions.
+#include <cstdio>
+#include <sstream>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+#include "cli/command.h"
+#include "scene/scene.h"
+#include "transfer/precompute.h"
+
+namespace prt::cli {
+namespace {
+
+std::vector<TransferMode> parse_modes(const std::string& s) {
+  std::vector<TransferMode> modes;
+  std::stringstream in(s);
+  std::string name;
+  while (std::getline(in, name, ',')) {
+    TransferMode m;
+    if (!parse_transfer_mode(name, &m))
+      throw UsageError{"--modes: unknown transfer mode '" + name +
+                       "' (expected unshadowed, shadowed, interreflected)"};
+    modes.push_back(m);
+  }
+  if (modes.empty()) throw UsageError{"--modes needs at least one mode"};
+  return modes;
+}
+
+int run_precompute(const std::vector<std::string>& argv) {
+  Args args(argv,
+            {"--out", "--modes", "--order", "--samples", "--bounces", "--seed", "--inputs-from"},
+            {"--force", "--no-cache"});
+  args.expect_positional(1, "one SCENE (.json)");
+  if (!args.has("--out")) throw UsageError{"missing --out"};
+  PrecomputeOptions opt;
+  if (args.has("--modes")) opt.modes = parse_modes(args.get("--modes"));
+  if (args.has("--order")) opt.order = static_cast<int>(args.get_int("--order", 2, 0, 30));
+  if (args.has("--samples"))
+    opt.samples = static_cast<int>(args.get_int("--samples", 1024, 1, 1000000));
+  if (args.has("--bounces")) opt.bounces = static_cast<int>(args.get_int("--bounces", 1, 0, 64));
+  if (args.has("--seed"))
+    opt.seed = static_cast<uint64_t>(args.get_int("--seed", 1, 0, 0x7fffffffffffffffL));
+  opt.inputs_from = args.get("--inputs-from");
+  opt.force = args.has("--force");
+  opt.use_cache = !args.has("--no-cache");
+  opt.progress = ::isatty(2) != 0;
+
+  const Scene scene = load_scene(args.positional()[0]);
+  const PrecomputeInputs in = load_precompute_inputs(scene);
+  const PrecomputeResult res = run_precompute(in, opt);
+  const std::string dir = args.get("--out");
+  write_precompute(dir, res, scene.path);
+
+  std::printf("prtlab precompute: %zu vertices, order %d, %d samples -> %s\n", res.vertices,
+              res.prt.order, res.prt.samples, dir.c_str());
+  for (const auto& s : res.stages)
+    std::printf("  %-24s %-8s %8.3f s  %s\n", s.name.c_str(), s.status.c_str(), s.seconds,
+                s.reason.c_str());
+  return 0;
+}
+
+}  // namespace
+
+Command command_precompute() {
+  return {"precompute", "precompute the SH light and per-vertex transfer of a scene",
+          "prtlab precompute SCENE --out DIR [--force] [--modes a,b] [--order N] [--samples S] "
+          "[--bounces B] [--seed S] [--inputs-from REFDIR] [--no-cache]",
+          "Writes DIR/light.npy [(N+1)^2,3] float64, DIR/transfer_<mode>.npy [V,(N+1)^2] float32\n"
+          "per mode and DIR/meta.json (stages with computed|cached|skipped|input and timings).\n"
+          "--modes a,b        override the scene's prt.modes (unshadowed, shadowed, interreflected)\n"
+          "--order --samples --bounces --seed   override the scene's prt settings\n"
+          "--inputs-from DIR  read what the requested modes depend on but do not include from DIR:\n"
+          "                   the light (DIR/light.npy) and, for interreflected without shadowed,\n"
+          "                   its bounce 0 (DIR/transfer_shadowed.npy)\n"
+          "--no-cache         neither read nor write the cache ($PRTLAB_CACHE, else .cache/prtlab)\n"
+          "--force            recompute everything and overwrite the cache entries",
+          run_precompute};
+}
+
+}  // namespace prt::cli

@@ -1,0 +1,73 @@
+// prtlab project: an environment map → its SH light coefficients (Part 1 on its own).
+//
+// ENVMAP is an .exr (lat-long or a cube cross) or a scene .json (its "envmap"). The projection
+// is the lesson's project_light (transfer/light.h checks the result for NaN/Inf); the output is
+// LIGHT [(N+1)², 3] float64, rows k = l(l+1)+m, columns R, G, B.
+#include <chrono>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "cli/command.h"
+#include "core/npy.h"
+#include "envmap/exr_io.h"
+#include "scene/scene.h"
+#include "transfer/lesson.h"
+#include "transfer/light.h"
+
+namespace prt::cli {
+namespace {
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+int run_project(const std::vector<std::string>& argv) {
+  Args args(argv, {"--order", "--out", "--layout"}, {"--clamp-invalid"});
+  args.expect_positional(1, "one ENVMAP (.exr or scene .json)");
+  if (!args.has("--order")) throw UsageError{"missing --order"};
+  if (!args.has("--out")) throw UsageError{"missing --out"};
+  const int order = static_cast<int>(args.get_int("--order", 2, 0, 30));
+  const std::string path = args.positional()[0], out = args.get("--out");
+  const std::string layout = args.get("--layout", "auto");
+  if (layout != "auto" && layout != "latlong" && layout != "cubemap-cross")
+    throw UsageError{"--layout must be latlong or cubemap-cross, got '" + layout + "'"};
+
+  EnvMap env;
+  if (ends_with(path, ".json")) {
+    if (args.has("--layout"))
+      throw UsageError{"--layout applies to an .exr; a scene names its layout in \"envmap\""};
+    Scene scene = load_scene(path);
+    if (args.has("--clamp-invalid")) scene.envmap.clamp_invalid = true;
+    env = build_scene_envmap(scene);
+  } else {
+    EnvLoadOptions opts;
+    opts.clamp_invalid = args.has("--clamp-invalid");
+    env = load_envmap(path, layout, opts);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<double> light = compute_light(lesson(), env, order);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const size_t coeffs = light.size() / 3;
+  write_npy(out, light.data(), {coeffs, 3});
+  std::fprintf(stderr, "prtlab project: %s, order %d (%zu coefficients), %zu texels, %.3f s -> %s\n",
+               lesson().name, order, coeffs, env.texel_count(), s, out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+Command command_project() {
+  return {"project", "project an environment map onto SH (Part 1)",
+          "prtlab project ENVMAP --order N --out LIGHT.npy [--layout latlong|cubemap-cross] "
+          "[--clamp-invalid]",
+          "ENVMAP        an .exr (lat-long, or a cube cross with --layout cubemap-cross or a 4:3\n"
+          "              aspect), or a scene .json whose envmap is used\n"
+          "--order N     max SH degree, 0..30: (N+1)^2 coefficients\n"
+          "--out FILE    LIGHT [(N+1)^2, 3] float64: rows k = l(l+1)+m, columns R, G, B\n"
+          "--layout L    how the .exr is laid out (default: by aspect ratio)\n"
+          "--clamp-invalid  replace NaN/Inf/negative texels by 0 with a warning",
+          run_project};
+}
+
+}  // namespace prt::cli

@@ -1,0 +1,85 @@
+#include "transfer/cache.h"
+
+#include <cstdlib>
+#include <sys/stat.h>
+
+#include "core/content_hash.h"
+#include "core/error.h"
+#include "core/file_io.h"
+
+#ifndef PRTLAB_SOURCE_DIR
+#define PRTLAB_SOURCE_DIR "."
+#endif
+
+namespace prt {
+
+const std::string& executable_hash() {
+  static const std::string hash = [] {
+    try {
+      return ContentHash().add(read_file("/proc/self/exe")).hex();
+    } catch (const InputError&) {
+      // No /proc (not Linux): nothing identifies the binary, so nothing may be reused.
+      return std::string("unknown-executable");
+    }
+  }();
+  return hash;
+}
+
+std::string default_cache_dir() {
+  if (const char* env = std::getenv("PRTLAB_CACHE"); env && *env) return env;
+  return std::string(PRTLAB_SOURCE_DIR) + "/.cache/prtlab";
+}
+
+std::string light_cache_key(const EnvMap& env, int order) {
+  ContentHash h;
+  h.add(std::string("light/v1")).add(executable_hash()).add(static_cast<int64_t>(order));
+  h.add(static_cast<int64_t>(env.layout() == EnvLayout::Cubemap ? 0 : 1));
+  h.add(static_cast<int64_t>(env.width())).add(static_cast<int64_t>(env.height()));
+  const int faces = env.layout() == EnvLayout::Cubemap ? 6 : 1;
+  for (int f = 0; f < faces; ++f) h.add_vector(env.face(f));
+  return h.hex();
+}
+
+std::string transfer_cache_key(TransferMode mode, const Mesh& mesh,
+                               const std::vector<double>& albedo, const PrtSettings& prt,
+                               const std::string& extra) {
+  ContentHash h;
+  h.add(std::string("transfer/v1")).add(std::string(to_string(mode))).add(executable_hash());
+  h.add_vector(mesh.positions).add_vector(mesh.normals).add_vector(mesh.indices);
+  h.add_vector(albedo);
+  h.add(static_cast<int64_t>(prt.order)).add(static_cast<int64_t>(prt.samples));
+  h.add(static_cast<int64_t>(prt.seed)).add(extra);
+  return h.hex();
+}
+
+std::string ArrayCache::path(const std::string& kind, const std::string& key) const {
+  return dir_ + "/" + kind + "-" + key + ".npy";
+}
+
+bool ArrayCache::load(const std::string& kind, const std::string& key,
+                      const std::vector<size_t>& shape, NpyArray* out) const {
+  if (!enabled_) return false;
+  const std::string p = path(kind, key);
+  struct stat st;
+  if (::stat(p.c_str(), &st) != 0) return false;
+  try {
+    NpyArray a = read_npy(p);
+    if (a.shape != shape) return false;
+    *out = std::move(a);
+    return true;
+  } catch (const InputError&) {
+    return false;  // a damaged entry: recompute and overwrite
+  }
+}
+
+void ArrayCache::store(const std::string& kind, const std::string& key, const double* data,
+                       const std::vector<size_t>& shape) const {
+  if (enabled_) write_npy(path(kind, key), data, shape);
+}
+
+void ArrayCache::store(const std::string& kind, const std::string& key, const float* data,
+                       const std::vector<size_t>& shape) const {
+  if (enabled_) write_npy(path(kind, key), data, shape);
+}
+
+}  // namespace prt

@@ -1,0 +1,57 @@
+// prtlab/transfer/cache.h — the content-keyed cache of precompute results.
+//
+// An entry is one .npy file, <cache dir>/<kind>-<key>.npy, where kind is "light" or
+// "transfer_<mode>" and key is a ContentHash (core/content_hash.h) of everything the array
+// depends on (docs/cli.md):
+//   light     the envmap's layout, size and texels + order + the executable
+//   transfer  positions, normals, indices, per-vertex albedo + order, samples, seed
+//             (+ bounces and the bounce-0 input for interreflected) + the executable
+// "The executable" is a hash of /proc/self/exe: rebuilding prtlab after editing student code
+// changes it, so a stale result is never served. Entries are written atomically; an entry
+// that cannot be read back (truncated, wrong shape) counts as a miss and is rewritten.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/npy.h"
+#include "envmap/envmap.h"
+#include "mesh/mesh.h"
+#include "scene/scene.h"
+
+namespace prt {
+
+/// ContentHash hex of the running executable's bytes (computed once per process).
+const std::string& executable_hash();
+
+/// $PRTLAB_CACHE if set and non-empty, else <repository>/.cache/prtlab.
+std::string default_cache_dir();
+
+std::string light_cache_key(const EnvMap& env, int order);
+
+/// extra: anything else the mode depends on (for interreflected: bounces and the content hash
+/// of an --inputs-from bounce-0 file), folded into the key.
+std::string transfer_cache_key(TransferMode mode, const Mesh& mesh,
+                               const std::vector<double>& albedo, const PrtSettings& prt,
+                               const std::string& extra);
+
+class ArrayCache {
+ public:
+  /// enabled = false: every lookup misses and store() does nothing (--no-cache).
+  ArrayCache(std::string dir, bool enabled) : dir_(std::move(dir)), enabled_(enabled) {}
+  bool enabled() const { return enabled_; }
+  std::string path(const std::string& kind, const std::string& key) const;
+  /// The entry if present and of the expected shape; false otherwise (a bad entry is a miss).
+  bool load(const std::string& kind, const std::string& key, const std::vector<size_t>& shape,
+            NpyArray* out) const;
+  void store(const std::string& kind, const std::string& key, const double* data,
+             const std::vector<size_t>& shape) const;
+  void store(const std::string& kind, const std::string& key, const float* data,
+             const std::vector<size_t>& shape) const;
+
+ private:
+  std::string dir_;
+  bool enabled_;
+};
+
+}  // namespace prt

@@ -1,0 +1,26 @@
+#include "transfer/light.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "core/error.h"
+
+namespace prt {
+
+std::vector<double> compute_light(const Lesson& lesson, const EnvMap& env, int order) {
+  if (!lesson.project_light)
+    throw std::runtime_error("the lesson library does not provide project_light");
+  const size_t nc = static_cast<size_t>((order + 1) * (order + 1));
+  std::vector<double> out(3 * nc, 0.0);
+  lesson.project_light(env, order, out.data());
+  static const char* kChannel[3] = {"R", "G", "B"};
+  for (size_t i = 0; i < out.size(); ++i)
+    if (!std::isfinite(out[i]))
+      throw NumericError("light", "coefficient " + std::to_string(i / 3) + ", channel " +
+                                      kChannel[i % 3] + " is " +
+                                      (std::isnan(out[i]) ? "NaN" : "Inf"));
+  return out;
+}
+
+}  // namespace prt

@@ -1,0 +1,315 @@
+// Tests of the precompute driver with a fake lesson (defined here, so the framework's tests do
+// not depend on reference/ or on a student's code): stage selection, the cache, --inputs-from,
+// NaN reporting, what the lesson is handed (visibility only above the horizon, hits only for
+// interreflection), TransferField::interpolate and the output files.
+#include <atomic>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <unistd.h>
+
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+#include "core/npy.h"
+#include "mesh/procedural_mesh.h"
+#include "sampling/sample_set.h"
+#include "transfer/brute_force.h"
+#include "transfer/lesson.h"
+#include "transfer/precompute.h"
+#include "transfer/transfer_solver.h"
+
+namespace prt {
+namespace {
+
+// ---- the fake lesson: simple, checkable outputs and call counters -----------------------------
+std::atomic<int> g_light_calls{0}, g_unshadowed_calls{0}, g_shadowed_calls{0}, g_bounce_calls{0};
+std::atomic<long> g_nan_vertex{-1};       // unshadowed writes NaN here (coefficient 2)
+std::atomic<long> g_bad_visibility{0};    // shadowed: occluded flags set below the horizon
+std::atomic<long> g_hits_in_shadowed{0};  // shadowed: vis.hits was not null
+
+void fake_project(const EnvMap& env, int order, double* out) {
+  ++g_light_calls;
+  for (size_t i = 0; i < env.texel_count(); ++i) {
+    EnvTexel t = env.texel(i);
+    for (int c = 0; c < 3; ++c) out[c] += t.radiance[c] * t.solid_angle;  // ∫L: k = 0 only
+  }
+}
+void fake_unshadowed(const TransferVertex& v, const SampleSet& s, double* out) {
+  ++g_unshadowed_calls;
+  for (int k = 0; k < s.coeffs; ++k) out[k] = v.albedo * (k + 1);
+  if (static_cast<long>(v.index) == g_nan_vertex) out[2] = std::nan("");
+}
+void fake_shadowed(const TransferVertex& v, const SampleSet& s, const VertexVisibility& vis,
+                   double* out) {
+  ++g_shadowed_calls;
+  if (vis.hits) ++g_hits_in_shadowed;
+  size_t open = 0;
+  for (size_t i = 0; i < s.count(); ++i) {
+    const bool above = glm::dot(v.normal, s.dirs[i]) > 0;
+    if (!above && vis.occluded[i]) ++g_bad_visibility;
+    open += above && !vis.occluded[i];
+  }
+  out[0] = v.albedo * static_cast<double>(open);  // unblocked samples above the horizon
+}
+void fake_bounce(const TransferVertex& v, const SampleSet& s, const VertexVisibility& vis,
+                 const TransferField& prev, double* out) {
+  ++g_bounce_calls;
+  std::vector<double> t(static_cast<size_t>(prev.coeffs()));
+  for (size_t i = 0; i < s.count(); ++i) {
+    if (!vis.occluded[i]) continue;
+    prev.interpolate(vis.hits[i], t.data());
+    out[0] += 1e-3 * t[0];
+  }
+}
+void reset_counters() {
+  g_light_calls = g_unshadowed_calls = g_shadowed_calls = g_bounce_calls = 0;
+  g_bad_visibility = g_hits_in_shadowed = 0;
+  g_nan_vertex = -1;
+}
+
+}  // namespace
+
+const Lesson& lesson() {
+  static const Lesson table{"fake", fake_project, fake_unshadowed, fake_shadowed, fake_bounce,
+                            nullptr, ""};
+  return table;
+}
+
+namespace {
+namespace fs = std::filesystem;
+
+EnvMap constant_env(float r, float g, float b, int res = 8) {
+  std::array<std::vector<float>, 6> faces;
+  for (auto& f : faces) {
+    f.resize(static_cast<size_t>(res) * res * 3);
+    for (size_t i = 0; i < f.size(); i += 3) f[i] = r, f[i + 1] = g, f[i + 2] = b;
+  }
+  return EnvMap::cubemap(res, std::move(faces), "procedural:constant");
+}
+
+PrecomputeInputs sphere_on_plane_inputs() {
+  PrecomputeInputs in;
+  in.mesh = make_sphere_on_plane(1.0, 6.0, 8, 16, 8);
+  in.albedo.assign(in.mesh.vertex_count(), 0.5);
+  in.env = constant_env(1, 1, 1);
+  in.prt.order = 2;
+  in.prt.samples = 64;
+  in.prt.bounces = 2;
+  in.prt.modes = {TransferMode::Unshadowed, TransferMode::Shadowed, TransferMode::Interreflected};
+  return in;
+}
+
+class TempDir : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    reset_counters();
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("prtlab_precompute_test_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  PrecomputeOptions options() const {
+    PrecomputeOptions o;
+    o.cache_dir = (dir_ / "cache").string();
+    return o;
+  }
+  fs::path dir_;
+};
+
+std::string status(const PrecomputeResult& r, const std::string& stage) {
+  const StageRecord* s = r.stage(stage);
+  return s ? s->status : "(absent)";
+}
+
+TEST(TransferField, InterpolatesWithEmbreeBarycentrics) {
+  const std::vector<uint32_t> indices = {0, 1, 2, 2, 1, 3};
+  const std::vector<double> t = {1, 10, 2, 20, 3, 30, 4, 40};  // 4 vertices × 2 coefficients
+  TransferField f(indices, t, 2);
+  double out[2];
+  f.interpolate(SampleHit{1, 0.25f, 0.5f}, out);  // (1−u−v)·T2 + u·T1 + v·T3
+  EXPECT_DOUBLE_EQ(out[0], 0.25 * 3 + 0.25 * 2 + 0.5 * 4);
+  EXPECT_DOUBLE_EQ(out[1], 0.25 * 30 + 0.25 * 20 + 0.5 * 40);
+}
+
+TEST(CheckFinite, NamesStageVertexAndCoefficient) {
+  std::vector<double> v(4 * 9, 0.0);
+  v[2 * 9 + 5] = INFINITY;
+  try {
+    check_finite("transfer_shadowed", v.data(), v.size(), 9, 100);
+    FAIL();
+  } catch (const NumericError& e) {
+    EXPECT_STREQ(e.what(), "transfer_shadowed: vertex 102, coefficient 5 is Inf");
+  }
+}
+
+TEST_F(TempDir, UnshadowedOnlyBuildsNoEmbreeScene) {
+  PrecomputeInputs in = sphere_on_plane_inputs();
+  in.prt.modes = {TransferMode::Unshadowed};
+  PrecomputeResult r = run_precompute(in, options());
+  EXPECT_FALSE(r.built_visibility);
+  EXPECT_EQ(r.rays_traced, 0u);
+  EXPECT_EQ(status(r, "visibility"), "skipped");
+  EXPECT_NE(r.stage("visibility")->reason.find("no requested mode"), std::string::npos);
+  EXPECT_EQ(status(r, "transfer_shadowed"), "skipped");
+  EXPECT_EQ(g_shadowed_calls, 0);
+  EXPECT_EQ(g_unshadowed_calls, static_cast<int>(in.mesh.vertex_count()));
+  ASSERT_EQ(r.transfers.size(), 1u);
+  // Fake unshadowed: T_k = ρ(k + 1); float32 holds 0.5·k exactly.
+  EXPECT_EQ(r.transfers[0].second[4], 0.5f * 5);
+}
+
+TEST_F(TempDir, RaysOnlyAboveTheHorizonAndHitsOnlyForInterreflection) {
+  PrecomputeInputs in = sphere_on_plane_inputs();
+  in.prt.modes = {TransferMode::Shadowed};
+  PrecomputeResult r = run_precompute(in, options());
+  EXPECT_TRUE(r.built_visibility);
+  EXPECT_EQ(g_bad_visibility, 0);
+  EXPECT_EQ(g_hits_in_shadowed, 0);
+  EXPECT_EQ(g_bounce_calls, 0);
+  // Count the samples above each vertex's horizon independently.
+  const SampleSet s = make_sample_set(in.prt.order, in.prt.samples, in.prt.seed);
+  uint64_t expected = 0;
+  for (size_t v = 0; v < in.mesh.vertex_count(); ++v)
+    for (const auto& d : s.dirs)
+      expected += glm::dot(glm::normalize(glm::dvec3(in.mesh.normals[v])), d) > 0;
+  EXPECT_EQ(r.rays_traced, expected);
+  EXPECT_EQ(status(r, "transfer_interreflected"), "skipped");
+}
+
+TEST_F(TempDir, CacheRecomputesOnlyWhatChanged) {
+  PrecomputeInputs in = sphere_on_plane_inputs();
+  PrecomputeResult a = run_precompute(in, options());
+  for (const char* s : {"light", "transfer_unshadowed", "transfer_shadowed", "transfer_interreflected"})
+    EXPECT_EQ(status(a, s), "computed") << s;
+
+  reset_counters();
+  PrecomputeResult b = run_precompute(in, options());
+  for (const char* s : {"light", "transfer_unshadowed", "transfer_shadowed", "transfer_interreflected"})
+    EXPECT_EQ(status(b, s), "cached") << s;
+  EXPECT_EQ(status(b, "visibility"), "skipped");
+  EXPECT_FALSE(b.built_visibility);
+  EXPECT_EQ(g_light_calls + g_unshadowed_calls + g_shadowed_calls + g_bounce_calls, 0);
+  ASSERT_EQ(b.transfers.size(), 3u);
+  for (size_t m = 0; m < 3; ++m) EXPECT_EQ(a.transfers[m].second, b.transfers[m].second);
+  EXPECT_EQ(a.light, b.light);
+
+  // A new envmap: only the light.
+  in.env = constant_env(2, 1, 1);
+  PrecomputeResult c = run_precompute(in, options());
+  EXPECT_EQ(status(c, "light"), "computed");
+  for (const char* s : {"transfer_unshadowed", "transfer_shadowed", "transfer_interreflected"})
+    EXPECT_EQ(status(c, s), "cached") << s;
+  EXPECT_NE(c.light, a.light);
+
+  // A new albedo: transfer, not the light.
+  in.albedo[0] = 0.25;
+  PrecomputeResult d = run_precompute(in, options());
+  EXPECT_EQ(status(d, "light"), "cached");
+  EXPECT_EQ(status(d, "transfer_shadowed"), "computed");
+
+  // More bounces: only interreflected.
+  in.prt.bounces = 3;
+  PrecomputeResult e = run_precompute(in, options());
+  EXPECT_EQ(status(e, "transfer_unshadowed"), "cached");
+  EXPECT_EQ(status(e, "transfer_interreflected"), "computed");
+  EXPECT_EQ(status(e, "bounce_3"), "computed");
+
+  // --force recomputes; --no-cache neither reads nor writes.
+  PrecomputeOptions force = options();
+  force.force = true;
+  EXPECT_EQ(status(run_precompute(in, force), "light"), "computed");
+  PrecomputeOptions none = options();
+  none.use_cache = false;
+  none.cache_dir = (dir_ / "nocache").string();
+  EXPECT_EQ(status(run_precompute(in, none), "transfer_unshadowed"), "computed");
+  EXPECT_FALSE(fs::exists(dir_ / "nocache"));
+}
+
+TEST_F(TempDir, NanNamesStageVertexCoefficient) {
+  PrecomputeInputs in = sphere_on_plane_inputs();
+  in.prt.modes = {TransferMode::Unshadowed};
+  g_nan_vertex = 7;
+  PrecomputeOptions o = options();
+  o.use_cache = false;
+  try {
+    run_precompute(in, o);
+    FAIL();
+  } catch (const NumericError& e) {
+    EXPECT_STREQ(e.what(), "transfer_unshadowed: vertex 7, coefficient 2 is NaN");
+  }
+}
+
+TEST_F(TempDir, InputsFromReadsTheLightAndBounceZero) {
+  PrecomputeInputs in = sphere_on_plane_inputs();
+  const size_t nv = in.mesh.vertex_count();
+  const fs::path ref = dir_ / "ref";
+  fs::create_directories(ref);
+  std::vector<double> light(27, 0.0);
+  light[0] = 42;
+  write_npy((ref / "light.npy").string(), light.data(), {9, 3});
+  std::vector<float> t0(nv * 9, 0.0f);
+  for (size_t v = 0; v < nv; ++v) t0[v * 9] = 1.0f;  // T⁰_0 = 1 everywhere
+  write_npy((ref / "transfer_shadowed.npy").string(), t0.data(), {nv, 9});
+
+  in.prt.modes = {TransferMode::Interreflected};
+  in.prt.bounces = 1;
+  PrecomputeOptions o = options();
+  o.inputs_from = ref.string();
+  PrecomputeResult r = run_precompute(in, o);
+  EXPECT_EQ(status(r, "light"), "input");
+  EXPECT_EQ(status(r, "transfer_shadowed"), "input");
+  EXPECT_EQ(r.light[0], 42);
+  EXPECT_EQ(g_light_calls, 0);
+  EXPECT_EQ(g_shadowed_calls, 0);  // bounce 0 is the input: the lesson's shadowed is not run
+  EXPECT_GT(g_bounce_calls, 0);
+  ASSERT_EQ(r.transfers.size(), 1u);
+  // Fake bounce: 1e-3 per occluded sample with T⁰_0 = 1; interreflected = 1 + that.
+  bool some_occluded = false;
+  for (size_t v = 0; v < nv; ++v) {
+    const float x = r.transfers[0].second[v * 9];
+    EXPECT_GE(x, 1.0f);
+    some_occluded = some_occluded || x > 1.0f;
+  }
+  EXPECT_TRUE(some_occluded);
+
+  // A bounce-0 file of the wrong shape is bad input naming the file.
+  write_npy((ref / "transfer_shadowed.npy").string(), t0.data(), {nv - 1, 9});
+  EXPECT_THROW(run_precompute(in, o), InputError);
+}
+
+TEST_F(TempDir, WritesArraysAndMeta) {
+  PrecomputeInputs in = sphere_on_plane_inputs();
+  PrecomputeResult r = run_precompute(in, options());
+  const std::string out = (dir_ / "out").string();
+  write_precompute(out, r, "scene.json");
+  EXPECT_EQ(read_npy_checked(out + "/light.npy", {9, 3}).type, NpyType::F64);
+  for (const char* m : {"unshadowed", "shadowed", "interreflected"}) {
+    NpyArray a = read_npy_checked(out + "/transfer_" + m + ".npy",
+                                  {static_cast<long>(in.mesh.vertex_count()), 9});
+    EXPECT_EQ(a.type, NpyType::F32) << m;
+  }
+  std::ifstream f(out + "/meta.json");
+  nlohmann::json j = nlohmann::json::parse(f);
+  EXPECT_EQ(j["order"], 2);
+  EXPECT_EQ(j["coeffs"], 9);
+  EXPECT_EQ(j["lesson"], "fake");
+  EXPECT_EQ(j["vertices"], in.mesh.vertex_count());
+  EXPECT_EQ(j["modes"], nlohmann::json({"unshadowed", "shadowed", "interreflected"}));
+  EXPECT_EQ(j["samples"], 64);
+  EXPECT_EQ(j["bounces"], 2);
+  EXPECT_TRUE(j["keys"].contains("light") && j["keys"].contains("executable"));
+  std::vector<std::string> names;
+  for (const auto& s : j["stages"]) names.push_back(s["name"]);
+  EXPECT_EQ(names, (std::vector<std::string>{"light", "samples", "visibility",
+                                             "transfer_unshadowed", "transfer_shadowed",
+                                             "bounce_1", "bounce_2", "transfer_interreflected"}));
+}
+
+}  // namespace
+}  // namespace prt

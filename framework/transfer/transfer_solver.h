@@ -1,0 +1,92 @@
+// prtlab/transfer/transfer_solver.h — per-vertex transfer over a mesh, calling the lesson.
+//
+// The solver owns the loop the student never writes: for every vertex, in parallel
+// (prt::parallel_for, deterministic: each vertex's result depends only on its inputs),
+//   1. shadowed / interreflected: trace the rays of a batch of vertices first — only samples
+//      with n·ω > 0, from Visibility::vertex_origin (p + δ·n + δ·t̂, visibility.h) — then
+//   2. call the lesson function for each vertex of the batch, and
+//   3. check its output: a NaN or Inf raises NumericError naming the stage, vertex and
+//      coefficient ("transfer_shadowed: vertex 12, coefficient 3 is NaN").
+//
+// Interreflection (lesson.h): the shadowed pass, when asked to keep hits, traces closest hits
+// (rtcIntersect1M) instead of occlusion and stores, per vertex, the occluded samples' triangle
+// and barycentrics. Bounce b is then a gather over those stored hits (no new rays):
+//   T^b(x) = lesson.transfer_bounce(x, hits(x), T^{b−1})      [Sloan02, §5]
+// Memory: 16 bytes per occluded ray (sample index, triangle, u, v) — for 100k vertices ×
+// 1024 samples with a third of the rays blocked, about 0.55 GB; ask for fewer samples on big
+// meshes when interreflection is on.
+//
+// Arrays are row-major [vertex][coefficient], double; the driver writes float32 files.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "mesh/mesh.h"
+#include "transfer/lesson.h"
+#include "visibility/visibility.h"
+
+namespace prt {
+
+/// Progress on stderr: one line per ~10% of a stage, nothing when disabled.
+struct ProgressOptions {
+  bool enabled = false;
+};
+
+class TransferSolver {
+ public:
+  /// albedo: ρ per vertex (mesh.vertex_count() entries, in [0, 1)). vis: needed by shadowed()
+  /// and bounce(), may be null for unshadowed-only runs. Everything referenced must outlive
+  /// the solver.
+  TransferSolver(const Mesh& mesh, std::vector<double> albedo, const SampleSet& samples,
+                 const Visibility* vis, ProgressOptions progress = {});
+
+  size_t vertex_count() const { return mesh_.vertex_count(); }
+  int coeffs() const { return samples_.coeffs; }
+
+  /// lesson.transfer_unshadowed at every vertex.
+  std::vector<double> unshadowed(const Lesson& lesson) const;
+
+  /// Traces every vertex's upper-hemisphere samples. keep_hits: store the hit records for
+  /// bounce(). call_lesson: false only traces (the bounce-0 transfer then comes from elsewhere,
+  /// e.g. --inputs-from) and returns an empty vector.
+  std::vector<double> shadowed(const Lesson& lesson, bool keep_hits, bool call_lesson = true);
+
+  /// One bounce from the previous one (V × coeffs). Precondition: shadowed(…, keep_hits=true)
+  /// ran. stage names the output in errors ("bounce_2").
+  std::vector<double> bounce(const Lesson& lesson, const std::vector<double>& prev,
+                             const std::string& stage) const;
+
+  bool has_hits() const { return !hits_.empty(); }
+  uint64_t rays_traced() const { return rays_traced_; }
+  uint64_t rays_occluded() const { return rays_occluded_; }
+
+  /// The vertex as the lesson sees it (unit normal in double, its albedo).
+  TransferVertex vertex(size_t v) const;
+  /// The rays the shadowed pass traces for vertex v (the samples with n·ω > 0, in sample
+  /// order), appended to rays; their sample indices to sample_index. For `prtlab bench`.
+  void vertex_rays(size_t v, std::vector<VisRay>& rays, std::vector<uint32_t>& sample_index) const;
+
+ private:
+  struct HitRecord {
+    uint32_t sample, triangle;
+    float u, v;
+  };
+
+  const Mesh& mesh_;
+  std::vector<double> albedo_;
+  const SampleSet& samples_;
+  const Visibility* vis_;
+  ProgressOptions progress_;
+  std::vector<std::vector<HitRecord>> hits_;  ///< per vertex, when kept
+  uint64_t rays_traced_ = 0, rays_occluded_ = 0;
+};
+
+/// Throws NumericError(stage, "vertex V, coefficient K is NaN|Inf") for the first non-finite
+/// entry of values[0..n) (treated as rows of `coeffs`).
+void check_finite(const std::string& stage, const double* values, size_t n, int coeffs,
+                  size_t first_row = 0);
+
+}  // namespace prt

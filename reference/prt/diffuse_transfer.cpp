@@ -1,0 +1,58 @@
+// diffuse_transfer.cpp — Parts 2 and 3: the transfer vector of a diffuse vertex, without and
+// with shadows.
+//
+// What it is for: per vertex, the vector T with outgoing radiance B_c = Σ_k T_k · L_{k,c}
+// (lesson.h). The framework calls these once per vertex, in parallel, with the same sample
+// set for every vertex; for Part 3 it has already traced the shadow rays.
+// What you may change: the bodies of ref_transfer_unshadowed and ref_transfer_shadowed (keep
+// the signatures: lesson_table.cpp calls them); you may add helpers in this file.
+// Handout: docs/handout.md#part-2 (unshadowed) and docs/handout.md#part-3 (shadowed)
+#include <cstddef>
+
+#include <glm/geometric.hpp>
+
+#include "transfer/lesson.h"
+
+namespace prt::reference {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Unshadowed [Sloan02, eq. 8]:
+//   T_k = (ρ/π) ∫ max(0, n·ω) Y_k(ω) dω ≈ (ρ/π) · w · Σ_i max(0, n·ω_i) · Y_k(ω_i)
+//   ρ = v.albedo, n = v.normal (unit), ω_i = samples.dirs[i] (i < samples.count()),
+//   Y_k(ω_i) = samples.sh_of(i)[k] (k < samples.coeffs), w = samples.weight = 4π/N
+//   (uniform samples over the whole sphere: those below the horizon add 0).
+// ρ/π is inside T: the shader multiplies by neither. out is zeroed by the caller.
+void ref_transfer_unshadowed(const TransferVertex& v, const SampleSet& samples, double* out) {
+  // BEGIN SOLUTION doc=docs/handout.md#part-2
+  // HINT: one loop over the samples; skip those with n·ω ≤ 0; add cos · Y_k(ω_i) to out[k];
+  // HINT: multiply by (ρ/π) · samples.weight once, at the end or inside.
+  const double scale = v.albedo / kPi * samples.weight;
+  for (size_t i = 0; i < samples.count(); ++i) {
+    const double cos_theta = glm::dot(v.normal, samples.dirs[i]);
+    if (cos_theta <= 0.0) continue;
+    const double* y = samples.sh_of(i);
+    for (int k = 0; k < samples.coeffs; ++k) out[k] += scale * cos_theta * y[k];
+  }
+  // END SOLUTION
+}
+
+// Shadowed [Sloan02, eq. 9]:
+//   T_k = (ρ/π) ∫ V(x, ω) max(0, n·ω) Y_k(ω) dω ≈ (ρ/π) · w · Σ_i V_i · max(0, n·ω_i) · Y_k(ω_i)
+//   V_i = 0 if vis.occluded[i] != 0 (the ray towards ω_i hit the scene), else 1.
+//   Samples below the horizon were not traced (occluded[i] = 0): max(0, n·ω) removes them.
+void ref_transfer_shadowed(const TransferVertex& v, const SampleSet& samples,
+                           const VertexVisibility& vis, double* out) {
+  // BEGIN SOLUTION doc=docs/handout.md#part-3
+  // HINT: Part 2 again, skipping the samples whose ray is blocked (vis.occluded[i] != 0).
+  const double scale = v.albedo / kPi * samples.weight;
+  for (size_t i = 0; i < samples.count(); ++i) {
+    const double cos_theta = glm::dot(v.normal, samples.dirs[i]);
+    if (cos_theta <= 0.0 || vis.occluded[i]) continue;
+    const double* y = samples.sh_of(i);
+    for (int k = 0; k < samples.coeffs; ++k) out[k] += scale * cos_theta * y[k];
+  }
+  // END SOLUTION
+}
+
+}  // namespace prt::reference
