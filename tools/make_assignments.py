@@ -119,7 +119,6 @@ class Block:
     indent: str
     options: dict[str, str]
     kept: list[str] = field(default_factory=list)  # HINT/STUB lines already rendered
-    stub_lines: int = 0
 
 
 def _marker_res(comment: str):
@@ -170,7 +169,6 @@ def parse_blocks(path: str, lines: list[str], comment: str) -> list[Plain | Bloc
             indent, kind, text = m.groups()
             if kind == "STUB":
                 block.kept.append(f"{indent}{text}".rstrip())
-                block.stub_lines += 1
             else:
                 block.kept.append(f"{indent}{comment} {text}".rstrip())
         elif "BEGIN SOLUTION" in line or "END SOLUTION" in line:
@@ -259,7 +257,8 @@ def _signature_before(code: str, brace: int) -> Function | None:
     while q := re.search(r"([A-Za-z_]\w*)\s*::\s*$", head[:start]):  # qualified: Foo::bar
         start = q.start()
     boundary = max(head.rfind(ch, 0, start) for ch in ";{}")
-    ret = re.sub(r"\btemplate\s*<[^>]*>", " ", head[boundary + 1:start])
+    ret = re.sub(r"\btemplate\s*<[^>]*>|\b(?:public|protected|private)\s*:", " ",
+                 head[boundary + 1:start])
     tokens = [t for t in re.findall(r"[A-Za-z_][\w:]*|[*&]", ret) if t not in SPECIFIERS]
     return Function(m.group(1), bool(tokens) and tokens != ["void"], brace)
 

@@ -397,6 +397,31 @@ def test_void_and_stubbed_functions_need_no_stub():
         "  s = n;\n  // END SOLUTION\n  return s;  // after the block\n}\n")
 
 
+def test_member_functions_and_their_return_types():
+    out = gen("""
+        // docs/handout.md#part-4
+        class Bounce {
+         public:
+          void gather(double* out) const {
+            // BEGIN SOLUTION
+            out[0] = 1;
+            // END SOLUTION
+          }
+          template <int N>
+          static double weight() noexcept {
+            // BEGIN SOLUTION
+            return 4.0 / N;
+            // STUB: return 0.0;
+            // END SOLUTION
+          }
+        };
+    """)
+    assert 'PRT_TODO("gather", ' in out and 'PRT_TODO("weight", ' in out
+    e = gen_error("// docs/handout.md#part-4\nstruct S {\n public:\n  int f() {\n"
+                  "    // BEGIN SOLUTION\n    return 1;\n    // END SOLUTION\n  }\n};\n")
+    assert e.line == 5 and "f() returns a value" in str(e)
+
+
 def test_glsl_errors_too():
     e = gen_error("#version 450\n// h docs/handout.md#part-5\nvec3 f() {\n  // BEGIN SOLUTION\n"
                   "  return vec3(1);\n  // END SOLUTION\n}\n", glsl=True)
