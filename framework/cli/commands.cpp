@@ -9,6 +9,9 @@ Command command_precompute();
 Command command_bench();
 Command command_sh_eval();
 Command command_rotate_light();
+#ifdef PRTLAB_WITH_RENDER
+Command command_render();
+#endif
 
 const std::vector<Command>& all_commands() {
   static const std::vector<Command> table = {
@@ -18,6 +21,9 @@ const std::vector<Command>& all_commands() {
       command_bench(),
       command_sh_eval(),
       command_rotate_light(),
+#ifdef PRTLAB_WITH_RENDER
+      command_render(),
+#endif
   };
   return table;
 }

@@ -1,0 +1,137 @@
+// prtlab render SCENE --prt DIR --out IMAGE: one headless frame of the scene (docs/cli.md).
+//
+// Reads the scene (mesh, envmap, camera, render settings), DIR/light.npy and
+// DIR/transfer_<mode>.npy, renders with the lesson's shader (render/renderer.h) and writes
+//   .exr  linear radiance, float RGB (exposure is not applied: the numbers are the radiance)
+//   .png  the tone map of image/tonemap.h with the exposure (--exposure, else the scene's)
+// Same inputs → same bytes. --validate runs under VK_LAYER_KHRONOS_validation and fails
+// (exit 3) on any validation message.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "cli/command.h"
+#include "cli/render_args.h"
+#include "core/error.h"
+#include "image/exr_image.h"
+#include "image/png_io.h"
+#include "render/prt_arrays.h"
+#include "render/renderer.h"
+#include "scene/scene.h"
+#include "sh/sh_rotation.h"
+#include "transfer/lesson.h"
+
+namespace prt::cli {
+
+glm::dvec3 parse_angles_xyz(const std::string& opt, const std::string& s) {
+  glm::dvec3 v(0.0);
+  size_t start = 0;
+  for (int i = 0; i < 3; ++i) {
+    size_t comma = s.find(',', start);
+    if ((i < 2) != (comma != std::string::npos))
+      throw UsageError{"option " + opt + " expects three comma-separated angles X,Y,Z in degrees, got '" +
+                       s + "'"};
+    std::string part = s.substr(start, i < 2 ? comma - start : std::string::npos);
+    char* end = nullptr;
+    double x = std::strtod(part.c_str(), &end);
+    if (part.empty() || *end != '\0' || !std::isfinite(x))
+      throw UsageError{"option " + opt + ": '" + part + "' is not a number (in '" + s + "')"};
+    v[i] = x;
+    start = comma + 1;
+  }
+  return v;
+}
+
+std::string transfer_mode_arg(const Args& args, const Scene& scene) {
+  if (!args.has("--mode")) return to_string(scene.prt.modes.front());
+  const std::string m = args.get("--mode");
+  for (TransferMode t : {TransferMode::Unshadowed, TransferMode::Shadowed, TransferMode::Interreflected})
+    if (m == to_string(t)) return m;
+  throw UsageError{"--mode: unknown transfer mode '" + m +
+                   "' (expected unshadowed, shadowed or interreflected)"};
+}
+
+RendererOptions renderer_options(bool validate) {
+  RendererOptions o;
+  o.validate = validate;
+  o.shaders = resolve_shader_paths(lesson().shader_dir);
+  return o;
+}
+
+namespace {
+
+bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+int run_render(const std::vector<std::string>& argv) {
+  Args args(argv,
+            {"--prt", "--out", "--width", "--height", "--mode", "--order", "--exposure",
+             "--light-rotation"},
+            {"--background-only", "--validate"});
+  args.expect_positional(1, "one scene file");
+  const std::string out = args.get("--out");
+  if (out.empty()) throw UsageError{"--out IMAGE(.exr|.png) is required"};
+  const bool exr = ends_with(out, ".exr"), png = ends_with(out, ".png");
+  if (!exr && !png) throw UsageError{"--out must end in .exr or .png, got '" + out + "'"};
+  const bool background_only = args.has("--background-only");
+  if (!background_only && !args.has("--prt"))
+    throw UsageError{"--prt DIR is required (the output of `prtlab precompute`)"};
+
+  const Scene scene = load_scene(args.positional()[0]);
+  FrameSettings f;
+  f.camera = scene.camera;
+  f.width = static_cast<int>(args.get_int("--width", scene.camera.width, 1, 16384));
+  f.height = static_cast<int>(args.get_int("--height", scene.camera.height, 1, 16384));
+  f.order = static_cast<int>(args.get_int("--order", -1, 0, 100));
+  f.background_only = background_only;
+  const glm::dvec3 deg = args.has("--light-rotation")
+                             ? parse_angles_xyz("--light-rotation", args.get("--light-rotation"))
+                             : scene.render.light_rotation_deg;
+  f.light_rotation = rotation_from_euler_xyz_deg(deg);
+  const double exposure = args.get_double("--exposure", scene.render.exposure);
+
+  HeadlessRenderer renderer(renderer_options(args.has("--validate")));
+  renderer.set_envmap(build_scene_envmap(scene));
+  if (!background_only) {
+    const Mesh mesh = build_scene_mesh(scene);
+    renderer.set_mesh(mesh);
+    renderer.set_prt(load_prt_arrays(args.get("--prt"), transfer_mode_arg(args, scene),
+                                     mesh.vertex_count()));
+  }
+  const Image img = renderer.render(f);
+  if (exr)
+    write_exr(out, img);
+  else
+    write_png(out, img, exposure);
+  std::fprintf(stderr, "prtlab render: wrote %s (%dx%d, %s)\n", out.c_str(), f.width, f.height,
+               renderer.device_name().c_str());
+  return 0;
+}
+
+}  // namespace
+
+Command command_render() {
+  return {"render", "render a scene with its precomputed transfer (headless Vulkan)",
+          "prtlab render SCENE --prt DIR --out IMAGE(.exr|.png) [--width W --height H --mode M "
+          "--order K --exposure E --light-rotation X,Y,Z --background-only --validate]",
+          "Reads DIR/light.npy and DIR/transfer_<mode>.npy (from `prtlab precompute`), renders\n"
+          "the scene's mesh with the lesson's PRT shader (shaders/prt_diffuse.glsl; the env\n"
+          "PRTLAB_SHADER_DIR overrides the directory) over the envmap background, and writes\n"
+          "  .exr  linear radiance (float RGB; --exposure is not applied)\n"
+          "  .png  8-bit sRGB after exposure and clamp (image/tonemap.h)\n"
+          "--width/--height   image size (default: the scene camera's)\n"
+          "--mode M           unshadowed | shadowed | interreflected (default: the scene's first)\n"
+          "--order K          use only SH bands 0..K ((K+1)^2 coefficients) of the data\n"
+          "--exposure E       stops, PNG only (default: the scene's render.exposure)\n"
+          "--light-rotation X,Y,Z  degrees, R = Rz*Ry*Rx turns light and background\n"
+          "                   (default: the scene's render.light_rotation_deg)\n"
+          "--background-only  the envmap only (no --prt needed)\n"
+          "--validate         Vulkan validation layer; any message fails the run (exit 3)\n"
+          "Device: a discrete GPU if present, else lavapipe; PRTLAB_VK_DEVICE=<name part> picks.",
+          run_render};
+}
+
+}  // namespace prt::cli
