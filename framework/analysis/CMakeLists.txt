@@ -7,9 +7,14 @@ add_library(prtlab_analysis STATIC
   irradiance_compare.cpp
   ringing.cpp
   report_sweeps.cpp
+  pixel_reference.cpp
+  scene_sweeps.cpp
+  machine_info.cpp
 )
 target_link_libraries(prtlab_analysis PUBLIC
-  prtlab_core prtlab_sh prtlab_sampling prtlab_envmap nlohmann_json::nlohmann_json)
+  prtlab_core prtlab_sh prtlab_sampling prtlab_envmap prtlab_mesh prtlab_scene prtlab_visibility
+  prtlab_transfer nlohmann_json::nlohmann_json)
+target_compile_definitions(prtlab_analysis PRIVATE PRTLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 prtlab_add_test(test_analysis
   SOURCES tests/analysis_test.cpp

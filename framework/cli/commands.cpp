@@ -9,6 +9,7 @@ Command command_precompute();
 Command command_bench();
 Command command_sh_eval();
 Command command_rotate_light();
+Command command_report();
 #ifdef PRTLAB_WITH_RENDER
 Command command_render();
 #endif
@@ -21,6 +22,7 @@ const std::vector<Command>& all_commands() {
       command_bench(),
       command_sh_eval(),
       command_rotate_light(),
+      command_report(),
 #ifdef PRTLAB_WITH_RENDER
       command_render(),
 #endif

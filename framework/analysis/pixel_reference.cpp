@@ -1,0 +1,110 @@
+// prtlab/analysis/pixel_reference.cpp — camera rays, brute-force and PRT shading per pixel.
+#include "analysis/pixel_reference.h"
+
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+#include "core/error.h"
+#include "core/parallel.h"
+#include "sh/sh.h"
+
+namespace prt {
+
+std::vector<PixelSurface> trace_camera(const Mesh& mesh, const std::vector<double>& albedo,
+                                       const Visibility& vis, const Camera& cam, int width, int height) {
+  PRT_ASSERT(albedo.size() == mesh.vertex_count(), "trace_camera: one albedo per vertex");
+  const glm::dvec3 fwd = glm::normalize(cam.target - cam.eye);
+  const glm::dvec3 right = glm::normalize(glm::cross(fwd, cam.up));
+  const glm::dvec3 up = glm::cross(right, fwd);
+  const double th = std::tan(cam.fov_deg * M_PI / 360.0), aspect = double(width) / height;
+  std::vector<PixelSurface> px(static_cast<size_t>(width) * height);
+  parallel_for(px.size(), 64, [&](size_t b, size_t e, int) {
+    for (size_t i = b; i < e; ++i) {
+      const int x = static_cast<int>(i % width), y = static_cast<int>(i / width);
+      const double sx = (2.0 * (x + 0.5) / width - 1.0) * th * aspect;
+      const double sy = (1.0 - 2.0 * (y + 0.5) / height) * th;
+      VisRay r{cam.eye, glm::normalize(fwd + sx * right + sy * up), 1e30};
+      const VisHit h = vis.intersect(r);
+      if (h.triangle == UINT32_MAX) continue;
+      const uint32_t* tri = &mesh.indices[3 * static_cast<size_t>(h.triangle)];
+      const double w0 = 1.0 - h.u - h.v, w1 = h.u, w2 = h.v;
+      PixelSurface& s = px[i];
+      s.hit = true;
+      s.triangle = h.triangle, s.u = h.u, s.v = h.v;
+      s.position = w0 * glm::dvec3(mesh.positions[tri[0]]) + w1 * glm::dvec3(mesh.positions[tri[1]]) +
+                   w2 * glm::dvec3(mesh.positions[tri[2]]);
+      glm::dvec3 n = w0 * glm::dvec3(mesh.normals[tri[0]]) + w1 * glm::dvec3(mesh.normals[tri[1]]) +
+                     w2 * glm::dvec3(mesh.normals[tri[2]]);
+      s.normal = glm::length(n) > 0 ? glm::normalize(n) : glm::dvec3(0, 1, 0);
+      s.albedo = w0 * albedo[tri[0]] + w1 * albedo[tri[1]] + w2 * albedo[tri[2]];
+    }
+  });
+  return px;
+}
+
+std::vector<glm::dvec3> brute_force_pixels(const std::vector<PixelSurface>& px, const EnvMap& env,
+                                           const Visibility& vis) {
+  const size_t nt = env.texel_count();
+  std::vector<EnvTexel> tex(nt);
+  for (size_t t = 0; t < nt; ++t) tex[t] = env.texel(t);
+  std::vector<glm::dvec3> out(px.size(), glm::dvec3(0.0));
+  parallel_for(px.size(), 8, [&](size_t b, size_t e, int) {
+    std::vector<VisRay> rays;
+    std::vector<double> cosines;
+    std::vector<size_t> which;
+    std::vector<uint8_t> occ;
+    for (size_t i = b; i < e; ++i) {
+      if (!px[i].hit) continue;
+      rays.clear(), cosines.clear(), which.clear();
+      const glm::dvec3 o = vis.offset_origin(px[i].position, px[i].normal);
+      for (size_t t = 0; t < nt; ++t) {
+        const double c = glm::dot(px[i].normal, tex[t].dir);
+        if (c <= 0) continue;
+        rays.push_back({o, tex[t].dir, 1e30});
+        cosines.push_back(c), which.push_back(t);
+      }
+      occ.assign(rays.size(), 0);
+      vis.occluded_stream(rays.data(), rays.size(), occ.data());
+      glm::dvec3 s(0.0);
+      for (size_t r = 0; r < rays.size(); ++r)
+        if (!occ[r]) s += tex[which[r]].radiance * (cosines[r] * tex[which[r]].solid_angle);
+      out[i] = s * (px[i].albedo / M_PI);
+    }
+  });
+  return out;
+}
+
+std::vector<glm::dvec3> prt_pixels(const std::vector<PixelSurface>& px, const Mesh& mesh,
+                                   const std::vector<double>& transfer, int coeffs,
+                                   const std::vector<double>& light, int order) {
+  const size_t K = static_cast<size_t>(sh_count(order));
+  PRT_ASSERT(static_cast<int>(K) <= coeffs && light.size() >= K * 3, "prt_pixels: order within the data");
+  std::vector<glm::dvec3> out(px.size(), glm::dvec3(0.0));
+  for (size_t i = 0; i < px.size(); ++i) {
+    if (!px[i].hit) continue;
+    const uint32_t* tri = &mesh.indices[3 * static_cast<size_t>(px[i].triangle)];
+    const double w[3] = {1.0 - px[i].u - px[i].v, px[i].u, px[i].v};
+    glm::dvec3 s(0.0);
+    for (int c = 0; c < 3; ++c) {
+      const double* T = &transfer[static_cast<size_t>(tri[c]) * coeffs];
+      for (size_t k = 0; k < K; ++k) s += w[c] * T[k] * glm::dvec3(light[k * 3], light[k * 3 + 1], light[k * 3 + 2]);
+    }
+    out[i] = s;
+  }
+  return out;
+}
+
+double image_error(const std::vector<PixelSurface>& px, const std::vector<glm::dvec3>& test,
+                   const std::vector<glm::dvec3>& ref) {
+  double num = 0, den = 0;
+  for (size_t i = 0; i < px.size(); ++i) {
+    if (!px[i].hit) continue;
+    const glm::dvec3 d = test[i] - ref[i];
+    num += glm::dot(d, d);
+    den += glm::dot(ref[i], ref[i]);
+  }
+  return den > 0 ? std::sqrt(num / den) : std::sqrt(num);
+}
+
+}  // namespace prt

@@ -1,0 +1,124 @@
+"""`prtlab report --quick`: the sweeps run, data.json has every section, and the figures they
+measure follow the laws derived independently (docs/report.md): texel quadrature N^-2, plain
+Monte Carlo N^-1/2, irradiance error falling with order, order-2 ringing past a sun/sky ratio of
+480/19 = 25.3, deringing reaching min >= 0, double accumulation exact to ~1e-15.
+
+The binary: $PRTLAB_BIN, else $PRTLAB_BUILD/bin/prtlab-ref (or prtlab), else <repo>/build/bin/.
+"""
+import json
+import os
+import subprocess
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[3]
+
+
+def _binary():
+    if os.environ.get("PRTLAB_BIN"):
+        return Path(os.environ["PRTLAB_BIN"])
+    build = Path(os.environ.get("PRTLAB_BUILD", REPO / "build")) / "bin"
+    ref = build / "prtlab-ref"
+    return ref if ref.exists() else build / "prtlab"
+
+
+@pytest.fixture(scope="module")
+def report(tmp_path_factory):
+    exe = _binary()
+    if not exe.exists():
+        pytest.fail(f"{exe} not found: build first (make build) or set PRTLAB_BIN")
+    out = tmp_path_factory.mktemp("report")
+    p = subprocess.run([str(exe), "report", "--out", str(out), "--quick", "--error-budget", "0.5"],
+                       capture_output=True, text=True, timeout=120, cwd=REPO)
+    assert p.returncode in (0, 1), p.stderr
+    return out, json.loads((out / "data.json").read_text()), p
+
+
+def test_every_section_present(report):
+    out, d, p = report
+    if "student" in d["lesson"]:
+        pytest.skip("student lesson: the precompute sections may hit TODOs")
+    assert d["errors"] == {}, d["errors"]
+    for key in ["quadrature", "monte_carlo", "irradiance", "ringing", "precision", "transfer", "image", "scenes"]:
+        assert key in d["sections"], key
+    assert d["machine"]["cpu"] and d["machine"]["logical_cores"] >= 1
+
+
+def test_html_and_plots(report):
+    out, d, p = report
+    if not (REPO / ".venv" / "bin" / "python").exists():
+        pytest.skip("no .venv: report.html is not drawn")
+    html = (out / "report.html").read_text()
+    for png in ["quadrature.png", "monte_carlo.png", "irradiance.png", "ringing.png", "precision.png"]:
+        assert (out / png).stat().st_size > 1000
+        assert png in html
+    assert "Machine:" in html
+
+
+def test_quadrature_converges_as_n_minus_2(report):
+    # Midpoint rule with exact cell weights on a smooth integrand: O(h^2), h ~ 1/N.
+    for s in report[1]["sections"]["quadrature"]["series"]:
+        assert -2.2 < s["fit_vs_res"]["slope"] < -1.8, s
+
+
+def test_monte_carlo_slopes(report):
+    series = {s["kind"]: s for s in report[1]["sections"]["monte_carlo"]["series"]}
+    # Plain MC: N^-1/2; with 4 seeds per point the fitted slope scatters by ~0.1.
+    assert -0.75 < series["plain"]["fit_vs_samples"]["slope"] < -0.3
+    # Stratified converges faster (N^-3/4 or better for a smooth integrand).
+    assert series["stratified"]["fit_vs_samples"]["slope"] < series["plain"]["fit_vs_samples"]["slope"] - 0.15
+
+
+def test_irradiance_error_falls_with_order(report):
+    maps = report[1]["sections"]["irradiance"]["maps"]
+    assert len(maps) >= 3
+    for m in maps:
+        e = [o["rel_rms"] for o in m["orders"]]
+        assert e[0] > e[1] > e[2], m["name"]
+        # A_3 = 0 [RH01a]: order 3 adds nothing to order 2.
+        assert abs(e[3] - e[2]) < 1e-9 * max(1.0, e[2]), m["name"]
+        assert e[2] < 0.1, m["name"]
+
+
+def test_ringing_threshold_and_deringing(report):
+    pts = report[1]["sections"]["ringing"]["points"]
+    for p in pts:
+        w = {x["window"]: x for x in p["windows"]}
+        if p["ratio"] <= 25:
+            assert w["none"]["min_irradiance_rel"] >= 0, p["ratio"]
+        if p["ratio"] >= 30:
+            assert w["none"]["min_irradiance_rel"] < 0, p["ratio"]
+        assert w["sloan-dering"]["min_irradiance_rel"] >= -1e-12
+    # For a near-delta sun the minimum tends to -19/480 of the peak (E2(t) at t = -8/15).
+    big = max(pts, key=lambda p: p["ratio"])
+    none = next(x for x in big["windows"] if x["window"] == "none")
+    assert abs(none["min_irradiance_rel"] - (-19 / 480)) < 1e-3
+
+
+def test_float_drifts_double_does_not(report):
+    for p in report[1]["sections"]["precision"]["points"]:
+        assert p["double_error"] < 1e-12
+        assert p["float_error"] > 100 * p["double_error"]
+
+
+def test_scene_stages_leave_out_unneeded_work(report):
+    d = report[1]
+    if "scenes" not in d["sections"]:
+        pytest.skip("scenes section failed")
+    by = {s["scene"]: s for s in d["sections"]["scenes"]}
+    st = {x["name"]: x["status"] for x in by["sphere.json"]["stages"]}
+    assert st["visibility"] == "skipped"  # unshadowed only: no Embree scene
+
+
+def test_brute_force_ratio_and_budget(report):
+    d = report[1]
+    if "image" not in d["sections"]:
+        pytest.skip("image section failed")
+    im = d["sections"]["image"]
+    assert im["brute_vs_prt"]["ratio"] > 10
+    errs = [o["error"] for o in im["orders"]]
+    assert errs[-1] < errs[0]
+    eb = im["error_budget"]
+    assert eb["met"] and eb["error"] <= 0.5
+    assert "--error-budget 0.5: order" in report[2].stdout
