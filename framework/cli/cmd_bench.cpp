@@ -20,6 +20,9 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command.h"
+#ifdef PRTLAB_WITH_RENDER
+#include "cli/bench_render.h"
+#endif
 #include "core/parallel.h"
 #include "mesh/procedural_mesh.h"
 #include "sampling/sample_set.h"
@@ -198,6 +201,10 @@ int run_bench(const std::vector<std::string>& argv) {
                        static_cast<int>(args.get_int("--order", 2, 0, 30)));
   } else if (what == "project") {
     j = bench_project();
+#ifdef PRTLAB_WITH_RENDER
+  } else if (what == "render") {
+    j = bench_render(args.get("--scene"), static_cast<int>(args.get_int("--order", 2, 0, 10)), 1280, 720, 10);
+#endif
   } else {
     throw UsageError{"unknown benchmark '" + what + "' (expected transfer or project)"};
   }

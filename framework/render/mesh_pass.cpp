@@ -2,6 +2,7 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cstring>
 
 #include <glm/gtc/type_ptr.hpp>
@@ -23,7 +24,7 @@ struct MeshPushConstants {
 static_assert(sizeof(MeshPushConstants) == 92, "must match prt_mesh_common.glsl");
 
 const std::vector<VkDescriptorType> kBindings = {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                                                 VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+                                                 VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
                                                  VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
 
 std::string mib(size_t bytes) {
@@ -61,9 +62,9 @@ MeshPass::MeshPass(const Device& device, const CommandPool& pool, VkRenderPass r
   float zeros[4] = {0, 0, 0, 0};
   transfer_ = make_storage(zeros, sizeof zeros, "transfer", "");
   transfer_ref_ = make_storage(zeros, sizeof zeros, "transfer", "");
-  light_ = make_storage(zeros, sizeof zeros, "light", "");
+  light_ = make_uniform(zeros, sizeof zeros, "");
   write_storage_buffer(device_, set_.set, 0, transfer_.handle());
-  write_storage_buffer(device_, set_.set, 1, light_.handle());
+  write_uniform_buffer(device_, set_.set, 1, light_.handle());
   write_storage_buffer(device_, set_.set, 2, transfer_ref_.handle());
 }
 
@@ -72,6 +73,19 @@ Buffer MeshPass::make_storage(const void* data, size_t bytes, const char* what,
   check_storage_buffer_size(bytes, device_.limits().maxStorageBufferRange,
                             device_.properties().deviceName, what, source);
   Buffer b(device_, bytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+           false);
+  upload_buffer(device_, pool_, b, data, bytes);
+  return b;
+}
+
+Buffer MeshPass::make_uniform(const void* data, size_t bytes, const std::string& source) const {
+  const size_t limit = device_.limits().maxUniformBufferRange;
+  if (bytes > limit)
+    throw InputError(source, "shape",
+                     "the light needs " + mib(bytes) + " as a uniform buffer but this Vulkan device (" +
+                         std::string(device_.properties().deviceName) + ") allows " + mib(limit) +
+                         " (maxUniformBufferRange); use a lower --order");
+  Buffer b(device_, bytes, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
            false);
   upload_buffer(device_, pool_, b, data, bytes);
   return b;
@@ -113,8 +127,11 @@ void MeshPass::set_transfer(const std::vector<float>& transfer, int coeffs,
 
 void MeshPass::set_light(const std::vector<float>& light) {
   PRT_ASSERT(light.size() == static_cast<size_t>(coeffs_) * 3, "light must be [K, 3]");
-  light_ = make_storage(light.data(), light.size() * sizeof(float), "light", "light.npy");
-  write_storage_buffer(device_, set_.set, 1, light_.handle());
+  std::vector<float> padded(static_cast<size_t>(coeffs_) * 4, 0.0f);  // std140: vec4 per k
+  for (int k = 0; k < coeffs_; ++k)
+    for (int c = 0; c < 3; ++c) padded[k * 4 + c] = light[k * 3 + c];
+  light_ = make_uniform(padded.data(), padded.size() * sizeof(float), "light.npy");
+  write_uniform_buffer(device_, set_.set, 1, light_.handle());
 }
 
 MeshPass::Variant MeshPass::build(MeshShading shading) const {
@@ -124,6 +141,7 @@ MeshPass::Variant MeshPass::build(MeshShading shading) const {
     case MeshShading::Lambert: defines.push_back({"SHADING_LAMBERT", "1"}); break;
     case MeshShading::PrtDifference: defines.push_back({"PRT_DIFFERENCE", "1"}); break;
   }
+  defines.push_back({"PRT_LIGHT_COEFFS", std::to_string(std::max(coeffs_, 1))});
   const std::vector<std::string> dirs{paths_.lesson_dir};
   ShaderSource vs = load_shader_source(paths_.framework_dir + "/prt_mesh.vert", dirs, defines);
   ShaderSource fs = load_shader_source(paths_.framework_dir + "/prt_mesh.frag", dirs, defines);
@@ -140,6 +158,7 @@ MeshPass::Variant MeshPass::build(MeshShading shading) const {
   d.depth_test = true;
   Variant v;
   v.pipeline = make_graphics_pipeline(device_, d);
+  v.coeffs = coeffs_;
   v.files = vs.files;
   v.files.insert(v.files.end(), fs.files.begin(), fs.files.end());
   for (const auto& f : v.files) v.mtimes.push_back(file_mtime_ns(f));
@@ -163,7 +182,7 @@ void MeshPass::draw(VkCommandBuffer cmd, MeshShading shading, const MeshDrawPara
   if (shading == MeshShading::PrtDifference)
     PRT_ASSERT(has_reference_, "difference view without a reference transfer");
   Variant& v = variants_[static_cast<int>(shading)];
-  if (!v.pipeline) v = build(shading);
+  if (!v.pipeline || v.coeffs != coeffs_) v = build(shading);
 
   MeshPushConstants pc{};
   std::memcpy(pc.view_proj, glm::value_ptr(p.view_proj), sizeof pc.view_proj);

@@ -1,8 +1,9 @@
 // prtlab/render/mesh_pass.h — the mesh pass: per-vertex PRT diffuse (or Lambert) shading.
 //
 // Buffers: positions and normals (vertex attributes, vec3 float each), indices (uint32),
-// transfer T [V, K] float32 and light L [K, 3] float32 as storage buffers (set 0, bindings 0
-// and 1; binding 2 = the reference transfer for the difference view). Shaders:
+// transfer T [V, K] float32 as a storage buffer (set 0, binding 0; binding 2 = the reference
+// transfer for the difference view), light L [K, 3] as a uniform buffer of K vec4 (binding 1;
+// the pipeline is rebuilt when K changes, as the array size is a define). Shaders:
 // framework/render/shaders/prt_mesh.vert + .frag, the variant chosen by a define.
 // A storage buffer larger than the device's maxStorageBufferRange (128 MiB on lavapipe:
 // 1M vertices at order 5 is 144 MiB) is refused with an InputError giving the size, the
@@ -61,12 +62,14 @@ class MeshPass {
  private:
   struct Variant {
     Pipeline pipeline;
+    int coeffs = 0;  ///< K the pipeline was compiled for
     std::vector<std::string> files;
     std::vector<long long> mtimes;
   };
   Variant build(MeshShading shading) const;
   Buffer make_storage(const void* data, size_t bytes, const char* what,
                       const std::string& source) const;
+  Buffer make_uniform(const void* data, size_t bytes, const std::string& source) const;
 
   const Device& device_;
   const CommandPool& pool_;

@@ -137,6 +137,18 @@ void write_storage_buffer(const Device& device, VkDescriptorSet set, uint32_t bi
   vkUpdateDescriptorSets(device.handle(), 1, &w, 0, nullptr);
 }
 
+void write_uniform_buffer(const Device& device, VkDescriptorSet set, uint32_t binding,
+                          VkBuffer buffer) {
+  VkDescriptorBufferInfo bi{buffer, 0, VK_WHOLE_SIZE};
+  VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+  w.dstSet = set;
+  w.dstBinding = binding;
+  w.descriptorCount = 1;
+  w.descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+  w.pBufferInfo = &bi;
+  vkUpdateDescriptorSets(device.handle(), 1, &w, 0, nullptr);
+}
+
 void write_combined_image(const Device& device, VkDescriptorSet set, uint32_t binding,
                           VkImageView view, VkSampler sampler) {
   VkDescriptorImageInfo ii{sampler, view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};

@@ -50,6 +50,8 @@ DescriptorSet make_descriptor_set(const Device& device, VkDescriptorSetLayout la
                                   const std::vector<VkDescriptorType>& types);
 void write_storage_buffer(const Device& device, VkDescriptorSet set, uint32_t binding,
                           VkBuffer buffer);
+void write_uniform_buffer(const Device& device, VkDescriptorSet set, uint32_t binding,
+                          VkBuffer buffer);
 void write_combined_image(const Device& device, VkDescriptorSet set, uint32_t binding,
                           VkImageView view, VkSampler sampler);
 

@@ -6,8 +6,10 @@
 //                    the lesson's shader directory (reference/ or assignments/shaders/)
 //   SHADING_LAMBERT  B = max(0, n·l) · w: the bench's baseline, same pipeline and buffers
 //   PRT_DIFFERENCE   B = |B(student transfer) − B(reference transfer)| (the viewer's diff view)
-// The transfer buffer holds T[v*K + k] (float32, [V, K] row-major as in transfer_<mode>.npy);
-// the light buffer L[k*3 + c] ([K, 3] as in light.npy, already rotated by the light rotation).
+// The transfer buffer holds T[v*K + k] (float32, [V, K] row-major as in transfer_<mode>.npy).
+// The light ([K, 3] as in light.npy, already rotated by the light rotation) is a uniform buffer
+// of K vec4 (PRT_LIGHT_COEFFS = K, set by the framework): the same for every vertex, so the
+// GPU (and lavapipe) reads it as constants instead of per-vertex storage-buffer gathers.
 // B is linear outgoing radiance: ρ/π is inside T, and no tone mapping happens here.
 
 layout(location = 0) in vec3 in_position;
@@ -15,7 +17,7 @@ layout(location = 1) in vec3 in_normal;
 layout(location = 0) out vec3 out_radiance;
 
 layout(std430, set = 0, binding = 0) readonly buffer PrtTransfer { float prt_transfer_data[]; };
-layout(std430, set = 0, binding = 1) readonly buffer PrtLight { float prt_light_data[]; };
+layout(std140, set = 0, binding = 1) uniform PrtLight { vec4 prt_light_data[PRT_LIGHT_COEFFS]; };
 #ifdef PRT_DIFFERENCE
 layout(std430, set = 0, binding = 2) readonly buffer PrtTransferRef { float prt_transfer_ref[]; };
 uint prt_bank = 0u;  // which transfer prt_transfer() reads: 0 student, 1 reference
@@ -33,9 +35,7 @@ float prt_transfer(uint vertex, uint k) {
 }
 
 /// Light coefficient k as linear RGB.
-vec3 prt_light(uint k) {
-  return vec3(prt_light_data[3u * k], prt_light_data[3u * k + 1u], prt_light_data[3u * k + 2u]);
-}
+vec3 prt_light(uint k) { return prt_light_data[k].rgb; }
 
 #include "prt_diffuse.glsl"
 
