@@ -48,10 +48,11 @@ def grade_submission(submission: Path, out_dir: Path, *, hidden: bool = False,
                      rubric_path: Path | None = None, parts: list[str] | None = None,
                      keep: bool = False, expected_mode: str | None = None,
                      expected_dir: Path | None = None,
-                     student_binary: Path | None = None) -> RunResult:
+                     student_binary: Path | None = None, incremental: bool = False) -> RunResult:
     """student_binary: grade an already built prtlab instead of building the submission
     (instructor debugging and the grader's own tests); expected_dir: where shipped expected
-    data lives (default <root>/autograder/expected)."""
+    data lives (default <root>/autograder/expected); incremental: reuse the previous build
+    and tree (trusted submissions only: the mutant tests)."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     run = RunResult()
@@ -82,8 +83,8 @@ def grade_submission(submission: Path, out_dir: Path, *, hidden: bool = False,
             slot = workspace.Slot(root, 0)
             t0 = time.monotonic()
             slot.prepare(log)
-            slot.overlay(collected.files)
-            build = slot.build_student(log)
+            slot.overlay(collected.files, incremental=incremental)
+            build = slot.build_student(log, incremental=incremental)
             run.meta["build_seconds"] = round(time.monotonic() - t0, 1)
             binary = slot.student_binary
         else:
@@ -133,7 +134,7 @@ def grade_submission(submission: Path, out_dir: Path, *, hidden: bool = False,
             report.write_report(run, out_dir)
         except Exception as e:  # noqa: BLE001
             write_failed_everything(out_dir, f"could not write the results: {e}")
-        if slot is not None:
+        if slot is not None and not incremental:
             slot.restore()
         if scratch is not None and not keep:
             shutil.rmtree(scratch, ignore_errors=True)

@@ -81,11 +81,15 @@ def fingerprint(root: Path, rels: list[str]) -> str:
 
 
 def _same(a: Path, b: Path) -> bool:
+    """Same size and mtime, or same bytes (a trusted tree unpacked from a zip has new mtimes
+    but the same content: keeping the old file keeps ninja's view of it unchanged)."""
     try:
         sa, sb = a.stat(), b.stat()
     except FileNotFoundError:
         return False
-    return sa.st_size == sb.st_size and sa.st_mtime_ns == sb.st_mtime_ns
+    if sa.st_size != sb.st_size:
+        return False
+    return sa.st_mtime_ns == sb.st_mtime_ns or a.read_bytes() == b.read_bytes()
 
 
 def sync_tree(root: Path, tree: Path, rels: list[str]) -> None:
@@ -186,32 +190,48 @@ class Slot:
         os.replace(self.build, self.template)
         stamp.write_text(fp)
 
-    def overlay(self, files: dict[str, bytes]) -> None:
-        """Write the student's files over the stubs (fresh mtimes ⇒ ninja rebuilds them)."""
-        self.restore()
+    def overlay(self, files: dict[str, bytes], incremental: bool = False) -> None:
+        """Write the student's files over the stubs (fresh mtimes ⇒ ninja rebuilds them).
+        incremental (trusted submissions only, e.g. the mutant tests): keep the previous
+        submission's files where they are identical, so only the changed ones recompile."""
+        if not incremental:
+            self.restore()
+        else:
+            for rel in [r for r in self.overlaid if r not in files]:
+                self._restore_one(rel)
+            self.overlaid = [r for r in self.overlaid if r in files]
         for rel, data in files.items():
             dst = self.tree / rel
+            if incremental and dst.is_file() and rel in self.overlaid and dst.read_bytes() == data:
+                continue
             dst.parent.mkdir(parents=True, exist_ok=True)
             if dst.exists():
                 dst.unlink()
             dst.write_bytes(data)
-            self.overlaid.append(rel)
+            if rel not in self.overlaid:
+                self.overlaid.append(rel)
+
+    def _restore_one(self, rel: str) -> None:
+        src, dst = self.root / rel, self.tree / rel
+        if dst.exists():
+            dst.unlink()
+        if src.is_file():
+            shutil.copy2(src, dst)
 
     def restore(self) -> None:
         for rel in self.overlaid:
-            src, dst = self.root / rel, self.tree / rel
-            if dst.exists():
-                dst.unlink()
-            if src.is_file():
-                shutil.copy2(src, dst)
+            self._restore_one(rel)
         self.overlaid = []
 
-    def build_student(self, log: list[str], timeout_s: float = STUDENT_BUILD_TIMEOUT_S) -> sandbox.StepResult:
-        """Fresh copy of the template, then ninja prtlab as the sandbox user."""
-        if self.build.exists():
-            shutil.rmtree(self.build)
-        shutil.copytree(self.template, self.build, symlinks=True)
-        sandbox.give_to_sandbox(self.build)
+    def build_student(self, log: list[str], timeout_s: float = STUDENT_BUILD_TIMEOUT_S,
+                      incremental: bool = False) -> sandbox.StepResult:
+        """Fresh copy of the template (or, incremental, the previous build), then ninja
+        prtlab as the sandbox user."""
+        if not (incremental and (self.build / "build.ninja").is_file()):
+            if self.build.exists():
+                shutil.rmtree(self.build)
+            shutil.copytree(self.template, self.build, symlinks=True)
+            sandbox.give_to_sandbox(self.build)
         return ninja(self.build, ["prtlab"], log, trusted=False, timeout_s=timeout_s, jobs=2)
 
     @property

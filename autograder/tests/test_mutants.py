@@ -1,0 +1,95 @@
+"""The grader against known answers: the reference scores 100 % on two seeds, the untouched
+stubs score 0 without a grader error, and every mutant (autograder/mutants/mutants.toml)
+loses points exactly in the parts it breaks, with the expected hint.
+
+Builds are shared: the framework is compiled once into the grader's slot template and each
+mutant rebuilds only the lesson file it changes (grade_submission(incremental=True))."""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+
+from prtgrade import mutants, workspace
+from prtgrade.grader import grade_submission
+
+from conftest import REPO, built_binary, has_command
+
+REF = built_binary("prtlab-ref")
+pytestmark = [pytest.mark.slow, pytest.mark.binaries,
+              pytest.mark.skipif(not (has_command(REF, "precompute") and has_command(REF, "render")
+                                      and has_command(REF, "project")),
+                                 reason="prtlab-ref with project/precompute/render not built yet")]
+
+MUTANTS = mutants.load_mutants(REPO)
+
+
+@pytest.fixture(scope="module", autouse=True)
+def use_built_reference():
+    old = os.environ.get("PRTGRADE_REF_BIN")
+    os.environ["PRTGRADE_REF_BIN"] = str(REF)
+    yield
+    if old is None:
+        os.environ.pop("PRTGRADE_REF_BIN", None)
+    else:
+        os.environ["PRTGRADE_REF_BIN"] = old
+
+
+def by_part(run) -> dict[str, tuple[float, float, list[str]]]:
+    out: dict[str, list] = {}
+    for t in run.tests:
+        s = out.setdefault(t.part, [0.0, 0.0, []])
+        s[0] += t.score
+        s[1] += t.max_score
+        if not t.passed:
+            s[2].append(t.output)
+    return {k: (v[0], v[1], v[2]) for k, v in out.items()}
+
+
+def no_grader_errors(run):
+    errs = [t.output for t in run.tests if "grader error" in t.output]
+    assert not errs, errs[0]
+
+
+@pytest.fixture(scope="module")
+def reference_submission(tmp_path_factory) -> Path:
+    return mutants.as_submission(REPO, tmp_path_factory.mktemp("reference-sub"))
+
+
+@pytest.mark.parametrize("seed", [1, 2])
+def test_reference_scores_full_marks(reference_submission, tmp_path, seed):
+    run = grade_submission(reference_submission, tmp_path, hidden=True, seed=seed, jobs=2,
+                           incremental=True)
+    no_grader_errors(run)
+    failed = [f"{t.name}: {t.output}" for t in run.tests if not t.passed]
+    assert not failed, "\n\n".join(failed)
+    assert abs(run.score - run.max_score) < 1e-6 and run.max_score > 100
+
+
+def test_stubs_score_zero(tmp_path):
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    run = grade_submission(empty, tmp_path / "out", jobs=2)
+    no_grader_errors(run)
+    assert run.score == 0, [t.name for t in run.tests if t.passed]
+    assert (tmp_path / "out" / "results.json").is_file()
+    light = [t for t in run.tests if t.part == "light"]
+    assert all("not implemented" in t.output for t in light), light[0].output
+
+
+@pytest.mark.parametrize("mutant", MUTANTS, ids=[m.name for m in MUTANTS])
+def test_mutant_is_caught(mutant, tmp_path):
+    sub = mutants.as_submission(REPO, tmp_path / "sub", mutant)
+    run = grade_submission(sub, tmp_path / "out", jobs=2, incremental=True)
+    no_grader_errors(run)
+    parts = by_part(run)
+    for part, (score, max_score, outputs) in parts.items():
+        if part in mutant.fails:
+            assert score < max_score - 1e-9, f"{mutant.name} not caught by {part}"
+            if mutant.hint:
+                assert any(mutant.hint in o for o in outputs), \
+                    f"{mutant.name}: no hint containing {mutant.hint!r} in:\n" + "\n---\n".join(outputs)
+        else:
+            assert score == pytest.approx(max_score), \
+                f"{mutant.name} also lost points in {part}:\n" + "\n---\n".join(outputs)
