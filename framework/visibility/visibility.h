@@ -66,8 +66,10 @@ class Visibility {
  public:
   static constexpr double kOffsetUlps = 128.0;
   static constexpr double kFloatEpsilon = 1.0 / 8388608.0;  // 2⁻²³
-  /// Streams are cut into pieces of this many rays (bounded stack-like scratch per call).
-  static constexpr size_t kStreamChunk = 256;
+  /// Streams are cut into pieces of this many rays (scratch on the stack: 48 KB of RTCRay,
+  /// 80 KB of RTCRayHit). Measured on the bench mesh, one thread: 256 → 1024 raised the
+  /// shadowed pass from 0.72 to 0.80 of raw Embree throughput.
+  static constexpr size_t kStreamChunk = 1024;
 
   /// Builds the BVH (0.1–0.2 s for 100k triangles). Throws InputError(mesh.source, "", …) for a
   /// mesh with no triangles; Embree errors (e.g. out of memory) become std::runtime_error with
