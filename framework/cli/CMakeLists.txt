@@ -13,7 +13,7 @@ add_library(prtlab_cli STATIC
 target_link_libraries(prtlab_cli PUBLIC prtlab::framework nlohmann_json::nlohmann_json)
 target_link_libraries(prtlab_cli PRIVATE embree)  # cmd_bench.cpp times raw rtcOccluded1M
 if(PRTLAB_WITH_RENDER)  # the Vulkan commands (the ASan build has no renderer)
-  target_sources(prtlab_cli PRIVATE cmd_render.cpp bench_render.cpp)
+  target_sources(prtlab_cli PRIVATE cmd_render.cpp cmd_view.cpp bench_render.cpp)
   target_compile_definitions(prtlab_cli PRIVATE PRTLAB_WITH_RENDER=1)
 endif()
 

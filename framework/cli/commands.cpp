@@ -12,6 +12,7 @@ Command command_rotate_light();
 Command command_report();
 #ifdef PRTLAB_WITH_RENDER
 Command command_render();
+Command command_view();
 #endif
 
 const std::vector<Command>& all_commands() {
@@ -25,6 +26,7 @@ const std::vector<Command>& all_commands() {
       command_report(),
 #ifdef PRTLAB_WITH_RENDER
       command_render(),
+      command_view(),
 #endif
   };
   return table;

@@ -176,6 +176,11 @@ void MeshPass::invalidate_pipelines() {
   for (auto& v : variants_) v = Variant{};
 }
 
+void MeshPass::prepare(MeshShading shading) {
+  Variant& v = variants_[static_cast<int>(shading)];
+  if (!v.pipeline || v.coeffs != coeffs_) v = build(shading);
+}
+
 void MeshPass::draw(VkCommandBuffer cmd, MeshShading shading, const MeshDrawParams& p) {
   PRT_ASSERT(index_count_ > 0, "MeshPass::draw before set_mesh");
   if (shading != MeshShading::Lambert) PRT_ASSERT(coeffs_ > 0, "PRT draw before set_transfer");

@@ -51,6 +51,10 @@ class MeshPass {
   size_t vertex_count() const { return vertices_; }
   bool has_reference() const { return has_reference_; }
 
+  /// Compile the variant's pipeline now if it is missing or stale (InputError on a shader
+  /// error): call before recording so that a failed compile never leaves a half-recorded
+  /// command buffer.
+  void prepare(MeshShading shading);
   /// Compile (on first use) the variant's pipeline and record the draw.
   void draw(VkCommandBuffer cmd, MeshShading shading, const MeshDrawParams& params);
   /// Drop the compiled pipelines if a shader file changed since they were built; the next

@@ -1,0 +1,107 @@
+"""Tests of `prtlab render` and `prtlab view` (docs/cli.md), run against the built binaries.
+
+Binaries: $PRTLAB_BIN (student, default <build>/bin/prtlab) and prtlab-ref beside it (the
+reference; tests needing it skip when it is absent, as in a student release). <build> is
+$PRTLAB_BUILD, else <repo>/build. The transfer arrays come from `prtlab-ref precompute` of the
+convex sphere scene (unshadowed only, no ray tracing: a second or two).
+
+What is checked: byte-identical output for identical inputs; a clean run under the validation
+layer; the student stub renders a black sphere with exactly one TODO warning; a vertex-count
+mismatch is a clear input error (exit 2); the viewer draws frames and writes a screenshot
+under xvfb-run.
+"""
+import os
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+REPO = Path(__file__).resolve().parents[3]
+BUILD = Path(os.environ.get("PRTLAB_BUILD", REPO / "build"))
+PRTLAB = Path(os.environ["PRTLAB_BIN"]) if os.environ.get("PRTLAB_BIN") else BUILD / "bin" / "prtlab"
+PRTLAB_REF = PRTLAB.parent / "prtlab-ref"
+SCENE = REPO / "assignments" / "scenes" / "sphere.json"
+
+pytestmark = pytest.mark.vulkan
+
+
+def run(exe, *args, check=None, env=None, prefix=()):
+    if not exe.exists():
+        pytest.skip(f"{exe} not built")
+    p = subprocess.run([*prefix, str(exe), *map(str, args)], capture_output=True, text=True,
+                       timeout=300, cwd=REPO, env=env)
+    if check is not None:
+        assert p.returncode == check, f"exit {p.returncode}\nstdout:\n{p.stdout}\nstderr:\n{p.stderr}"
+    return p
+
+
+@pytest.fixture(scope="module")
+def prt_dir(tmp_path_factory):
+    out = tmp_path_factory.mktemp("prt") / "sphere"
+    run(PRTLAB_REF, "precompute", SCENE, "--out", out, "--modes", "unshadowed", "--no-cache", check=0)
+    return out
+
+
+def test_render_is_deterministic_and_validation_clean(prt_dir, tmp_path):
+    for name in ("a", "b"):
+        for ext in ("png", "exr"):
+            run(PRTLAB_REF, "render", SCENE, "--prt", prt_dir, "--out", tmp_path / f"{name}.{ext}",
+                "--width", 96, "--height", 64, "--light-rotation", "10,40,0", "--validate", check=0)
+    assert (tmp_path / "a.png").read_bytes() == (tmp_path / "b.png").read_bytes()
+    assert (tmp_path / "a.exr").read_bytes() == (tmp_path / "b.exr").read_bytes()
+    img = np.asarray(Image.open(tmp_path / "a.png"))
+    assert img.shape == (64, 96, 3)
+    assert img[32, 48].max() > 40, "the sphere's centre should be lit"
+
+
+def test_student_stub_renders_black_with_one_warning(prt_dir, tmp_path):
+    stub = (REPO / "assignments" / "shaders" / "prt_diffuse.glsl").read_text()
+    if "TODO(" not in stub:
+        pytest.skip("assignments/shaders/prt_diffuse.glsl is already implemented")
+    p = run(PRTLAB, "render", SCENE, "--prt", prt_dir, "--out", tmp_path / "s.png",
+            "--width", 64, "--height", 64, check=0)
+    assert p.stderr.count("TODO not implemented: prt_shade_diffuse") == 1, p.stderr
+    assert "docs/handout.md#part-5" in p.stderr
+    img = np.asarray(Image.open(tmp_path / "s.png"))
+    assert img[32, 32].tolist() == [0, 0, 0]
+
+
+def test_shader_dir_override_and_compile_error_location(prt_dir, tmp_path):
+    bad = tmp_path / "shaders"
+    bad.mkdir()
+    (bad / "prt_diffuse.glsl").write_text(
+        "vec3 prt_shade_diffuse(uint vertex, uint coeffs) {\n  return vec3(oops);\n}\n")
+    env = dict(os.environ, PRTLAB_SHADER_DIR=str(bad))
+    p = run(PRTLAB_REF, "render", SCENE, "--prt", prt_dir, "--out", tmp_path / "x.png", env=env)
+    assert p.returncode == 2, p.stderr
+    assert f"{bad}/prt_diffuse.glsl:2: error:" in p.stderr, p.stderr
+    assert "oops" in p.stderr
+
+
+def test_vertex_count_mismatch_is_an_input_error(prt_dir, tmp_path):
+    other = REPO / "assignments" / "scenes" / "default.json"
+    p = run(PRTLAB_REF, "render", other, "--prt", prt_dir, "--out", tmp_path / "x.png")
+    assert p.returncode == 2, p.stderr
+    assert "vertices but the scene mesh has" in p.stderr
+
+
+def test_order_above_the_data_is_an_input_error(prt_dir, tmp_path):
+    p = run(PRTLAB_REF, "render", SCENE, "--prt", prt_dir, "--out", tmp_path / "x.png",
+            "--order", 5)
+    assert p.returncode == 2 and "--order" in p.stderr, p.stderr
+
+
+@pytest.mark.display
+def test_viewer_frames_and_screenshot(prt_dir, tmp_path):
+    if shutil.which("xvfb-run") is None:
+        pytest.skip("xvfb-run not installed (apt install xvfb)")
+    shot = tmp_path / "view.png"
+    run(PRTLAB_REF, "view", SCENE, "--prt", prt_dir, "--prt-ref", prt_dir, "--frames", 3,
+        "--screenshot", shot, "--validate", check=0, prefix=("xvfb-run", "-a"))
+    img = np.asarray(Image.open(shot))
+    assert img.shape[2] == 3 and img.shape[0] > 0
+    h, w = img.shape[:2]
+    assert img[h // 2 + h // 8, w // 2].max() > 40, "the sphere should be visible below the panel"

@@ -1,0 +1,123 @@
+#include "viewer/swapchain.h"
+
+#include <algorithm>
+
+#include "render/vk_check.h"
+
+namespace prt::vk {
+
+Swapchain::Swapchain(const Device& device, VkSurfaceKHR surface, VkExtent2D wanted)
+    : device_(device) {
+  VkSurfaceCapabilitiesKHR caps;
+  PRT_VK(vkGetPhysicalDeviceSurfaceCapabilitiesKHR(device.physical(), surface, &caps));
+  uint32_t n = 0;
+  PRT_VK(vkGetPhysicalDeviceSurfaceFormatsKHR(device.physical(), surface, &n, nullptr));
+  std::vector<VkSurfaceFormatKHR> formats(n);
+  PRT_VK(vkGetPhysicalDeviceSurfaceFormatsKHR(device.physical(), surface, &n, formats.data()));
+  VkSurfaceFormatKHR chosen = formats.at(0);
+  for (const auto& f : formats)
+    if (f.format == VK_FORMAT_B8G8R8A8_SRGB || f.format == VK_FORMAT_R8G8B8A8_SRGB) {
+      chosen = f;
+      srgb_ = true;
+      break;
+    }
+  format_ = chosen.format;
+  extent_ = caps.currentExtent.width != UINT32_MAX ? caps.currentExtent : wanted;
+  extent_.width = std::clamp(extent_.width, caps.minImageExtent.width, caps.maxImageExtent.width);
+  extent_.height =
+      std::clamp(extent_.height, caps.minImageExtent.height, caps.maxImageExtent.height);
+  uint32_t count = std::max(caps.minImageCount, 2u);
+  if (caps.maxImageCount) count = std::min(count, caps.maxImageCount);
+
+  VkSwapchainCreateInfoKHR ci{VK_STRUCTURE_TYPE_SWAPCHAIN_CREATE_INFO_KHR};
+  ci.surface = surface;
+  ci.minImageCount = count;
+  ci.imageFormat = chosen.format;
+  ci.imageColorSpace = chosen.colorSpace;
+  ci.imageExtent = extent_;
+  ci.imageArrayLayers = 1;
+  ci.imageUsage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+  ci.imageSharingMode = VK_SHARING_MODE_EXCLUSIVE;
+  ci.preTransform = caps.currentTransform;
+  ci.compositeAlpha = VK_COMPOSITE_ALPHA_OPAQUE_BIT_KHR;
+  ci.presentMode = VK_PRESENT_MODE_FIFO_KHR;
+  ci.clipped = VK_TRUE;
+  PRT_VK(vkCreateSwapchainKHR(device.handle(), &ci, nullptr, &swapchain_));
+  PRT_VK(vkGetSwapchainImagesKHR(device.handle(), swapchain_, &n, nullptr));
+  images_.resize(n);
+  PRT_VK(vkGetSwapchainImagesKHR(device.handle(), swapchain_, &n, images_.data()));
+
+  depth_ = Image(device, extent_.width, extent_.height, VK_FORMAT_D32_SFLOAT,
+                 VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, VK_IMAGE_ASPECT_DEPTH_BIT);
+
+  VkAttachmentDescription att[2]{};
+  att[0].format = format_;
+  att[0].samples = VK_SAMPLE_COUNT_1_BIT;
+  att[0].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+  att[0].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+  att[0].stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+  att[0].stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+  att[0].initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+  att[0].finalLayout = VK_IMAGE_LAYOUT_PRESENT_SRC_KHR;
+  att[1] = att[0];
+  att[1].format = VK_FORMAT_D32_SFLOAT;
+  att[1].storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+  att[1].finalLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
+  VkAttachmentReference color_ref{0, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
+  VkAttachmentReference depth_ref{1, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL};
+  VkSubpassDescription sub{};
+  sub.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
+  sub.colorAttachmentCount = 1;
+  sub.pColorAttachments = &color_ref;
+  sub.pDepthStencilAttachment = &depth_ref;
+  VkSubpassDependency dep{};
+  dep.srcSubpass = VK_SUBPASS_EXTERNAL;
+  dep.dstSubpass = 0;
+  dep.srcStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT |
+                     VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
+  dep.dstStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT |
+                     VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT;
+  dep.dstAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT |
+                      VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
+  dep.srcAccessMask = VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
+  VkRenderPassCreateInfo rp{VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO};
+  rp.attachmentCount = 2;
+  rp.pAttachments = att;
+  rp.subpassCount = 1;
+  rp.pSubpasses = &sub;
+  rp.dependencyCount = 1;
+  rp.pDependencies = &dep;
+  VkRenderPass pass = VK_NULL_HANDLE;
+  PRT_VK(vkCreateRenderPass(device.handle(), &rp, nullptr, &pass));
+  render_pass_ = RenderPass(device.handle(), pass);
+
+  for (VkImage img : images_) {
+    VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+    vi.image = img;
+    vi.viewType = VK_IMAGE_VIEW_TYPE_2D;
+    vi.format = format_;
+    vi.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+    VkImageView v = VK_NULL_HANDLE;
+    PRT_VK(vkCreateImageView(device.handle(), &vi, nullptr, &v));
+    views_.emplace_back(device.handle(), v);
+    VkImageView fb_views[2] = {v, depth_.view()};
+    VkFramebufferCreateInfo fi{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
+    fi.renderPass = pass;
+    fi.attachmentCount = 2;
+    fi.pAttachments = fb_views;
+    fi.width = extent_.width;
+    fi.height = extent_.height;
+    fi.layers = 1;
+    VkFramebuffer fb = VK_NULL_HANDLE;
+    PRT_VK(vkCreateFramebuffer(device.handle(), &fi, nullptr, &fb));
+    framebuffers_.emplace_back(device.handle(), fb);
+  }
+}
+
+Swapchain::~Swapchain() {
+  framebuffers_.clear();
+  views_.clear();
+  if (swapchain_) vkDestroySwapchainKHR(device_.handle(), swapchain_, nullptr);
+}
+
+}  // namespace prt::vk

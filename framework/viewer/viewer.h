@@ -1,0 +1,33 @@
+// prtlab/viewer/viewer.h — the interactive PRT viewer (GLFW window + Vulkan swapchain + Dear
+// ImGui from Debian's libimgui-dev, whose libimgui.a has the GLFW and Vulkan backends built in).
+//
+// The same mesh and sky passes as the headless renderer (render/mesh_pass.h, sky_pass.h), drawn
+// into the swapchain. Controls (ImGui panel; mouse and keys when the panel does not want them):
+//   left drag   orbit the camera around the scene camera's target; wheel: zoom
+//   right drag  rotate the light (and the background with it); "auto-spin" turns it about +Y
+//   panel       transfer mode, SH order truncation 0..N, exposure, light rotation X/Y/Z,
+//               student / reference / difference (with --prt-ref), FPS and the settings
+//   P           screenshot to prtlab_view_<n>.png;  R: reload shaders;  Esc: quit
+// Hot reload: the lesson's prt_diffuse.glsl and the framework's mesh shaders are polled each
+// frame (mtime); a compile error is shown in the panel and the mesh is hidden until it compiles.
+// Without --prt the mesh is shaded with the Lambert variant (no PRT data needed).
+#pragma once
+
+#include <string>
+
+namespace prt {
+
+struct ViewerOptions {
+  std::string scene;
+  std::string prt_dir;       ///< "" = no PRT data (Lambert)
+  std::string prt_ref_dir;   ///< "" = no reference (no student/reference/difference switch)
+  std::string lesson_shader_dir;
+  int frames = 0;            ///< > 0: render this many frames, then exit (tests)
+  std::string screenshot;    ///< with frames: write the last frame here (.png)
+  bool validate = false;
+};
+
+/// Runs until the window closes (or `frames` frames). Returns the process exit status.
+int run_viewer(const ViewerOptions& options);
+
+}  // namespace prt
