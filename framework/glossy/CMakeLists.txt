@@ -1,0 +1,15 @@
+# Glossy PRT: the Phong lobe in SH, per-vertex transfer matrices, M·l and the zonal convolution
+# at the reflected direction, the memory check (docs/glossy.md).
+add_library(prtlab_glossy STATIC
+  phong_lobe.cpp
+  glossy_transfer.cpp
+  glossy_memory.cpp
+  glossy_precompute.cpp
+)
+target_link_libraries(prtlab_glossy PUBLIC
+  prtlab_core prtlab_sh prtlab_envmap prtlab_mesh prtlab_visibility prtlab_transfer)
+
+prtlab_add_test(test_glossy
+  SOURCES tests/phong_lobe_test.cpp tests/glossy_transfer_test.cpp tests/glossy_scene_test.cpp
+          tests/glossy_memory_test.cpp
+  LIBS prtlab_glossy prtlab_sampling)
