@@ -10,7 +10,7 @@ Generating the stubs
 What is generated (every other path under reference/ is ignored):
 
   reference/prt/*.cpp, reference/prt/*.h  ->  assignments/prt/      (markers processed)
-  reference/shaders/** (regular files)    ->  assignments/shaders/  (markers processed)
+  reference/shaders/** (GLSL files only)  ->  assignments/shaders/  (markers processed)
   reference/CMakeLists.txt                ->  assignments/CMakeLists.txt (renamed, see below)
   (list of the two folders above)         ->  assignments/ALLOWLIST
 
@@ -90,6 +90,7 @@ from pathlib import Path
 GENERATOR = "tools/make_assignments.py"
 TODO_INCLUDE = '#include "core/todo.h"'
 CPP_SUFFIXES = (".cpp", ".h")
+GLSL_SUFFIXES = (".glsl", ".vert", ".frag", ".comp", ".geom", ".tesc", ".tese")
 LESSON_NAME_RULE = ('"reference"', '"student"')
 CMAKE_RULES = [  # (pattern, replacement) — docstring rules 1-3, in order
     (re.compile(r"\bprtlab_lesson_reference\b"), "prtlab_lesson_student"),
@@ -430,6 +431,9 @@ def generate(root: Path) -> dict[str, str]:
     for src in sorted(shaders.rglob("*")) if shaders.is_dir() else []:
         if src.is_file() and not src.name.startswith("."):
             rel = src.relative_to(root).as_posix()
+            if src.suffix not in GLSL_SUFFIXES:
+                raise GenerateError(rel, 0, f"not a shader (expected one of {GLSL_SUFFIXES}): "
+                                    "reference/shaders/ holds only GLSL")
             dst = f"assignments/shaders/{src.relative_to(shaders).as_posix()}"
             files[dst], _ = generate_source(rel, src.read_text(encoding="utf-8"), glsl=True)
             allow.append(dst)

@@ -441,6 +441,12 @@ def test_cmake_refuses_reference_tests_outside_a_block(tmp_path: Path):
     assert not (root / "assignments").exists()  # nothing written on error
 
 
+def test_non_glsl_file_in_shaders_is_an_error(ref: Path):
+    tree(ref, {"reference/shaders/notes.md": "# notes\n"})
+    r = run(ref)
+    assert r.returncode == 2 and "reference/shaders/notes.md: not a shader" in r.stderr
+
+
 def test_cmake_executable_rename_is_whole_name_only():
     out = ma.generate_cmake("reference/CMakeLists.txt",
                             "# h\nprtlab_add_cli(prtlab-ref x)\nset(A prtlab-reference)\n")
@@ -574,3 +580,35 @@ def test_untouched_stubs_run_end_to_end(tmp_path: Path):
                             "--no-cache"], cwd=REPO, env={**env, "PRTLAB_TODO_FATAL": "1"},
                            capture_output=True, text=True, timeout=600)
     assert fatal.returncode == 4, fatal.stderr
+
+
+@pytest.mark.vulkan
+def test_untouched_shader_stub_renders_black_with_one_warning(tmp_path: Path):
+    """Part 5's generated stub: render warns once per GLSL TODO and the mesh comes out black."""
+    exe = _student_binary()
+    scene = REPO / "assignments/scenes/default.json"
+    if exe is None or not scene.is_file():
+        pytest.skip("needs build/bin/prtlab (PRTLAB_BUILD) and assignments/scenes/default.json")
+    if not (REPO / "reference").is_dir() or run(REPO, "--check").returncode != 0:
+        pytest.skip("only for the untouched generated stubs (instructor tree)")
+    image = pytest.importorskip("PIL.Image")
+    glsl_sites = {}
+    for rel in (REPO / "assignments/ALLOWLIST").read_text().splitlines():
+        for no, line in enumerate((REPO / rel).read_text(encoding="utf-8").splitlines(), 1):
+            if m := re.search(r"// TODO\((\w+)\): not implemented — see (\S+)$", line):
+                glsl_sites[f"{rel}:{no}"] = m.groups()
+    assert glsl_sites, "the shader stub has a TODO marker"
+    env = {k: v for k, v in os.environ.items() if k != "PRTLAB_TODO_FATAL"}
+    prt = tmp_path / "prt"
+    subprocess.run([str(exe), "precompute", str(scene), "--out", str(prt), "--no-cache"],
+                   cwd=REPO, env=env, capture_output=True, text=True, timeout=600, check=True)
+    png = tmp_path / "shadowed.png"
+    r = subprocess.run([str(exe), "render", str(scene), "--prt", str(prt), "--mode", "shadowed",
+                        "--width", "96", "--height", "72", "--out", str(png)],
+                       cwd=REPO, env=env, capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    warned = re.findall(r"TODO not implemented: (\w+) \((\S+\.glsl:\d+)\), see (\S+)", r.stderr)
+    assert sorted((s, (f, d)) for f, s, d in warned) == sorted(glsl_sites.items())
+    pixels = list(image.open(png).convert("RGB").getdata())
+    black = sum(p == (0, 0, 0) for p in pixels)
+    assert 0.2 * len(pixels) < black < len(pixels), "the mesh is black, the sky is not"
