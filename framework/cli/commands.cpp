@@ -10,6 +10,7 @@ Command command_bench();
 Command command_sh_eval();
 Command command_rotate_light();
 Command command_report();
+Command command_demo();
 #ifdef PRTLAB_WITH_RENDER
 Command command_render();
 Command command_view();
@@ -24,6 +25,7 @@ const std::vector<Command>& all_commands() {
       command_sh_eval(),
       command_rotate_light(),
       command_report(),
+      command_demo(),
 #ifdef PRTLAB_WITH_RENDER
       command_render(),
       command_view(),

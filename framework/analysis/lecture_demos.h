@@ -1,0 +1,42 @@
+// prtlab/analysis/lecture_demos.h — the figures of the PRT lecture, reproduced as images with
+// a one-line caption each (`prtlab demo`, docs/lecture-demos.md).
+//
+//   sh-basis        Y_lm for l ≤ 4 as lat-long maps, diverging colours (blue < 0 < red)
+//   envmap-orders   an envmap beside its SH reconstruction at orders 0, 1, 2, 4, 8
+//   irradiance      exact irradiance vs irradiance maps of order 0/1/2, with RMS error
+//   filtering       the product integral as a low-pass filter: envmap, cosine kernel, result
+//   shadowing       unshadowed vs shadowed vs interreflected PRT (default scene)
+//   brute-vs-prt    per-pixel brute force vs PRT: images, |difference|, times and error
+//   light-rotation  8 frames of the environment turned about +Y (SH rotation), + frames.gif
+// Renders of scenes are shaded on the CPU with the same per-vertex dot products the Vulkan
+// renderer evaluates (analysis/pixel_reference.h), so demos run without a GPU.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "transfer/lesson.h"
+
+namespace prt {
+
+struct DemoResult {
+  std::string name, caption;
+  std::vector<std::string> images;  ///< file names inside the output directory
+};
+
+struct DemoInfo {
+  const char* name;
+  const char* summary;
+};
+/// The demos in gallery order.
+const std::vector<DemoInfo>& lecture_demos();
+
+/// Runs one demo, writing its images into out_dir (created). Unknown name → InputError
+/// (field "demo", listing the names). repo_root: for assets/ and assignments/scenes/.
+DemoResult run_lecture_demo(const std::string& name, const std::string& out_dir, const Lesson& lesson,
+                            const std::string& repo_root);
+
+/// out_dir/index.html: every result's images with its caption (atomic write).
+void write_demo_gallery(const std::string& out_dir, const std::vector<DemoResult>& results);
+
+}  // namespace prt
