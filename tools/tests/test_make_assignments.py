@@ -555,7 +555,10 @@ def test_untouched_stubs_run_end_to_end(tmp_path: Path):
     assert len(warned) == len(set(warned)), "each TODO site warns once"
     for function, site, doc in warned:
         assert sites.get(site) == (function, doc), f"warning for {site} matches no PRT_TODO"
-    expected = {s for s, (_, doc) in sites.items() if not doc.endswith("#part-6")}
+    # precompute runs Parts 1-4 (the light and the three transfer modes), nothing else.
+    precompute_parts = {f"docs/handout.md#part-{n}" for n in (1, 2, 3, 4)}
+    expected = {s for s, (_, doc) in sites.items() if doc in precompute_parts}
+    assert expected, "the stubs have TODOs for Parts 1-4"
     assert {site for _, site, _ in warned} == expected
 
     meta = json.loads((out / "meta.json").read_text())
@@ -572,7 +575,7 @@ def test_untouched_stubs_run_end_to_end(tmp_path: Path):
                         "--out", str(tmp_path / "rot.npy")],
                        cwd=REPO, env=env, capture_output=True, text=True, timeout=60)
     assert r.returncode == 0, r.stderr
-    part6 = {s for s, (_, doc) in sites.items() if doc.endswith("#part-6")}
+    part6 = {s for s, (_, doc) in sites.items() if doc == "docs/handout.md#part-6"}
     assert {site for _, site, _ in re.findall(
         r"TODO not implemented: (\w+) \((\S+)\), see (\S+)", r.stderr)} >= part6
 
@@ -595,9 +598,10 @@ def test_untouched_shader_stub_renders_black_with_one_warning(tmp_path: Path):
     glsl_sites = {}
     for rel in (REPO / "assignments/ALLOWLIST").read_text().splitlines():
         for no, line in enumerate((REPO / rel).read_text(encoding="utf-8").splitlines(), 1):
-            if m := re.search(r"// TODO\((\w+)\): not implemented — see (\S+)$", line):
+            m = re.search(r"// TODO\((\w+)\): not implemented — see (\S+)$", line)
+            if m and m.group(2) == "docs/handout.md#part-5":  # the diffuse shader render loads
                 glsl_sites[f"{rel}:{no}"] = m.groups()
-    assert glsl_sites, "the shader stub has a TODO marker"
+    assert glsl_sites, "the Part 5 shader stub has a TODO marker"
     env = {k: v for k, v in os.environ.items() if k != "PRTLAB_TODO_FATAL"}
     prt = tmp_path / "prt"
     subprocess.run([str(exe), "precompute", str(scene), "--out", str(prt), "--no-cache"],
