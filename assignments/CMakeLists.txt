@@ -7,6 +7,7 @@ add_library(prtlab_lesson_student STATIC
   prt/diffuse_transfer.cpp
   prt/interreflection.cpp
   prt/sh_rotation.cpp
+  prt/glossy_transfer.cpp
 )
 target_link_libraries(prtlab_lesson_student PUBLIC prtlab::framework)
 target_compile_definitions(prtlab_lesson_student PRIVATE

@@ -6,6 +6,7 @@ add_library(prtlab_lesson_reference STATIC
   prt/diffuse_transfer.cpp
   prt/interreflection.cpp
   prt/sh_rotation.cpp
+  prt/glossy_transfer.cpp
 )
 target_link_libraries(prtlab_lesson_reference PUBLIC prtlab::framework)
 target_compile_definitions(prtlab_lesson_reference PRIVATE
@@ -21,5 +22,6 @@ prtlab_add_test(test_reference
     prt/tests/interreflection_test.cpp
     prt/tests/radiance_test.cpp
     prt/tests/sh_rotation_test.cpp
+    prt/tests/glossy_transfer_test.cpp
   LIBS "$<LINK_LIBRARY:WHOLE_ARCHIVE,prtlab_lesson_reference>" prtlab::framework)
 # END SOLUTION

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cli/command.h"
+#include "glossy/glossy_stage.h"
 #include "scene/scene.h"
 #include "transfer/precompute.h"
 
@@ -49,15 +50,21 @@ int run_precompute(const std::vector<std::string>& argv) {
 
   const Scene scene = load_scene(args.positional()[0]);
   const PrecomputeInputs in = load_precompute_inputs(scene);
+  // Glossy materials (docs/glossy.md): planned and memory-checked before any work; none → no-op.
+  const GlossyPlan glossy = plan_glossy(scene, in.mesh, opt);
+  if (!glossy.empty()) std::fprintf(stderr, "prtlab precompute: %s\n", glossy.memory_line.c_str());
   const PrecomputeResult res = run_precompute(in, opt);
   const std::string dir = args.get("--out");
   write_precompute(dir, res, scene.path);
+  const GlossyStageResult glossy_res = run_glossy_stage(in.mesh, glossy, res.prt);
+  write_glossy_stage(dir, glossy_res);
 
   std::printf("prtlab precompute: %zu vertices, order %d, %d samples -> %s\n", res.vertices,
               res.prt.order, res.prt.samples, dir.c_str());
-  for (const auto& s : res.stages)
-    std::printf("  %-24s %-8s %8.3f s  %s\n", s.name.c_str(), s.status.c_str(), s.seconds,
-                s.reason.c_str());
+  for (const auto* stages : {&res.stages, &glossy_res.stages})
+    for (const auto& s : *stages)
+      std::printf("  %-24s %-8s %8.3f s  %s\n", s.name.c_str(), s.status.c_str(), s.seconds,
+                  s.reason.c_str());
   return 0;
 }
 
@@ -69,6 +76,8 @@ Command command_precompute() {
           "[--bounces B] [--seed S] [--inputs-from REFDIR] [--no-cache]",
           "Writes DIR/light.npy [(N+1)^2,3] float64, DIR/transfer_<mode>.npy [V,(N+1)^2] float32\n"
           "per mode and DIR/meta.json (stages with computed|cached|skipped|input and timings).\n"
+          "Scenes with glossy materials also get DIR/transfer_glossy_<mode>.npy [Vg,K,K] float32\n"
+          "and DIR/glossy_vertices.npy [Vg] uint32 (docs/glossy.md).\n"
           "--modes a,b        override the scene's prt.modes (unshadowed, shadowed, interreflected)\n"
           "--order --samples --bounces --seed   override the scene's prt settings\n"
           "--inputs-from DIR  read what the requested modes depend on but do not include from DIR:\n"

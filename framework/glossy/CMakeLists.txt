@@ -5,11 +5,13 @@ add_library(prtlab_glossy STATIC
   glossy_transfer.cpp
   glossy_memory.cpp
   glossy_precompute.cpp
+  glossy_stage.cpp
 )
 target_link_libraries(prtlab_glossy PUBLIC
-  prtlab_core prtlab_sh prtlab_envmap prtlab_mesh prtlab_visibility prtlab_transfer)
+  prtlab_core prtlab_sh prtlab_sampling prtlab_envmap prtlab_mesh prtlab_scene prtlab_visibility
+  prtlab_transfer)
 
 prtlab_add_test(test_glossy
   SOURCES tests/phong_lobe_test.cpp tests/glossy_transfer_test.cpp tests/glossy_scene_test.cpp
-          tests/glossy_memory_test.cpp
+          tests/glossy_memory_test.cpp tests/glossy_stage_test.cpp
   LIBS prtlab_glossy prtlab_sampling)

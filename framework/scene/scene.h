@@ -14,6 +14,8 @@
 //     "clamp_invalid": false                     // replace NaN/Inf/negative texels by 0, warning
 //   },
 //   "materials": { "white": { "type": "diffuse", "albedo": 0.8 } },   // albedo in [0, 1)
+//                                                // or { "type": "glossy", "albedo": 0.5,
+//                                                //      "exponent": 16 } (docs/glossy.md)
 //                                                // no "material" → "default" (albedo 0.8)
 //   "objects": [                                 // required, at least one
 //     { "name": "bunny", "mesh": "meshes/bunny.glb", "material": "white",
@@ -64,6 +66,8 @@ struct Material {
   std::string name;
   std::string type = "diffuse";
   double albedo = 0.8;  ///< scalar reflectance ρ in [0, 1); the transfer vector contains ρ/π
+  /// "glossy" only: the Phong exponent s in [0, 1e5] (albedo is then ρ_s; glossy/phong_lobe.h).
+  double exponent = 16;
 };
 
 struct SceneObject {

@@ -124,13 +124,21 @@ void SceneParser::parse_materials(const json& j, const std::string& ptr,
     const std::string mp = JsonReader::child(ptr, it.key());
     if (it.key().empty()) r_.fail(mp, "a material needs a non-empty name");
     const json& m = it.value();
-    r_.check_object(m, mp, {"type", "albedo"});
+    r_.check_object(m, mp, {"type", "albedo", "exponent"});
     Material mat;
     mat.name = it.key();
     if (const json* t = JsonReader::find(m, "type")) {
       mat.type = r_.string(*t, mp + "/type");
-      if (mat.type != "diffuse")
-        r_.fail(mp + "/type", "unknown material type \"" + mat.type + "\" (expected diffuse)");
+      if (mat.type != "diffuse" && mat.type != "glossy")
+        r_.fail(mp + "/type",
+                "unknown material type \"" + mat.type + "\" (expected diffuse or glossy)");
+    }
+    if (const json* e = JsonReader::find(m, "exponent")) {  // glossy: docs/glossy.md
+      if (mat.type != "glossy")
+        r_.fail(mp + "/exponent", "only glossy materials have an exponent (add \"type\": \"glossy\")");
+      mat.exponent = r_.number(*e, mp + "/exponent");
+      if (!(mat.exponent >= 0 && mat.exponent <= 1e5))  // glossy/phong_lobe.h kMaxPhongExponent
+        r_.fail(mp + "/exponent", "must be in [0, 100000], got " + e->dump());
     }
     if (const json* a = JsonReader::find(m, "albedo")) {
       mat.albedo = r_.number(*a, mp + "/albedo");

@@ -105,6 +105,12 @@ struct Lesson {
 
   /// Directory with this lesson's GLSL (the diffuse shading function, Part 5).
   const char* shader_dir;
+
+  /// Glossy bonus (docs/glossy.md#student-bonus): the transferred incident radiance of a glossy
+  /// vertex, out[j*3 + c] = Σ_k M[j*coeffs + k] · light_rgb[k*3 + c] for j, k < coeffs (M: the
+  /// vertex's [coeffs, coeffs] transfer matrix, row-major float32; light_rgb: [coeffs, 3]).
+  /// Its GLSL twin is prt_glossy_apply in the shader directory's prt_glossy.glsl.
+  void (*glossy_apply)(const float* M, int coeffs, const double* light_rgb, double* out) = nullptr;
 };
 
 /// Defined by the linked lesson library (reference/ or assignments/).

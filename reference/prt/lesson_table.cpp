@@ -13,6 +13,7 @@ void ref_transfer_shadowed(const TransferVertex& v, const SampleSet& samples,
 void ref_transfer_bounce(const TransferVertex& v, const SampleSet& samples,
                          const VertexVisibility& vis, const TransferField& prev, double* out);
 void ref_rotate_sh_bands12(const glm::dmat3& R, const double* in, double* out);
+void ref_glossy_apply(const float* M, int coeffs, const double* light_rgb, double* out);
 }  // namespace prt::reference
 
 namespace prt {
@@ -27,6 +28,7 @@ const Lesson& lesson() {
       r::ref_transfer_bounce,
       r::ref_rotate_sh_bands12,
       PRTLAB_LESSON_SHADER_DIR,
+      r::ref_glossy_apply,
   };
   return table;
 }

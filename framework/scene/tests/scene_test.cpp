@@ -163,7 +163,7 @@ const BadField kBadFields[] = {
     {"albedo_negative", "/materials/white/albedo", "-0.1", "/materials/white/albedo", "[0, 1)"},
     {"albedo_string", "/materials/white/albedo", R"("abc")", "/materials/white/albedo",
      R"(expected a number, got string "abc")"},
-    {"material_type", "/materials/red/type", R"("glossy")", "/materials/red/type", "glossy"},
+    {"material_type", "/materials/red/type", R"("shiny")", "/materials/red/type", "shiny"},
     {"material_unknown", "/objects/1/material", R"("steel")", "/objects/1/material",
      R"(unknown material "steel")"},
     {"material_not_string", "/objects/0/material", "3", "/objects/0/material",

@@ -1,0 +1,63 @@
+// prtlab/glossy/glossy_stage.h — the glossy part of `prtlab precompute`, run beside the diffuse
+// driver (transfer/precompute.h) and only for scenes with glossy materials.
+//
+//   plan_glossy       which vertices are glossy, at which order and modes; prints the memory
+//                     estimate and checks it against the 128 MiB storage-buffer range
+//                     (glossy_memory.h) — before any transfer is computed
+//   run_glossy_stage  the matrices (glossy_precompute.h) for each glossy mode
+//   write_glossy_stage  DIR/transfer_glossy_<mode>.npy [Vg, K, K] float32 and
+//                     DIR/glossy_vertices.npy [Vg] uint32 (row g ↔ scene-mesh vertex)
+//
+// Modes: the diffuse modes map to glossy ones as unshadowed → unshadowed, shadowed and
+// interreflected → shadowed (glossy interreflection is not computed: a glossy vertex rendered
+// in interreflected mode shows its shadowed matrix; other surfaces see it as diffuse with
+// albedo ρ_s in their bounces). Uses the same (order, samples, seed) as the diffuse pass, so
+// the same sample directions; builds its own BVH for shadowed (0.1–0.2 s per 100k triangles).
+// Not cached: the matrices are recomputed on every run (the diffuse arrays keep their cache).
+// A scene without glossy materials: plan_glossy returns an empty plan, nothing runs, nothing
+// is written.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "glossy/phong_lobe.h"
+#include "scene/scene.h"
+#include "transfer/precompute.h"
+
+namespace prt {
+
+struct GlossyPlan {
+  std::vector<uint32_t> vertices;     ///< glossy scene-mesh vertices, ascending; empty: no glossy
+  std::vector<TransferMode> modes;    ///< Unshadowed and/or Shadowed
+  int order = 2;
+  std::string memory_line;            ///< format_glossy_memory(...) (printed by the caller)
+  bool empty() const { return vertices.empty(); }
+};
+
+/// true for materials of type "glossy".
+std::vector<bool> glossy_material_mask(const Scene& scene);
+
+/// One lobe per scene material (Lambert for diffuse ones, glossy/phong_lobe.h), to `order`.
+/// Bad exponents: InputError(scene.path, "/materials/<name>/exponent", …).
+std::vector<GlossyLobe> scene_lobes(const Scene& scene, int order);
+
+/// The plan for this scene and these overrides (opt.order / opt.modes win over scene.prt).
+/// Throws InputError(scene.path, "/prt/order" or "--order", …) when the matrices would not fit.
+GlossyPlan plan_glossy(const Scene& scene, const Mesh& mesh, const PrecomputeOptions& opt);
+
+struct GlossyStageResult {
+  int coeffs = 0;
+  std::vector<uint32_t> vertices;
+  std::vector<std::pair<TransferMode, std::vector<float>>> matrices;  ///< Vg × K × K each
+  std::vector<StageRecord> stages;  ///< "transfer_glossy_<mode>" with timings
+};
+
+/// prt: the settings the diffuse pass used (PrecomputeResult::prt).
+GlossyStageResult run_glossy_stage(const Mesh& mesh, const GlossyPlan& plan,
+                                   const PrtSettings& prt);
+
+void write_glossy_stage(const std::string& dir, const GlossyStageResult& r);
+
+}  // namespace prt
