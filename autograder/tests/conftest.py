@@ -17,8 +17,8 @@ def repo() -> Path:
 
 
 def built_binary(name: str) -> Path | None:
-    for d in (os.environ.get("PRTGRADE_BUILD"), os.environ.get("PRTLAB_BUILD"), "/tmp/build-grade",
-              str(REPO / "build")):
+    for d in (os.environ.get("PRTGRADE_BUILD"), str(REPO / ".cache/prtgrade/ref/build"),
+              os.environ.get("PRTLAB_BUILD"), str(REPO / "build")):
         if d and (Path(d) / "bin" / name).is_file():
             return Path(d) / "bin" / name
     return None

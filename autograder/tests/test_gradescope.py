@@ -45,7 +45,7 @@ def test_run_autograder_end_to_end(tmp_path):
     mutants.as_submission(REPO, sub, mutants.load_mutants(REPO)[0])
     env = {**os.environ, "PRTGRADE_SOURCE": str(ag / "source"), "PRTGRADE_SUBMISSION": str(sub),
            "PRTGRADE_RESULTS": str(ag / "results"), "PRTGRADE_PYTHON": str(REPO / ".venv/bin/python"),
-           "PRTGRADE_STATE": str(REPO / ".cache" / "prtgrade"), "PRTGRADE_REF_BIN": str(REF)}
+           "PRTGRADE_STATE": str(REPO / ".cache" / "prtgrade")}
     r = subprocess.run(["bash", str(ag / "run_autograder")], env=env, capture_output=True,
                        text=True, timeout=1500)
     doc = json.loads((ag / "results" / "results.json").read_text())

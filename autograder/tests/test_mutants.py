@@ -25,15 +25,9 @@ pytestmark = [pytest.mark.slow, pytest.mark.binaries,
 MUTANTS = mutants.load_mutants(REPO)
 
 
-@pytest.fixture(scope="module", autouse=True)
-def use_built_reference():
-    old = os.environ.get("PRTGRADE_REF_BIN")
-    os.environ["PRTGRADE_REF_BIN"] = str(REF)
-    yield
-    if old is None:
-        os.environ.pop("PRTGRADE_REF_BIN", None)
-    else:
-        os.environ["PRTGRADE_REF_BIN"] = old
+# The grader builds its own prtlab-ref from this tree (<state>/ref, cached): a reference
+# binary from another checkout may have a different framework (visibility offsets, …) than
+# the stub template, which shows up as spurious failures of the reference.
 
 
 def by_part(run) -> dict[str, tuple[float, float, list[str]]]:

@@ -36,7 +36,6 @@ def test_strip_hidden():
 
 @pytest.fixture(scope="module")
 def released(tmp_path_factory):
-    os.environ["PRTGRADE_REF_BIN"] = str(REF)
     out = tmp_path_factory.mktemp("release") / "prtlab"
     release.make_release(out, REPO)
     return out

@@ -19,9 +19,12 @@ import numpy as np
 # Carlo difference of a mutant that also changes which samples count.
 SCALE_RESIDUAL = 1e-3
 SCALE_MATCH = 2e-3
-# Alternatives built from the same samples agree to round-off; those built from an analytic
-# pattern (no clamp: band 1 doubled) carry the stratified-sampling error, measured ≤ 1 %.
+# Alternatives built from the same samples agree to round-off (2e-2 leaves room for float32).
 ALT_MATCH = 2e-2
+# Alternatives built from an analytic pattern (no clamp: band 1 doubled, the rest 0) carry the
+# Monte Carlo error of 144–256 stratified samples: measured 3.8 % of the largest value (band 2
+# of the unclamped estimate); 0.1 keeps a 2.6× margin, while a correct result is at 1.0.
+PATTERN_MATCH = 0.1
 
 GENERIC_SCALES = {
     math.pi: "π× too large: the 1/π of the Lambertian BRDF ρ/π is missing",
@@ -86,15 +89,18 @@ def rel_err(got, ref) -> float:
 
 
 def diagnose(got, exp, *, scales: dict[float, str] | None = None,
-             alternatives: list[tuple[str, np.ndarray, str]] | None = None,
+             alternatives: list[tuple] | None = None,
              alt_tol: float = ALT_MATCH) -> list[Hint]:
-    """Hints for a wrong result: alternatives first (they are specific), then the scale."""
+    """Hints for a wrong result: alternatives first (they are specific), then the scale.
+    An alternative is (key, array, text) or (key, array, text, its own tolerance)."""
     hints: list[Hint] = []
     err_exp = rel_err(got, exp)
-    for key, alt, text in alternatives or []:
+    for entry in alternatives or []:
+        key, alt, text = entry[:3]
+        tol = entry[3] if len(entry) > 3 else alt_tol
         if alt is None:
             continue
-        if matches(got, alt, alt_tol) and rel_err(got, alt) < 0.5 * err_exp:
+        if matches(got, alt, tol) and rel_err(got, alt) < 0.5 * err_exp:
             hints.append(Hint(key, text))
     if not hints:
         h = scale_hint(got, exp, scales)

@@ -136,7 +136,9 @@ class BuildError(Exception):
 
 
 def reference_binary(root: Path) -> Path:
-    """prtlab-ref built from the trusted repo (or $PRTGRADE_REF_BIN), in a 0700 directory."""
+    """prtlab-ref built from the trusted repo (or $PRTGRADE_REF_BIN), in a 0700 directory.
+    $PRTGRADE_REF_BIN must come from the same tree as the slot's template: a framework that
+    differs (e.g. another shadow-ray offset) makes even the reference fail."""
     env = os.environ.get("PRTGRADE_REF_BIN")
     if env:
         return Path(env)

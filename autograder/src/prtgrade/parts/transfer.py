@@ -92,7 +92,8 @@ def grade(case, part, student, exp_dir: Path, work: Path):
         if mode == "unshadowed":
             alts.append(("no-clamp", hints.no_clamp_pattern(exp),
                          "band 0 and band 2 vanish and band 1 is doubled: the cosine is not "
-                         "clamped (use max(0, n·ω); n·ω alone integrates to band 1 only)"))
+                         "clamped (use max(0, n·ω); n·ω alone integrates to band 1 only)",
+                         hints.PATTERN_MATCH))
         if mode == "shadowed":
             unsh, _ = load_npy(refdir / "transfer_unshadowed.npy")
             if unsh is not None:
@@ -103,7 +104,7 @@ def grade(case, part, student, exp_dir: Path, work: Path):
                              "your result equals the unshadowed transfer: visibility is ignored"))
                 alts.append(("no-clamp", exp + hints.no_clamp_pattern(unsh) - unsh,
                              "the cosine is not clamped: samples below the horizon contribute "
-                             "(use max(0, n·ω))"))
+                             "(use max(0, n·ω))", hints.PATTERN_MATCH))
         scales = _scales(case)
         if mode == "interreflected":
             shad, _ = load_npy(refdir / "transfer_shadowed.npy")
@@ -119,9 +120,13 @@ def grade(case, part, student, exp_dir: Path, work: Path):
                                      {**scales,
                                       1 / (4 * math.pi): "the bounce uses weight 1/N instead of 4π/N",
                                       4 * math.pi: "the bounce weight has 4π too many"})
-                ah = hints.diagnose(got, exp, alternatives=alts)
-                hs = ah if ah else ([hints.Hint(h.key, h.text.replace("your result", "your "
-                                     "indirect part (interreflected − shadowed)"))] if h else [])
+                # A pure scale of the indirect part is the most specific evidence (a small
+                # factor such as 1/(4π) also makes the result look like "bounce adds nothing").
+                if h is not None and h.key != "scale":
+                    hs = [hints.Hint(h.key, h.text.replace(
+                        "your result", "your indirect part (interreflected − shadowed)"))]
+                else:
+                    hs = hints.diagnose(got, exp, alternatives=alts)
         if mode != "interreflected":
             hs = hints.diagnose(got, exp, scales=scales, alternatives=alts)
     return v.ok, message(v, hs), details(v, hs)
