@@ -15,6 +15,7 @@
 #include "cli/command.h"
 #include "cli/render_args.h"
 #include "core/error.h"
+#include "glossy/glossy_arrays.h"
 #include "image/exr_image.h"
 #include "image/png_io.h"
 #include "render/prt_arrays.h"
@@ -98,8 +99,13 @@ int run_render(const std::vector<std::string>& argv) {
   if (!background_only) {
     const Mesh mesh = build_scene_mesh(scene);
     renderer.set_mesh(mesh);
-    renderer.set_prt(load_prt_arrays(args.get("--prt"), transfer_mode_arg(args, scene),
-                                     mesh.vertex_count()));
+    const PrtArrays prt = load_prt_arrays(args.get("--prt"), transfer_mode_arg(args, scene),
+                                          mesh.vertex_count());
+    renderer.set_prt(prt);
+    // Glossy materials only (docs/glossy.md): nothing is read or bound for other scenes.
+    const GlossyRenderArrays g = load_glossy_render_arrays(
+        args.get("--prt"), transfer_mode_arg(args, scene), scene, mesh, prt.coeffs);
+    if (!g.empty()) renderer.set_glossy(g.matrices, g.row_of_vertex, g.factors, g.bands, g.source);
   }
   const Image img = renderer.render(f);
   if (exr)

@@ -6,6 +6,7 @@ add_library(prtlab_glossy STATIC
   glossy_memory.cpp
   glossy_precompute.cpp
   glossy_stage.cpp
+  glossy_arrays.cpp
 )
 target_link_libraries(prtlab_glossy PUBLIC
   prtlab_core prtlab_sh prtlab_sampling prtlab_envmap prtlab_mesh prtlab_scene prtlab_visibility
@@ -15,3 +16,10 @@ prtlab_add_test(test_glossy
   SOURCES tests/phong_lobe_test.cpp tests/glossy_transfer_test.cpp tests/glossy_scene_test.cpp
           tests/glossy_memory_test.cpp tests/glossy_stage_test.cpp
   LIBS prtlab_glossy prtlab_sampling)
+
+# The glossy shader on the headless renderer (a test may link the renderer; the library never).
+if(PRTLAB_WITH_RENDER)
+  prtlab_add_test(test_glossy_render
+    SOURCES tests/glossy_render_test.cpp
+    LIBS prtlab_glossy prtlab_render)
+endif()

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <sstream>
 
 #include <glm/gtc/type_ptr.hpp>
 
@@ -20,12 +21,51 @@ struct MeshPushConstants {
   uint32_t coeffs;
   uint32_t stride;
   float scale;
+  float pad_;    // std430: the vec4 below starts at offset 96
+  float eye[4];  // PrtGlossy: camera position (xyz)
 };
-static_assert(sizeof(MeshPushConstants) == 92, "must match prt_mesh_common.glsl");
+static_assert(sizeof(MeshPushConstants) == 112, "must match prt_mesh_common.glsl");
 
-const std::vector<VkDescriptorType> kBindings = {VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
-                                                 VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
-                                                 VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
+// 0 transfer, 1 light, 2 reference transfer, 3–5 glossy matrices, rows, factors.
+const std::vector<VkDescriptorType> kBindings = {
+    VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,
+    VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER,
+    VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
+
+/// The PrtGlossy variant: framework/glossy/shaders/prt_glossy_shade.glsl (with the lesson's
+/// prt_glossy.glsl it includes) goes in at prt_mesh.vert's PRT_GLOSSY_SHADE line. Spliced here,
+/// not #included, because includes are expanded before the preprocessor sees #ifdef: an
+/// #include under #ifdef SHADING_GLOSSY would pull the glossy files (and the student stub's
+/// TODO warning) into every variant. Line origins, files and TODOs are carried over, so errors
+/// still name the right file and line. The shade file's own #version line is dropped.
+void splice_glossy_shading(ShaderSource& vs, const std::string& file,
+                           const std::vector<std::string>& dirs) {
+  const ShaderSource g = load_shader_source(file, dirs, {});
+  std::vector<std::string> lines, glines;
+  for (std::istringstream in(vs.text); lines.emplace_back(), std::getline(in, lines.back());) {}
+  lines.pop_back();
+  for (std::istringstream in(g.text); glines.emplace_back(), std::getline(in, glines.back());) {}
+  glines.pop_back();
+  size_t at = 0;
+  while (at < lines.size() && lines[at].find("// PRT_GLOSSY_SHADE:") == std::string::npos) ++at;
+  PRT_ASSERT(at < lines.size() && lines.size() == vs.origins.size() &&
+                 glines.size() == g.origins.size(),
+             "prt_mesh.vert has its PRT_GLOSSY_SHADE line");
+  ShaderSource out;
+  auto take = [&](const std::string& line, const ShaderSource::Origin& o) {
+    out.text += line + "\n";
+    out.origins.push_back(o);
+  };
+  for (size_t i = 0; i < at; ++i) take(lines[i], vs.origins[i]);
+  for (size_t i = 0; i < glines.size(); ++i)
+    take(glines[i].rfind("#version", 0) == 0 ? "" : glines[i], g.origins[i]);
+  for (size_t i = at + 1; i < lines.size(); ++i) take(lines[i], vs.origins[i]);
+  out.files = vs.files;
+  out.files.insert(out.files.end(), g.files.begin(), g.files.end());
+  out.todos = vs.todos;
+  out.todos.insert(out.todos.end(), g.todos.begin(), g.todos.end());
+  vs = std::move(out);
+}
 
 std::string mib(size_t bytes) {
   char buf[32];
@@ -66,6 +106,12 @@ MeshPass::MeshPass(const Device& device, const CommandPool& pool, VkRenderPass r
   write_storage_buffer(device_, set_.set, 0, transfer_.handle());
   write_uniform_buffer(device_, set_.set, 1, light_.handle());
   write_storage_buffer(device_, set_.set, 2, transfer_ref_.handle());
+  glossy_matrices_ = make_storage(zeros, sizeof zeros, "glossy transfer", "");
+  glossy_rows_ = make_storage(zeros, sizeof zeros, "glossy rows", "");
+  glossy_factors_ = make_storage(zeros, sizeof zeros, "glossy factors", "");
+  write_storage_buffer(device_, set_.set, 3, glossy_matrices_.handle());
+  write_storage_buffer(device_, set_.set, 4, glossy_rows_.handle());
+  write_storage_buffer(device_, set_.set, 5, glossy_factors_.handle());
 }
 
 Buffer MeshPass::make_storage(const void* data, size_t bytes, const char* what,
@@ -107,6 +153,7 @@ void MeshPass::set_mesh(const Mesh& mesh) {
   indices_ = upload(mesh.indices.data(), mesh.indices.size() * sizeof(uint32_t),
                     VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
   coeffs_ = 0;
+  glossy_bands_ = 0;
 }
 
 void MeshPass::set_transfer(const std::vector<float>& transfer, int coeffs,
@@ -123,6 +170,7 @@ void MeshPass::set_transfer(const std::vector<float>& transfer, int coeffs,
     write_storage_buffer(device_, set_.set, 2, transfer_ref_.handle());
   }
   coeffs_ = coeffs;
+  glossy_bands_ = 0;  // glossy arrays belong to one transfer: set_glossy again
 }
 
 void MeshPass::set_light(const std::vector<float>& light) {
@@ -134,16 +182,45 @@ void MeshPass::set_light(const std::vector<float>& light) {
   write_uniform_buffer(device_, set_.set, 1, light_.handle());
 }
 
+void MeshPass::set_glossy(const std::vector<float>& matrices, const std::vector<int32_t>& rows,
+                          const std::vector<float>& factors, int bands,
+                          const std::string& source) {
+  PRT_ASSERT(coeffs_ > 0 && rows.size() == vertices_ && bands > 0 &&
+                 matrices.size() % (static_cast<size_t>(coeffs_) * coeffs_) == 0 &&
+                 factors.size() == matrices.size() / (static_cast<size_t>(coeffs_) * coeffs_) *
+                                       static_cast<size_t>(bands),
+             "glossy arrays consistent with the transfer (checked by glossy_arrays.h)");
+  glossy_matrices_ = make_storage(matrices.data(), matrices.size() * sizeof(float),
+                                  "glossy transfer", source);
+  glossy_rows_ = make_storage(rows.data(), rows.size() * sizeof(int32_t), "glossy rows", source);
+  glossy_factors_ = make_storage(factors.data(), factors.size() * sizeof(float), "glossy factors",
+                                 source);
+  write_storage_buffer(device_, set_.set, 3, glossy_matrices_.handle());
+  write_storage_buffer(device_, set_.set, 4, glossy_rows_.handle());
+  write_storage_buffer(device_, set_.set, 5, glossy_factors_.handle());
+  glossy_bands_ = bands;
+  variants_[static_cast<int>(MeshShading::PrtGlossy)] = Variant{};
+}
+
 MeshPass::Variant MeshPass::build(MeshShading shading) const {
   ShaderDefines defines;
   switch (shading) {
     case MeshShading::Prt: defines.push_back({"SHADING_PRT", "1"}); break;
     case MeshShading::Lambert: defines.push_back({"SHADING_LAMBERT", "1"}); break;
     case MeshShading::PrtDifference: defines.push_back({"PRT_DIFFERENCE", "1"}); break;
+    case MeshShading::PrtGlossy:
+      defines.push_back({"SHADING_PRT", "1"});
+      defines.push_back({"SHADING_GLOSSY", "1"});
+      defines.push_back({"PRT_GLOSSY_MAX_ORDER", std::to_string(std::max(glossy_bands_ - 1, 0))});
+      break;
   }
   defines.push_back({"PRT_LIGHT_COEFFS", std::to_string(std::max(coeffs_, 1))});
   const std::vector<std::string> dirs{paths_.lesson_dir};
   ShaderSource vs = load_shader_source(paths_.framework_dir + "/prt_mesh.vert", dirs, defines);
+  // The glossy shading lives with its module (framework/glossy/shaders, beside render/shaders).
+  if (shading == MeshShading::PrtGlossy)
+    splice_glossy_shading(vs, paths_.framework_dir + "/../../glossy/shaders/prt_glossy_shade.glsl",
+                          dirs);
   ShaderSource fs = load_shader_source(paths_.framework_dir + "/prt_mesh.frag", dirs, defines);
   if (shading != MeshShading::Lambert) warn_shader_todos(vs);
   ShaderModule vm = make_shader_module(device_, compile_glsl(vs, ShaderStage::Vertex));
@@ -186,6 +263,7 @@ void MeshPass::draw(VkCommandBuffer cmd, MeshShading shading, const MeshDrawPara
   if (shading != MeshShading::Lambert) PRT_ASSERT(coeffs_ > 0, "PRT draw before set_transfer");
   if (shading == MeshShading::PrtDifference)
     PRT_ASSERT(has_reference_, "difference view without a reference transfer");
+  if (shading == MeshShading::PrtGlossy) PRT_ASSERT(has_glossy(), "glossy draw before set_glossy");
   Variant& v = variants_[static_cast<int>(shading)];
   if (!v.pipeline || v.coeffs != coeffs_) v = build(shading);
 
@@ -198,6 +276,9 @@ void MeshPass::draw(VkCommandBuffer cmd, MeshShading shading, const MeshDrawPara
   pc.stride = static_cast<uint32_t>(std::max(coeffs_, 1));
   pc.coeffs = static_cast<uint32_t>(std::min(std::max(p.coeffs, 0), coeffs_));
   pc.scale = p.scale;
+  pc.eye[0] = p.eye.x;
+  pc.eye[1] = p.eye.y;
+  pc.eye[2] = p.eye.z;
 
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, v.pipeline.get());
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.get(), 0, 1, &set_.set,

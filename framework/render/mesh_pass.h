@@ -8,6 +8,10 @@
 // A storage buffer larger than the device's maxStorageBufferRange (128 MiB on lavapipe:
 // 1M vertices at order 5 is 144 MiB) is refused with an InputError giving the size, the
 // limit and what to change, instead of a silently truncated binding.
+// Glossy materials (docs/glossy.md; only when set_glossy was called): bindings 3–5 hold the
+// glossy transfer matrices [Vg, K, K], the row of each vertex [V] int32 (−1: diffuse) and the
+// lobe factors Ĝ_l [Vg, N+1]; the PrtGlossy variant (SHADING_PRT + SHADING_GLOSSY) shades
+// glossy vertices with framework/glossy/shaders/prt_glossy_shade.glsl and the rest as Prt.
 #pragma once
 
 #include <string>
@@ -23,7 +27,7 @@
 
 namespace prt::vk {
 
-enum class MeshShading { Prt, Lambert, PrtDifference };
+enum class MeshShading { Prt, Lambert, PrtDifference, PrtGlossy };
 
 struct MeshDrawParams {
   glm::mat4 view_proj{1.0f};
@@ -31,6 +35,7 @@ struct MeshDrawParams {
   float scale = 1.0f;                ///< 2^exposure for display; 1 for radiance output
   glm::vec3 lambert_dir{0, 1, 0};    ///< Lambert variant: unit direction to the light
   float lambert_radiance = 1.0f;     ///< Lambert variant: B = max(0, n·l) · this
+  glm::vec3 eye{0.0f};               ///< PrtGlossy: camera position (view direction per vertex)
 };
 
 class MeshPass {
@@ -46,6 +51,11 @@ class MeshPass {
                     const std::vector<float>* reference = nullptr);
   /// Light [K, 3] row-major (already rotated), K = the transfer's K.
   void set_light(const std::vector<float>& light);
+  /// Glossy arrays (glossy/glossy_arrays.h), after set_transfer, with the transfer's K:
+  /// matrices [Vg·K·K], rows [V] (−1 for diffuse vertices), factors [Vg·bands].
+  void set_glossy(const std::vector<float>& matrices, const std::vector<int32_t>& rows,
+                  const std::vector<float>& factors, int bands, const std::string& source);
+  bool has_glossy() const { return glossy_bands_ > 0; }
 
   int coeffs() const { return coeffs_; }
   size_t vertex_count() const { return vertices_; }
@@ -83,11 +93,13 @@ class MeshPass {
   PipelineLayout layout_;
   DescriptorSet set_;
   Buffer positions_, normals_, indices_, transfer_, transfer_ref_, light_;
+  Buffer glossy_matrices_, glossy_rows_, glossy_factors_;
+  int glossy_bands_ = 0;
   size_t vertices_ = 0;
   uint32_t index_count_ = 0;
   int coeffs_ = 0;
   bool has_reference_ = false;
-  Variant variants_[3];
+  Variant variants_[4];
 };
 
 /// InputError(source, "shape", …) if bytes > limit: the size, the limit, the device and the

@@ -169,8 +169,10 @@ struct HeadlessRenderer::Impl {
       m.view_proj = camera_projection(f.camera, t.width, t.height, clip) * camera_view(f.camera);
       m.coeffs = f.shading == Shading::Prt ? coeffs_for(f) : 0;
       m.lambert_dir = glm::vec3(glm::normalize(f.lambert_dir));
-      mesh_pass.draw(cmd, f.shading == Shading::Prt ? vk::MeshShading::Prt
-                                                    : vk::MeshShading::Lambert, m);
+      m.eye = glm::vec3(f.camera.eye);
+      const vk::MeshShading prt_shading =
+          mesh_pass.has_glossy() ? vk::MeshShading::PrtGlossy : vk::MeshShading::Prt;
+      mesh_pass.draw(cmd, f.shading == Shading::Prt ? prt_shading : vk::MeshShading::Lambert, m);
     }
     vkCmdEndRenderPass(cmd);
     if (!with_readback) return;
@@ -239,6 +241,15 @@ void HeadlessRenderer::set_prt(const PrtArrays& prt) {
   impl_->mesh_pass.set_transfer(prt.transfer, prt.coeffs, prt.transfer_file);
   impl_->uploaded_rotation.reset();
   impl_->has_prt = true;
+}
+
+void HeadlessRenderer::set_glossy(const std::vector<float>& matrices,
+                                  const std::vector<int32_t>& rows,
+                                  const std::vector<float>& factors, int bands,
+                                  const std::string& source) {
+  if (!impl_->has_prt) throw std::logic_error("HeadlessRenderer: set_prt before set_glossy");
+  vkDeviceWaitIdle(impl_->ctx.device.handle());
+  impl_->mesh_pass.set_glossy(matrices, rows, factors, bands, source);
 }
 
 Image HeadlessRenderer::render(const FrameSettings& f) {

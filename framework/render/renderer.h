@@ -13,8 +13,10 @@
 // rasterises deterministically; tests/render_test.cpp checks it).
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <glm/mat3x3.hpp>
 #include <glm/vec3.hpp>
@@ -62,6 +64,12 @@ class HeadlessRenderer {
   void set_envmap(const EnvMap& env);
   /// Validated against the mesh set before (validate_prt_arrays).
   void set_prt(const PrtArrays& prt);
+  /// Glossy materials (docs/glossy.md), after set_prt and only for scenes that have them:
+  /// matrices [Vg, K, K], row of each mesh vertex (−1: diffuse), lobe factors [Vg, bands]
+  /// (glossy/glossy_arrays.h builds them). Shading::Prt then shades glossy vertices with the
+  /// glossy shader. set_mesh / set_prt drop them.
+  void set_glossy(const std::vector<float>& matrices, const std::vector<int32_t>& rows,
+                  const std::vector<float>& factors, int bands, const std::string& source);
 
   /// Render one frame and read it back. Needs set_envmap; set_mesh and (for Shading::Prt)
   /// set_prt unless background_only. order > the data's order is an InputError.

@@ -68,7 +68,12 @@ struct Expander {
       ++n;
       if (!line.empty() && line.back() == '\r') line.pop_back();
       std::smatch m;
-      if (std::regex_search(line, m, todo_re)) out.todos.push_back({m[1].str(), path, n});
+      if (std::regex_search(line, m, todo_re)) {
+        static const std::regex see_re(R"(see\s+(\S+))");
+        std::smatch d;
+        out.todos.push_back({m[1].str(), path, n,
+                             std::regex_search(line, d, see_re) ? d[1].str() : std::string()});
+      }
       if (std::regex_match(line, m, include_re)) {
         std::string name = m[1].str();
         std::string found;
@@ -194,7 +199,8 @@ std::vector<uint32_t> compile_glsl(const ShaderSource& src, ShaderStage stage) {
 
 void warn_shader_todos(const ShaderSource& src) {
   for (const auto& t : src.todos)
-    prt::todo_warning(t.function.c_str(), t.file.c_str(), t.line, kHandout);
+    prt::todo_warning(t.function.c_str(), t.file.c_str(), t.line,
+                      t.doc.empty() ? kHandout : t.doc.c_str());
 }
 
 }  // namespace prt::vk

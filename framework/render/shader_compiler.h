@@ -33,6 +33,7 @@ struct ShaderSource {
   struct Todo {
     std::string function, file;
     int line = 0;
+    std::string doc;  ///< the marker's "see <doc>" (docs/glossy.md#…), "" → the Part 5 handout
   };
   std::string text;                 ///< the expanded source glslang compiles
   std::vector<Origin> origins;      ///< origins[i]: where line i+1 of text came from

@@ -1,3 +1,4 @@
+#version 450
 // prt_glossy_shade.glsl — glossy PRT shading of one vertex: the GLSL twin of glossy_shade /
 // glossy_radiance (framework/glossy/glossy_transfer.h).
 //
@@ -9,6 +10,9 @@
 //   vec3  prt_light(uint k)                                L_k, linear RGB
 //   float prt_glossy_factor(uint vertex, uint l)           Ĝ_l of the vertex's material
 // and the lesson's prt_glossy.glsl (prt_glossy_apply: row j of M·L) is included here.
+// The renderer splices this file into prt_mesh.vert for its glossy variant only (mesh_pass.cpp:
+// includes are expanded before #ifdef is seen) and drops the #version line above, which the
+// framework's shader loader wants in every file it loads on its own (render/shader_compiler.h).
 // SH basis as in framework/sh/sh.h: real, orthonormal, Condon–Shortley phase, z polar axis,
 // k = l(l+1)+m, by normalised recurrences in the polynomial form (sin^m θ · e^{imφ} = (x+iy)^m),
 // so no factorials and no trigonometry — float is accurate to ~1e-6 for l ≤ 8.

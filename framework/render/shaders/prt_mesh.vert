@@ -6,6 +6,8 @@
 //                    the lesson's shader directory (reference/ or assignments/shaders/)
 //   SHADING_LAMBERT  B = max(0, n·l) · w: the bench's baseline, same pipeline and buffers
 //   PRT_DIFFERENCE   B = |B(student transfer) − B(reference transfer)| (the viewer's diff view)
+//   SHADING_GLOSSY   (with SHADING_PRT) glossy vertices: prt_shade_glossy (M·l, then the lobe
+//                    at the reflected view direction; docs/glossy.md), the others as SHADING_PRT
 // The transfer buffer holds T[v*K + k] (float32, [V, K] row-major as in transfer_<mode>.npy).
 // The light ([K, 3] as in light.npy, already rotated by the light rotation) is a uniform buffer
 // of K vec4 (PRT_LIGHT_COEFFS = K, set by the framework): the same for every vertex, so the
@@ -39,6 +41,21 @@ vec3 prt_light(uint k) { return prt_light_data[k].rgb; }
 
 #include "prt_diffuse.glsl"
 
+#ifdef SHADING_GLOSSY
+// Glossy materials (docs/glossy.md): M [Vg, K, K] per glossy row, the row of each vertex (−1:
+// diffuse), the lobe factors Ĝ_l [Vg, PRT_GLOSSY_MAX_ORDER + 1] of the row's material.
+layout(std430, set = 0, binding = 3) readonly buffer PrtGlossyMatrices { float prt_glossy_matrix_data[]; };
+layout(std430, set = 0, binding = 4) readonly buffer PrtGlossyRows { int prt_glossy_row_data[]; };
+layout(std430, set = 0, binding = 5) readonly buffer PrtGlossyFactors { float prt_glossy_factor_data[]; };
+float prt_glossy_matrix(uint row, uint j, uint k) {
+  return prt_glossy_matrix_data[(row * pc.stride + j) * pc.stride + k];
+}
+float prt_glossy_factor(uint row, uint l) {
+  return prt_glossy_factor_data[row * uint(PRT_GLOSSY_MAX_ORDER + 1) + l];
+}
+// PRT_GLOSSY_SHADE: framework/glossy/shaders/prt_glossy_shade.glsl goes here (mesh_pass.cpp)
+#endif
+
 void main() {
   gl_Position = pc.view_proj * vec4(in_position, 1.0);
   uint vertex = uint(gl_VertexIndex);
@@ -49,6 +66,15 @@ void main() {
   prt_bank = 1u;
   vec3 reference = prt_shade_diffuse(vertex, pc.coeffs);
   out_radiance = abs(student - reference);
+#elif defined(SHADING_GLOSSY)
+  int row = prt_glossy_row_data[vertex];
+  if (row >= 0) {
+    uint order = uint(round(sqrt(float(pc.coeffs)))) - 1u;
+    out_radiance = prt_shade_glossy(uint(row), order, normalize(in_normal),
+                                    normalize(pc.eye.xyz - in_position));
+  } else {
+    out_radiance = prt_shade_diffuse(vertex, pc.coeffs);
+  }
 #else
   out_radiance = prt_shade_diffuse(vertex, pc.coeffs);
 #endif

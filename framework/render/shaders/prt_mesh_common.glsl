@@ -7,4 +7,5 @@ layout(push_constant) uniform MeshPush {
   uint coeffs;          // K' ≤ stride: SH coefficients used (the --order truncation)
   uint stride;          // K: coefficients stored per vertex in the transfer buffer
   float scale;          // display scale 2^exposure (1 for headless renders: radiance out)
+  vec4 eye;             // SHADING_GLOSSY: camera position in xyz (the view direction per vertex)
 } pc;
