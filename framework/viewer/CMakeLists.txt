@@ -8,5 +8,5 @@ add_library(prtlab_viewer STATIC
   swapchain.cpp
   viewer.cpp
 )
-target_link_libraries(prtlab_viewer PUBLIC prtlab_render PRIVATE glfw PkgConfig::IMGUI)
+target_link_libraries(prtlab_viewer PUBLIC prtlab_render prtlab_glossy PRIVATE glfw PkgConfig::IMGUI)
 target_compile_options(prtlab_viewer PRIVATE -Wno-missing-field-initializers)

@@ -18,6 +18,7 @@
 #include <glm/geometric.hpp>
 
 #include "core/error.h"
+#include "glossy/glossy_arrays.h"
 #include "image/png_io.h"
 #include "render/camera.h"
 #include "render/mesh_pass.h"
@@ -127,9 +128,11 @@ int run_viewer(const ViewerOptions& opt) {
   const double radius = 0.5 * mesh.bounds().diagonal();
 
   PrtArrays student, reference;
+  GlossyRenderArrays glossy;  // glossy materials only (docs/glossy.md); empty otherwise
   int loaded_mode = -1, loaded_view = -1;
   auto load_mode = [&](int m) {
     student = load_prt_arrays(opt.prt_dir, kModes[m], mesh.vertex_count());
+    glossy = load_glossy_render_arrays(opt.prt_dir, kModes[m], scene, mesh, student.coeffs);
     if (!opt.prt_ref_dir.empty())
       reference = load_prt_arrays(opt.prt_ref_dir, kModes[m], mesh.vertex_count());
     s.max_order = static_cast<int>(std::lround(std::sqrt(student.coeffs))) - 1;
@@ -245,12 +248,16 @@ int run_viewer(const ViewerOptions& opt) {
       mesh_pass.set_transfer(ref_first ? reference.transfer : student.transfer, student.coeffs,
                              ref_first ? reference.transfer_file : student.transfer_file,
                              have_ref ? (ref_first ? &student.transfer : &reference.transfer) : nullptr);
+      if (!glossy.empty())
+        mesh_pass.set_glossy(glossy.matrices, glossy.row_of_vertex, glossy.factors, glossy.bands,
+                             glossy.source);
       loaded_view = s.view;
     }
     const glm::dmat3 R = rotation_from_euler_xyz_deg({s.light_deg[0], s.light_deg[1], s.light_deg[2]});
     if (have_prt) mesh_pass.set_light(rotated_light_f32(student, R));
     const vk::MeshShading shading = !have_prt ? vk::MeshShading::Lambert
                                     : s.view == int(View::Difference) ? vk::MeshShading::PrtDifference
+                                    : mesh_pass.has_glossy()          ? vk::MeshShading::PrtGlossy
                                                                       : vk::MeshShading::Prt;
     if (shader_error.empty()) {
       try {
@@ -352,6 +359,7 @@ int run_viewer(const ViewerOptions& opt) {
                     camera_view(cam);
       m.coeffs = have_prt ? (s.order + 1) * (s.order + 1) : 0;
       m.scale = scale;
+      m.eye = glm::vec3(cam.eye);
       m.lambert_dir = glm::normalize(glm::vec3(glm::mat3(R) * glm::vec3(0.3f, 1.0f, 0.5f)));
       mesh_pass.draw(cmd, shading, m);
     }
