@@ -10,6 +10,7 @@ add_library(prtlab_cli STATIC
   cmd_rotate_light.cpp
   cmd_report.cpp
   cmd_demo.cpp
+  cmd_glossy_apply.cpp
 )
 target_link_libraries(prtlab_cli PUBLIC prtlab::framework nlohmann_json::nlohmann_json)
 target_link_libraries(prtlab_cli PRIVATE embree)  # cmd_bench.cpp times raw rtcOccluded1M

@@ -11,6 +11,7 @@ Command command_sh_eval();
 Command command_rotate_light();
 Command command_report();
 Command command_demo();
+Command command_glossy_apply();
 #ifdef PRTLAB_WITH_RENDER
 Command command_render();
 Command command_view();
@@ -26,6 +27,7 @@ const std::vector<Command>& all_commands() {
       command_rotate_light(),
       command_report(),
       command_demo(),
+      command_glossy_apply(),
 #ifdef PRTLAB_WITH_RENDER
       command_render(),
       command_view(),
