@@ -5,11 +5,14 @@
 //               parallel: the ceiling for this mesh and sample set;
 //   shadowed    TransferSolver::shadowed with the lesson: ray generation + tracing + the
 //               lesson's per-vertex sums, i.e. what `precompute` spends.
-//   ratio = shadowed rays/s ÷ raw rays/s (target ≥ 0.9). Then the interreflection path:
+//   ratio = shadowed rays/s ÷ raw rays/s (target ≥ 0.9), the median of 5 alternating rounds
+//   (the machines are shared: one round is noisy). Both sides trace the same rays (built by
+//   the solver's generator), with the same flags and the same 1024-ray streams. Then the interreflection path:
 //   shadowed with hit records (rtcIntersect1M), and each bounce (a gather over stored hits,
 //   no rays) relative to the shadowed pass (target ≤ 0.25).
 // Default mesh (no --scene): an open box with a sphere inside, ~100k triangles.
 // project: lesson().project_light at several cubemap / lat-long sizes and orders.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -40,27 +43,26 @@ double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-/// Raw Embree: every ray of every vertex prebuilt, then traced in streams of 1024.
-double raw_embree_seconds(const Visibility& vis, const TransferSolver& solver, uint64_t* rays_out) {
-  std::vector<RTCRay> rays;
-  std::vector<VisRay> tmp;
-  std::vector<uint32_t> idx;
-  const glm::dvec3 c = vis.embree_origin();
+/// The rays of every vertex prebuilt in Embree's layout by the solver's own generator
+/// (TransferSolver::vertex_rays_embree: the rays shadowed() traces, bit for bit, tfar = +inf).
+std::vector<EmbreeRay> raw_rays(const TransferSolver& solver, size_t samples) {
+  std::vector<EmbreeRay> rays;
+  std::vector<EmbreeRay> tmp(samples);
+  std::vector<uint32_t> idx(samples);
   for (size_t v = 0; v < solver.vertex_count(); ++v) {
-    tmp.clear();
-    idx.clear();
-    solver.vertex_rays(v, tmp, idx);
-    for (const VisRay& r : tmp) {
-      RTCRay e{};
-      e.org_x = float(r.origin.x - c.x), e.org_y = float(r.origin.y - c.y),
-      e.org_z = float(r.origin.z - c.z);
-      e.dir_x = float(r.dir.x), e.dir_y = float(r.dir.y), e.dir_z = float(r.dir.z);
-      e.tnear = 0, e.tfar = INFINITY, e.mask = 0xFFFFFFFFu;
-      rays.push_back(e);
-    }
+    const size_t m = solver.vertex_rays_embree(v, tmp.data(), idx.data());
+    rays.insert(rays.end(), tmp.begin(), tmp.begin() + static_cast<std::ptrdiff_t>(m));
   }
-  *rays_out = rays.size();
-  constexpr size_t kStream = 1024;
+  return rays;
+}
+
+/// Raw Embree: rtcOccluded1M (INCOHERENT) over the prebuilt rays in streams of 1024
+/// (Visibility::kStreamChunk, as the solver), in parallel. The rays are consumed (Embree marks
+/// occluded ones), so each timing gets a fresh copy, made before the clock starts.
+double raw_embree_seconds(const Visibility& vis, const std::vector<EmbreeRay>& pristine) {
+  static_assert(sizeof(EmbreeRay) == sizeof(RTCRay), "EmbreeRay is RTCRay (visibility.cpp)");
+  std::vector<EmbreeRay> rays = pristine;
+  constexpr size_t kStream = Visibility::kStreamChunk;
   RTCScene scene = vis.embree_scene();
   auto t0 = Clock::now();
   parallel_for((rays.size() + kStream - 1) / kStream, 4, [&](size_t b, size_t e, int) {
@@ -69,10 +71,17 @@ double raw_embree_seconds(const Visibility& vis, const TransferSolver& solver, u
     ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
     for (size_t s = b; s < e; ++s) {
       const size_t first = s * kStream, m = std::min(kStream, rays.size() - first);
-      rtcOccluded1M(scene, &ctx, &rays[first], static_cast<unsigned>(m), sizeof(RTCRay));
+      rtcOccluded1M(scene, &ctx, reinterpret_cast<RTCRay*>(&rays[first]),
+                    static_cast<unsigned>(m), sizeof(RTCRay));
     }
   });
   return since(t0);
+}
+
+double median(std::vector<double> x) {
+  std::sort(x.begin(), x.end());
+  const size_t n = x.size();
+  return n % 2 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
 }
 
 nlohmann::json bench_transfer(const std::string& scene_path, int samples_n, int order) {
@@ -108,18 +117,36 @@ nlohmann::json bench_transfer(const std::string& scene_path, int samples_n, int 
   TransferSolver solver(mesh, albedo, samples, &vis);
 
   solver.shadowed(L, false);  // warm-up: page in the BVH, the allocator, the threads
-  uint64_t raw_rays = 0;
-  const double raw_s = raw_embree_seconds(vis, solver, &raw_rays);
-  t0 = Clock::now();
-  solver.shadowed(L, false);
-  const double sh_s = since(t0);
+  const std::vector<EmbreeRay> pristine = raw_rays(solver, samples.count());
+  const uint64_t raw_n = pristine.size();
+  // kRounds alternating pairs (raw first in even rounds, shadowed first in odd ones), so that a
+  // burst of load from other processes hits both sides; every figure is the rounds' median.
+  constexpr int kRounds = 5;
+  std::vector<double> raw_t, sh_t, ratios;
+  for (int r = 0; r < kRounds; ++r) {
+    double raw_s = 0, sh_s = 0;
+    for (int side = 0; side < 2; ++side) {
+      if ((side == 0) == (r % 2 == 0)) {
+        raw_s = raw_embree_seconds(vis, pristine);
+      } else {
+        t0 = Clock::now();
+        solver.shadowed(L, false);
+        sh_s = since(t0);
+      }
+    }
+    raw_t.push_back(raw_s);
+    sh_t.push_back(sh_s);
+    ratios.push_back(raw_s / sh_s);  // (rays/sh_s) / (rays/raw_s): the ray counts are equal
+  }
+  const double raw_s = median(raw_t), sh_s = median(sh_t), ratio = median(ratios);
   const uint64_t rays = solver.rays_traced();
   j["rays"] = rays;
-  j["rays_equal"] = rays == raw_rays;
-  j["raw_embree"] = {{"seconds", raw_s}, {"rays_per_s", raw_rays / raw_s}};
-  j["shadowed"] = {{"seconds", sh_s}, {"rays_per_s", rays / sh_s}};
-  const double ratio = (rays / sh_s) / (raw_rays / raw_s);
+  j["rays_equal"] = rays == raw_n;
+  j["rounds"] = kRounds;
+  j["raw_embree"] = {{"seconds", raw_s}, {"rays_per_s", raw_n / raw_s}, {"seconds_rounds", raw_t}};
+  j["shadowed"] = {{"seconds", sh_s}, {"rays_per_s", rays / sh_s}, {"seconds_rounds", sh_t}};
   j["ratio"] = ratio;
+  j["ratio_rounds"] = ratios;
   j["ratio_target"] = 0.9;
 
   t0 = Clock::now();

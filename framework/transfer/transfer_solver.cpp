@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <mutex>
 #include <stdexcept>
 
@@ -48,6 +49,60 @@ class Progress {
   std::mutex mutex_;
 };
 
+/// The sample directions in the layouts the ray generator reads (TransferSolver members).
+struct SampleDirs {
+  const double *x, *y, *z;  ///< for the n·ω > 0 test
+  const float* f;           ///< xyz per sample, what Embree gets
+  size_t count;
+};
+
+inline EmbreeRay& ray_of(EmbreeRay& r) { return r; }
+inline EmbreeRay& ray_of(EmbreeRayHit& r) {
+  r.geom_id = r.prim_id = r.inst_id = UINT32_MAX;  // "no hit yet", as rtcIntersect1M expects
+  return r.ray;
+}
+
+/// Writes the rays of the samples with n·ω > 0 (in sample order) from origin o (Embree's
+/// coordinates) into rays[0..m) and their sample indices into index[0..m); returns m.
+/// Branch-free compaction: every sample's ray is written at slot m and m advances only when
+/// n·ω > 0, so the ~50% unpredictable horizon test costs no mispredictions; rays and index
+/// need d.count entries. The test is glm::dot's sum, (n.x·x + n.y·y) + n.z·z, in double, and
+/// the floats are the casts fill_ray makes (visibility.cpp): the rays are the ones a VisRay
+/// from vertex_rays() becomes, bit for bit.
+template <typename Ray>
+size_t emit_vertex_rays(const SampleDirs& d, const glm::dvec3& n, const glm::vec3& o, Ray* rays,
+                        uint32_t* index) {
+  size_t m = 0;
+  for (size_t i = 0; i < d.count; ++i) {
+    EmbreeRay& r = ray_of(rays[m]);
+    r.org_x = o.x;
+    r.org_y = o.y;
+    r.org_z = o.z;
+    r.tnear = 0.0f;
+    r.dir_x = d.f[3 * i + 0];
+    r.dir_y = d.f[3 * i + 1];
+    r.dir_z = d.f[3 * i + 2];
+    r.time = 0.0f;
+    r.tfar = std::numeric_limits<float>::infinity();
+    r.mask = 0xFFFFFFFFu;
+    r.id = 0;
+    r.flags = 0;
+    index[m] = static_cast<uint32_t>(i);
+    const double cos_theta = n.x * d.x[i] + n.y * d.y[i] + n.z * d.z[i];
+    m += cos_theta <= 0.0 ? 0 : 1;
+  }
+  return m;
+}
+
+/// What one thread of shadowed() reuses from batch to batch (no allocation per batch).
+struct ShadowScratch {
+  std::vector<EmbreeRay> rays;         ///< occlusion pass
+  std::vector<EmbreeRayHit> ray_hits;  ///< closest-hit pass (keep_hits)
+  std::vector<uint32_t> index;         ///< sample index of each ray
+  std::vector<size_t> start;           ///< first ray of each vertex of the batch, + the end
+  std::vector<uint8_t> occluded;       ///< per sample, all 0 between vertices
+};
+
 template <typename F>
 void require(F* fn, const char* name) {
   if (!fn) throw std::runtime_error(std::string("the lesson library does not provide ") + name);
@@ -76,6 +131,18 @@ TransferSolver::TransferSolver(const Mesh& mesh, std::vector<double> albedo,
   PRT_ASSERT(samples.coeffs == (samples.order + 1) * (samples.order + 1) &&
                  samples.sh.size() == samples.count() * static_cast<size_t>(samples.coeffs),
              "consistent SampleSet");
+  const size_t ns = samples.count();
+  dir_x_.resize(ns);
+  dir_y_.resize(ns);
+  dir_z_.resize(ns);
+  dir_f_.resize(3 * ns);
+  for (size_t i = 0; i < ns; ++i) {
+    const glm::dvec3& d = samples.dirs[i];
+    dir_x_[i] = d.x, dir_y_[i] = d.y, dir_z_[i] = d.z;
+    dir_f_[3 * i + 0] = static_cast<float>(d.x);
+    dir_f_[3 * i + 1] = static_cast<float>(d.y);
+    dir_f_[3 * i + 2] = static_cast<float>(d.z);
+  }
 }
 
 TransferVertex TransferSolver::vertex(size_t v) const {
@@ -97,6 +164,12 @@ void TransferSolver::vertex_rays(size_t v, std::vector<VisRay>& rays,
     rays.push_back({origin, samples_.dirs[i], 1e30});
     sample_index.push_back(static_cast<uint32_t>(i));
   }
+}
+
+size_t TransferSolver::vertex_rays_embree(size_t v, EmbreeRay* rays, uint32_t* sample_index) const {
+  const SampleDirs d{dir_x_.data(), dir_y_.data(), dir_z_.data(), dir_f_.data(), samples_.count()};
+  return emit_vertex_rays(d, glm::normalize(glm::dvec3(mesh_.normals[v])),
+                          vis_->vertex_origin_embree(v), rays, sample_index);
 }
 
 std::vector<double> TransferSolver::unshadowed(const Lesson& lesson) const {
@@ -123,46 +196,60 @@ std::vector<double> TransferSolver::shadowed(const Lesson& lesson, bool keep_hit
   std::atomic<uint64_t> traced{0}, blocked{0};
   Progress progress(progress_, "transfer_shadowed", nv);
 
-  parallel_for(nv, kVertexChunk, [&](size_t b, size_t e, int) {
-    // 1. All rays of the batch, in one stream.
-    std::vector<VisRay> rays;
-    std::vector<uint32_t> index;
-    std::vector<size_t> start(e - b + 1);
-    rays.reserve((e - b) * ns / 2 + 16);
+  const SampleDirs dirs{dir_x_.data(), dir_y_.data(), dir_z_.data(), dir_f_.data(), ns};
+  std::vector<ShadowScratch> scratch(static_cast<size_t>(num_threads()));
+  parallel_for(nv, kVertexChunk, [&](size_t b, size_t e, int thread) {
+    ShadowScratch& s = scratch[static_cast<size_t>(thread)];
+    if (s.start.empty()) {  // this thread's first batch: room for kVertexChunk vertices
+      const size_t room = kVertexChunk * ns;
+      (keep_hits ? s.ray_hits.resize(room) : s.rays.resize(room));
+      s.index.resize(room);
+      s.start.resize(kVertexChunk + 1);
+      s.occluded.assign(ns, 0);
+    }
+    // 1. All rays of the batch, in Embree's layout, in one stream.
+    size_t n_rays = 0;
     for (size_t v = b; v < e; ++v) {
-      start[v - b] = rays.size();
-      vertex_rays(v, rays, index);
+      s.start[v - b] = n_rays;
+      const glm::dvec3 n = glm::normalize(glm::dvec3(mesh_.normals[v]));
+      const glm::vec3 o = vis_->vertex_origin_embree(v);
+      n_rays += keep_hits
+                    ? emit_vertex_rays(dirs, n, o, s.ray_hits.data() + n_rays, s.index.data() + n_rays)
+                    : emit_vertex_rays(dirs, n, o, s.rays.data() + n_rays, s.index.data() + n_rays);
     }
-    start[e - b] = rays.size();
-    std::vector<uint8_t> ray_occluded(rays.size());
-    std::vector<VisHit> ray_hits;
-    if (keep_hits) {
-      ray_hits.resize(rays.size());
-      vis_->intersect_stream(rays.data(), rays.size(), ray_hits.data());
-      for (size_t r = 0; r < rays.size(); ++r)
-        ray_occluded[r] = ray_hits[r].triangle != UINT32_MAX;
-    } else {
-      vis_->occluded_stream(rays.data(), rays.size(), ray_occluded.data());
-    }
+    s.start[e - b] = n_rays;
+    if (keep_hits)
+      vis_->intersect_embree(s.ray_hits.data(), n_rays);
+    else
+      vis_->occlude_embree(s.rays.data(), n_rays);
 
     // 2. The lesson, vertex by vertex, on per-sample flags (zero below the horizon).
-    std::vector<uint8_t> occluded(ns, 0);
     uint64_t n_blocked = 0;
     for (size_t v = b; v < e; ++v) {
-      for (size_t r = start[v - b]; r < start[v - b + 1]; ++r) {
-        occluded[index[r]] = ray_occluded[r];
-        n_blocked += ray_occluded[r];
-        if (keep_hits && ray_occluded[r])
-          hits_[v].push_back({index[r], ray_hits[r].triangle, ray_hits[r].u, ray_hits[r].v});
+      const size_t r0 = s.start[v - b], r1 = s.start[v - b + 1];
+      if (keep_hits) {
+        for (size_t r = r0; r < r1; ++r) {
+          const EmbreeRayHit& h = s.ray_hits[r];
+          if (h.geom_id == UINT32_MAX) continue;
+          s.occluded[s.index[r]] = 1;
+          ++n_blocked;
+          hits_[v].push_back({s.index[r], h.prim_id, h.u, h.v});
+        }
+      } else {
+        for (size_t r = r0; r < r1; ++r) {
+          const uint8_t blocked = s.rays[r].tfar < 0.0f ? 1 : 0;  // Embree's −inf marker
+          s.occluded[s.index[r]] = blocked;
+          n_blocked += blocked;
+        }
       }
       if (call_lesson) {
-        VertexVisibility vis{occluded.data(), nullptr};
+        VertexVisibility vis{s.occluded.data(), nullptr};
         lesson.transfer_shadowed(vertex(v), samples_, vis, &out[v * nc]);
       }
-      for (size_t r = start[v - b]; r < start[v - b + 1]; ++r) occluded[index[r]] = 0;
+      for (size_t r = r0; r < r1; ++r) s.occluded[s.index[r]] = 0;
     }
     if (call_lesson) check_finite("transfer_shadowed", &out[b * nc], (e - b) * nc, coeffs(), b);
-    traced += rays.size();
+    traced += n_rays;
     blocked += n_blocked;
     progress.add(e - b);
   });

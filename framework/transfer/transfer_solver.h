@@ -3,7 +3,8 @@
 // The solver owns the loop the student never writes: for every vertex, in parallel
 // (prt::parallel_for, deterministic: each vertex's result depends only on its inputs),
 //   1. shadowed / interreflected: trace the rays of a batch of vertices first — only samples
-//      with n·ω > 0, from Visibility::vertex_origin (p + δ·n + δ·t̂, visibility.h) — then
+//      with n·ω > 0, from Visibility::vertex_origin (p + δ·n + δ·t̂, visibility.h), written
+//      straight into Embree's ray layout in a buffer each thread reuses — then
 //   2. call the lesson function for each vertex of the batch, and
 //   3. check its output: a NaN or Inf raises NumericError naming the stage, vertex and
 //      coefficient ("transfer_shadowed: vertex 12, coefficient 3 is NaN").
@@ -68,6 +69,12 @@ class TransferSolver {
   /// The rays the shadowed pass traces for vertex v (the samples with n·ω > 0, in sample
   /// order), appended to rays; their sample indices to sample_index. For `prtlab bench`.
   void vertex_rays(size_t v, std::vector<VisRay>& rays, std::vector<uint32_t>& sample_index) const;
+  /// The same rays, written straight in Embree's layout (visibility.h EmbreeRay: Embree's
+  /// coordinates, tnear 0, tfar +inf, the mask all ones), with their sample indices; returns
+  /// their count. rays and sample_index need room for samples.count() entries (entries past the
+  /// count returned are scratch: they may be overwritten). What shadowed() traces;
+  /// `prtlab bench` builds its raw-Embree rays with it too.
+  size_t vertex_rays_embree(size_t v, EmbreeRay* rays, uint32_t* sample_index) const;
 
  private:
   struct HitRecord {
@@ -80,6 +87,10 @@ class TransferSolver {
   const SampleSet& samples_;
   const Visibility* vis_;
   ProgressOptions progress_;
+  // The sample directions as the ray generator reads them: dir_x_/y_/z_ in double for the
+  // n·ω > 0 test (the same products and sum as glm::dot), dir_f_ as the floats Embree gets.
+  std::vector<double> dir_x_, dir_y_, dir_z_;
+  std::vector<float> dir_f_;  ///< 3 per sample
   std::vector<std::vector<HitRecord>> hits_;  ///< per vertex, when kept
   uint64_t rays_traced_ = 0, rays_occluded_ = 0;
 };

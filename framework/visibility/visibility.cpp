@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -35,7 +36,45 @@ void check(RTCDevice device, const char* what) {
   throw std::runtime_error(std::string(what) + ": " + msg);
 }
 
-inline void fill_ray(RTCRay& r, const VisRay& in, const glm::dvec3& centre) {
+// EmbreeRay / EmbreeRayHit (visibility.h) are RTCRay / RTCRayHit spelled without rtcore.h;
+// buffers of them go to rtcOccluded1M / rtcIntersect1M as they are.
+#define PRT_SAME_FIELD(A, B, a, b) \
+  static_assert(offsetof(A, a) == offsetof(B, b) && sizeof(A::a) == sizeof(B::b), #a)
+PRT_SAME_FIELD(EmbreeRay, RTCRay, org_x, org_x);
+PRT_SAME_FIELD(EmbreeRay, RTCRay, org_y, org_y);
+PRT_SAME_FIELD(EmbreeRay, RTCRay, org_z, org_z);
+PRT_SAME_FIELD(EmbreeRay, RTCRay, tnear, tnear);
+PRT_SAME_FIELD(EmbreeRay, RTCRay, dir_x, dir_x);
+PRT_SAME_FIELD(EmbreeRay, RTCRay, dir_y, dir_y);
+PRT_SAME_FIELD(EmbreeRay, RTCRay, dir_z, dir_z);
+PRT_SAME_FIELD(EmbreeRay, RTCRay, time, time);
+PRT_SAME_FIELD(EmbreeRay, RTCRay, tfar, tfar);
+PRT_SAME_FIELD(EmbreeRay, RTCRay, mask, mask);
+PRT_SAME_FIELD(EmbreeRay, RTCRay, id, id);
+PRT_SAME_FIELD(EmbreeRay, RTCRay, flags, flags);
+PRT_SAME_FIELD(EmbreeRayHit, RTCRayHit, ray, ray);
+PRT_SAME_FIELD(EmbreeRayHit, RTCRayHit, ng_x, hit.Ng_x);
+PRT_SAME_FIELD(EmbreeRayHit, RTCRayHit, ng_y, hit.Ng_y);
+PRT_SAME_FIELD(EmbreeRayHit, RTCRayHit, ng_z, hit.Ng_z);
+PRT_SAME_FIELD(EmbreeRayHit, RTCRayHit, u, hit.u);
+PRT_SAME_FIELD(EmbreeRayHit, RTCRayHit, v, hit.v);
+PRT_SAME_FIELD(EmbreeRayHit, RTCRayHit, prim_id, hit.primID);
+PRT_SAME_FIELD(EmbreeRayHit, RTCRayHit, geom_id, hit.geomID);
+PRT_SAME_FIELD(EmbreeRayHit, RTCRayHit, inst_id, hit.instID);
+#undef PRT_SAME_FIELD
+static_assert(sizeof(EmbreeRay) == sizeof(RTCRay) && alignof(EmbreeRay) == alignof(RTCRay));
+static_assert(sizeof(EmbreeRayHit) == sizeof(RTCRayHit) &&
+              alignof(EmbreeRayHit) == alignof(RTCRayHit));
+static_assert(RTC_INVALID_GEOMETRY_ID == UINT32_MAX);
+
+RTCIntersectContext incoherent_context() {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  return ctx;
+}
+
+inline void fill_ray(EmbreeRay& r, const VisRay& in, const glm::dvec3& centre) {
   glm::dvec3 o = in.origin - centre;
   r.org_x = static_cast<float>(o.x);
   r.org_y = static_cast<float>(o.y);
@@ -182,48 +221,58 @@ Visibility& Visibility::operator=(Visibility&& o) noexcept {
   return *this;
 }
 
-void Visibility::occluded_stream(const VisRay* rays, size_t n, uint8_t* occluded) const {
-  RTCRay buf[kStreamChunk];
-  RTCIntersectContext ctx;
-  rtcInitIntersectContext(&ctx);
-  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+void Visibility::occlude_embree(EmbreeRay* rays, size_t n) const {
+  RTCIntersectContext ctx = incoherent_context();
   for (size_t b = 0; b < n; b += kStreamChunk) {
     const size_t m = std::min(kStreamChunk, n - b);
-    for (size_t i = 0; i < m; ++i) fill_ray(buf[i], rays[b + i], centre_);
-    rtcOccluded1M(scene_, &ctx, buf, static_cast<unsigned>(m), sizeof(RTCRay));
-    // Embree marks an occluded ray by setting tfar to −inf.
-    for (size_t i = 0; i < m; ++i) occluded[b + i] = buf[i].tfar < 0.0f ? 1 : 0;
+    rtcOccluded1M(scene_, &ctx, reinterpret_cast<RTCRay*>(rays + b), static_cast<unsigned>(m),
+                  sizeof(RTCRay));
   }
   check(device_, "rtcOccluded1M");
 }
 
+void Visibility::intersect_embree(EmbreeRayHit* rays, size_t n) const {
+  RTCIntersectContext ctx = incoherent_context();
+  for (size_t b = 0; b < n; b += kStreamChunk) {
+    const size_t m = std::min(kStreamChunk, n - b);
+    rtcIntersect1M(scene_, &ctx, reinterpret_cast<RTCRayHit*>(rays + b),
+                   static_cast<unsigned>(m), sizeof(RTCRayHit));
+  }
+  check(device_, "rtcIntersect1M");
+}
+
+void Visibility::occluded_stream(const VisRay* rays, size_t n, uint8_t* occluded) const {
+  EmbreeRay buf[kStreamChunk];
+  for (size_t b = 0; b < n; b += kStreamChunk) {
+    const size_t m = std::min(kStreamChunk, n - b);
+    for (size_t i = 0; i < m; ++i)
+      fill_ray(buf[i], rays[b + i], centre_);
+    occlude_embree(buf, m);
+    for (size_t i = 0; i < m; ++i) occluded[b + i] = buf[i].tfar < 0.0f ? 1 : 0;
+  }
+}
+
 void Visibility::intersect_stream(const VisRay* rays, size_t n, VisHit* hits) const {
-  RTCRayHit buf[kStreamChunk];
-  RTCIntersectContext ctx;
-  rtcInitIntersectContext(&ctx);
-  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  EmbreeRayHit buf[kStreamChunk];
   for (size_t b = 0; b < n; b += kStreamChunk) {
     const size_t m = std::min(kStreamChunk, n - b);
     for (size_t i = 0; i < m; ++i) {
       fill_ray(buf[i].ray, rays[b + i], centre_);
-      buf[i].hit.geomID = RTC_INVALID_GEOMETRY_ID;
-      buf[i].hit.primID = RTC_INVALID_GEOMETRY_ID;
-      buf[i].hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+      buf[i].geom_id = buf[i].prim_id = buf[i].inst_id = UINT32_MAX;
     }
-    rtcIntersect1M(scene_, &ctx, buf, static_cast<unsigned>(m), sizeof(RTCRayHit));
+    intersect_embree(buf, m);
     for (size_t i = 0; i < m; ++i) {
       VisHit& h = hits[b + i];
-      if (buf[i].hit.geomID == RTC_INVALID_GEOMETRY_ID) {
+      if (buf[i].geom_id == UINT32_MAX) {
         h = VisHit{};
       } else {
-        h.triangle = buf[i].hit.primID;
-        h.u = buf[i].hit.u;
-        h.v = buf[i].hit.v;
+        h.triangle = buf[i].prim_id;
+        h.u = buf[i].u;
+        h.v = buf[i].v;
         h.t = buf[i].ray.tfar;
       }
     }
   }
-  check(device_, "rtcIntersect1M");
 }
 
 bool Visibility::occluded(const VisRay& ray) const {

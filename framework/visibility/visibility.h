@@ -54,6 +54,27 @@ struct VisRay {
   double tfar = 1e30;
 };
 
+/// A ray in Embree's own layout (RTCRay, embree3/rtcore_ray.h) and Embree's coordinates (world
+/// minus embree_origin()), for callers that build their rays straight into the buffer Embree
+/// traces (TransferSolver::shadowed): no VisRay, no double → float copy per ray.
+/// visibility.cpp static_asserts that it matches RTCRay field by field. Fill every field:
+/// tnear = 0, time = 0, mask = 0xFFFFFFFF, id = flags = 0 (what fill_ray writes for a VisRay).
+struct alignas(16) EmbreeRay {
+  float org_x, org_y, org_z, tnear;
+  float dir_x, dir_y, dir_z, time;
+  float tfar;  ///< after occlude_embree: −inf if occluded (Embree's marker), else unchanged
+  uint32_t mask, id, flags;
+};
+
+/// Embree's RTCRayHit (ray + hit), likewise checked against rtcore_ray.h. Before
+/// intersect_embree set geom_id = prim_id = inst_id = UINT32_MAX; after it, geom_id ==
+/// UINT32_MAX means the ray escaped, else prim_id is the triangle and (u, v) its barycentrics.
+struct alignas(16) EmbreeRayHit {
+  EmbreeRay ray;
+  float ng_x, ng_y, ng_z, u, v;
+  uint32_t prim_id, geom_id, inst_id;
+};
+
 /// The first hit of a ray: triangle index into Mesh::indices/3 and Embree's barycentrics
 /// (p = (1−u−v)·p0 + u·p1 + v·p2), or triangle == UINT32_MAX if it escaped.
 struct VisHit {
@@ -93,6 +114,17 @@ class Visibility {
   void occluded_stream(const VisRay* rays, size_t n, uint8_t* occluded) const;
   /// hits[i] = the closest hit of rays[i] (or escaped). Thread safe.
   void intersect_stream(const VisRay* rays, size_t n, VisHit* hits) const;
+
+  /// The same two traces on rays already in Embree's layout, in place (no copies), in pieces of
+  /// kStreamChunk rays. Thread safe.
+  void occlude_embree(EmbreeRay* rays, size_t n) const;
+  void intersect_embree(EmbreeRayHit* rays, size_t n) const;
+  /// vertex_origin(v) in Embree's coordinates: float(origin_v − embree_origin()) per component,
+  /// exactly the origin occluded_stream gives a VisRay starting at vertex_origin(v).
+  glm::vec3 vertex_origin_embree(size_t v) const {
+    const glm::dvec3 o = vertex_origin(v) - centre_;
+    return glm::vec3(static_cast<float>(o.x), static_cast<float>(o.y), static_cast<float>(o.z));
+  }
 
   /// Single-ray conveniences for tests and brute-force paths (slower: one ray per call).
   bool occluded(const VisRay& ray) const;
