@@ -6,7 +6,7 @@
 //   L'_{j,c} = Σ_k M_jk · L_{k,c}          [Sloan02, §6]
 // M already contains the visibility V and the cosine max(0, n·ω); the glossy BRDF lobe is
 // applied afterwards by the framework (the zonal convolution at the reflected direction R).
-// What you may change: the body of ref_glossy_apply (keep the signature); helpers in this file.
+// What you may change: the body of glossy_apply (keep the signature); helpers in this file.
 // Handout: docs/glossy.md (section "Student bonus"); the GLSL twin is shaders/prt_glossy.glsl.
 //
 // Student copy, generated from reference/prt/glossy_transfer.cpp by tools/make_assignments.py.
@@ -16,7 +16,7 @@
 #include "core/todo.h"
 #include "transfer/lesson.h"
 
-namespace prt::reference {
+namespace prt::parts {
 
 // Glossy bonus:
 //   out[j*3 + c] = Σ_{k < coeffs} M[j*coeffs + k] · light_rgb[k*3 + c]
@@ -24,10 +24,10 @@ namespace prt::reference {
 //   float32 as stored in transfer_glossy_<mode>.npy; light_rgb is [coeffs, 3] as in light.npy.
 // Accumulate in double. out is zeroed by the caller. The three channels share M: one matrix,
 // three matrix-vector products (not a 3K × 3K matrix, not a per-channel M).
-void ref_glossy_apply(const float* M, int coeffs, const double* light_rgb, double* out) {
-  PRT_TODO("ref_glossy_apply", "docs/glossy.md#student-bonus");
+void glossy_apply(const float* M, int coeffs, const double* light_rgb, double* out) {
+  PRT_TODO("glossy_apply", "docs/glossy.md#student-bonus");
   // two loops: rows j, then columns k; M[j*coeffs + k] multiplies light_rgb[k*3 + c].
   // real matrices are symmetric, but the grader also feeds non-symmetric ones: keep j, k apart.
 }
 
-}  // namespace prt::reference
+}  // namespace prt::parts

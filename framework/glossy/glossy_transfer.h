@@ -51,7 +51,7 @@ void glossy_matrix_shadowed(const TransferVertex& v, const SampleSet& samples,
 
 /// out[j*3 + c] = Σ_{k < coeffs} M[j*stride + k] · light[k*3 + c] for j < coeffs, c = R, G, B.
 /// M is one vertex's stored matrix (stride = the precomputed K); coeffs ≤ stride truncates.
-/// The framework's path; the lesson's ref_glossy_apply (reference/prt/glossy_transfer.cpp) is
+/// The framework's path; the lesson's glossy_apply (reference/prt/glossy_transfer.cpp) is
 /// the student's copy of it, with stride = coeffs.
 void glossy_apply(const float* M, int stride, int coeffs, const double* light, double* out);
 

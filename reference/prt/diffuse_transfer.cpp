@@ -4,7 +4,7 @@
 // What it is for: per vertex, the vector T with outgoing radiance B_c = Σ_k T_k · L_{k,c}
 // (lesson.h). The framework calls these once per vertex, in parallel, with the same sample
 // set for every vertex; for Part 3 it has already traced the shadow rays.
-// What you may change: the bodies of ref_transfer_unshadowed and ref_transfer_shadowed (keep
+// What you may change: the bodies of transfer_unshadowed and transfer_shadowed (keep
 // the signatures: lesson_table.cpp calls them); you may add helpers in this file.
 // Handout: docs/handout.md#part-2 (unshadowed) and docs/handout.md#part-3 (shadowed)
 #include <cstddef>
@@ -13,7 +13,7 @@
 
 #include "transfer/lesson.h"
 
-namespace prt::reference {
+namespace prt::parts {
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -23,7 +23,7 @@ constexpr double kPi = 3.14159265358979323846;
 //   Y_k(ω_i) = samples.sh_of(i)[k] (k < samples.coeffs), w = samples.weight = 4π/N
 //   (uniform samples over the whole sphere: those below the horizon add 0).
 // ρ/π is inside T: the shader multiplies by neither. out is zeroed by the caller.
-void ref_transfer_unshadowed(const TransferVertex& v, const SampleSet& samples, double* out) {
+void transfer_unshadowed(const TransferVertex& v, const SampleSet& samples, double* out) {
   // BEGIN SOLUTION doc=docs/handout.md#part-2
   // HINT: one loop over the samples; skip those with n·ω ≤ 0; add cos · Y_k(ω_i) to out[k];
   // HINT: multiply by (ρ/π) · samples.weight once, at the end or inside.
@@ -41,8 +41,8 @@ void ref_transfer_unshadowed(const TransferVertex& v, const SampleSet& samples, 
 //   T_k = (ρ/π) ∫ V(x, ω) max(0, n·ω) Y_k(ω) dω ≈ (ρ/π) · w · Σ_i V_i · max(0, n·ω_i) · Y_k(ω_i)
 //   V_i = 0 if vis.occluded[i] != 0 (the ray towards ω_i hit the scene), else 1.
 //   Samples below the horizon were not traced (occluded[i] = 0): max(0, n·ω) removes them.
-void ref_transfer_shadowed(const TransferVertex& v, const SampleSet& samples,
-                           const VertexVisibility& vis, double* out) {
+void transfer_shadowed(const TransferVertex& v, const SampleSet& samples,
+                       const VertexVisibility& vis, double* out) {
   // BEGIN SOLUTION doc=docs/handout.md#part-3
   // HINT: Part 2 again, skipping the samples whose ray is blocked (vis.occluded[i] != 0).
   const double scale = v.albedo / kPi * samples.weight;
@@ -55,4 +55,4 @@ void ref_transfer_shadowed(const TransferVertex& v, const SampleSet& samples,
   // END SOLUTION
 }
 
-}  // namespace prt::reference
+}  // namespace prt::parts

@@ -6,13 +6,13 @@
 //   L'_{j,c} = Σ_k M_jk · L_{k,c}          [Sloan02, §6]
 // M already contains the visibility V and the cosine max(0, n·ω); the glossy BRDF lobe is
 // applied afterwards by the framework (the zonal convolution at the reflected direction R).
-// What you may change: the body of ref_glossy_apply (keep the signature); helpers in this file.
+// What you may change: the body of glossy_apply (keep the signature); helpers in this file.
 // Handout: docs/glossy.md (section "Student bonus"); the GLSL twin is shaders/prt_glossy.glsl.
 #include <cstddef>
 
 #include "transfer/lesson.h"
 
-namespace prt::reference {
+namespace prt::parts {
 
 // Glossy bonus:
 //   out[j*3 + c] = Σ_{k < coeffs} M[j*coeffs + k] · light_rgb[k*3 + c]
@@ -20,7 +20,7 @@ namespace prt::reference {
 //   float32 as stored in transfer_glossy_<mode>.npy; light_rgb is [coeffs, 3] as in light.npy.
 // Accumulate in double. out is zeroed by the caller. The three channels share M: one matrix,
 // three matrix-vector products (not a 3K × 3K matrix, not a per-channel M).
-void ref_glossy_apply(const float* M, int coeffs, const double* light_rgb, double* out) {
+void glossy_apply(const float* M, int coeffs, const double* light_rgb, double* out) {
   // BEGIN SOLUTION doc=docs/glossy.md#student-bonus
   // HINT: two loops: rows j, then columns k; M[j*coeffs + k] multiplies light_rgb[k*3 + c].
   // HINT: real matrices are symmetric, but the grader also feeds non-symmetric ones: keep j, k apart.
@@ -40,4 +40,4 @@ void ref_glossy_apply(const float* M, int coeffs, const double* light_rgb, doubl
   // END SOLUTION
 }
 
-}  // namespace prt::reference
+}  // namespace prt::parts

@@ -4,7 +4,7 @@
 // of it back. The framework calls this once per bounce b = 1 … bounces with T^{b−1} (T⁰ = the
 // shadowed transfer) and sums: interreflected = shadowed + T¹ + … + T^bounces. The rays were
 // traced once, before bounce 1; their hits are reused for every bounce.
-// What you may change: the body of ref_transfer_bounce (keep the signature: lesson_table.cpp
+// What you may change: the body of transfer_bounce (keep the signature: lesson_table.cpp
 // calls it); you may add helpers in this file.
 // Handout: docs/handout.md#part-4
 #include <cstddef>
@@ -14,7 +14,7 @@
 
 #include "transfer/lesson.h"
 
-namespace prt::reference {
+namespace prt::parts {
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -25,8 +25,8 @@ constexpr double kPi = 3.14159265358979323846;
 //   prev.interpolate(hit_i, t) writes T^{b−1}_k at that point into t[0 … prev.coeffs()).
 //   T^{b−1} already holds the hit surface's own ρ/π: multiply by this vertex's ρ/π only.
 //   Output one bounce: no sum over bounces, no T^{b−1}(x) added, no recursion.
-void ref_transfer_bounce(const TransferVertex& v, const SampleSet& samples,
-                         const VertexVisibility& vis, const TransferField& prev, double* out) {
+void transfer_bounce(const TransferVertex& v, const SampleSet& samples,
+                     const VertexVisibility& vis, const TransferField& prev, double* out) {
   std::vector<double> t(static_cast<size_t>(prev.coeffs()));
   // BEGIN SOLUTION
   // HINT: like Part 3, but only over the occluded samples, and with T^{b−1}(hit) in place of
@@ -41,4 +41,4 @@ void ref_transfer_bounce(const TransferVertex& v, const SampleSet& samples,
   // END SOLUTION
 }
 
-}  // namespace prt::reference
+}  // namespace prt::parts

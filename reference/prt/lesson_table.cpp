@@ -5,30 +5,30 @@
 // Handout: docs/handout.md (its first table lists the parts and their files)
 #include "transfer/lesson.h"
 
-namespace prt::reference {
-void ref_project_light(const EnvMap& env, int order, double* out);
-void ref_transfer_unshadowed(const TransferVertex& v, const SampleSet& samples, double* out);
-void ref_transfer_shadowed(const TransferVertex& v, const SampleSet& samples,
-                           const VertexVisibility& vis, double* out);
-void ref_transfer_bounce(const TransferVertex& v, const SampleSet& samples,
-                         const VertexVisibility& vis, const TransferField& prev, double* out);
-void ref_rotate_sh_bands12(const glm::dmat3& R, const double* in, double* out);
-void ref_glossy_apply(const float* M, int coeffs, const double* light_rgb, double* out);
-}  // namespace prt::reference
+namespace prt::parts {
+void project_light(const EnvMap& env, int order, double* out);
+void transfer_unshadowed(const TransferVertex& v, const SampleSet& samples, double* out);
+void transfer_shadowed(const TransferVertex& v, const SampleSet& samples,
+                       const VertexVisibility& vis, double* out);
+void transfer_bounce(const TransferVertex& v, const SampleSet& samples,
+                     const VertexVisibility& vis, const TransferField& prev, double* out);
+void rotate_sh_bands12(const glm::dmat3& R, const double* in, double* out);
+void glossy_apply(const float* M, int coeffs, const double* light_rgb, double* out);
+}  // namespace prt::parts
 
 namespace prt {
 
 const Lesson& lesson() {
-  namespace r = prt::reference;
+  namespace r = prt::parts;
   static const Lesson table{
       "reference",
-      r::ref_project_light,
-      r::ref_transfer_unshadowed,
-      r::ref_transfer_shadowed,
-      r::ref_transfer_bounce,
-      r::ref_rotate_sh_bands12,
+      r::project_light,
+      r::transfer_unshadowed,
+      r::transfer_shadowed,
+      r::transfer_bounce,
+      r::rotate_sh_bands12,
       PRTLAB_LESSON_SHADER_DIR,
-      r::ref_glossy_apply,
+      r::glossy_apply,
   };
   return table;
 }

@@ -2,7 +2,7 @@
 //
 // What it is for: the light vector L that every vertex's transfer vector is dotted with
 // (prtlab project, prtlab precompute → light.npy). Called once per envmap.
-// What you may change: the body of ref_project_light (keep the signature: lesson_table.cpp
+// What you may change: the body of project_light (keep the signature: lesson_table.cpp
 // calls it); you may add helpers in this file.
 // Handout: docs/handout.md#part-1
 #include <cstddef>
@@ -12,7 +12,7 @@
 #include "sh/sh.h"
 #include "transfer/lesson.h"
 
-namespace prt::reference {
+namespace prt::parts {
 
 // L_{k,c} = ∫ L_c(ω) Y_k(ω) dω ≈ Σ_texels L_c(ω_t) · Y_k(ω_t) · ΔΩ_t
 //   ω_t   the texel's centre direction (unit, pointing towards the light): env.texel(i).dir
@@ -20,7 +20,7 @@ namespace prt::reference {
 //   L_c   its linear radiance, c = 0, 1, 2 for R, G, B:                 .radiance[c]
 //   Y_k   real orthonormal SH, k = l(l+1)+m < (order+1)²: eval_sh(order, dir, y)
 // Output layout: out[k*3 + c]; out is zeroed by the caller. Accumulate in double.
-void ref_project_light(const EnvMap& env, int order, double* out) {
+void project_light(const EnvMap& env, int order, double* out) {
   const int coeffs = sh_count(order);
   std::vector<double> y(static_cast<size_t>(coeffs));
   // BEGIN SOLUTION
@@ -35,4 +35,4 @@ void ref_project_light(const EnvMap& env, int order, double* out) {
   // END SOLUTION
 }
 
-}  // namespace prt::reference
+}  // namespace prt::parts

@@ -4,7 +4,7 @@
 // (prtlab rotate-light, render --light-rotation). The framework rotates bands 3 and up with
 // its own ShRotation (framework/sh/sh_rotation.h) and calls this function for bands 1 and 2 of
 // each colour channel.
-// What you may change: the body of ref_rotate_sh_bands12 (keep the signature: lesson_table.cpp
+// What you may change: the body of rotate_sh_bands12 (keep the signature: lesson_table.cpp
 // calls it); you may add helpers in this file.
 // Handout: docs/handout.md#part-6
 #include <cmath>
@@ -17,7 +17,7 @@
 
 #include "sh/sh.h"
 
-namespace prt::reference {
+namespace prt::parts {
 
 // The environment turns by R: L'(ω) = L(R⁻¹ω). Band l (2l+1 coefficients, k = l(l+1)+m) is
 // rotated on its own; band 0 is copied: out[0] = in[0].
@@ -26,7 +26,7 @@ namespace prt::reference {
 // because the rotated band-l function must satisfy f'(n_i) = f(R⁻¹ n_i) at every n_i.
 //   Y_{l,m}(d): eval_sh(2, d, y) fills y[0..8]; band l is y[l*l .. l*l+2l].
 //   glm is column-major: R[c][r] is row r, column c; glm::transpose(R) is R⁻¹.
-void ref_rotate_sh_bands12(const glm::dmat3& R, const double* in, double* out) {
+void rotate_sh_bands12(const glm::dmat3& R, const double* in, double* out) {
   // BEGIN SOLUTION
   // HINT: band 1: n = +X, +Y, +Z works; band 2: +X, +Z, (X+Y)/√2, (X+Z)/√2, (Y+Z)/√2 works.
   // HINT: band 1 can use glm::inverse on a glm::dmat3; band 2 needs a small 5×5 solve A·D = S.
@@ -83,4 +83,4 @@ void ref_rotate_sh_bands12(const glm::dmat3& R, const double* in, double* out) {
   // END SOLUTION
 }
 
-}  // namespace prt::reference
+}  // namespace prt::parts

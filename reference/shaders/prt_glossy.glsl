@@ -8,7 +8,7 @@
 // and calls prt_glossy_apply for every row j < coeffs. The transferred incident radiance is
 // [Sloan02, §6]
 //   L'_{j,c} = Σ_{k < coeffs} M_jk · L_{k,c}      for c = R, G, B
-// (the same product as ref_glossy_apply in prt/glossy_transfer.cpp). M already holds the
+// (the same product as glossy_apply in prt/glossy_transfer.cpp). M already holds the
 // visibility and the cosine; the framework applies the glossy lobe at the reflected direction.
 
 /// Row j of M·L for the first `coeffs` coefficients: L'_j as linear RGB.

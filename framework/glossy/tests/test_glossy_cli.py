@@ -97,7 +97,7 @@ def test_student_stub_is_zero_with_one_warning(tmp_path):
     np.save(tmp_path / "l.npy", np.ones((4, 3)))
     p = run(PRTLAB, "glossy-apply", tmp_path / "m.npy", tmp_path / "l.npy", "--out",
             tmp_path / "o.npy", check=0)
-    assert p.stderr.count("TODO not implemented: ref_glossy_apply") == 1, p.stderr
+    assert p.stderr.count("TODO not implemented: glossy_apply") == 1, p.stderr
     assert "docs/glossy.md#student-bonus" in p.stderr
     assert not np.load(tmp_path / "o.npy").any()
     env = dict(os.environ, PRTLAB_TODO_FATAL="1")

@@ -1,4 +1,4 @@
-// Glossy bonus reference: ref_glossy_apply against the definition on matrices whose product is
+// Glossy bonus reference: glossy_apply against the definition on matrices whose product is
 // known (identity, single entries, a non-symmetric matrix), and against the framework's path
 // on a real transfer matrix under a single-coefficient light.
 #include <cmath>
@@ -10,9 +10,9 @@
 #include "sampling/sample_set.h"
 #include "sh/sh.h"
 
-namespace prt::reference {
-void ref_glossy_apply(const float* M, int coeffs, const double* light_rgb, double* out);
-}  // namespace prt::reference
+namespace prt::parts {
+void glossy_apply(const float* M, int coeffs, const double* light_rgb, double* out);
+}  // namespace prt::parts
 
 namespace prt {
 namespace {
@@ -29,7 +29,7 @@ TEST(GlossyApply, IdentityReturnsTheLight) {
   for (int j = 0; j < K; ++j) M[j * K + j] = 1.0f;
   const std::vector<double> L = ramp_light(K);
   std::vector<double> out(K * 3, 0.0);
-  reference::ref_glossy_apply(M.data(), K, L.data(), out.data());
+  parts::glossy_apply(M.data(), K, L.data(), out.data());
   for (int i = 0; i < 3 * K; ++i) EXPECT_EQ(out[i], L[i]) << i;
 }
 
@@ -42,7 +42,7 @@ TEST(GlossyApply, SingleEntryPicksRowFromColumn) {
     std::vector<float> M(K * K, 0.0f);
     M[j * K + k] = 2.0f;
     std::vector<double> out(K * 3, 0.0);
-    reference::ref_glossy_apply(M.data(), K, L.data(), out.data());
+    parts::glossy_apply(M.data(), K, L.data(), out.data());
     for (int r = 0; r < K; ++r)
       for (int c = 0; c < 3; ++c)
         EXPECT_EQ(out[r * 3 + c], r == j ? 2.0 * L[k * 3 + c] : 0.0) << j << "," << k;
@@ -59,7 +59,7 @@ TEST(GlossyApply, NonSymmetricMatrixMatchesTheDefinition) {
   std::vector<double> L(K * 3);
   for (int i = 0; i < 3 * K; ++i) L[i] = double((i * 5) % 9) - 4.0;
   std::vector<double> out(K * 3, 0.0);
-  reference::ref_glossy_apply(M.data(), K, L.data(), out.data());
+  parts::glossy_apply(M.data(), K, L.data(), out.data());
   for (int j = 0; j < K; ++j)
     for (int c = 0; c < 3; ++c) {
       long double e = 0;
@@ -81,7 +81,7 @@ TEST(GlossyApply, RealMatrixUnderConstantLight) {
   std::vector<double> L(K * 3, 0.0);
   L[0] = 1.5, L[1] = 0.75, L[2] = 0.25;
   std::vector<double> out(K * 3, 0.0), fw(K * 3, 0.0);
-  reference::ref_glossy_apply(M.data(), K, L.data(), out.data());
+  parts::glossy_apply(M.data(), K, L.data(), out.data());
   glossy_apply(M.data(), K, K, L.data(), fw.data());
   for (int j = 0; j < K; ++j)
     for (int c = 0; c < 3; ++c) {

@@ -1,4 +1,4 @@
-// Tests of the Part 6 reference (ref_rotate_sh_bands12) against the framework's
+// Tests of the Part 6 reference (rotate_sh_bands12) against the framework's
 // Ivanic–Ruedenberg rotation and against the definition L'(ω) = L(R⁻¹ω).
 #include <gtest/gtest.h>
 
@@ -12,8 +12,8 @@
 #include "sh/sh.h"
 #include "sh/sh_rotation.h"
 
-namespace prt::reference {
-void ref_rotate_sh_bands12(const glm::dmat3& R, const double* in, double* out);
+namespace prt::parts {
+void rotate_sh_bands12(const glm::dmat3& R, const double* in, double* out);
 }
 
 namespace prt {
@@ -31,7 +31,7 @@ glm::dmat3 random_rotation(Pcg32& rng) {
 
 std::vector<double> rotate(const glm::dmat3& R, const std::vector<double>& in) {
   std::vector<double> out(9, 0.0);
-  reference::ref_rotate_sh_bands12(R, in.data(), out.data());
+  parts::rotate_sh_bands12(R, in.data(), out.data());
   return out;
 }
 
