@@ -88,9 +88,10 @@ class TransferSolver {
   const Visibility* vis_;
   ProgressOptions progress_;
   // The sample directions as the ray generator reads them: dir_x_/y_/z_ in double for the
-  // n·ω > 0 test (the same products and sum as glm::dot), dir_f_ as the floats Embree gets.
+  // n·ω > 0 test (the same products and sum as glm::dot), sample_rays_ as the ray Embree gets
+  // (direction cast to float, tfar +inf, origin still 0: filled per vertex).
   std::vector<double> dir_x_, dir_y_, dir_z_;
-  std::vector<float> dir_f_;  ///< 3 per sample
+  std::vector<EmbreeRay> sample_rays_;
   std::vector<std::vector<HitRecord>> hits_;  ///< per vertex, when kept
   uint64_t rays_traced_ = 0, rays_occluded_ = 0;
 };

@@ -238,6 +238,42 @@ TEST(Visibility, StreamsLongerThanOneChunk) {
   }
 }
 
+// The in-place Embree-layout paths (what TransferSolver::shadowed traces) on rays built by
+// hand: the expected flags are the geometry's (a ray from below the quad towards it is
+// blocked, away from it escapes), independent of the VisRay path.
+TEST(Visibility, EmbreeLayoutStreamsInPlace) {
+  Mesh m;
+  add_quad(m, {0, 1, 0}, 1.0);
+  Visibility vis(m);
+  const glm::dvec3 c = vis.embree_origin();
+  const int n = 2500;  // several kStreamChunk pieces
+  std::vector<EmbreeRay> rays(n);
+  std::vector<EmbreeRayHit> hit_rays(n);
+  for (int i = 0; i < n; ++i) {
+    const glm::dvec3 o = local({0, 1, 0}, -0.9 + 1.8 * (i % 37) / 36.0, -1, 0.1) - c;
+    const double s = (i % 2) ? 1.0 : -1.0;
+    const glm::dvec3 d = s * up();
+    EmbreeRay& r = rays[i];
+    r.org_x = float(o.x), r.org_y = float(o.y), r.org_z = float(o.z), r.tnear = 0;
+    r.dir_x = float(d.x), r.dir_y = float(d.y), r.dir_z = float(d.z), r.time = 0;
+    r.tfar = INFINITY, r.mask = 0xFFFFFFFFu, r.id = 0, r.flags = 0;
+    hit_rays[i].ray = r;
+    hit_rays[i].geom_id = hit_rays[i].prim_id = hit_rays[i].inst_id = UINT32_MAX;
+  }
+  vis.occlude_embree(rays.data(), rays.size());
+  vis.intersect_embree(hit_rays.data(), hit_rays.size());
+  for (int i = 0; i < n; ++i) {
+    const bool blocked = (i % 2) == 1;
+    EXPECT_EQ(rays[i].tfar < 0.0f, blocked) << i;
+    EXPECT_EQ(hit_rays[i].geom_id != UINT32_MAX, blocked) << i;
+    if (blocked) {
+      EXPECT_LT(hit_rays[i].prim_id, vis.triangle_count()) << i;
+      // The quad is 1 above the origin row: the hit distance is 1 (float rounding only).
+      EXPECT_NEAR(hit_rays[i].ray.tfar, 1.0f, 1e-5f) << i;
+    }
+  }
+}
+
 TEST(Visibility, BadMeshIsInputError) {
   Mesh empty;
   empty.source = "empty.obj";
