@@ -15,7 +15,7 @@ import numpy as np
 
 from . import envmaps
 
-PART_ORDER = ("light", "unshadowed", "shadowed", "interreflected", "shader", "rotation")
+PART_ORDER = ("light", "unshadowed", "shadowed", "interreflected", "shader", "rotation", "glossy")
 
 
 @dataclass
@@ -80,6 +80,11 @@ def hidden_cases(part: str, count: int, seed: int) -> list[Case]:
             order = int(rng.choice([2, 3]))
             p = {"envmap": env, "order": order, "rotate_deg": envmaps.random_rotation_deg(rng)}
             name = f"hidden: random rotation #{i + 1}, order {order}"
+        elif part == "glossy":  # the C++ product on random matrices (parts/glossy.py)
+            order = int(rng.choice([2, 3, 4]))
+            p = {"kind": "product", "seed": light_seed, "order": order,
+                 "count": int(rng.integers(3, 9))}
+            name = f"hidden: random matrices #{i + 1}, order {order}"
         elif part in ("unshadowed", "shadowed", "interreflected"):
             scene = ["sphere", "torus", "sphere-on-plane", "open-box"][int(rng.integers(0, 4))]
             if part == "unshadowed":

@@ -3,7 +3,7 @@
   expected(case, ref, dir)        run the reference on those inputs into dir (trusted)
   grade(case, part, student, exp_dir, work_dir) -> (passed, message, details)
 """
-from . import light, rotation, shader, transfer
+from . import glossy, light, rotation, shader, transfer
 
 MODULES = {
     "light": light,
@@ -12,4 +12,5 @@ MODULES = {
     "interreflected": transfer,
     "shader": shader,
     "rotation": rotation,
+    "glossy": glossy,
 }

@@ -42,7 +42,8 @@ def _load(path: Path) -> tuple[np.ndarray | None, str]:
         return None, f"{path.name} is not a readable EXR ({e})"
 
 
-def grade(case, part, student, exp_dir: Path, work: Path):
+def grade(case, part, student, exp_dir: Path, work: Path, function: str = "prt_shade_diffuse"):
+    """function: the student's GLSL function the render exercises (named in the hints)."""
     prt = work / "ref-prt"
     if prt.exists():
         shutil.rmtree(prt)
@@ -79,7 +80,7 @@ def grade(case, part, student, exp_dir: Path, work: Path):
         if not diff.any():
             diff = np.ones(got.shape[:2], bool)
         if not np.any(got[diff]):
-            msg.append("Hint: the object is black: prt_shade_diffuse returns 0 — not implemented yet?")
+            msg.append(f"Hint: the object is black: {function} returns 0 — not implemented yet?")
         else:
             alts = [(k, a[diff], t) for k, a, t in hints.image_channel_alternatives(ref)]
             hs = hints.diagnose(got[diff], ref[diff], alternatives=alts, alt_tol=1e-3)
