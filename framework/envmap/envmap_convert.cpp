@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "core/error.h"
@@ -19,8 +20,8 @@ void store(std::vector<float>& out, size_t texel, const glm::dvec3& v) {
 }
 }  // namespace
 
-EnvMap resample_to_latlong(const EnvMap& src, int width, int height, int ss) {
-  PRT_ASSERT(width > 0 && height > 0 && ss >= 1, "resample_to_latlong: bad size or supersample");
+EnvMap bake_latlong(int width, int height, int ss, const RadianceFn& fn, std::string source) {
+  PRT_ASSERT(width > 0 && height > 0 && ss >= 1, "bake_latlong: bad size or supersample");
   std::vector<float> out(static_cast<size_t>(width) * height * 3);
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x) {
@@ -30,16 +31,16 @@ EnvMap resample_to_latlong(const EnvMap& src, int width, int height, int ss) {
         for (int i = 0; i < ss; ++i) {
           const double u = (x + (i + 0.5) / ss) / width, v = (y + (j + 0.5) / ss) / height;
           const double w = std::sin(kPi * v);  // dΩ = sin θ dθ dφ
-          sum += w * src.lookup_bilinear(latlong_to_direction(u, v));
+          sum += w * fn(latlong_to_direction(u, v));
           wsum += w;
         }
       store(out, static_cast<size_t>(y) * width + x, sum / wsum);
     }
-  return EnvMap::latlong(width, height, std::move(out), src.source());
+  return EnvMap::latlong(width, height, std::move(out), std::move(source));
 }
 
-EnvMap resample_to_cubemap(const EnvMap& src, int res, int ss) {
-  PRT_ASSERT(res > 0 && ss >= 1, "resample_to_cubemap: bad size or supersample");
+EnvMap bake_cubemap(int res, int ss, const RadianceFn& fn, std::string source) {
+  PRT_ASSERT(res > 0 && ss >= 1, "bake_cubemap: bad size or supersample");
   std::array<std::vector<float>, 6> faces;
   for (int f = 0; f < 6; ++f) {
     faces[f].resize(static_cast<size_t>(res) * res * 3);
@@ -52,13 +53,25 @@ EnvMap resample_to_cubemap(const EnvMap& src, int res, int ss) {
             const double s = (c + (i + 0.5) / ss) / res, t = (r + (j + 0.5) / ss) / res;
             const double x = 2 * s - 1, y = 2 * t - 1, q = 1 + x * x + y * y;
             const double w = 1.0 / (q * std::sqrt(q));  // dΩ on the face plane
-            sum += w * src.lookup_bilinear(face_to_direction(f, s, t));
+            sum += w * fn(face_to_direction(f, s, t));
             wsum += w;
           }
         store(faces[f], static_cast<size_t>(r) * res + c, sum / wsum);
       }
   }
-  return EnvMap::cubemap(res, std::move(faces), src.source());
+  return EnvMap::cubemap(res, std::move(faces), std::move(source));
+}
+
+EnvMap resample_to_latlong(const EnvMap& src, int width, int height, int ss) {
+  PRT_ASSERT(width > 0 && height > 0 && ss >= 1, "resample_to_latlong: bad size or supersample");
+  return bake_latlong(width, height, ss, [&src](const glm::dvec3& d) { return src.lookup_bilinear(d); },
+                      src.source());
+}
+
+EnvMap resample_to_cubemap(const EnvMap& src, int res, int ss) {
+  PRT_ASSERT(res > 0 && ss >= 1, "resample_to_cubemap: bad size or supersample");
+  return bake_cubemap(res, ss, [&src](const glm::dvec3& d) { return src.lookup_bilinear(d); },
+                      src.source());
 }
 
 }  // namespace prt

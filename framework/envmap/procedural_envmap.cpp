@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "envmap/cube_faces.h"
+#include "envmap/envmap_convert.h"
 
 namespace prt {
 
@@ -152,46 +153,8 @@ RadianceFn procedural_radiance(const std::string& name, const std::map<std::stri
 
 EnvMap bake_envmap(const RadianceFn& fn, EnvLayout layout, int res, int ss, std::string source) {
   PRT_ASSERT(res > 0 && ss >= 1, "bake_envmap: bad resolution or supersample");
-  auto store = [](std::vector<float>& out, size_t texel, const glm::dvec3& v) {
-    for (int c = 0; c < 3; ++c) out[3 * texel + c] = static_cast<float>(v[c]);
-  };
-  if (layout == EnvLayout::Cubemap) {
-    std::array<std::vector<float>, 6> faces;
-    for (int f = 0; f < 6; ++f) {
-      faces[f].resize(static_cast<size_t>(res) * res * 3);
-      for (int r = 0; r < res; ++r)
-        for (int c = 0; c < res; ++c) {
-          glm::dvec3 sum(0.0);
-          double wsum = 0;
-          for (int j = 0; j < ss; ++j)
-            for (int i = 0; i < ss; ++i) {
-              const double s = (c + (i + 0.5) / ss) / res, t = (r + (j + 0.5) / ss) / res;
-              const double x = 2 * s - 1, y = 2 * t - 1, q = 1 + x * x + y * y;
-              const double w = 1.0 / (q * std::sqrt(q));
-              sum += w * fn(face_to_direction(f, s, t));
-              wsum += w;
-            }
-          store(faces[f], static_cast<size_t>(r) * res + c, sum / wsum);
-        }
-    }
-    return EnvMap::cubemap(res, std::move(faces), std::move(source));
-  }
-  const int width = 4 * res, height = 2 * res;
-  std::vector<float> rgb(static_cast<size_t>(width) * height * 3);
-  for (int y = 0; y < height; ++y)
-    for (int x = 0; x < width; ++x) {
-      glm::dvec3 sum(0.0);
-      double wsum = 0;
-      for (int j = 0; j < ss; ++j)
-        for (int i = 0; i < ss; ++i) {
-          const double u = (x + (i + 0.5) / ss) / width, v = (y + (j + 0.5) / ss) / height;
-          const double w = std::sin(kPi * v);
-          sum += w * fn(latlong_to_direction(u, v));
-          wsum += w;
-        }
-      store(rgb, static_cast<size_t>(y) * width + x, sum / wsum);
-    }
-  return EnvMap::latlong(width, height, std::move(rgb), std::move(source));
+  if (layout == EnvLayout::Cubemap) return bake_cubemap(res, ss, fn, std::move(source));
+  return bake_latlong(4 * res, 2 * res, ss, fn, std::move(source));
 }
 
 EnvMap make_procedural_envmap(const std::string& name, int res, const std::map<std::string, double>& params,

@@ -39,14 +39,15 @@
 #include <glm/vec3.hpp>
 
 #include "envmap/envmap.h"
+#include "envmap/envmap_convert.h"
 
 namespace prt {
 
-/// L(ω) for a unit direction ω, linear RGB.
-using RadianceFn = std::function<glm::dvec3(const glm::dvec3&)>;
+// RadianceFn (L(ω), linear RGB) is declared in envmap_convert.h, beside the bakers.
 
 /// Bake `fn` into a cubemap (res² per face) or a lat-long map (4res × 2res) with ss×ss
-/// Jacobian-weighted sub-samples per texel. source names the map ("procedural:sky").
+/// Jacobian-weighted sub-samples per texel (bake_cubemap / bake_latlong of envmap_convert.h).
+/// source names the map ("procedural:sky").
 EnvMap bake_envmap(const RadianceFn& fn, EnvLayout layout, int res, int supersample, std::string source);
 
 /// The named map (table above). res in [1, 4096], else InputError(file, "/envmap/resolution").
