@@ -469,10 +469,7 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* warnings) {
   if (!ok) throw InputError(path, "", "tinygltf: " + trim(err.empty() ? "load failed" : err));
 
   Mesh mesh = GltfReader(path, model, warnings).read_scene();
-  const MeshStats st = validate_mesh(mesh);
-  if (st.zero_area_triangles)
-    emit_mesh_warning(warnings, path,
-                      std::to_string(st.zero_area_triangles) + " zero-area triangles (kept)");
+  validate_loaded_mesh(mesh, warnings, path);
   return mesh;
 }
 

@@ -165,6 +165,12 @@ void emit_mesh_warning(std::vector<std::string>* sink, const std::string& path,
   }
 }
 
+void validate_loaded_mesh(const Mesh& mesh, std::vector<std::string>* sink, const std::string& path) {
+  const MeshStats st = validate_mesh(mesh);
+  if (st.zero_area_triangles)
+    emit_mesh_warning(sink, path, std::to_string(st.zero_area_triangles) + " zero-area triangles (kept)");
+}
+
 static std::string lower_extension(const std::string& path) {
   const size_t slash = path.find_last_of('/');
   const size_t dot = path.find_last_of('.');

@@ -136,10 +136,7 @@ Mesh load_obj(const std::string& path, std::vector<std::string>* warnings) {
                             " vertices touch only zero-area triangles; normal set to +Y");
   }
   mesh.vertex_material.assign(mesh.positions.size(), 0);
-  const MeshStats st = validate_mesh(mesh);
-  if (st.zero_area_triangles)
-    emit_mesh_warning(warnings, path,
-                      std::to_string(st.zero_area_triangles) + " zero-area triangles (kept)");
+  validate_loaded_mesh(mesh, warnings, path);
   return mesh;
 }
 
