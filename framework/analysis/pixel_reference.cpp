@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "core/parallel.h"
 #include "sh/sh.h"
+#include "transfer/brute_force.h"
 
 namespace prt {
 
@@ -45,33 +46,16 @@ std::vector<PixelSurface> trace_camera(const Mesh& mesh, const std::vector<doubl
 
 std::vector<glm::dvec3> brute_force_pixels(const std::vector<PixelSurface>& px, const EnvMap& env,
                                            const Visibility& vis) {
-  const size_t nt = env.texel_count();
-  std::vector<EnvTexel> tex(nt);
-  for (size_t t = 0; t < nt; ++t) tex[t] = env.texel(t);
+  std::vector<ShadingPoint> points;
+  std::vector<size_t> pixel_of;  // points[j] is pixel pixel_of[j]
+  for (size_t i = 0; i < px.size(); ++i) {
+    if (!px[i].hit) continue;
+    points.push_back({vis.offset_origin(px[i].position, px[i].normal), px[i].normal, px[i].albedo});
+    pixel_of.push_back(i);
+  }
+  const std::vector<glm::dvec3> radiance = brute_force_radiance(points, env, &vis);
   std::vector<glm::dvec3> out(px.size(), glm::dvec3(0.0));
-  parallel_for(px.size(), 8, [&](size_t b, size_t e, int) {
-    std::vector<VisRay> rays;
-    std::vector<double> cosines;
-    std::vector<size_t> which;
-    std::vector<uint8_t> occ;
-    for (size_t i = b; i < e; ++i) {
-      if (!px[i].hit) continue;
-      rays.clear(), cosines.clear(), which.clear();
-      const glm::dvec3 o = vis.offset_origin(px[i].position, px[i].normal);
-      for (size_t t = 0; t < nt; ++t) {
-        const double c = glm::dot(px[i].normal, tex[t].dir);
-        if (c <= 0) continue;
-        rays.push_back({o, tex[t].dir, 1e30});
-        cosines.push_back(c), which.push_back(t);
-      }
-      occ.assign(rays.size(), 0);
-      vis.occluded_stream(rays.data(), rays.size(), occ.data());
-      glm::dvec3 s(0.0);
-      for (size_t r = 0; r < rays.size(); ++r)
-        if (!occ[r]) s += tex[which[r]].radiance * (cosines[r] * tex[which[r]].solid_angle);
-      out[i] = s * (px[i].albedo / M_PI);
-    }
-  });
+  for (size_t j = 0; j < points.size(); ++j) out[pixel_of[j]] = radiance[j];
   return out;
 }
 

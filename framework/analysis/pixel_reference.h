@@ -36,7 +36,8 @@ struct PixelSurface {
 std::vector<PixelSurface> trace_camera(const Mesh& mesh, const std::vector<double>& albedo,
                                        const Visibility& vis, const Camera& cam, int width, int height);
 
-/// Brute-force radiance per pixel (RGB, row-major), parallel over pixels.
+/// Brute-force radiance per pixel (RGB, row-major): transfer/brute_force.h's sum at each hit
+/// pixel (rays from Visibility::offset_origin), 0 where nothing was hit; parallel over pixels.
 std::vector<glm::dvec3> brute_force_pixels(const std::vector<PixelSurface>& px, const EnvMap& env,
                                            const Visibility& vis);
 

@@ -27,6 +27,19 @@ std::vector<glm::dvec3> brute_force_radiance(const Mesh& mesh, const std::vector
                                              const EnvMap& env, const Visibility* vis,
                                              const std::vector<size_t>& vertices);
 
+/// A surface point for the brute-force sum: where its visibility rays start (already offset,
+/// Visibility::offset_origin or vertex_origin), its unit normal n, its albedo ρ.
+struct ShadingPoint {
+  glm::dvec3 origin{0.0}, normal{0, 1, 0};
+  double albedo = 0;
+};
+
+/// B(x) as above at arbitrary surface points (e.g. the pixels of analysis/pixel_reference.h),
+/// parallel over points; vis = null → V = 1 (origins unused). The vertex overload above is this
+/// with origin = vis->vertex_origin(v), n = the normalised mesh normal, ρ = albedo[v].
+std::vector<glm::dvec3> brute_force_radiance(const std::vector<ShadingPoint>& points, const EnvMap& env,
+                                             const Visibility* vis);
+
 /// Σ_k T[v][k] · L[k][c]: the radiance PRT reconstructs at each vertex (T: V × coeffs row-major,
 /// L: coeffs × 3 row-major), the shader's dot products in double.
 std::vector<glm::dvec3> prt_radiance(const std::vector<double>& transfer, int coeffs,
