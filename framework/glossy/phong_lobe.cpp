@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "sampling/gauss_legendre.h"
 
 namespace prt {
 namespace {
@@ -27,31 +28,6 @@ void fill_zonal_from_factors(GlossyLobe& lobe) {
   lobe.zonal.resize(lobe.factors.size());
   for (size_t l = 0; l < lobe.factors.size(); ++l)
     lobe.zonal[l] = std::sqrt((2.0 * double(l) + 1.0) / (4.0 * kPi)) * lobe.factors[l];
-}
-
-/// Gauss–Legendre nodes and weights on [−1, 1] (Newton on P_n from the Chebyshev guess;
-/// converges to machine precision in a few steps for every n used here).
-void gauss_legendre(int n, std::vector<double>& x, std::vector<double>& w) {
-  x.assign(static_cast<size_t>(n), 0.0);
-  w.assign(static_cast<size_t>(n), 0.0);
-  for (int i = 0; i < (n + 1) / 2; ++i) {
-    double z = std::cos(kPi * (i + 0.75) / (n + 0.5)), dp = 0;
-    for (int it = 0; it < 100; ++it) {
-      double p0 = 1.0, p1 = z;  // P_0, P_1 → P_{n−1}, P_n
-      for (int k = 2; k <= n; ++k) {
-        const double p2 = ((2.0 * k - 1.0) * z * p1 - (k - 1.0) * p0) / k;
-        p0 = p1;
-        p1 = p2;
-      }
-      dp = n * (z * p1 - p0) / (z * z - 1.0);
-      const double dz = p1 / dp;
-      z -= dz;
-      if (std::fabs(dz) < 1e-16) break;
-    }
-    x[static_cast<size_t>(i)] = -z;
-    x[static_cast<size_t>(n - 1 - i)] = z;
-    w[static_cast<size_t>(i)] = w[static_cast<size_t>(n - 1 - i)] = 2.0 / ((1.0 - z * z) * dp * dp);
-  }
 }
 
 }  // namespace

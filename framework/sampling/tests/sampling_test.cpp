@@ -10,6 +10,7 @@
 #include <glm/geometric.hpp>
 
 #include "core/error.h"
+#include "sampling/gauss_legendre.h"
 #include "sampling/pcg32.h"
 #include "sampling/sample_set.h"
 #include "sampling/sphere_sampling.h"
@@ -258,6 +259,51 @@ TEST(HemisphereSampling, PdfsAndWarpsAgree) {
   EXPECT_GE(square_to_uniform_hemisphere({1.0, 0.3}).z, kMinHemisphereCos);
   EXPECT_GE(square_to_cosine_hemisphere({1.0, 0.3}).z, kMinHemisphereCos);
   EXPECT_EQ(square_to_uniform_sphere({0.0, 0.0}), glm::dvec3(0, 0, 1));
+}
+
+// Gauss–Legendre against closed forms [AS64, Table 25.4]: n = 2 → ±1/√3, weights 1;
+// n = 3 → 0, ±√(3/5), weights 8/9, 5/9. Tolerance 4e-16: Newton stops at |dz| < 1e-16, so a node
+// is within a couple of ulps of the root (|x| ≤ 1, ulp 2.2e-16), and so is its weight.
+TEST(GaussLegendre, ClosedFormNodesAndWeights) {
+  constexpr double kTol = 4e-16;
+  std::vector<double> x, w;
+  gauss_legendre(2, x, w);
+  ASSERT_EQ(x.size(), 2u);
+  EXPECT_NEAR(x[0], -1 / std::sqrt(3.0), kTol);
+  EXPECT_NEAR(x[1], 1 / std::sqrt(3.0), kTol);
+  EXPECT_NEAR(w[0], 1.0, 2 * kTol);
+  EXPECT_NEAR(w[1], 1.0, 2 * kTol);
+  gauss_legendre(3, x, w);
+  ASSERT_EQ(x.size(), 3u);
+  EXPECT_NEAR(x[0], -std::sqrt(0.6), kTol);
+  EXPECT_EQ(x[1], 0.0);
+  EXPECT_NEAR(x[2], std::sqrt(0.6), kTol);
+  EXPECT_NEAR(w[0], 5.0 / 9.0, 2 * kTol);
+  EXPECT_NEAR(w[1], 8.0 / 9.0, 2 * kTol);
+  EXPECT_NEAR(w[2], 5.0 / 9.0, 2 * kTol);
+}
+
+// Exact for x^k, k ≤ 2n − 1: ∫_{−1}^{1} x^k dx = 2/(k+1) for even k, 0 for odd k; and not exact
+// for k = 2n while that error is large enough to see (the rule's limit, so the check can fail). Tolerance 1e-14: Σ|w_i x_i^k|
+// ≤ 2, each term rounded to ~n·ulp by the node error and the power, n ≤ 24.
+TEST(GaussLegendre, ExactUpToDegree2nMinus1) {
+  constexpr double kTol = 1e-14;
+  for (int n = 1; n <= 24; ++n) {
+    std::vector<double> x, w;
+    gauss_legendre(n, x, w);
+    ASSERT_EQ(x.size(), static_cast<size_t>(n));
+    for (int i = 1; i < n; ++i) EXPECT_LT(x[i - 1], x[i]) << "n=" << n;
+    for (int k = 0; k <= 2 * n; ++k) {
+      double q = 0;
+      for (int i = 0; i < n; ++i) q += w[i] * std::pow(x[i], k);
+      const double exact = k % 2 ? 0.0 : 2.0 / (k + 1);
+      if (k < 2 * n) {
+        EXPECT_NEAR(q, exact, kTol) << "n=" << n << " k=" << k;
+      } else if (n <= 8) {  // error 2^{2n+1}(n!)^4/((2n+1)((2n)!)^2) [AS64, 25.4.29]: 4.6e-5 at n = 8
+        EXPECT_GT(std::fabs(q - exact), 1e-6) << "n=" << n << " k=" << k;
+      }
+    }
+  }
 }
 
 }  // namespace
