@@ -11,10 +11,11 @@ add_library(prtlab_analysis STATIC
   scene_sweeps.cpp
   machine_info.cpp
   lecture_demos.cpp
+  glossy_sweep.cpp
 )
 target_link_libraries(prtlab_analysis PUBLIC
   prtlab_core prtlab_sh prtlab_sampling prtlab_envmap prtlab_image prtlab_mesh prtlab_scene prtlab_visibility
-  prtlab_transfer nlohmann_json::nlohmann_json)
+  prtlab_transfer prtlab_glossy nlohmann_json::nlohmann_json)
 target_compile_definitions(prtlab_analysis PRIVATE PRTLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 prtlab_add_test(test_analysis

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/error_metrics.h"
+#include "analysis/glossy_sweep.h"
 #include "analysis/machine_info.h"
 #include "analysis/report_sweeps.h"
 #include "analysis/scene_sweeps.h"
@@ -74,6 +75,7 @@ int run_report(const std::vector<std::string>& argv) {
   section("precision", [&] { return sweep_precision(opt); });
   section("transfer", [&] { return sweep_transfer(lesson(), opt); });
   section("image", [&] { return sweep_image(lesson(), scene, opt, budget); });
+  section("glossy", [&] { return sweep_glossy(opt); });
   section("scenes", [&] {
     std::vector<std::string> scenes;
     std::error_code ec;
@@ -121,7 +123,8 @@ Command command_report() {
           "Runs the sweeps of docs/report.md: light projection vs resolution and MC samples,\n"
           "irradiance maps vs exact irradiance on every envmap (assets/envmaps/*.exr when present),\n"
           "ringing and windows, float vs double accumulation, transfer vs samples and bounces,\n"
-          "PRT image vs per-pixel brute force for orders 1..8, brute force vs PRT per frame, and\n"
+          "PRT image vs per-pixel brute force for orders 1..8, brute force vs PRT per frame, glossy\n"
+          "transfer matrices (error, precompute time and memory vs order), and\n"
           "the stages each shipped scene runs. Writes DIR/data.json, then the plots and\n"
           "DIR/report.html via .venv/bin/python tools/report/make_report.py DIR.\n"
           "  --quick           fewer, smaller points (about a minute)\n"

@@ -206,6 +206,47 @@ def sec_image(d, out):
     return s
 
 
+def sec_glossy(d, out):
+    pts, mem = d["points"], d["memory"]
+    fig, (a, b, c) = plt.subplots(1, 3, figsize=(14, 4))
+    for s in sorted({p["exponent"] for p in pts}):
+        ps = [p for p in pts if p["exponent"] == s]
+        xs = [p["order"] for p in ps]
+        line, = a.semilogy(xs, [p["error_total_mean"] for p in ps], "o-", label=f"s = {s:g}: total")
+        a.semilogy(xs, [p["error_mc_mean"] for p in ps], "x:", color=line.get_color(),
+                   label=f"s = {s:g}: Monte Carlo only")
+    a.set(xlabel="SH order N", ylabel="relative radiance error (mean over vertices)",
+          title=f"glossy matrix path vs brute force ({d['samples']} samples)")
+    a.legend(fontsize=7)
+    first = [p for p in pts if p["exponent"] == pts[0]["exponent"]]
+    xs = [p["order"] for p in first]
+    b.semilogy(xs, [p["precompute_seconds_per_vertex"] * 1e6 for p in first], "o-",
+               label=f"precompute M ({d['samples']} samples)")
+    b.semilogy(xs, [p["apply_seconds_per_vertex"] * 1e6 for p in first], "s-", label="M·l + lobe (run time)")
+    b.set(xlabel="SH order N", ylabel="µs per vertex, one thread", title="time per vertex")
+    b.legend(fontsize=8)
+    rows = mem["rows"]
+    mx = [r["order"] for r in rows]
+    c.semilogy(mx, [r["bytes_per_vertex_f32"] for r in rows], "o-", label="bytes/vertex, float32")
+    c.semilogy(mx, [r["max_vertices_f32"] for r in rows], "s-", label="max vertices in 128 MiB, float32")
+    c.semilogy(mx, [r["max_vertices_f16"] for r in rows], "^--", label="max vertices, float16")
+    c.set(xlabel="SH order N", title="matrix memory (K² entries per vertex)")
+    c.legend(fontsize=8)
+    img = save(fig, out, "glossy.png")
+    return (f"<p>{html.escape(d['scene'])}; {d['vertices']} vertices, albedo {d['albedo']}, "
+            f"{d['envmap']['resolution']}² cube map. Metric: {html.escape(d['metric'])}. "
+            "Total = against the true Phong lobe and the full map; Monte Carlo only = against the "
+            "order-N lobe and light (what the matrix path estimates).</p>" + img +
+            table(["s", "order", "K", "total mean", "total max", "MC mean", "precompute µs/vertex",
+                   "M·l+lobe µs/vertex"],
+                  [[p["exponent"], p["order"], p["coeffs"], p["error_total_mean"], p["error_total_max"],
+                    p["error_mc_mean"], p["precompute_seconds_per_vertex"] * 1e6,
+                    p["apply_seconds_per_vertex"] * 1e6] for p in pts]) +
+            table(["order", "K", "bytes/vertex f32", "f16", "max vertices in 128 MiB f32", "f16"],
+                  [[r["order"], r["coeffs"], r["bytes_per_vertex_f32"], r["bytes_per_vertex_f16"],
+                    r["max_vertices_f32"], r["max_vertices_f16"]] for r in rows]))
+
+
 def sec_scenes(d, out):
     s = ""
     for sc in d:
@@ -227,6 +268,7 @@ SECTIONS = [
     ("precision", "Float vs double accumulation", sec_precision),
     ("transfer", "(b) Transfer vs samples per vertex and vs bounces", sec_transfer),
     ("image", "(c) Final image vs brute force, orders 1..N; (d) brute force vs PRT", sec_image),
+    ("glossy", "Glossy PRT: error, time and memory vs order", sec_glossy),
     ("scenes", "Leave out what a scene does not need: stages per shipped scene", sec_scenes),
 ]
 

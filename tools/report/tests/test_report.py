@@ -3,10 +3,10 @@ measure follow the laws derived independently (docs/report.md): texel quadrature
 Monte Carlo N^-1/2, irradiance error falling with order, order-2 ringing past a sun/sky ratio of
 480/19 = 25.3, deringing reaching min >= 0, double accumulation exact to ~1e-15.
 
-The binary: $PRTLAB_BIN, else $PRTLAB_BUILD/bin/prtlab-ref (or prtlab), else <repo>/build/bin/.
+The binary: the prtlab_exe fixture of conftest.py ($PRTLAB_BIN, else $PRTLAB_BUILD/bin/prtlab-ref
+(or prtlab), else <repo>/build/bin/).
 """
 import json
-import os
 import subprocess
 from pathlib import Path
 
@@ -15,21 +15,10 @@ import pytest
 REPO = Path(__file__).resolve().parents[3]
 
 
-def _binary():
-    if os.environ.get("PRTLAB_BIN"):
-        return Path(os.environ["PRTLAB_BIN"])
-    build = Path(os.environ.get("PRTLAB_BUILD", REPO / "build")) / "bin"
-    ref = build / "prtlab-ref"
-    return ref if ref.exists() else build / "prtlab"
-
-
 @pytest.fixture(scope="module")
-def report(tmp_path_factory):
-    exe = _binary()
-    if not exe.exists():
-        pytest.fail(f"{exe} not found: build first (make build) or set PRTLAB_BIN")
+def report(tmp_path_factory, prtlab_exe):
     out = tmp_path_factory.mktemp("report")
-    p = subprocess.run([str(exe), "report", "--out", str(out), "--quick", "--error-budget", "0.5"],
+    p = subprocess.run([str(prtlab_exe), "report", "--out", str(out), "--quick", "--error-budget", "0.5"],
                        capture_output=True, text=True, timeout=120, cwd=REPO)
     assert p.returncode in (0, 1), p.stderr
     return out, json.loads((out / "data.json").read_text()), p
@@ -40,7 +29,7 @@ def test_every_section_present(report):
     if "student" in d["lesson"]:
         pytest.skip("student lesson: the precompute sections may hit TODOs")
     assert d["errors"] == {}, d["errors"]
-    for key in ["quadrature", "monte_carlo", "irradiance", "ringing", "precision", "transfer", "image", "scenes"]:
+    for key in ["quadrature", "monte_carlo", "irradiance", "ringing", "precision", "transfer", "image", "glossy", "scenes"]:
         assert key in d["sections"], key
     assert d["machine"]["cpu"] and d["machine"]["logical_cores"] >= 1
 
@@ -122,3 +111,23 @@ def test_brute_force_ratio_and_budget(report):
     eb = im["error_budget"]
     assert eb["met"] and eb["error"] <= 0.5
     assert "--error-budget 0.5: order" in report[2].stdout
+
+
+def test_glossy_section(report):
+    g = report[1]["sections"]["glossy"]
+    # Memory: K² float32 entries per vertex, K = (N+1)², and lavapipe's 128 MiB buffer range.
+    for r in g["memory"]["rows"]:
+        k2 = (r["order"] + 1) ** 4
+        assert r["bytes_per_vertex_f32"] == 4 * k2 and r["bytes_per_vertex_f16"] == 2 * k2
+        assert r["max_vertices_f32"] == (128 << 20) // (4 * k2)
+    pts = {p["order"]: p for p in g["points"] if p["exponent"] == g["points"][0]["exponent"]}
+    assert sorted(pts) == list(range(2, 9))
+    # A Phong lobe with s = 12 needs order ≈ 2√s ≈ 7 (docs/glossy.md): at order 2 the truncation
+    # dominates the sampler's error by far, and the truncation error falls with the order.
+    assert pts[2]["error_total_mean"] > 10 * pts[2]["error_mc_mean"]
+    assert pts[8]["error_total_mean"] < 0.25 * pts[2]["error_total_mean"]
+    # Monte Carlo only: 4096 stratified samples; measured ≤ 0.06 mean (it grows with K).
+    assert all(p["error_mc_mean"] < 0.15 for p in pts.values())
+    # Precompute ∝ K² per sample: order 8 has 81× the entries of order 2.
+    assert pts[8]["precompute_seconds_per_vertex"] > 10 * pts[2]["precompute_seconds_per_vertex"]
+
