@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 
 #include "cli/command.h"
@@ -71,6 +72,27 @@ double Args::get_double(const std::string& opt, double fallback) const {
   double v = std::strtod(s.c_str(), &end);
   if (s.empty() || *end != '\0' || !(v == v))
     throw UsageError{"option " + opt + " expects a number, got '" + s + "'"};
+  return v;
+}
+
+glm::dvec3 Args::get_vec3(const std::string& opt, const glm::dvec3& fallback) const {
+  if (!has(opt)) return fallback;
+  const std::string s = get(opt);
+  glm::dvec3 v(0.0);
+  size_t start = 0;
+  for (int i = 0; i < 3; ++i) {
+    size_t comma = s.find(',', start);
+    if ((i < 2) != (comma != std::string::npos))
+      throw UsageError{"option " + opt + " expects three comma-separated numbers X,Y,Z, got '" + s +
+                       "'"};
+    std::string part = s.substr(start, i < 2 ? comma - start : std::string::npos);
+    char* end = nullptr;
+    double x = std::strtod(part.c_str(), &end);
+    if (part.empty() || *end != '\0' || !std::isfinite(x))
+      throw UsageError{"option " + opt + ": '" + part + "' is not a number (in '" + s + "')"};
+    v[i] = x;
+    start = comma + 1;
+  }
   return v;
 }
 

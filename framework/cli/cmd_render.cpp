@@ -26,25 +26,6 @@
 
 namespace prt::cli {
 
-glm::dvec3 parse_angles_xyz(const std::string& opt, const std::string& s) {
-  glm::dvec3 v(0.0);
-  size_t start = 0;
-  for (int i = 0; i < 3; ++i) {
-    size_t comma = s.find(',', start);
-    if ((i < 2) != (comma != std::string::npos))
-      throw UsageError{"option " + opt + " expects three comma-separated angles X,Y,Z in degrees, got '" +
-                       s + "'"};
-    std::string part = s.substr(start, i < 2 ? comma - start : std::string::npos);
-    char* end = nullptr;
-    double x = std::strtod(part.c_str(), &end);
-    if (part.empty() || *end != '\0' || !std::isfinite(x))
-      throw UsageError{"option " + opt + ": '" + part + "' is not a number (in '" + s + "')"};
-    v[i] = x;
-    start = comma + 1;
-  }
-  return v;
-}
-
 std::string transfer_mode_arg(const Args& args, const Scene& scene) {
   if (!args.has("--mode")) return to_string(scene.prt.modes.front());
   const std::string m = args.get("--mode");
@@ -88,9 +69,7 @@ int run_render(const std::vector<std::string>& argv) {
   f.height = static_cast<int>(args.get_int("--height", scene.camera.height, 1, 16384));
   f.order = static_cast<int>(args.get_int("--order", -1, 0, 100));
   f.background_only = background_only;
-  const glm::dvec3 deg = args.has("--light-rotation")
-                             ? parse_angles_xyz("--light-rotation", args.get("--light-rotation"))
-                             : scene.render.light_rotation_deg;
+  const glm::dvec3 deg = args.get_vec3("--light-rotation", scene.render.light_rotation_deg);
   f.light_rotation = rotation_from_euler_xyz_deg(deg);
   const double exposure = args.get_double("--exposure", scene.render.exposure);
 

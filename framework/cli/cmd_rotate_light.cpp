@@ -22,33 +22,13 @@
 namespace prt::cli {
 namespace {
 
-/// "X,Y,Z" → three finite numbers, else UsageError naming the option.
-glm::dvec3 parse_angles(const std::string& opt, const std::string& s) {
-  glm::dvec3 v(0.0);
-  size_t start = 0;
-  for (int i = 0; i < 3; ++i) {
-    size_t comma = s.find(',', start);
-    if ((i < 2) != (comma != std::string::npos))
-      throw UsageError{"option " + opt + " expects three comma-separated angles X,Y,Z in degrees, got '" +
-                       s + "'"};
-    std::string part = s.substr(start, i < 2 ? comma - start : std::string::npos);
-    char* end = nullptr;
-    double x = std::strtod(part.c_str(), &end);
-    if (part.empty() || *end != '\0' || !std::isfinite(x))
-      throw UsageError{"option " + opt + ": '" + part + "' is not a number (in '" + s + "')"};
-    v[i] = x;
-    start = comma + 1;
-  }
-  return v;
-}
-
 int run_rotate_light(const std::vector<std::string>& argv) {
   Args args(argv, {"--rotate-deg", "--out"}, {"--framework"});
   args.expect_positional(1, "one LIGHT.npy");
   for (const char* opt : {"--rotate-deg", "--out"})
     if (!args.has(opt)) throw UsageError{std::string("missing ") + opt};
   const std::string in_path = args.positional()[0], out_path = args.get("--out");
-  const glm::dvec3 deg = parse_angles("--rotate-deg", args.get("--rotate-deg"));
+  const glm::dvec3 deg = args.get_vec3("--rotate-deg", glm::dvec3(0.0));  // required: checked above
 
   NpyArray light = read_npy_checked(in_path, {-1, 3});
   if (light.type != NpyType::F64 && light.type != NpyType::F32)

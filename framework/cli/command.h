@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include <glm/vec3.hpp>
+
 namespace prt::cli {
 
 struct Command {
@@ -38,6 +40,9 @@ class Args {
   /// Parse as an integer in [lo, hi]; UsageError naming the option otherwise.
   long get_int(const std::string& opt, long fallback, long lo, long hi) const;
   double get_double(const std::string& opt, double fallback) const;
+  /// Parse "X,Y,Z" as three finite numbers (e.g. Euler angles in degrees); UsageError naming
+  /// the option otherwise.
+  glm::dvec3 get_vec3(const std::string& opt, const glm::dvec3& fallback) const;
   /// Exactly n positional arguments, else UsageError("expected …").
   void expect_positional(size_t n, const char* what) const;
 

@@ -3,16 +3,11 @@
 
 #include <string>
 
-#include <glm/vec3.hpp>
-
 #include "cli/command.h"
 #include "render/renderer.h"
 #include "scene/scene.h"
 
 namespace prt::cli {
-
-/// "X,Y,Z" (degrees) → three finite numbers, else UsageError naming the option.
-glm::dvec3 parse_angles_xyz(const std::string& opt, const std::string& s);
 
 /// The transfer mode to show: --mode if given (must be a known mode), else the scene's first.
 std::string transfer_mode_arg(const Args& args, const Scene& scene);
