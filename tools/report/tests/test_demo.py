@@ -1,7 +1,6 @@
 """`prtlab demo`: --list, two cheap demos, the gallery, and a colour check of the SH basis
 figure derived from conventions.md (lat-long centre looks down -Z; Y_1^0 = 0.4886 z, so the
 centre of the l = 1, m = 0 tile is negative = blue and its left/right edges (+Z) are red)."""
-import os
 import subprocess
 from pathlib import Path
 
@@ -11,34 +10,28 @@ REPO = Path(__file__).resolve().parents[3]
 NAMES = ["sh-basis", "envmap-orders", "irradiance", "filtering", "shadowing", "brute-vs-prt", "light-rotation"]
 
 
-def _binary():
-    if os.environ.get("PRTLAB_BIN"):
-        return Path(os.environ["PRTLAB_BIN"])
-    build = Path(os.environ.get("PRTLAB_BUILD", REPO / "build")) / "bin"
-    ref = build / "prtlab-ref"
-    return ref if ref.exists() else build / "prtlab"
+@pytest.fixture
+def run(prtlab_exe):
+    """run(*args): `prtlab demo ARGS` (the binary from conftest.py), output captured."""
+    def _run(*args):
+        return subprocess.run([str(prtlab_exe), "demo", *map(str, args)], capture_output=True, text=True,
+                              timeout=120, cwd=REPO)
+    return _run
 
 
-def run(*args):
-    exe = _binary()
-    if not exe.exists():
-        pytest.fail(f"{exe} not found: build first (make build) or set PRTLAB_BIN")
-    return subprocess.run([str(exe), "demo", *map(str, args)], capture_output=True, text=True, timeout=120, cwd=REPO)
-
-
-def test_list():
+def test_list(run):
     p = run("--list")
     assert p.returncode == 0
     assert [line.split()[0] for line in p.stdout.splitlines()] == NAMES
 
 
-def test_unknown_demo_is_bad_input(tmp_path):
+def test_unknown_demo_is_bad_input(run, tmp_path):
     p = run("nope", "--out", tmp_path)
     assert p.returncode == 2
     assert "unknown demo" in p.stderr and "sh-basis" in p.stderr
 
 
-def test_sh_basis_and_irradiance(tmp_path):
+def test_sh_basis_and_irradiance(run, tmp_path):
     p = run("sh-basis", "--out", tmp_path)
     assert p.returncode == 0, p.stderr
     p = run("irradiance", "--out", tmp_path)
