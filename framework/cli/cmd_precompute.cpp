@@ -53,18 +53,21 @@ int run_precompute(const std::vector<std::string>& argv) {
   // Glossy materials (docs/glossy.md): planned and memory-checked before any work; none → no-op.
   const GlossyPlan glossy = plan_glossy(scene, in.mesh, opt);
   if (!glossy.empty()) std::fprintf(stderr, "prtlab precompute: %s\n", glossy.memory_line.c_str());
-  const PrecomputeResult res = run_precompute(in, opt);
+  PrecomputeResult res = run_precompute(in, opt);
   const std::string dir = args.get("--out");
-  write_precompute(dir, res, scene.path);
   const GlossyStageResult glossy_res = run_glossy_stage(in.mesh, glossy, res.prt);
+  // meta.json lists the glossy stages with the diffuse ones, or says why there were none.
+  if (glossy.empty())
+    res.stages.push_back({"transfer_glossy", "skipped", "no glossy materials in the scene", 0.0});
+  res.stages.insert(res.stages.end(), glossy_res.stages.begin(), glossy_res.stages.end());
   write_glossy_stage(dir, glossy_res);
+  write_precompute(dir, res, scene.path);
 
   std::printf("prtlab precompute: %zu vertices, order %d, %d samples -> %s\n", res.vertices,
               res.prt.order, res.prt.samples, dir.c_str());
-  for (const auto* stages : {&res.stages, &glossy_res.stages})
-    for (const auto& s : *stages)
-      std::printf("  %-24s %-8s %8.3f s  %s\n", s.name.c_str(), s.status.c_str(), s.seconds,
-                  s.reason.c_str());
+  for (const auto& s : res.stages)
+    std::printf("  %-24s %-8s %8.3f s  %s\n", s.name.c_str(), s.status.c_str(), s.seconds,
+                s.reason.c_str());
   return 0;
 }
 
