@@ -57,7 +57,7 @@ check-assignments: setup
 grade: build
 	@$(PYTHON) -m prtgrade selfcheck
 
-report: build
+report: build envmaps
 	@$(PREF) report --out report
 
 demos: build
