@@ -1,15 +1,22 @@
 // `prtlab bench render`: what PRT shading costs over the cheapest diffuse shading.
 //
 // Both variants come from one shader source (render/shaders/prt_mesh.vert: SHADING_PRT vs
-// SHADING_LAMBERT) and one pipeline layout; they differ only in the vertex work: K storage-
-// buffer reads of T plus K of L and 3K multiply-adds for PRT, one dot product for Lambert.
-// Frames are submitted and waited for one at a time, without readback (HeadlessRenderer::
-// time_frames); each variant is timed in 3 alternating rounds and the best round is kept, so
-// a background process on the shared machine inflates neither number on its own.
+// SHADING_LAMBERT), one pipeline layout, the same mesh, resolution, sky pass and no readback;
+// they differ only in the vertex work (render/mesh_pass.h says what each variant reads):
+//   PRT      position + K transfer coefficients (vertex attributes, K padded to vec4s), K
+//            light vec4 from the uniform buffer, 3K multiply-adds;
+//   Lambert  position + normal, one normalize and one dot product.
+// Timing on a shared machine: after one warm-up frame of each variant, 3·frames rounds of one
+// PRT frame and one Lambert frame, the order swapped every round (HeadlessRenderer::
+// time_frames: submitted and waited for one at a time). Each round's two frames lie ~0.1 s
+// apart, so a background build slows both alike; ratio is the median of the per-round ratios,
+// prt_ms and lambert_ms the medians of the frame times (best_* the fastest frames, for
+// comparison with the old best-of-3-rounds figure).
 #include "cli/bench_render.h"
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "cli/render_args.h"
 #include "envmap/procedural_envmap.h"
@@ -55,13 +62,34 @@ nlohmann::json bench_render(const std::string& scene_path, int order, int width,
   f.camera = cam;
   f.width = width;
   f.height = height;
-  double best_prt = 1e300, best_lambert = 1e300;
-  for (int round = 0; round < 3; ++round) {
-    f.shading = Shading::Prt;
-    best_prt = std::min(best_prt, r.time_frames(f, frames));
-    f.shading = Shading::Lambert;
-    best_lambert = std::min(best_lambert, r.time_frames(f, frames));
+  const int rounds = 3 * std::max(frames, 1);
+  std::vector<double> prt_ms, lambert_ms, ratios;
+  auto time_one = [&](Shading s, bool warm_up) {
+    f.shading = s;
+    return r.time_frames(f, 1, warm_up);
+  };
+  time_one(Shading::Prt, true);
+  time_one(Shading::Lambert, true);
+  for (int round = 0; round < rounds; ++round) {
+    double p, l;
+    if (round % 2 == 0) {
+      p = time_one(Shading::Prt, false);
+      l = time_one(Shading::Lambert, false);
+    } else {
+      l = time_one(Shading::Lambert, false);
+      p = time_one(Shading::Prt, false);
+    }
+    prt_ms.push_back(p);
+    lambert_ms.push_back(l);
+    ratios.push_back(p / l);
   }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  };
+  const double best_prt = *std::min_element(prt_ms.begin(), prt_ms.end());
+  const double best_lambert = *std::min_element(lambert_ms.begin(), lambert_ms.end());
   nlohmann::json j;
   j["bench"] = "render";
   j["device"] = r.device_name();
@@ -72,11 +100,14 @@ nlohmann::json bench_render(const std::string& scene_path, int order, int width,
   j["height"] = height;
   j["order"] = order;
   j["coeffs"] = K;
-  j["frames_per_round"] = frames;
-  j["rounds"] = 3;
-  j["prt_ms"] = best_prt;
-  j["lambert_ms"] = best_lambert;
-  j["ratio"] = best_prt / best_lambert;
+  j["frames_per_round"] = 1;  // per variant
+  j["rounds"] = rounds;
+  j["prt_ms"] = median(prt_ms);
+  j["lambert_ms"] = median(lambert_ms);
+  j["ratio"] = median(ratios);
+  j["best_prt_ms"] = best_prt;
+  j["best_lambert_ms"] = best_lambert;
+  j["best_ratio"] = best_prt / best_lambert;
   j["target_ratio"] = 1.1;
   return j;
 }

@@ -153,6 +153,7 @@ void MeshPass::set_mesh(const Mesh& mesh) {
   indices_ = upload(mesh.indices.data(), mesh.indices.size() * sizeof(uint32_t),
                     VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
   coeffs_ = 0;
+  transfer_attributes_ = 0;
   glossy_bands_ = 0;
 }
 
@@ -168,6 +169,26 @@ void MeshPass::set_transfer(const std::vector<float>& transfer, int coeffs,
     transfer_ref_ =
         make_storage(reference->data(), reference->size() * sizeof(float), "transfer", source);
     write_storage_buffer(device_, set_.set, 2, transfer_ref_.handle());
+  }
+  // The same T as ⌈K/4⌉ vec4 attributes per vertex, zero-padded, if position, normal and
+  // these fit the device's limits (Vulkan guarantees 16 attributes and a 2048-byte stride).
+  const int n_attr = (coeffs + 3) / 4;
+  const auto& lim = device_.limits();
+  transfer_attributes_ = 0;
+  transfer_attr_ = Buffer{};
+  if (2 + static_cast<uint32_t>(n_attr) <= lim.maxVertexInputAttributes &&
+      16u * static_cast<uint32_t>(n_attr) <= lim.maxVertexInputBindingStride &&
+      3 <= lim.maxVertexInputBindings) {
+    const size_t row = 4 * static_cast<size_t>(n_attr);
+    std::vector<float> padded(vertices_ * row, 0.0f);
+    for (size_t v = 0; v < vertices_; ++v)
+      std::memcpy(&padded[v * row], &transfer[v * coeffs], coeffs * sizeof(float));
+    const size_t bytes = padded.size() * sizeof(float);
+    transfer_attr_ = Buffer(device_, bytes,
+                            VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                            false);
+    upload_buffer(device_, pool_, transfer_attr_, padded.data(), bytes);
+    transfer_attributes_ = n_attr;
   }
   coeffs_ = coeffs;
   glossy_bands_ = 0;  // glossy arrays belong to one transfer: set_glossy again
@@ -215,6 +236,9 @@ MeshPass::Variant MeshPass::build(MeshShading shading) const {
       break;
   }
   defines.push_back({"PRT_LIGHT_COEFFS", std::to_string(std::max(coeffs_, 1))});
+  const bool attrs = transfer_attributes_ > 0 &&
+                     (shading == MeshShading::Prt || shading == MeshShading::PrtGlossy);
+  if (attrs) defines.push_back({"PRT_TRANSFER_ATTRIBUTES", std::to_string(transfer_attributes_)});
   const std::vector<std::string> dirs{paths_.lesson_dir};
   ShaderSource vs = load_shader_source(paths_.framework_dir + "/prt_mesh.vert", dirs, defines);
   // The glossy shading lives with its module (framework/glossy/shaders, beside render/shaders).
@@ -232,8 +256,14 @@ MeshPass::Variant MeshPass::build(MeshShading shading) const {
   d.fragment = fm.get();
   d.vertex_strides = {sizeof(glm::vec3), sizeof(glm::vec3)};
   d.attributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT}, {1, 1, VK_FORMAT_R32G32B32_SFLOAT}};
+  if (attrs) {
+    d.vertex_strides.push_back(16u * static_cast<uint32_t>(transfer_attributes_));
+    for (int i = 0; i < transfer_attributes_; ++i)
+      d.attributes.push_back({2u + i, 2u, VK_FORMAT_R32G32B32A32_SFLOAT, 16u * i});
+  }
   d.depth_test = true;
   Variant v;
+  v.transfer_attributes = attrs ? transfer_attributes_ : 0;
   v.pipeline = make_graphics_pipeline(device_, d);
   v.coeffs = coeffs_;
   v.files = vs.files;
@@ -285,9 +315,9 @@ void MeshPass::draw(VkCommandBuffer cmd, MeshShading shading, const MeshDrawPara
                           0, nullptr);
   vkCmdPushConstants(cmd, layout_.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT,
                      0, sizeof pc, &pc);
-  VkBuffer vbs[2] = {positions_.handle(), normals_.handle()};
-  VkDeviceSize offsets[2] = {0, 0};
-  vkCmdBindVertexBuffers(cmd, 0, 2, vbs, offsets);
+  VkBuffer vbs[3] = {positions_.handle(), normals_.handle(), transfer_attr_.handle()};
+  VkDeviceSize offsets[3] = {0, 0, 0};
+  vkCmdBindVertexBuffers(cmd, 0, v.transfer_attributes > 0 ? 3 : 2, vbs, offsets);
   vkCmdBindIndexBuffer(cmd, indices_.handle(), 0, VK_INDEX_TYPE_UINT32);
   vkCmdDrawIndexed(cmd, index_count_, 1, 0, 0, 0);
 }

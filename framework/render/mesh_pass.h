@@ -5,6 +5,15 @@
 // transfer for the difference view), light L [K, 3] as a uniform buffer of K vec4 (binding 1;
 // the pipeline is rebuilt when K changes, as the array size is a define). Shaders:
 // framework/render/shaders/prt_mesh.vert + .frag, the variant chosen by a define.
+// Transfer attributes: the Prt and PrtGlossy variants also get T as ⌈K/4⌉ vec4 vertex
+// attributes (locations 2…, vertex binding 2: T [V, 4⌈K/4⌉] zero-padded) when they fit in
+// maxVertexInputAttributes beside position and normal (K ≤ 120 on lavapipe's 32), and
+// prt_transfer() reads those for the shaded vertex: lavapipe fetches attributes in SIMD, but
+// gathers storage-buffer reads lane by lane (~4% of a 100k-vertex frame per coefficient,
+// measured with `prtlab bench render`). The storage buffer stays bound for any other vertex
+// and for the difference view, and is what a K too large for attributes uses.
+// What each variant reads per vertex: Lambert position + normal; Prt position + (normal,
+// declared, unused) + T as attributes (or K storage-buffer floats) + K light vec4 (uniform).
 // A storage buffer larger than the device's maxStorageBufferRange (128 MiB on lavapipe:
 // 1M vertices at order 5 is 144 MiB) is refused with an InputError giving the size, the
 // limit and what to change, instead of a silently truncated binding.
@@ -77,6 +86,7 @@ class MeshPass {
   struct Variant {
     Pipeline pipeline;
     int coeffs = 0;  ///< K the pipeline was compiled for
+    int transfer_attributes = 0;  ///< vec4 transfer attributes it reads (0: storage buffer)
     std::vector<std::string> files;
     std::vector<long long> mtimes;
   };
@@ -93,6 +103,8 @@ class MeshPass {
   PipelineLayout layout_;
   DescriptorSet set_;
   Buffer positions_, normals_, indices_, transfer_, transfer_ref_, light_;
+  Buffer transfer_attr_;         ///< T [V, 4·transfer_attributes_] as a vertex buffer
+  int transfer_attributes_ = 0;  ///< ⌈K/4⌉ if they fit the device's attribute limit, else 0
   Buffer glossy_matrices_, glossy_rows_, glossy_factors_;
   int glossy_bands_ = 0;
   size_t vertices_ = 0;

@@ -268,10 +268,10 @@ Image HeadlessRenderer::render(const FrameSettings& f) {
   return img;
 }
 
-double HeadlessRenderer::time_frames(const FrameSettings& f, int frames) {
+double HeadlessRenderer::time_frames(const FrameSettings& f, int frames, bool warm_up) {
   Impl& m = *impl_;
   m.prepare(f);
-  m.pool.submit_and_wait([&](VkCommandBuffer cmd) { m.record(cmd, f, false); });  // warm-up
+  if (warm_up) m.pool.submit_and_wait([&](VkCommandBuffer cmd) { m.record(cmd, f, false); });
   auto t0 = std::chrono::steady_clock::now();
   for (int i = 0; i < frames; ++i)
     m.pool.submit_and_wait([&](VkCommandBuffer cmd) { m.record(cmd, f, false); });

@@ -76,8 +76,10 @@ class HeadlessRenderer {
   Image render(const FrameSettings& frame);
 
   /// Bench: `frames` frames back to back (each submitted and waited for, no readback), after
-  /// one warm-up frame. Returns the mean milliseconds per frame.
-  double time_frames(const FrameSettings& frame, int frames);
+  /// one untimed warm-up frame unless warm_up is false (the caller already drew this variant:
+  /// the pipeline exists and the caches are as warm as they get). Returns the mean
+  /// milliseconds per frame.
+  double time_frames(const FrameSettings& frame, int frames, bool warm_up = true);
 
  private:
   struct Impl;

@@ -27,7 +27,7 @@ Pipeline make_graphics_pipeline(const Device& device, const GraphicsPipelineDesc
   for (uint32_t i = 0; i < d.vertex_strides.size(); ++i)
     bindings.push_back({i, d.vertex_strides[i], VK_VERTEX_INPUT_RATE_VERTEX});
   std::vector<VkVertexInputAttributeDescription> attrs;
-  for (const auto& a : d.attributes) attrs.push_back({a.location, a.binding, a.format, 0});
+  for (const auto& a : d.attributes) attrs.push_back({a.location, a.binding, a.format, a.offset});
   VkPipelineVertexInputStateCreateInfo vin{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
   vin.vertexBindingDescriptionCount = static_cast<uint32_t>(bindings.size());
   vin.pVertexBindingDescriptions = bindings.data();

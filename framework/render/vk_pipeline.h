@@ -19,6 +19,7 @@ ShaderModule make_shader_module(const Device& device, const std::vector<uint32_t
 struct VertexAttribute {
   uint32_t location, binding;
   VkFormat format;
+  uint32_t offset = 0;  ///< bytes from the start of the binding's per-vertex record
 };
 
 struct GraphicsPipelineDesc {
