@@ -10,7 +10,8 @@ namespace prt::cli {
 /// Frame time of the PRT shading (order `order`, (order+1)² coefficients per vertex) and of
 /// the Lambert variant of the same pipeline, on the same mesh in the same process, at
 /// width×height. Mesh: the scene's (scene_path non-empty, with analytic transfer of its
-/// vertex count) or a UV sphere of ≈100k vertices. ratio = prt_ms / lambert_ms (target ≤ 1.1).
+/// vertex count) or a UV sphere of ≈100k vertices. ratio = median over alternating rounds of
+/// prt_ms / lambert_ms (target ≤ 1.1).
 nlohmann::json bench_render(const std::string& scene_path, int order, int width, int height,
                             int frames);
 

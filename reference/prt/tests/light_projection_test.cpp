@@ -42,7 +42,9 @@ TEST(ProjectLight, BasisFunctionMapsProjectToUnitVectors) {
       }
       EXPECT_LT(err[0], 1e-3) << "l=" << l << " m=" << m;
       // Below ~1e-7 the float32 texel values (rounding 6e-8) dominate: no convergence to see.
-      if (err[0] > 1e-6) EXPECT_LT(err[1], err[0] / 2.5) << "l=" << l << " m=" << m;
+      if (err[0] > 1e-6) {
+        EXPECT_LT(err[1], err[0] / 2.5) << "l=" << l << " m=" << m;
+      }
     }
 }
 
