@@ -7,6 +7,7 @@
 
 #include "analysis/error_metrics.h"
 #include "analysis/pixel_reference.h"
+#include "analysis/vulkan_frame.h"
 #include "envmap/envmap_convert.h"
 #include "mesh/procedural_mesh.h"
 #include "sampling/sample_set.h"
@@ -161,6 +162,29 @@ json sweep_image(const Lesson& lesson, const std::string& scene_path, const Swee
     if (N == max_order) T_max = T;
     (void)B;
   }
+  // (c) the headless Vulkan frame at each order: same mesh, cubemap, camera and W×H as the CPU
+  // image (vulkan_frame.h); frame_ms null with a reason when there is no device or renderer.
+  json vk;
+  {
+    VulkanFrameInputs vi;
+    vi.mesh = &in.mesh;
+    vi.env = &env;
+    vi.camera = scene.camera;
+    vi.width = W;
+    vi.height = H;
+    vi.transfer = T_max;
+    vi.coeffs = sh_count(max_order);
+    vi.light = light;
+    vi.max_order = max_order;
+    vi.reps = opt.quick ? 3 : 7;
+    vi.lesson_shader_dir = lesson.shader_dir ? lesson.shader_dir : "";
+    vk = vulkan_frame_times(vi);
+    for (auto& o : j["orders"]) {
+      const std::string key = std::to_string(o["order"].get<int>());
+      o["frame_ms"] = vk["frame_ms"].is_object() ? vk["frame_ms"][key] : json(nullptr);
+    }
+    j["vulkan"] = vk;
+  }
   // (d) brute force per frame vs PRT per frame, per vertex: the vertex radiance every frame
   // needs. Brute force on a subset of vertices (evenly spaced), scaled to the whole mesh.
   {
@@ -183,6 +207,18 @@ json sweep_image(const Lesson& lesson, const std::string& scene_path, const Swee
                          {"image_ratio", t_brute_image / std::max(1e-9, j["orders"][1]["prt_image_seconds"].get<double>())},
                          {"note", "per-vertex radiance of one frame on the CPU; brute force extrapolated from the "
                                   "timed subset; PRT = 9 dot products x 3 channels per vertex"}};
+    // The same brute-force frame over the measured Vulkan PRT frame at order 2 (the whole frame:
+    // sky pass, vertex shading, raster; no readback).
+    json& d = j["brute_vs_prt"];
+    if (vk["frame_ms"].is_object() && vk["frame_ms"].contains("2")) {
+      const double s_vk = vk["frame_ms"]["2"].get<double>() / 1000.0;
+      d["vulkan_prt_frame_seconds_order2"] = s_vk;
+      d["ratio_vulkan"] = brute_frame / std::max(1e-9, s_vk);
+    } else {
+      d["vulkan_prt_frame_seconds_order2"] = nullptr;
+      d["ratio_vulkan"] = nullptr;
+      d["vulkan_reason"] = vk.value("reason", std::string("no order-2 Vulkan frame"));
+    }
   }
   // --error-budget: the smallest order meeting the target, then the smallest sample count.
   if (budget > 0) {

@@ -8,8 +8,10 @@
 //                        convergence criterion) — on small procedural scenes.
 //   sweep_image          (c) a small camera view of a scene: PRT (orders 1…8) vs brute force
 //                        per pixel (pixel_reference.h), with precompute time, transfer memory
-//                        and frame time per order; (d) brute force per frame vs PRT per frame,
-//                        measured per vertex and per pixel; and the --error-budget choice.
+//                        and frame time per order (CPU dot products, and the headless Vulkan
+//                        frame of vulkan_frame.h: "frame_ms", null + reason without a device);
+//                        (d) brute force per frame vs PRT per frame, measured per vertex and
+//                        per pixel, and vs the Vulkan frame; and the --error-budget choice.
 //   scene_stages         for each scene file: the precompute stages run / skipped / cached
 //                        (run_precompute's StageRecords = meta.json "stages").
 // The lesson (reference or student) is the one the binary links: pass lesson().

@@ -184,18 +184,34 @@ def sec_image(d, out):
           title=f"PRT image vs per-pixel brute force ({d['width']}x{d['height']})")
     b.semilogy(xs, [p["precompute_seconds"] for p in o], "o-", label="precompute (s)")
     b.semilogy(xs, [p["frame_seconds_cpu"] for p in o], "s-", label="frame, CPU (s)")
+    vk_ms = [p.get("frame_ms") for p in o]  # headless Vulkan frame (ms); None: no device
+    if any(isinstance(m, (int, float)) for m in vk_ms):
+        b.semilogy([x for x, m in zip(xs, vk_ms) if m is not None],
+                   [m / 1e3 for m in vk_ms if m is not None], "D-", label="frame, Vulkan (s)")
     b.semilogy(xs, [p["transfer_bytes"] / 1e6 for p in o], "^-", label="transfer (MB)")
     b.set(xlabel="SH order N", title="cost per order")
     b.legend(fontsize=8)
     img = save(fig, out, "image_orders.png")
     bv = d["brute_vs_prt"]
-    s = img + table(["order", "coeffs", "error", "precompute s", "transfer MB", "frame s (CPU)"],
+    vk = d.get("vulkan", {})
+    s = img + table(["order", "coeffs", "error", "precompute s", "transfer MB", "frame s (CPU)",
+                     "frame ms (Vulkan)"],
                     [[p["order"], p["coeffs"], p["error"], p["precompute_seconds"], p["transfer_bytes"] / 1e6,
-                      p["frame_seconds_cpu"]] for p in o])
+                      p["frame_seconds_cpu"], "n/a" if p.get("frame_ms") is None else p["frame_ms"]] for p in o])
+    if vk.get("available"):
+        s += (f"<p>Vulkan frame: {html.escape(str(vk.get('device', '')))}, {vk['width']}x{vk['height']}, "
+              f"{html.escape(vk.get('note', ''))} ({vk.get('reps')} frames per order).</p>")
+    else:
+        s += f"<p>Vulkan frame: n/a ({html.escape(vk.get('reason', 'not measured'))}).</p>"
     s += (f"<h3>(d) brute force per frame vs PRT per frame</h3><p>{bv['vertices']} vertices, "
           f"{bv['texels']} texels: brute force {fmt(bv['brute_force_frame_seconds'])} s/frame, PRT (order 2) "
           f"{fmt(bv['prt_frame_seconds_order2'])} s/frame: <b>ratio {bv['ratio']:.0f}x</b> "
           f"(per pixel: {bv['image_ratio']:.0f}x). {html.escape(bv['note'])}</p>")
+    if bv.get("ratio_vulkan") is not None:
+        s += (f"<p>Against the headless Vulkan PRT frame (order 2, {fmt(bv['vulkan_prt_frame_seconds_order2'])} "
+              f"s/frame, sky pass and raster included): <b>ratio {bv['ratio_vulkan']:.0f}x</b>.</p>")
+    elif "ratio_vulkan" in bv:
+        s += f"<p>Vulkan PRT frame: n/a ({html.escape(bv.get('vulkan_reason', ''))}).</p>"
     if "error_budget" in d:
         eb = d["error_budget"]
         if eb.get("met"):

@@ -113,6 +113,24 @@ def test_brute_force_ratio_and_budget(report):
     assert "--error-budget 0.5: order" in report[2].stdout
 
 
+def test_vulkan_frame_time_or_reason(report):
+    # Each order has a headless Vulkan frame time: a positive number of ms, or null with the
+    # reason (no device, or a build without the renderer) in the section's "vulkan" entry.
+    d = report[1]
+    if "image" not in d["sections"]:
+        pytest.skip("image section failed")
+    im = d["sections"]["image"]
+    vk = im["vulkan"]
+    for o in im["orders"]:
+        assert "frame_ms" in o, o
+        if o["frame_ms"] is None:
+            assert vk["frame_ms"] is None and vk["reason"], vk
+        else:
+            assert o["frame_ms"] > 0, o
+    bv = im["brute_vs_prt"]
+    assert (bv["ratio_vulkan"] is None and bv["vulkan_reason"]) or bv["ratio_vulkan"] > 0, bv
+
+
 def test_glossy_section(report):
     g = report[1]["sections"]["glossy"]
     # Memory: K² float32 entries per vertex, K = (N+1)², and lavapipe's 128 MiB buffer range.
