@@ -12,7 +12,7 @@ import pytest
 from prtgrade import hints
 from prtgrade.parts import glossy
 
-from conftest import built_binary, has_command
+from grade_testutil import built_binary, has_command
 
 
 def loops(M, light, kc, index):

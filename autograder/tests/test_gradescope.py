@@ -12,7 +12,7 @@ import pytest
 
 from prtgrade import gradescope, mutants
 
-from conftest import REPO, built_binary, has_command
+from grade_testutil import REPO, built_binary, has_command
 
 REF = built_binary("prtlab-ref")
 

@@ -19,7 +19,7 @@ from prtgrade import cases, envmaps, shmath
 from prtgrade.grader import grade_submission
 from prtgrade.results import check_gradescope_schema
 
-from conftest import built_binary
+from grade_testutil import built_binary
 
 RUBRIC = """
 [meta]

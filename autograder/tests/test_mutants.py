@@ -14,7 +14,7 @@ import pytest
 from prtgrade import mutants, workspace
 from prtgrade.grader import grade_submission
 
-from conftest import REPO, built_binary, has_command
+from grade_testutil import REPO, built_binary, has_command
 
 REF = built_binary("prtlab-ref")
 pytestmark = [pytest.mark.slow, pytest.mark.binaries,

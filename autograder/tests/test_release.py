@@ -11,7 +11,7 @@ import pytest
 from prtgrade import cases, release
 from prtgrade.release import strip_hidden
 
-from conftest import REPO, built_binary, has_command
+from grade_testutil import REPO, built_binary, has_command
 
 REF = built_binary("prtlab-ref")
 needs_ref = pytest.mark.skipif(not (has_command(REF, "precompute") and has_command(REF, "render")),
