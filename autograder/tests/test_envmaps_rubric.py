@@ -28,14 +28,27 @@ def test_sh_basis_map_is_positive_and_projects_to_its_coefficient():
     assert set(big) == {0, 6}
 
 
+def _rubric_total() -> float:
+    """The parts' points as rubric.toml states them (100 core + the bonuses): the cases of a
+    part split its points, so public and hidden rubrics must both add up to this."""
+    import tomllib
+    from pathlib import Path
+
+    import prtgrade
+    doc = tomllib.loads((Path(prtgrade.__file__).parent / "rubric.toml").read_text())
+    return sum(p["points"] for p in doc["parts"].values())
+
+
 def test_rubric_points_and_hidden_cases_are_seeded():
+    total = _rubric_total()
+    assert total == 130  # 4 core parts × 25 + 3 bonus parts × 10 (interreflection, rotation, glossy)
     pub = cases.build_rubric()
-    assert abs(sum(c.points for c in pub.cases) - 120) < 1e-9
+    assert abs(sum(c.points for c in pub.cases) - total) < 1e-9
     assert not any(c.hidden for c in pub.cases)
     h1 = cases.build_rubric(hidden=True, seed=1)
     h1b = cases.build_rubric(hidden=True, seed=1)
     h2 = cases.build_rubric(hidden=True, seed=2)
-    assert abs(sum(c.points for c in h1.cases) - 120) < 1e-9
+    assert abs(sum(c.points for c in h1.cases) - total) < 1e-9
     keys = lambda r: [c.key() for c in r.cases if c.hidden]
     assert keys(h1) == keys(h1b) and keys(h1) != keys(h2) and keys(h1)
     # every public case has a part with a tolerance or thresholds

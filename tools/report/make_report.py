@@ -313,7 +313,14 @@ def main(argv):
         if key not in data["sections"]:
             parts.append("<p>not run</p>")
             continue
-        parts.append(fn(data["sections"][key], out))
+        try:
+            parts.append(fn(data["sections"][key], out))
+        except (TypeError, ValueError, KeyError, ZeroDivisionError) as e:
+            # Data the plots cannot show (e.g. all-zero results from unwritten student parts,
+            # whose fitted slopes are null): say so in the page and keep the other sections.
+            parts.append(f"<p class='err'>cannot draw this section from its data "
+                         f"({html.escape(type(e).__name__)}: {html.escape(str(e))}); "
+                         f"the raw numbers are in data.json</p>")
         parts.append(f"<p><small>section time {data['section_seconds'][key]:.2f} s</small></p>")
     parts.append("<p>Raw numbers: <a href='data.json'>data.json</a>. See docs/report.md.</p></body></html>")
     (out / "report.html").write_text("\n".join(parts))

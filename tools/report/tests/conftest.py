@@ -23,3 +23,14 @@ def prtlab_exe():
     if not exe.exists():
         pytest.fail(f"{exe} not found: build first (make build) or set PRTLAB_BIN")
     return exe
+
+
+@pytest.fixture(scope="session")
+def reference_exe(prtlab_exe):
+    """prtlab_exe when it runs the reference lesson. The report's figures (slopes, errors) are
+    only meaningful for a complete solution, so a student tree — no prtlab-ref, stubs that
+    return zeros — skips the value checks (test_report_runs_on_any_lesson still runs)."""
+    if prtlab_exe.name != "prtlab-ref" and not os.environ.get("PRTLAB_BIN"):
+        pytest.skip("report figures are checked with the reference lesson (prtlab-ref); "
+                    "this tree has only the student binary")
+    return prtlab_exe

@@ -15,10 +15,19 @@ import pytest
 REPO = Path(__file__).resolve().parents[3]
 
 
+def test_report_runs_on_any_lesson(tmp_path, prtlab_exe):
+    """Whatever the lesson computes (the stubs return zeros), the report finishes and writes
+    its page; sections it cannot draw say so instead of failing."""
+    p = subprocess.run([str(prtlab_exe), "report", "--out", str(tmp_path), "--quick"],
+                       capture_output=True, text=True, timeout=120, cwd=REPO)
+    assert p.returncode in (0, 1), p.stderr
+    assert (tmp_path / "data.json").is_file() and (tmp_path / "report.html").is_file(), p.stderr
+
+
 @pytest.fixture(scope="module")
-def report(tmp_path_factory, prtlab_exe):
+def report(tmp_path_factory, reference_exe):
     out = tmp_path_factory.mktemp("report")
-    p = subprocess.run([str(prtlab_exe), "report", "--out", str(out), "--quick", "--error-budget", "0.5"],
+    p = subprocess.run([str(reference_exe), "report", "--out", str(out), "--quick", "--error-budget", "0.5"],
                        capture_output=True, text=True, timeout=120, cwd=REPO)
     assert p.returncode in (0, 1), p.stderr
     return out, json.loads((out / "data.json").read_text()), p
