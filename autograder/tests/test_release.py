@@ -66,3 +66,20 @@ def test_release_builds_and_selfchecks(released, tmp_path):
     doc = json.loads((tmp_path / "grade/results.json").read_text())
     assert doc["tests"] and doc["score"] == 0, r.stdout[-3000:]  # stubs: 0, but graded
     assert not [t for t in doc["tests"] if "grader error" in t["output"]], r.stdout[-3000:]
+
+
+@needs_ref
+@pytest.mark.slow
+def test_release_make_demo_and_make_test(released):
+    """The release on its own, as a student gets it: the README's two commands in a clean
+    environment (its own .venv, its own build/; the stubs warn and render black)."""
+    env = {k: v for k, v in os.environ.items()
+           if not k.startswith(("PRTLAB_", "PRTGRADE_", "PYTEST", "MAKE", "MFLAGS"))}
+    for target, timeout in (("demo", 1800), ("test", 2700)):
+        r = subprocess.run(["make", target], cwd=released, env=env, capture_output=True,
+                           text=True, timeout=timeout)
+        assert r.returncode == 0, f"make {target} in the release:\n" + (r.stdout + r.stderr)[-4000:]
+        if target == "demo":
+            for m in ("unshadowed", "shadowed", "interreflected", "skybox"):
+                assert (released / "out/default" / f"{m}.png").is_file(), m
+            assert "TODO not implemented" in r.stdout + r.stderr

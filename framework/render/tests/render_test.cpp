@@ -42,7 +42,14 @@ bool reference_shaders_present() {
   return std::ifstream(std::string(kReferenceShaders) + "/prt_diffuse.glsl").good();
 }
 
-RendererOptions options(const std::string& lesson_dir = kReferenceShaders) {
+/// The lesson shaders the tests compile against: the reference where it exists, else the
+/// student's copy (a student release has no reference/; the tests that need the solution's
+/// output skip there, the others — background, Lambert — only need the file to compile).
+std::string default_lesson_shaders() {
+  return reference_shaders_present() ? kReferenceShaders : "assignments/shaders";
+}
+
+RendererOptions options(const std::string& lesson_dir = default_lesson_shaders()) {
   RendererOptions o;
   o.validate = true;
   o.shaders = {kFrameworkShaders, lesson_dir};
