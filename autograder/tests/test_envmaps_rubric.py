@@ -39,6 +39,15 @@ def _rubric_total() -> float:
     return sum(p["points"] for p in doc["parts"].values())
 
 
+def _has_hidden_cases() -> bool:
+    import tomllib
+    from pathlib import Path
+
+    import prtgrade
+    doc = tomllib.loads((Path(prtgrade.__file__).parent / "rubric.toml").read_text())
+    return any(p.get("hidden_cases", 0) for p in doc["parts"].values())
+
+
 def test_rubric_points_and_hidden_cases_are_seeded():
     total = _rubric_total()
     assert total == 130  # 4 core parts × 25 + 3 bonus parts × 10 (interreflection, rotation, glossy)
@@ -50,7 +59,11 @@ def test_rubric_points_and_hidden_cases_are_seeded():
     h2 = cases.build_rubric(hidden=True, seed=2)
     assert abs(sum(c.points for c in h1.cases) - total) < 1e-9
     keys = lambda r: [c.key() for c in r.cases if c.hidden]
-    assert keys(h1) == keys(h1b) and keys(h1) != keys(h2) and keys(h1)
+    assert keys(h1) == keys(h1b)
+    if _has_hidden_cases():  # a student release sets every hidden_cases to 0
+        assert keys(h1) != keys(h2) and keys(h1)
+    else:
+        assert not keys(h1)
     # every public case has a part with a tolerance or thresholds
     for c in pub.cases:
         s = pub.parts[c.part].settings
