@@ -2,11 +2,13 @@
 // The driver is precompute/precompute.h; this file only turns options into PrecomputeOptions
 // and prints the stage table.
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "cli/command.h"
+#include "precompute/memory_plan.h"
 #include "precompute/plan.h"
 #include "precompute/precompute.h"
 #include "scene/scene.h"
@@ -31,7 +33,8 @@ std::vector<TransferMode> parse_modes(const std::string& s) {
 
 int run_precompute(const Context& ctx, const std::vector<std::string>& argv) {
   Args args(argv,
-            {"--out", "--modes", "--order", "--samples", "--bounces", "--seed", "--inputs-from", "--lights"},
+            {"--out", "--modes", "--order", "--samples", "--bounces", "--seed", "--inputs-from",
+             "--lights", "--memory-budget"},
             {"--force", "--no-cache"});
   args.expect_positional(1, "one SCENE (.json)");
   if (!args.has("--out")) throw UsageError{"missing --out"};
@@ -51,11 +54,21 @@ int run_precompute(const Context& ctx, const std::vector<std::string>& argv) {
   opt.force = args.has("--force");
   opt.use_cache = !args.has("--no-cache");
   opt.progress = true;  // a bar on a terminal, plain lines in a log (core/progress.h)
+  if (args.has("--memory-budget")) {
+    uint64_t bytes = 0;
+    if (!parse_memory_size(args.get("--memory-budget"), &bytes))
+      throw UsageError{"--memory-budget: '" + args.get("--memory-budget") +
+                       "' is not a size (expected e.g. 4G, 512M, 1.5GiB or a number of bytes)"};
+    opt.memory_budget = bytes;
+  }
+  // Spilled hit records (precompute/memory_plan.h) go beside DIR, in a file with no name.
+  opt.scratch_dir = std::filesystem::absolute(args.get("--out")).parent_path().string();
 
   const Scene scene = load_scene(args.positional()[0]);
   const PrecomputeInputs in = load_precompute_inputs(scene, ctx.lesson);
   // Glossy materials (docs/glossy.md): planned and memory-checked before any work.
   Plan plan = plan_precompute(in, opt);
+  if (!plan.compute.empty()) std::fprintf(stderr, "prtlab precompute: %s\n", plan.memory.line.c_str());
   if (!plan.glossy.empty())
     std::fprintf(stderr, "prtlab precompute: %s\n", plan.glossy.memory_line.c_str());
   const PrecomputeResult res = run_plan(in, opt, std::move(plan));
@@ -75,7 +88,8 @@ int run_precompute(const Context& ctx, const std::vector<std::string>& argv) {
 Command command_precompute() {
   return {"precompute", "precompute the SH light and per-vertex transfer of a scene",
           "prtlab precompute SCENE --out DIR [--force] [--modes a,b] [--order N] [--samples S] "
-          "[--bounces B] [--seed S] [--lights auto|K] [--inputs-from REFDIR] [--no-cache]",
+          "[--bounces B] [--seed S] [--lights auto|K] [--inputs-from REFDIR] [--no-cache] "
+          "[--memory-budget SIZE]",
           "Writes DIR/light.npy [(N+1)^2,3] float64, DIR/transfer_<mode>.npy [V,(N+1)^2] float32\n"
           "per mode and DIR/meta.json (stages with computed|cached|skipped|input and timings).\n"
           "Scenes with glossy materials also get DIR/transfer_glossy_<mode>.npy [Vg,K,K] float32\n"
@@ -89,7 +103,10 @@ Command command_precompute() {
           "                   the light (DIR/light.npy) and, for interreflected without shadowed,\n"
           "                   its bounce 0 (DIR/transfer_shadowed.npy)\n"
           "--no-cache         neither read nor write the cache ($PRTLAB_CACHE, else .cache/prtlab)\n"
-          "--force            recompute everything and overwrite the cache entries",
+          "--force            recompute everything and overwrite the cache entries\n"
+          "--memory-budget SIZE  memory the run may use (4G, 512M; default: half the available\n"
+          "                   memory); interreflection's hit records are worked through in chunks\n"
+          "                   that fit, spilled to an unnamed scratch file beside DIR past one",
           run_precompute};
 }
 

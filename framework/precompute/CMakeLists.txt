@@ -5,6 +5,7 @@ add_library(prtlab_precompute STATIC
   precompute.cpp
   replay_lesson.cpp
   glossy_stage.cpp
+  memory_plan.cpp
 )
 target_link_libraries(prtlab_precompute PUBLIC
   prtlab_transfer prtlab_glossy prtlab_lights prtlab_prtdir prtlab_scene nlohmann_json::nlohmann_json)

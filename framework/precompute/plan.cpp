@@ -6,6 +6,8 @@
 #include "core/content_hash.h"
 #include "core/error.h"
 #include "core/limits.h"
+#include "core/parallel.h"
+#include "glossy/glossy_memory.h"
 #include "core/npy.h"
 #include "lights/light_extraction.h"
 #include "sh/sh.h"
@@ -191,6 +193,20 @@ Plan plan_precompute(const PrecomputeInputs& in, const PrecomputeOptions& opt) {
       add("transfer_glossy_" + std::string(to_string(m)),
           contains(p.glossy_cached, m) ? StageStatus::Cached : StageStatus::Computed, glossy_detail);
   }
+  // ---- memory (memory_plan.h): printed before any work, like the glossy check ----------------
+  MemoryInputs mem;
+  mem.vertices = nv;
+  mem.triangles = in.mesh.triangle_count();
+  mem.coeffs = p.coeffs;
+  mem.samples = p.need_samples() ? static_cast<size_t>(prt.samples) : 0;
+  mem.threads = num_threads();
+  mem.trace = p.need_visibility();
+  mem.hits = ir;
+  mem.double_arrays = ir ? 3 : (p.compute.empty() ? 0 : 1);
+  mem.float_arrays = static_cast<int>(p.compute.size() + p.cached.size());
+  for (size_t i = 0; i < p.glossy_compute.size() + p.glossy_cached.size(); ++i)
+    mem.glossy_bytes += glossy_matrix_bytes(p.glossy.vertices.size(), prt.order, GlossyPrecision::F32);
+  p.memory = plan_memory(mem, opt.memory_budget, opt.scratch_dir, in.scene_path);
   p.prt = prt;
   return p;
 }

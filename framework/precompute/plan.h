@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "precompute/glossy_stage.h"
+#include "precompute/memory_plan.h"
 #include "precompute/precompute.h"
 
 namespace prt {
@@ -35,6 +36,7 @@ struct Plan {
   bool bounce0_cached = false;  ///< ... from the cached shadowed transfer
   bool trace = false;           ///< shadowed rays are traced (shadowed or interreflected computed)
   GlossyPlan glossy;            ///< empty without glossy materials
+  MemoryPlan memory;            ///< the estimate and the hit-record chunks (memory_plan.h)
   std::vector<TransferMode> glossy_cached, glossy_compute;
   bool need_samples() const { return !compute.empty() || !glossy_compute.empty(); }
   bool need_visibility() const;  ///< trace, or a shadowed glossy mode to compute
@@ -43,8 +45,8 @@ struct Plan {
   const StageRecord* stage(const std::string& name) const;
 };
 
-/// Throws InputError for settings or glossy memory that cannot work (naming the scene field or
-/// the option), before anything is computed.
+/// Throws InputError for settings, glossy memory or a memory budget that cannot work (naming
+/// the scene field or the option), before anything is computed.
 Plan plan_precompute(const PrecomputeInputs& in, const PrecomputeOptions& options);
 
 /// Executes a plan made by plan_precompute(in, options) (run_precompute = plan, then this).

@@ -18,6 +18,7 @@
 #include "core/todo.h"
 #include "glossy/glossy_precompute.h"
 #include "precompute/glossy_stage.h"
+#include "precompute/memory_plan.h"
 #include "precompute/plan.h"
 #include "precompute/replay_lesson.h"
 #include "prtdir/prt_dir.h"
@@ -223,9 +224,11 @@ PrecomputeResult run_plan(const PrecomputeInputs& in, const PrecomputeOptions& o
 
   // ---- transfer ---------------------------------------------------------------------------
   std::unique_ptr<TransferSolver> solver;
-  if (samples)
+  if (samples) {
     solver = std::make_unique<TransferSolver>(in.mesh, in.albedo, *samples, vis.get(),
                                               ProgressOptions{opt.progress});
+    solver->set_memory({plan.memory.chunk_vertices, opt.scratch_dir});
+  }
   std::vector<std::pair<TransferMode, std::vector<float>>> computed;
   auto keep = [&](TransferMode m, const std::vector<double>& t, const std::vector<std::string>& todos) {
     std::vector<float> f = to_f32(t);
@@ -261,8 +264,14 @@ PrecomputeResult run_plan(const PrecomputeInputs& in, const PrecomputeOptions& o
     shadowed = solver->shadowed(bounce0, /*keep_hits=*/do_ir);
     shadowed_todos = watch.new_messages();
     res.rays_traced = solver->rays_traced();
-    const std::string rays = std::to_string(solver->rays_traced()) + " rays, " +
-                             std::to_string(solver->rays_occluded()) + " occluded";
+    std::string rays = std::to_string(solver->rays_traced()) + " rays, " +
+                       std::to_string(solver->rays_occluded()) + " occluded";
+    if (do_ir) {
+      const HitStore& h = solver->hits();
+      rays += "; hit records " + format_bytes(h.bytes()) + " in " + std::to_string(h.chunk_count()) +
+              (h.chunk_count() == 1 ? " chunk, in memory" : " chunks, spilled (largest " +
+                                                              format_bytes(h.max_chunk_bytes()) + ")");
+    }
     StageRecord* r = plan.stage("transfer_shadowed");
     r->reason = r->reason.empty() ? rays : r->reason + "; " + rays;
     watch.mark(r, shadowed_todos);
@@ -271,7 +280,7 @@ PrecomputeResult run_plan(const PrecomputeInputs& in, const PrecomputeOptions& o
   }
   if (do_ir) {
     const auto t_all = Clock::now();
-    std::vector<double> total = shadowed, prev = shadowed;
+    std::vector<double> total = shadowed, prev = std::move(shadowed);  // 3 arrays, not 4
     std::vector<std::string> todos = shadowed_todos;
     for (int b = 1; b <= prt.bounces; ++b) {
       const auto t0 = Clock::now();

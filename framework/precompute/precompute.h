@@ -65,6 +65,12 @@ struct PrecomputeOptions {
   bool use_cache = true;    ///< --no-cache: neither read nor write the cache
   bool force = false;       ///< --force: recompute, then overwrite the cache entries
   bool progress = false;    ///< how far each long stage is, on stderr (core/progress.h)
+  /// --memory-budget: bytes the run may use (nullopt: half the available memory). Decides the
+  /// chunks of the interreflection hit records (memory_plan.h).
+  std::optional<uint64_t> memory_budget;
+  /// Where the hit records of a run with several chunks are spilled, in an unnamed file
+  /// (hit_store.h); the CLI passes DIR's parent. "": the system temporary directory.
+  std::string scratch_dir;
 };
 
 /// What a stage does (in a Plan) or did (in a result). Names as meta.json writes them.

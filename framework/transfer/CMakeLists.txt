@@ -16,6 +16,7 @@ add_library(prtlab_transfer STATIC
   light.cpp
   light_rotation.cpp
   transfer_solver.cpp
+  hit_store.cpp
   brute_force.cpp
   cache.cpp
 )

@@ -18,7 +18,8 @@ namespace {
 
 // Vertices per parallel_for chunk: ~16 × 512 rays per stream call keeps Embree busy while the
 // chunks stay small enough to balance two to sixteen threads.
-constexpr size_t kVertexChunk = 16;
+// A batch is one block of hit records (hit_store.h).
+constexpr size_t kVertexChunk = HitStore::kBlockVertices;
 
 /// The sample directions in the layouts the ray generator reads (TransferSolver members).
 struct SampleDirs {
@@ -161,65 +162,85 @@ std::vector<double> TransferSolver::shadowed(const Lesson& lesson, bool keep_hit
   const size_t nv = vertex_count(), nc = static_cast<size_t>(coeffs()), ns = samples_.count();
   std::vector<double> out(nv * nc, 0.0);
   hits_.clear();
-  if (keep_hits) hits_.resize(nv);
+  if (keep_hits) hits_.reset(nv, memory_.chunk_vertices, ns, memory_.scratch_dir);
   std::atomic<uint64_t> traced{0}, blocked{0};
   Progress progress(progress_, "transfer_shadowed", nv);
 
   const SampleDirs dirs{dir_x_.data(), dir_y_.data(), dir_z_.data(), sample_rays_.data(), ns};
   std::vector<ShadowScratch> scratch(static_cast<size_t>(num_threads()));
-  parallel_for(nv, kVertexChunk, [&](size_t b, size_t e, int thread) {
-    ShadowScratch& s = scratch[static_cast<size_t>(thread)];
-    if (s.start.empty()) {  // this thread's first batch: room for kVertexChunk vertices
-      const size_t room = kVertexChunk * ns;
-      (keep_hits ? s.ray_hits.resize(room) : s.rays.resize(room));
-      s.index.resize(room);
-      s.start.resize(kVertexChunk + 1);
-      s.occluded.assign(ns, 0);
-    }
-    // 1. All rays of the batch, in Embree's layout, in one stream.
-    size_t n_rays = 0;
-    for (size_t v = b; v < e; ++v) {
-      s.start[v - b] = n_rays;
-      const glm::dvec3 n = glm::normalize(glm::dvec3(mesh_.normals[v]));
-      const glm::vec3 o = vis_->vertex_origin_embree(v);
-      n_rays += keep_hits
-                    ? emit_vertex_rays(dirs, n, o, s.ray_hits.data() + n_rays, s.index.data() + n_rays)
-                    : emit_vertex_rays(dirs, n, o, s.rays.data() + n_rays, s.index.data() + n_rays);
-    }
-    s.start[e - b] = n_rays;
-    if (keep_hits)
-      vis_->intersect_embree(s.ray_hits.data(), n_rays);
-    else
-      vis_->occlude_embree(s.rays.data(), n_rays);
+  // One chunk of vertices at a time (hit_store.h); without hit records, all in one.
+  const size_t chunks = keep_hits ? hits_.chunk_count() : 1;
+  for (size_t c = 0; c < chunks; ++c) {
+    const size_t c0 = keep_hits ? hits_.chunk_begin(c) : 0, c1 = keep_hits ? hits_.chunk_end(c) : nv;
+    std::vector<std::vector<uint32_t>> blocks(keep_hits ? hits_.chunk_blocks(c) : 0);
+    parallel_for(c1 - c0, kVertexChunk, [&](size_t bb, size_t be, int thread) {
+      const size_t b = c0 + bb, e = c0 + be;
+      ShadowScratch& s = scratch[static_cast<size_t>(thread)];
+      if (s.start.empty()) {  // this thread's first batch: room for kVertexChunk vertices
+        const size_t room = kVertexChunk * ns;
+        (keep_hits ? s.ray_hits.resize(room) : s.rays.resize(room));
+        s.index.resize(room);
+        s.start.resize(kVertexChunk + 1);
+        s.occluded.assign(ns, 0);
+      }
+      // 1. All rays of the batch, in Embree's layout, in one stream.
+      size_t n_rays = 0;
+      for (size_t v = b; v < e; ++v) {
+        s.start[v - b] = n_rays;
+        const glm::dvec3 n = glm::normalize(glm::dvec3(mesh_.normals[v]));
+        const glm::vec3 o = vis_->vertex_origin_embree(v);
+        n_rays += keep_hits
+                      ? emit_vertex_rays(dirs, n, o, s.ray_hits.data() + n_rays, s.index.data() + n_rays)
+                      : emit_vertex_rays(dirs, n, o, s.rays.data() + n_rays, s.index.data() + n_rays);
+      }
+      s.start[e - b] = n_rays;
+      if (keep_hits)
+        vis_->intersect_embree(s.ray_hits.data(), n_rays);
+      else
+        vis_->occlude_embree(s.rays.data(), n_rays);
 
-    // 2. The lesson, vertex by vertex, on per-sample flags (zero below the horizon).
-    uint64_t n_blocked = 0;
-    for (size_t v = b; v < e; ++v) {
-      const size_t r0 = s.start[v - b], r1 = s.start[v - b + 1];
+      // 2. The hit records of the batch: one block, sized exactly (counted first).
+      uint64_t n_blocked = 0;
       if (keep_hits) {
-        for (size_t r = r0; r < r1; ++r) {
+        HitBlockWriter block(e - b, ns);
+        for (size_t v = b; v < e; ++v) {
+          size_t h = 0;
+          for (size_t r = s.start[v - b]; r < s.start[v - b + 1]; ++r)
+            h += s.ray_hits[r].geom_id != UINT32_MAX;
+          block.count(h);
+        }
+        block.allocate();
+        for (size_t r = 0; r < n_rays; ++r) {
           const EmbreeRayHit& h = s.ray_hits[r];
           if (h.geom_id == UINT32_MAX) continue;
-          s.occluded[s.index[r]] = 1;
-          ++n_blocked;
-          hits_[v].push_back({s.index[r], h.prim_id, h.u, h.v});
+          block.set(n_blocked++, s.index[r], h.prim_id, h.u, h.v);
         }
-      } else {
-        for (size_t r = r0; r < r1; ++r) {
-          const uint8_t blocked = s.rays[r].tfar < 0.0f ? 1 : 0;  // Embree's −inf marker
-          s.occluded[s.index[r]] = blocked;
-          n_blocked += blocked;
-        }
+        blocks[bb / kVertexChunk] = block.take();
       }
-      const VertexVisibility vis{s.occluded.data(), nullptr};
-      lesson.transfer_shadowed(vertex(v), samples_, vis, &out[v * nc]);
-      for (size_t r = r0; r < r1; ++r) s.occluded[s.index[r]] = 0;
-    }
-    check_finite("transfer_shadowed", &out[b * nc], (e - b) * nc, coeffs(), b);
-    traced += n_rays;
-    blocked += n_blocked;
-    progress.add(e - b);
-  });
+
+      // 3. The lesson, vertex by vertex, on per-sample flags (zero below the horizon).
+      for (size_t v = b; v < e; ++v) {
+        const size_t r0 = s.start[v - b], r1 = s.start[v - b + 1];
+        if (keep_hits) {
+          for (size_t r = r0; r < r1; ++r) s.occluded[s.index[r]] = s.ray_hits[r].geom_id != UINT32_MAX;
+        } else {
+          for (size_t r = r0; r < r1; ++r) {
+            const uint8_t blocked = s.rays[r].tfar < 0.0f ? 1 : 0;  // Embree's −inf marker
+            s.occluded[s.index[r]] = blocked;
+            n_blocked += blocked;
+          }
+        }
+        const VertexVisibility vis{s.occluded.data(), nullptr};
+        lesson.transfer_shadowed(vertex(v), samples_, vis, &out[v * nc]);
+        for (size_t r = r0; r < r1; ++r) s.occluded[s.index[r]] = 0;
+      }
+      check_finite("transfer_shadowed", &out[b * nc], (e - b) * nc, coeffs(), b);
+      traced += n_rays;
+      blocked += n_blocked;
+      progress.add(e - b);
+    });
+    if (keep_hits) hits_.put(c, std::move(blocks));
+  }
   rays_traced_ = traced;
   rays_occluded_ = blocked;
   return out;
@@ -235,24 +256,33 @@ std::vector<double> TransferSolver::bounce(const Lesson& lesson, const std::vect
   const TransferField field(mesh_.indices, prev, coeffs());
   Progress progress(progress_, stage, nv);
 
-  parallel_for(nv, kVertexChunk, [&](size_t b, size_t e, int) {
-    std::vector<uint8_t> occluded(ns, 0);
-    std::vector<SampleHit> hits(ns);
-    for (size_t v = b; v < e; ++v) {
-      for (const HitRecord& h : hits_[v]) {
-        occluded[h.sample] = 1;
-        hits[h.sample] = SampleHit{h.triangle, h.u, h.v};
+  for (size_t c = 0; c < hits_.chunk_count(); ++c) {
+    const size_t c0 = hits_.chunk_begin(c), c1 = hits_.chunk_end(c);
+    const HitStore::Chunk chunk = hits_.get(c);  // read back from the scratch file if spilled
+    parallel_for(c1 - c0, kVertexChunk, [&](size_t bb, size_t be, int) {
+      const size_t b = c0 + bb, e = c0 + be;
+      const HitBlockView& block = chunk.blocks[bb / kVertexChunk];
+      std::vector<uint8_t> occluded(ns, 0);
+      std::vector<SampleHit> hits(ns);
+      for (size_t v = b; v < e; ++v) {
+        const uint32_t r0 = block.begin(v - b), r1 = block.end(v - b);
+        for (uint32_t r = r0; r < r1; ++r) {
+          const uint32_t i = block.sample(r);
+          occluded[i] = 1;
+          hits[i] = SampleHit{block.triangle(r), block.u(r), block.v(r)};
+        }
+        VertexVisibility vis{occluded.data(), hits.data()};
+        lesson.transfer_bounce(vertex(v), samples_, vis, field, &out[v * nc]);
+        for (uint32_t r = r0; r < r1; ++r) {
+          const uint32_t i = block.sample(r);
+          occluded[i] = 0;
+          hits[i] = SampleHit{};
+        }
       }
-      VertexVisibility vis{occluded.data(), hits.data()};
-      lesson.transfer_bounce(vertex(v), samples_, vis, field, &out[v * nc]);
-      for (const HitRecord& h : hits_[v]) {
-        occluded[h.sample] = 0;
-        hits[h.sample] = SampleHit{};
-      }
-    }
-    check_finite(stage, &out[b * nc], (e - b) * nc, coeffs(), b);
-    progress.add(e - b);
-  });
+      check_finite(stage, &out[b * nc], (e - b) * nc, coeffs(), b);
+      progress.add(e - b);
+    });
+  }
   return out;
 }
 

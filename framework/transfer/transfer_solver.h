@@ -13,9 +13,11 @@
 // (rtcIntersect1M) instead of occlusion and stores, per vertex, the occluded samples' triangle
 // and barycentrics. Bounce b is then a gather over those stored hits (no new rays):
 //   T^b(x) = lesson.transfer_bounce(x, hits(x), T^{b−1})      [Sloan02, §5]
-// Memory: 16 bytes per occluded ray (sample index, triangle, u, v) — for 100k vertices ×
-// 1024 samples with a third of the rays blocked, about 0.55 GB; ask for fewer samples on big
-// meshes when interreflection is on.
+// Memory: 14 bytes per occluded ray (hit_store.h) — for 100k vertices × 1024 samples with a
+// third of the traced rays blocked, about 0.24 GB, 2.4 GB at 1M. With set_memory() the vertices
+// are worked through in chunks and, past one chunk, each chunk's records go to an anonymous
+// scratch file (hit_store.h), so one chunk's records are in memory at a time. Chunks change
+// nothing in the results: every vertex's rays, records and sums are the same, bit for bit.
 //
 // Arrays are row-major [vertex][coefficient], double; the driver writes float32 files.
 #pragma once
@@ -27,10 +29,17 @@
 
 #include "core/progress.h"
 #include "mesh/mesh.h"
+#include "transfer/hit_store.h"
 #include "transfer/lesson_table.h"
 #include "visibility/visibility.h"
 
 namespace prt {
+
+/// How the solver bounds the memory of its hit records (precompute/memory_plan.h sizes it).
+struct SolverMemory {
+  size_t chunk_vertices = 0;  ///< vertices per chunk (a multiple of 16); 0: one chunk
+  std::string scratch_dir;    ///< where a spill file opens ("": the system temporary directory)
+};
 
 class TransferSolver {
  public:
@@ -41,6 +50,8 @@ class TransferSolver {
                  const Visibility* vis, ProgressOptions progress = {});
 
   size_t vertex_count() const { return mesh_.vertex_count(); }
+  /// Applies to the next shadowed(…, keep_hits = true).
+  void set_memory(const SolverMemory& memory) { memory_ = memory; }
   int coeffs() const { return samples_.coeffs; }
 
   /// lesson.transfer_unshadowed at every vertex.
@@ -57,6 +68,8 @@ class TransferSolver {
                              const std::string& stage) const;
 
   bool has_hits() const { return !hits_.empty(); }
+  /// The hit records of the last shadowed(…, keep_hits = true): counts, bytes, chunks, spill.
+  const HitStore& hits() const { return hits_; }
   uint64_t rays_traced() const { return rays_traced_; }
   uint64_t rays_occluded() const { return rays_occluded_; }
 
@@ -73,22 +86,18 @@ class TransferSolver {
   size_t vertex_rays_embree(size_t v, EmbreeRay* rays, uint32_t* sample_index) const;
 
  private:
-  struct HitRecord {
-    uint32_t sample, triangle;
-    float u, v;
-  };
-
   const Mesh& mesh_;
   std::vector<double> albedo_;
   const SampleSet& samples_;
   const Visibility* vis_;
   ProgressOptions progress_;
+  SolverMemory memory_;
   // The sample directions as the ray generator reads them: dir_x_/y_/z_ in double for the
   // n·ω > 0 test (the same products and sum as glm::dot), sample_rays_ as the ray Embree gets
   // (direction cast to float, tfar +inf, origin still 0: filled per vertex).
   std::vector<double> dir_x_, dir_y_, dir_z_;
   std::vector<EmbreeRay> sample_rays_;
-  std::vector<std::vector<HitRecord>> hits_;  ///< per vertex, when kept
+  HitStore hits_;  ///< when kept
   uint64_t rays_traced_ = 0, rays_occluded_ = 0;
 };
 

@@ -20,6 +20,7 @@
 #include "mesh/procedural_mesh.h"
 #include "sampling/sample_set.h"
 #include "core/todo.h"
+#include "precompute/memory_plan.h"
 #include "precompute/plan.h"
 #include "precompute/precompute.h"
 #include "prtdir/prt_dir.h"
@@ -458,6 +459,107 @@ TEST(LightsArray, RejectsBadRows) {
   EXPECT_THROW(lights_from_array({0, 1, 0, -1, 1, 1, 1}, "l.npy"), InputError);    // solid angle
   EXPECT_THROW(lights_from_array(std::vector<double>(35, 0.0), "l.npy"), InputError);  // k = 5
   EXPECT_EQ(lights_from_array({0, 1, 0, 1e-4, 1, 2, 3}, "l.npy")[0].power, glm::dvec3(1, 2, 3));
+}
+
+// ---- chunked hit records (memory_plan.h, hit_store.h) -----------------------------------------
+// A bounce that depends on every field of every hit record and on its sample: a record given
+// to the wrong vertex or sample, or a barycentric rounded on its way through the scratch file,
+// changes the output.
+void record_bounce(const TransferVertex& v, const SampleSet& s, const VertexVisibility& vis,
+                   const TransferField& prev, double* out) {
+  std::vector<double> at_hit(static_cast<size_t>(prev.coeffs()));
+  for (size_t i = 0; i < s.count(); ++i) {
+    if (vis.occluded[i] == 0) continue;
+    const SampleHit& hit = vis.hits[i];
+    prev.interpolate(hit, at_hit.data());
+    const double w = static_cast<double>(i + 1);
+    out[0] += 1e-3 * at_hit[0];
+    out[1] += w * hit.u;
+    out[2] += w * hit.v;
+    out[3] += w * hit.triangle + static_cast<double>(v.index);
+  }
+}
+
+std::vector<uint8_t> bytes_of(const std::vector<float>& a) {
+  const auto* p = reinterpret_cast<const uint8_t*>(a.data());
+  return {p, p + a.size() * sizeof(float)};
+}
+
+TEST_F(TempDir, ChunkedHitRecordsGiveTheSameBits) {
+  PrecomputeInputs in = sphere_on_plane_inputs();
+  in.lesson.transfer_bounce = record_bounce;
+  in.prt.samples = 256;
+  in.prt.modes = {TransferMode::Shadowed, TransferMode::Interreflected};
+  PrecomputeOptions one = options();
+  one.use_cache = false;
+  one.memory_budget = uint64_t(1) << 40;  // everything in one chunk, in memory
+  const Plan plan_one = plan_precompute(in, one);
+  ASSERT_EQ(plan_one.memory.chunks, 1u);
+  const PrecomputeResult a = run_precompute(in, one);
+  EXPECT_NE(a.stage("transfer_shadowed")->reason.find("in 1 chunk, in memory"), std::string::npos)
+      << a.stage("transfer_shadowed")->reason;
+
+  // A budget that holds the fixed arrays and 48 vertices' records: chunks of 48, the last short.
+  PrecomputeOptions many = one;
+  many.scratch_dir = (dir_ / "scratch").string();
+  many.memory_budget = plan_one.memory.fixed_bytes + 50 * plan_one.memory.record_bytes_per_vertex;
+  const Plan plan_many = plan_precompute(in, many);
+  ASSERT_EQ(plan_many.memory.chunk_vertices, 48u);
+  const size_t nv = in.mesh.vertex_count();
+  ASSERT_EQ(plan_many.memory.chunks, (nv + 47) / 48);
+  ASSERT_GE(plan_many.memory.chunks, 3u) << nv << " vertices";
+  ASSERT_NE(nv % 48, 0u) << "the last chunk should be a short one";
+  EXPECT_NE(plan_many.memory.line.find("spilled"), std::string::npos) << plan_many.memory.line;
+  const PrecomputeResult b = run_precompute(in, many);
+  EXPECT_NE(b.stage("transfer_shadowed")->reason.find("chunks, spilled"), std::string::npos)
+      << b.stage("transfer_shadowed")->reason;
+  ASSERT_EQ(a.transfers.size(), 2u);
+  ASSERT_EQ(b.transfers.size(), 2u);
+  for (size_t m = 0; m < 2; ++m) {
+    EXPECT_EQ(a.transfers[m].first, b.transfers[m].first);
+    EXPECT_TRUE(bytes_of(a.transfers[m].second) == bytes_of(b.transfers[m].second))
+        << to_string(a.transfers[m].first) << " differs between 1 and " << plan_many.memory.chunks
+        << " chunks";
+  }
+  EXPECT_EQ(a.rays_traced, b.rays_traced);
+  // The interreflected result saw hits at all (else the comparison above proves little).
+  const auto& ir = a.transfers[1].second;
+  EXPECT_NE(ir[3], a.transfers[0].second[3]);
+  // The spill file had no name: nothing is left in (or was ever listed in) the scratch dir.
+  ASSERT_TRUE(fs::exists(many.scratch_dir));
+  EXPECT_TRUE(fs::is_empty(many.scratch_dir));
+}
+
+TEST_F(TempDir, AMemoryBudgetTooSmallIsRefusedBeforeAnyWork) {
+  PrecomputeInputs in = sphere_on_plane_inputs();
+  PrecomputeOptions o = options();
+  o.memory_budget = 1000;
+  try {
+    run_precompute(in, o);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("--memory-budget"), std::string::npos) << what;
+    EXPECT_NE(what.find("needs at least"), std::string::npos) << what;
+  }
+  EXPECT_EQ(g_light_calls + g_unshadowed_calls + g_shadowed_calls + g_bounce_calls, 0);
+  // Without interreflection no records are kept: the same budget is not about them.
+  in.prt.modes = {TransferMode::Unshadowed};
+  EXPECT_NE(plan_precompute(in, o).memory.line.find("no hit records"), std::string::npos);
+}
+
+TEST(MemorySize, ParsesUnitsAndRefusesNonsense) {
+  uint64_t b = 0;
+  EXPECT_TRUE(parse_memory_size("4G", &b));
+  EXPECT_EQ(b, 4ull << 30);
+  EXPECT_TRUE(parse_memory_size("512MiB", &b));
+  EXPECT_EQ(b, 512ull << 20);
+  EXPECT_TRUE(parse_memory_size("1.5gb", &b));
+  EXPECT_EQ(b, 3ull << 29);
+  EXPECT_TRUE(parse_memory_size("123456", &b));
+  EXPECT_EQ(b, 123456u);
+  for (const char* bad : {"", "G", "-1G", "4X", "0", "1..2G", "4 G"})
+    EXPECT_FALSE(parse_memory_size(bad, &b)) << bad;
 }
 
 }  // namespace
