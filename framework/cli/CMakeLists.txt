@@ -6,6 +6,7 @@ add_library(prtlab_cli STATIC
   cmd_project.cpp
   cmd_precompute.cpp
   cmd_bench.cpp
+  bench_scale.cpp
   cmd_sh_eval.cpp
   cmd_rotate_light.cpp
   cmd_report.cpp

@@ -16,12 +16,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include <embree3/rtcore.h>
 #include <nlohmann/json.hpp>
 
+#include "cli/bench_scale.h"
 #include "cli/command.h"
 #ifdef PRTLAB_WITH_RENDER
 #include "cli/bench_render.h"
@@ -31,6 +33,7 @@
 #include "sampling/sample_set.h"
 #include "scene/scene.h"
 #include "transfer/light.h"
+#include "precompute/memory_plan.h"
 #include "precompute/precompute.h"
 #include "transfer/transfer_solver.h"
 #include "visibility/visibility.h"
@@ -217,9 +220,34 @@ nlohmann::json bench_project(const Lesson& lesson) {
   return j;
 }
 
+/// "10k,100k,1M" → {10000, 100000, 1000000}; UsageError naming the option otherwise.
+std::vector<size_t> parse_sizes(const std::string& opt, const std::string& text) {
+  std::vector<size_t> out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    size_t used = 0;
+    double x = 0;
+    try {
+      x = std::stod(item, &used);
+    } catch (...) {
+      used = 0;
+    }
+    std::string unit = used ? item.substr(used) : "";
+    const double scale = unit == "" ? 1 : unit == "k" || unit == "K" ? 1e3 : unit == "M" ? 1e6 : 0;
+    if (used == 0 || scale == 0 || !(x * scale >= 1) || x * scale > 1e8)
+      throw UsageError{opt + ": '" + item + "' is not a size (expected e.g. 10k,100k,1M)"};
+    out.push_back(static_cast<size_t>(std::llround(x * scale)));
+  }
+  if (out.empty()) throw UsageError{opt + " needs at least one size"};
+  return out;
+}
+
 int run_bench(const Context& ctx, const std::vector<std::string>& argv) {
-  Args args(argv, {"--scene", "--samples", "--order"}, {"--json"});
-  args.expect_positional(1, "one of: transfer, project");
+  Args args(argv, {"--scene", "--samples", "--order", "--sizes", "--orders", "--bounces", "--rounds",
+                   "--memory-budget"},
+            {"--json"});
+  args.expect_positional(1, "one of: transfer, project, scale, render");
   const std::string what = args.positional()[0];
   nlohmann::json j;
   if (what == "transfer") {
@@ -227,12 +255,26 @@ int run_bench(const Context& ctx, const std::vector<std::string>& argv) {
                        static_cast<int>(args.get_int("--order", 2, 0, 30)));
   } else if (what == "project") {
     j = bench_project(ctx.lesson);
+  } else if (what == "scale") {
+    ScaleOptions o;
+    if (args.has("--sizes")) o.vertices = parse_sizes("--sizes", args.get("--sizes"));
+    if (args.has("--orders")) {
+      o.orders.clear();
+      for (size_t n : parse_sizes("--orders", args.get("--orders")))
+        o.orders.push_back(static_cast<int>(std::min<size_t>(n, 30)));
+    }
+    o.samples = static_cast<int>(args.get_int("--samples", 1024, 1, 1 << 20));
+    o.bounces = static_cast<int>(args.get_int("--bounces", 2, 1, 16));
+    o.rounds = static_cast<int>(args.get_int("--rounds", 3, 1, 99));
+    if (args.has("--memory-budget") && !parse_memory_size(args.get("--memory-budget"), &o.memory_budget))
+      throw UsageError{"--memory-budget: '" + args.get("--memory-budget") + "' is not a size (e.g. 4G)"};
+    j = bench_scale(ctx.lesson, o);
 #ifdef PRTLAB_WITH_RENDER
   } else if (what == "render") {
     j = bench_render(ctx.lesson, args.get("--scene"), static_cast<int>(args.get_int("--order", 2, 0, 10)), 1280, 720, 10);
 #endif
   } else {
-    throw UsageError{"unknown benchmark '" + what + "' (expected transfer or project)"};
+    throw UsageError{"unknown benchmark '" + what + "' (expected transfer, project, scale or render)"};
   }
   std::printf("%s\n", j.dump(args.has("--json") ? -1 : 2).c_str());
   return 0;
@@ -242,12 +284,16 @@ int run_bench(const Context& ctx, const std::vector<std::string>& argv) {
 
 Command command_bench() {
   return {"bench", "throughput benchmarks (transfer, project) as JSON",
-          "prtlab bench transfer|project [--scene S] [--samples N] [--order N] --json",
+          "prtlab bench transfer|project|scale|render [--scene S] [--samples N] [--order N] --json",
           "transfer  raw Embree rtcOccluded1M vs the full shadowed transfer on the same rays\n"
           "          (ratio, target >= 0.9), and each interreflection bounce relative to the\n"
           "          shadowed pass (target <= 0.25). Default mesh: open box + sphere, ~100k\n"
           "          triangles; --scene uses a scene's mesh. --samples (default 256), --order (2).\n"
           "project   the lesson's project_light at several cube-map / lat-long sizes and orders\n"
+          "scale     cost against size: the transfer scene tessellated to --sizes (10k,100k,1M),\n"
+          "          --orders (2,4), --samples (1024), --bounces (2): raw Embree vs shadowed, the\n"
+          "          pass with hit records chunked under --memory-budget (4G), each bounce, peak\n"
+          "          RSS, load average; --rounds (3) alternating rounds below 500k vertices\n"
           "--json    one JSON object on one line (default: indented)",
           run_bench};
 }
