@@ -8,7 +8,8 @@
 # `ctest --test-dir build` builds them too before it runs them).
 .PHONY: all setup check-setup build build-asan build-tests demo test test-cpp test-asan \
         test-python assignments check-assignments grade report demos envmaps models fuzz clean \
-        help gradescope-check format lint
+        help gradescope-check format lint \
+        class-bench bench-scale
 
 JOBS   ?= $(shell nproc)
 PYTHON := .venv/bin/python
@@ -28,6 +29,8 @@ help:
 	@echo "make setup       install the missing Debian packages (sudo apt-get) and .venv (make demo and make test do it too)"
 	@echo "make format      clang-format the C++ of framework/ and reference/, regenerate assignments/"
 	@echo "make lint        clang-tidy (.clang-tidy) on the C++, ruff and mypy on autograder/"
+	@echo "make bench-scale cost against size: 10k/100k/1M vertices -> out/bench_scale.json (~1 h)"
+	@echo "make class-bench 50 synthetic submissions graded with --parallel P (P=2) (~1 h)"
 
 setup:
 	@tools/bootstrap.sh --dev
@@ -99,6 +102,15 @@ demos: build
 
 gradescope-check: check-setup
 	@$(PYTHON) tools/gradescope_check.py
+
+# Opt-in benchmarks (not make test): docs/report.md "Cost against size", docs/instructor-guide.md
+# "Sizing a grading machine". bench-scale takes ~1 h on 2 cores, class-bench about as long.
+bench-scale: build
+	@mkdir -p out
+	@$(PREF) bench scale --json > out/bench_scale.json && echo "out/bench_scale.json"
+
+class-bench: build
+	@$(PYTHON) tools/class_bench.py --parallel $(or $(P),2) --out out/class-bench
 
 envmaps: check-setup
 	@tools/fetch_blender_envmaps.sh

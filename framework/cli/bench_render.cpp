@@ -28,11 +28,18 @@
 namespace prt::cli {
 
 nlohmann::json bench_render(const Lesson& lesson, const std::string& scene_path, int order, int width, int height,
-                            int frames) {
+                            int frames, size_t vertices) {
   Mesh mesh;
   Camera cam;
+  std::string mesh_name = scene_path;
   if (scene_path.empty()) {
-    mesh = make_sphere(1.0, 400, 251);  // 2 + 400·250 = 100,002 vertices, 200k triangles
+    // 2 + segments·(rings − 1) vertices, segments ≈ 1.6·rings: 400 × 251 → 100,002 vertices
+    // (200k triangles); 1265 × 791 → 999,352.
+    int rings = std::max(3, static_cast<int>(std::lround(std::sqrt(vertices / 1.6))));
+    int segments = std::max(3, static_cast<int>(std::lround(1.6 * rings)));
+    if (vertices == 100000) segments = 400, rings = 251;  // the mesh of the earlier figures
+    mesh = make_sphere(1.0, segments, rings);
+    mesh_name = "procedural:sphere(" + std::to_string(segments) + "x" + std::to_string(rings) + ")";
     cam.eye = {0, 0.5, 3.2};
   } else {
     Scene scene = load_scene(scene_path);
@@ -46,7 +53,7 @@ nlohmann::json bench_render(const Lesson& lesson, const std::string& scene_path,
   prt.transfer.resize(prt.vertices * static_cast<size_t>(K));
   prt.light.assign(static_cast<size_t>(K) * 3, 0.0);
   prt.light[0] = prt.light[1] = prt.light[2] = 1.0;
-  prt.transfer_file = "bench transfer";
+  prt.transfer_file = "bench render (synthetic transfer)";
   prt.light_file = "bench light";
   std::vector<double> y(static_cast<size_t>(K));
   for (size_t v = 0; v < prt.vertices; ++v) {  // any finite values do; these look like transfer
@@ -93,7 +100,7 @@ nlohmann::json bench_render(const Lesson& lesson, const std::string& scene_path,
   nlohmann::json j;
   j["bench"] = "render";
   j["device"] = r.device_name();
-  j["mesh"] = scene_path.empty() ? "procedural:sphere(400x251)" : scene_path;
+  j["mesh"] = mesh_name;
   j["vertices"] = mesh.vertex_count();
   j["triangles"] = mesh.triangle_count();
   j["width"] = width;
@@ -108,6 +115,8 @@ nlohmann::json bench_render(const Lesson& lesson, const std::string& scene_path,
   j["best_prt_ms"] = best_prt;
   j["best_lambert_ms"] = best_lambert;
   j["best_ratio"] = best_prt / best_lambert;
+  j["prt_fps"] = 1000.0 / j["prt_ms"].get<double>();
+  j["transfer_bytes"] = prt.transfer.size() * sizeof(float);
   j["target_ratio"] = 1.1;
   return j;
 }

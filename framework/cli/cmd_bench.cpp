@@ -245,7 +245,7 @@ std::vector<size_t> parse_sizes(const std::string& opt, const std::string& text)
 
 int run_bench(const Context& ctx, const std::vector<std::string>& argv) {
   Args args(argv, {"--scene", "--samples", "--order", "--sizes", "--orders", "--bounces", "--rounds",
-                   "--memory-budget"},
+                   "--memory-budget", "--vertices", "--frames"},
             {"--json"});
   args.expect_positional(1, "one of: transfer, project, scale, render");
   const std::string what = args.positional()[0];
@@ -271,7 +271,9 @@ int run_bench(const Context& ctx, const std::vector<std::string>& argv) {
     j = bench_scale(ctx.lesson, o);
 #ifdef PRTLAB_WITH_RENDER
   } else if (what == "render") {
-    j = bench_render(ctx.lesson, args.get("--scene"), static_cast<int>(args.get_int("--order", 2, 0, 10)), 1280, 720, 10);
+    const size_t vertices = args.has("--vertices") ? parse_sizes("--vertices", args.get("--vertices")).at(0) : 100000;
+    j = bench_render(ctx.lesson, args.get("--scene"), static_cast<int>(args.get_int("--order", 2, 0, 10)), 1280, 720,
+                     static_cast<int>(args.get_int("--frames", 10, 1, 1000)), vertices);
 #endif
   } else {
     throw UsageError{"unknown benchmark '" + what + "' (expected transfer, project, scale or render)"};
@@ -294,6 +296,8 @@ Command command_bench() {
           "          --orders (2,4), --samples (1024), --bounces (2): raw Embree vs shadowed, the\n"
           "          pass with hit records chunked under --memory-budget (4G), each bounce, peak\n"
           "          RSS, load average; --rounds (3) alternating rounds below 500k vertices\n"
+          "render    PRT vs Lambert frame time on lavapipe (1280x720), a UV sphere of --vertices\n"
+          "          (100k; 1M for the scale figures) or --scene's mesh; --order (2), --frames (10)\n"
           "--json    one JSON object on one line (default: indented)",
           run_bench};
 }

@@ -16,6 +16,7 @@ from pathlib import Path
 
 import matplotlib
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
@@ -362,6 +363,17 @@ def main(argv):
                          f"({html.escape(type(e).__name__)}: {html.escape(str(e))}); "
                          f"the raw numbers are in data.json</p>")
         parts.append(f"<p><small>section time {data['section_seconds'][key]:.2f} s</small></p>")
+    # Cost against size (cost_vs_size.py): from `prtlab bench scale --json`, too slow to run in
+    # the report itself; drawn when DIR/bench_scale.json is there.
+    scale = out / "bench_scale.json"
+    if scale.is_file():
+        import cost_vs_size  # noqa: E402 (beside this file)
+        parts.append("<h2>Cost against size (prtlab bench scale)</h2>")
+        try:
+            parts.append(cost_vs_size.draw(json.loads(scale.read_text()), out))
+        except (TypeError, ValueError, KeyError, ZeroDivisionError) as e:
+            parts.append(f"<p class='err'>cannot draw bench_scale.json ({html.escape(type(e).__name__)}: "
+                         f"{html.escape(str(e))})</p>")
     parts.append("<p>Raw numbers: <a href='data.json'>data.json</a>. See docs/report.md.</p></body></html>")
     (out / "report.html").write_text("\n".join(parts))
     return 0
