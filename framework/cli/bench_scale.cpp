@@ -19,7 +19,9 @@
 //      interreflection holds, less its light and output files.
 //   retrace_seconds: what re-tracing the hits for one bounce would cost instead of spilling
 //   (= the pass with hit records); spill_write/read_seconds: what spilling cost.
-// load_average (1/5/15 min, /proc/loadavg) before and after each part: this is a shared machine.
+// load_average (1/5/15 min, /proc/loadavg) before and after each part: this is a shared machine,
+// so every pass is also timed in CPU seconds of this process (getrusage, all threads): the
+// *_cpu ratios are not inflated by waiting for a core, the wall-time ones are.
 #include "cli/bench_scale.h"
 
 #include <algorithm>
@@ -27,6 +29,8 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+
+#include <sys/resource.h>
 
 #include <embree3/rtcore.h>
 
@@ -53,6 +57,14 @@ uint64_t status_bytes(const std::string& key) {
     if (line.rfind(key + ":", 0) == 0) return std::stoull(line.substr(key.size() + 1)) * 1024;
   return 0;
 }
+/// CPU seconds of this process, all threads (user + system): unlike wall time, not inflated
+/// by waiting for a core on a loaded machine (the memory traffic of other processes still is).
+double cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
 void reset_peak_rss() { std::ofstream("/proc/self/clear_refs") << "5"; }
 
 nlohmann::json load_average() {
@@ -79,14 +91,14 @@ Mesh scale_mesh(size_t target, std::string* name) {
 
 /// Raw Embree over the solver's rays (vertex_rays_embree), built in pieces outside the clock.
 double raw_embree_seconds(const TransferSolver& solver, const Visibility& vis, size_t ns,
-                          uint64_t* rays_out) {
+                          uint64_t* rays_out, double* cpu_out) {
   const size_t nv = solver.vertex_count();
   const size_t piece = std::max<size_t>(16, (size_t(4) << 20) / std::max<size_t>(ns, 1));
   std::vector<EmbreeRay> rays(piece * ns);
   std::vector<uint32_t> index(ns);
   constexpr size_t kStream = Visibility::kStreamChunk;
   RTCScene scene = vis.embree_scene();
-  double seconds = 0;
+  double seconds = 0, cpu = 0;
   uint64_t total = 0;
   for (size_t v0 = 0; v0 < nv; v0 += piece) {
     size_t m = 0;
@@ -94,6 +106,7 @@ double raw_embree_seconds(const TransferSolver& solver, const Visibility& vis, s
       m += solver.vertex_rays_embree(v, rays.data() + m, index.data());
     total += m;
     const auto t0 = Clock::now();
+    const double c0 = cpu_seconds();
     parallel_for((m + kStream - 1) / kStream, 4, [&](size_t b, size_t e, int) {
       RTCIntersectContext ctx;
       rtcInitIntersectContext(&ctx);
@@ -105,8 +118,10 @@ double raw_embree_seconds(const TransferSolver& solver, const Visibility& vis, s
       }
     });
     seconds += since(t0);
+    cpu += cpu_seconds() - c0;
   }
   *rays_out = total;
+  *cpu_out = cpu;
   return seconds;
 }
 
@@ -124,22 +139,26 @@ nlohmann::json run_order(const Lesson& L, const Mesh& mesh, const std::vector<do
   // 1. raw Embree vs the shadowed pass (occlusion only), alternating.
   j["load_average_before"] = load_average();
   if (!big) solver.shadowed(L, false);  // warm-up (above 500k the first round is the warm-up)
-  std::vector<double> raw_t, sh_t, ratios;
+  std::vector<double> raw_t, sh_t, ratios, sh_cpu, cpu_ratios;
   uint64_t raw_rays = 0;
   for (int r = 0; r < rounds; ++r) {
-    double raw_s = 0, sh_s = 0;
+    double raw_s = 0, sh_s = 0, raw_c = 0, sh_c = 0;
     for (int side = 0; side < 2; ++side) {
+      const double c0 = cpu_seconds();
       if ((side == 0) == (r % 2 == 0)) {
-        raw_s = raw_embree_seconds(solver, vis, ns, &raw_rays);
+        raw_s = raw_embree_seconds(solver, vis, ns, &raw_rays, &raw_c);
       } else {
         const auto t0 = Clock::now();
         solver.shadowed(L, false);
         sh_s = since(t0);
+        sh_c = cpu_seconds() - c0;
       }
     }
     raw_t.push_back(raw_s);
     sh_t.push_back(sh_s);
     ratios.push_back(raw_s / sh_s);
+    sh_cpu.push_back(sh_c);
+    cpu_ratios.push_back(raw_c / sh_c);
   }
   const uint64_t rays = solver.rays_traced();
   const double sh_s = median(sh_t);
@@ -152,6 +171,9 @@ nlohmann::json run_order(const Lesson& L, const Mesh& mesh, const std::vector<do
   j["shadowed_seconds_rounds"] = sh_t;
   j["ratio"] = median(ratios);
   j["ratio_rounds"] = ratios;
+  const double sh_c = median(sh_cpu);
+  j["shadowed_cpu_seconds"] = sh_c;
+  j["ratio_cpu"] = median(cpu_ratios);  // the same ratio in CPU time (see cpu_seconds)
   j["shadowed_rays_per_s"] = rays / sh_s;
   j["shadowed_ns_per_ray"] = 1e9 * sh_s / static_cast<double>(rays);
 
@@ -170,20 +192,26 @@ nlohmann::json run_order(const Lesson& L, const Mesh& mesh, const std::vector<do
   reset_peak_rss();
   const uint64_t rss0 = status_bytes("VmRSS");
   auto t0 = Clock::now();
+  double c0 = cpu_seconds();
   std::vector<double> prev = solver.shadowed(L, true);
-  const double hits_s = since(t0);
+  const double hits_s = since(t0), hits_c = cpu_seconds() - c0;
   std::vector<double> total = prev;
   nlohmann::json bounces = nlohmann::json::array();
-  double worst = 0, bounce_sum = 0;
+  double worst = 0, worst_cpu = 0, bounce_sum = 0;
   for (int b = 1; b <= o.bounces; ++b) {
     t0 = Clock::now();
+    c0 = cpu_seconds();
     prev = solver.bounce(L, prev, "bounce_" + std::to_string(b));
+    const double s = since(t0), c = cpu_seconds() - c0;
     for (size_t i = 0; i < total.size(); ++i) total[i] += prev[i];
-    const double s = since(t0);
     worst = std::max(worst, s / sh_s);
+    worst_cpu = std::max(worst_cpu, c / sh_c);
     bounce_sum += s;
-    bounces.push_back({{"bounce", b}, {"seconds", s}, {"relative_to_shadowed", s / sh_s}});
+    bounces.push_back({{"bounce", b}, {"seconds", s}, {"relative_to_shadowed", s / sh_s},
+                       {"cpu_seconds", c}, {"cpu_relative_to_shadowed", c / sh_c}});
   }
+  j["shadowed_with_hits_cpu_seconds"] = hits_c;
+  j["bounce_cpu_relative_max"] = worst_cpu;
   const HitStore& h = solver.hits();
   j["shadowed_with_hits_seconds"] = hits_s;
   j["retrace_seconds"] = hits_s;
