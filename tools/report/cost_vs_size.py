@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """The "cost against size" plot from `prtlab bench scale --json` (docs/report.md).
 
-Usage: cost_vs_size.py BENCH_SCALE.json OUT_DIR     → OUT_DIR/cost_vs_size.png and a table
+Usage: cost_vs_size.py BENCH_SCALE.json [MORE.json ...] OUT_DIR
+       → OUT_DIR/cost_vs_size.png, and OUT_DIR/bench_scale.json when several runs are merged
+         (e.g. 10k,100k in one process and 1M in another: the checks are recomputed)
 
 make_report.py draws the same section into the report when DIR/bench_scale.json exists (the
 benchmark takes ~1 h at 1M vertices on 2 cores, so the report does not run it: copy
@@ -76,13 +78,44 @@ def draw(d, out: Path, name: str = "cost_vs_size.png") -> str:
             f"<p>checks: {html.escape(json.dumps(d.get('checks', {})))}</p>")
 
 
+def merge(docs):
+    """One bench_scale document from several (same samples and bounces), checks recomputed."""
+    d = dict(docs[0])
+    for o in docs[1:]:
+        for k in ("samples", "bounces", "memory_budget"):
+            if o[k] != d[k]:
+                raise ValueError(f"cannot merge runs with different {k}: {o[k]} vs {d[k]}")
+    d["runs"] = sorted((r for o in docs for r in o["runs"]), key=lambda r: (r["order"], r["vertices"]))
+    d["load_average_start"] = docs[0]["load_average_start"]
+    d["load_average_end"] = docs[-1]["load_average_end"]
+    checks = {}
+    for order in sorted({r["order"] for r in d["runs"]}):
+        by = {r["target_vertices"]: r for r in d["runs"] if r["order"] == order}
+        c = {}
+        if 100000 in by and 1000000 in by:
+            a, b = by[100000], by[1000000]
+            for key in ("shadowed_ns_per_ray", "interreflected_ns_per_ray"):
+                c[f"{key}_1M_over_100k"] = b[key] / a[key]
+            c["shadowed_cpu_per_ray_1M_over_100k"] = (
+                (b["shadowed_cpu_seconds"] / b["rays"]) / (a["shadowed_cpu_seconds"] / a["rays"]))
+        if 1000000 in by:
+            c["peak_rss_bytes_1M"] = by[1000000]["peak_rss_bytes"]
+        checks[f"order_{order}"] = c
+    d["checks"] = checks
+    return d
+
+
 def main(argv):
-    if len(argv) != 3:
+    if len(argv) < 3:
         print(__doc__.strip().splitlines()[2], file=sys.stderr)
         return 2
-    out = Path(argv[2])
+    out = Path(argv[-1])
     out.mkdir(parents=True, exist_ok=True)
-    draw(json.loads(Path(argv[1]).read_text()), out)
+    docs = [json.loads(Path(a).read_text()) for a in argv[1:-1]]
+    d = merge(docs) if len(docs) > 1 else docs[0]
+    if len(docs) > 1:
+        (out / "bench_scale.json").write_text(json.dumps(d, indent=1) + "\n")
+    draw(d, out)
     print(out / "cost_vs_size.png")
     return 0
 

@@ -341,6 +341,15 @@ int Session::run() {
     const bool drawn_ok = status_.shader_error.empty() && status_.data_error.empty();
     status_.frame_s = timer_.median_s();
     status_.frame_samples = timer_.samples();
+    // Say once why orbiting lags (docs/report.md, "Cost against size": lavapipe shades the
+    // vertices on the CPU: 1.7 s a frame at 1M vertices, order 2, 1280x720 on a loaded 2-core
+    // machine).
+    if (frame == 30 && status_.frame_s > 0.1)
+      std::fprintf(stderr,
+                   "prtlab view: %.1f fps with %zu vertices on %s; orbiting will lag: the frame "
+                   "time grows with the vertex count on a CPU Vulkan driver - use a GPU driver "
+                   "or a coarser mesh to orbit smoothly\n",
+                   1.0 / status_.frame_s, mesh_.vertex_count(), device_.properties().deviceName);
     const bool shot_key = viewer::draw_panel(s_, status_) || in.screenshot;
     imgui_.end_frame();
     std::string shot_path = script_.shot_for(frame, drawn_ok);
