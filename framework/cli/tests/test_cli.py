@@ -438,3 +438,43 @@ def test_rotate_light_bad_shape(tmp_path):
     p = run("rotate-light", tmp_path / "light.npy", "--rotate-deg", "0,0,0",
             "--out", tmp_path / "o.npy")
     assert p.returncode == 2 and "light.npy" in p.stderr
+
+
+# ---------------------------------------------------------------- precompute --memory-budget
+
+def test_precompute_memory_budget_bad_values(tmp_path):
+    scene = REPO / "assignments" / "scenes" / "open_box.json"
+    p = run("precompute", str(scene), "--out", str(tmp_path / "d"), "--memory-budget", "lots")
+    assert p.returncode == 2 and "--memory-budget" in p.stderr and "usage:" in p.stderr, p.stderr
+    p = run("precompute", str(scene), "--out", str(tmp_path / "d"), "--modes", "interreflected",
+            "--no-cache", "--memory-budget", "1K")
+    assert p.returncode == 2, p.stderr
+    assert "--memory-budget" in p.stderr and "needs at least" in p.stderr, p.stderr
+    assert not (tmp_path / "d").exists()
+
+
+def test_precompute_spills_in_chunks_with_the_same_bits(tmp_path):
+    """A 5 MiB budget on open_box (4,231 vertices, 64 samples: records bounded by 900 B a
+    vertex beside ~3.4 MiB of arrays) works in chunks and spills; the arrays are byte for byte
+    those of a run with everything in memory, and nothing is left beside DIR. The reference
+    lesson: the stubs' zeros would compare equal whatever the chunks did."""
+    if not PRTLAB_REF.exists():
+        pytest.skip("no prtlab-ref in this build (student release)")
+    scene = REPO / "assignments" / "scenes" / "open_box.json"
+    common = ["--modes", "shadowed,interreflected", "--samples", "64", "--bounces", "2", "--no-cache"]
+    def ref(*args):
+        return subprocess.run([str(PRTLAB_REF), *args], capture_output=True, text=True, timeout=600)
+    a = ref("precompute", str(scene), "--out", str(tmp_path / "one"), *common, "--memory-budget", "1G")
+    assert a.returncode == 0, a.stderr
+    assert "1 chunk, records in memory" in a.stderr, a.stderr
+    spill = tmp_path / "spill"
+    spill.mkdir()
+    b = ref("precompute", str(scene), "--out", str(spill / "many"), *common, "--memory-budget", "5M")
+    assert b.returncode == 0, b.stderr
+    assert "chunks of" in b.stderr and "spilled" in b.stderr, b.stderr
+    assert "chunks, spilled" in b.stdout, b.stdout
+    for name in ("transfer_shadowed.npy", "transfer_interreflected.npy"):
+        assert (tmp_path / "one" / name).read_bytes() == (spill / "many" / name).read_bytes(), name
+    t = np.load(spill / "many" / "transfer_interreflected.npy")
+    assert np.abs(t).max() > 0 and np.all(np.isfinite(t))
+    assert sorted(p.name for p in spill.iterdir()) == ["many"]
