@@ -1,14 +1,14 @@
 #include "transfer/hit_store.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
-
-#include <fcntl.h>
-#include <unistd.h>
 
 #include "core/error.h"
 
@@ -51,11 +51,9 @@ HitBlockView::HitBlockView(const uint32_t* words, bool wide_samples) : wide_(wid
   start_ = words + 1;
   const size_t h = start_[n_vertices_];
   tri_ = start_ + n_vertices_ + 1;
-  u_ = reinterpret_cast<const float*>(tri_ + h);
+  u_ = tri_ + h;
   v_ = u_ + h;
-  const uint32_t* s = tri_ + 3 * h;
-  sample32_ = s;
-  sample16_ = reinterpret_cast<const uint16_t*>(s);
+  sample32_ = tri_ + 3 * h;
 }
 
 HitBlockWriter::HitBlockWriter(size_t vertices, size_t samples)
@@ -81,10 +79,12 @@ void HitBlockWriter::set(size_t r, uint32_t sample, uint32_t triangle, float u, 
   std::memcpy(tri + hits_ + r, &u, 4);
   std::memcpy(tri + 2 * hits_ + r, &v, 4);
   uint32_t* s = tri + 3 * hits_;
-  if (wide_)
+  if (wide_) {
     s[r] = sample;
-  else
-    reinterpret_cast<uint16_t*>(s)[r] = static_cast<uint16_t>(sample);
+  } else {
+    const uint16_t s16 = static_cast<uint16_t>(sample);
+    std::memcpy(reinterpret_cast<unsigned char*>(s) + 2 * r, &s16, 2);
+  }
 }
 
 // ---- the store ----------------------------------------------------------------------------------
@@ -111,14 +111,17 @@ void HitStore::reset(size_t vertices, size_t chunk_vertices, size_t samples,
   chunks_.resize((vertices + chunk_vertices_ - 1) / chunk_vertices_);
 }
 
-size_t HitStore::chunk_end(size_t c) const { return std::min(vertices_, (c + 1) * chunk_vertices_); }
+size_t HitStore::chunk_end(size_t c) const {
+  return std::min(vertices_, (c + 1) * chunk_vertices_);
+}
 
 size_t HitStore::chunk_blocks(size_t c) const {
   return (chunk_end(c) - chunk_begin(c) + kBlockVertices - 1) / kBlockVertices;
 }
 
 void HitStore::open_spill() {
-  std::string dir = scratch_dir_.empty() ? std::filesystem::temp_directory_path().string() : scratch_dir_;
+  std::string dir =
+      scratch_dir_.empty() ? std::filesystem::temp_directory_path().string() : scratch_dir_;
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   scratch_dir_ = dir;

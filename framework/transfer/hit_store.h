@@ -34,6 +34,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -56,17 +57,30 @@ class HitBlockView {
   uint32_t begin(size_t i) const { return start_[i]; }
   uint32_t end(size_t i) const { return start_[i + 1]; }
   uint32_t triangle(size_t r) const { return tri_[r]; }
-  float u(size_t r) const { return u_[r]; }
-  float v(size_t r) const { return v_[r]; }
-  uint32_t sample(size_t r) const { return wide_ ? sample32_[r] : sample16_[r]; }
+  // The words are uint32_t objects: floats and 16-bit indices are read with memcpy (one load
+  // once optimised), not through a float* or uint16_t* cast, which strict aliasing makes
+  // undefined (and which -O2 may reorder against the writes).
+  float u(size_t r) const { return load<float>(u_ + r); }
+  float v(size_t r) const { return load<float>(v_ + r); }
+  uint32_t sample(size_t r) const {
+    if (wide_) return sample32_[r];
+    return load<uint16_t>(reinterpret_cast<const unsigned char*>(sample32_) + 2 * r);
+  }
 
  private:
+  /// The T stored at p, by bytes.
+  template <typename T, typename P>
+  static T load(const P* p) {
+    T x;
+    std::memcpy(&x, p, sizeof x);
+    return x;
+  }
+
   const uint32_t* start_ = nullptr;
   size_t n_vertices_ = 0;
   const uint32_t* tri_ = nullptr;
-  const float* u_ = nullptr;
-  const float* v_ = nullptr;
-  const uint16_t* sample16_ = nullptr;
+  const uint32_t* u_ = nullptr;
+  const uint32_t* v_ = nullptr;
   const uint32_t* sample32_ = nullptr;
   bool wide_ = false;
 };
@@ -101,7 +115,8 @@ class HitStore {
   /// Drops every record and lays out `vertices` vertices in chunks of chunk_vertices (rounded
   /// up to a multiple of kBlockVertices; 0: one chunk). scratch_dir: where the spill file of a
   /// store with several chunks is opened ("" → the system temporary directory).
-  void reset(size_t vertices, size_t chunk_vertices, size_t samples, const std::string& scratch_dir);
+  void reset(size_t vertices, size_t chunk_vertices, size_t samples,
+             const std::string& scratch_dir);
   void clear();
 
   size_t chunk_count() const { return chunks_.size(); }
