@@ -57,22 +57,7 @@ uint64_t status_bytes(const std::string& key) {
     if (line.rfind(key + ":", 0) == 0) return std::stoull(line.substr(key.size() + 1)) * 1024;
   return 0;
 }
-/// CPU seconds of this process, all threads (user + system): unlike wall time, not inflated
-/// by waiting for a core on a loaded machine (the memory traffic of other processes still is).
-double cpu_seconds() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
-
 void reset_peak_rss() { std::ofstream("/proc/self/clear_refs") << "5"; }
-
-nlohmann::json load_average() {
-  std::ifstream f("/proc/loadavg");
-  double a = 0, b = 0, c = 0;
-  f >> a >> b >> c;
-  return {a, b, c};
-}
 
 double median(std::vector<double> x) {
   std::sort(x.begin(), x.end());
@@ -233,6 +218,19 @@ nlohmann::json run_order(const Lesson& L, const Mesh& mesh, const std::vector<do
 }
 
 }  // namespace
+
+double cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+nlohmann::json load_average() {
+  std::ifstream f("/proc/loadavg");
+  double a = 0, b = 0, c = 0;
+  f >> a >> b >> c;
+  return {a, b, c};
+}
 
 nlohmann::json bench_scale(const Lesson& L, const ScaleOptions& o) {
   nlohmann::json out;

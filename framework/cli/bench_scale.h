@@ -20,6 +20,12 @@ struct ScaleOptions {
   std::string scratch_dir;         ///< where spilled records go ("": the temporary directory)
 };
 
+/// CPU seconds of this process, all threads (user + system, getrusage): unlike wall time, not
+/// inflated by waiting for a core on a loaded machine (other processes' memory traffic still is).
+double cpu_seconds();
+/// The 1, 5 and 15 minute load averages (/proc/loadavg), as a JSON array.
+nlohmann::json load_average();
+
 /// Per size and order, in one process: raw Embree and the shadowed pass on the same rays
 /// (ratio), the shadowed pass with hit records, each bounce (relative to the shadowed pass),
 /// the spill's write/read time, peak RSS (VmHWM, reset per size), and the load average.

@@ -9,10 +9,14 @@
 //   (the machines are shared: one round is noisy). Both sides trace the same rays (built by
 //   the solver's generator), with the same flags and the same 1024-ray streams. Then the interreflection path:
 //   shadowed with hit records (rtcIntersect1M), and each bounce (a gather over stored hits,
-//   no rays) relative to the shadowed pass (target ≤ 0.25).
+//   no rays) relative to the shadowed pass (target ≤ 0.25). Every pass is timed in wall seconds
+//   and in CPU seconds of the process (ratio_cpu, cpu_relative_to_shadowed: what compares on
+//   a loaded machine), with the load average before and after.
 // Default mesh (no --scene): an open box with a sphere inside, ~100k triangles.
 // project: the lesson's project_light at several cubemap / lat-long sizes and orders.
 #include <algorithm>
+#include <fstream>
+#include <sys/mman.h>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -62,12 +66,14 @@ std::vector<EmbreeRay> raw_rays(const TransferSolver& solver, size_t samples) {
 /// Raw Embree: rtcOccluded1M (INCOHERENT) over the prebuilt rays in streams of 1024
 /// (Visibility::kStreamChunk, as the solver), in parallel. The rays are consumed (Embree marks
 /// occluded ones), so each timing gets a fresh copy, made before the clock starts.
-double raw_embree_seconds(const Visibility& vis, const std::vector<EmbreeRay>& pristine) {
+double raw_embree_seconds(const Visibility& vis, const std::vector<EmbreeRay>& pristine,
+                          double* cpu) {
   static_assert(sizeof(EmbreeRay) == sizeof(RTCRay), "EmbreeRay is RTCRay (visibility.cpp)");
   std::vector<EmbreeRay> rays = pristine;
   constexpr size_t kStream = Visibility::kStreamChunk;
   RTCScene scene = vis.embree_scene();
   auto t0 = Clock::now();
+  const double c0 = cpu_seconds();
   parallel_for((rays.size() + kStream - 1) / kStream, 4, [&](size_t b, size_t e, int) {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
@@ -78,6 +84,7 @@ double raw_embree_seconds(const Visibility& vis, const std::vector<EmbreeRay>& p
                     static_cast<unsigned>(m), sizeof(RTCRay));
     }
   });
+  *cpu = cpu_seconds() - c0;
   return since(t0);
 }
 
@@ -124,51 +131,82 @@ nlohmann::json bench_transfer(const Lesson& L, const std::string& scene_path, in
   // kRounds alternating pairs (raw first in even rounds, shadowed first in odd ones), so that a
   // burst of load from other processes hits both sides; every figure is the rounds' median.
   constexpr int kRounds = 5;
-  std::vector<double> raw_t, sh_t, ratios;
+  // Each pass is also timed in CPU seconds of this process (cpu_seconds(), bench_scale.h): on
+  // a loaded machine the wall times wait for a core, and the *_cpu ratios are what compare.
+  j["load_average_before"] = load_average();
+  std::vector<double> raw_t, sh_t, ratios, raw_c, sh_c, ratios_c;
   for (int r = 0; r < kRounds; ++r) {
-    double raw_s = 0, sh_s = 0;
+    double raw_s = 0, sh_s = 0, raw_cpu = 0, sh_cpu = 0;
     for (int side = 0; side < 2; ++side) {
       if ((side == 0) == (r % 2 == 0)) {
-        raw_s = raw_embree_seconds(vis, pristine);
+        raw_s = raw_embree_seconds(vis, pristine, &raw_cpu);
       } else {
         t0 = Clock::now();
+        const double c0 = cpu_seconds();
         solver.shadowed(L, false);
+        sh_cpu = cpu_seconds() - c0;
         sh_s = since(t0);
       }
     }
     raw_t.push_back(raw_s);
     sh_t.push_back(sh_s);
     ratios.push_back(raw_s / sh_s);  // (rays/sh_s) / (rays/raw_s): the ray counts are equal
+    raw_c.push_back(raw_cpu);
+    sh_c.push_back(sh_cpu);
+    ratios_c.push_back(raw_cpu / sh_cpu);
   }
   const double raw_s = median(raw_t), sh_s = median(sh_t), ratio = median(ratios);
+  const double sh_cpu = median(sh_c), ratio_cpu = median(ratios_c);
   const uint64_t rays = solver.rays_traced();
   j["rays"] = rays;
   j["rays_equal"] = rays == raw_n;
   j["rounds"] = kRounds;
-  j["raw_embree"] = {{"seconds", raw_s}, {"rays_per_s", raw_n / raw_s}, {"seconds_rounds", raw_t}};
-  j["shadowed"] = {{"seconds", sh_s}, {"rays_per_s", rays / sh_s}, {"seconds_rounds", sh_t}};
+  j["raw_embree"] = {{"seconds", raw_s},
+                     {"rays_per_s", raw_n / raw_s},
+                     {"seconds_rounds", raw_t},
+                     {"cpu_seconds", median(raw_c)},
+                     {"cpu_seconds_rounds", raw_c}};
+  j["shadowed"] = {{"seconds", sh_s},
+                   {"rays_per_s", rays / sh_s},
+                   {"seconds_rounds", sh_t},
+                   {"cpu_seconds", sh_cpu},
+                   {"cpu_seconds_rounds", sh_c}};
   j["ratio"] = ratio;
   j["ratio_rounds"] = ratios;
+  j["ratio_cpu"] = ratio_cpu;
+  j["ratio_cpu_rounds"] = ratios_c;
   j["ratio_target"] = 0.9;
 
   t0 = Clock::now();
+  double c0 = cpu_seconds();
   std::vector<double> prev = solver.shadowed(L, true);
-  const double hits_s = since(t0);
-  j["shadowed_with_hits"] = {{"seconds", hits_s}, {"rays_per_s", rays / hits_s},
+  const double hits_s = since(t0), hits_c = cpu_seconds() - c0;
+  j["shadowed_with_hits"] = {{"seconds", hits_s},
+                             {"rays_per_s", rays / hits_s},
+                             {"cpu_seconds", hits_c},
                              {"occluded", solver.rays_occluded()}};
   nlohmann::json bounces = nlohmann::json::array();
-  double worst = 0;
+  double worst = 0, worst_cpu = 0;
   for (int b = 1; b <= 2; ++b) {
     t0 = Clock::now();
+    c0 = cpu_seconds();
     prev = solver.bounce(L, prev, "bounce_" + std::to_string(b));
-    const double s = since(t0);
+    const double s = since(t0), c = cpu_seconds() - c0;
     worst = std::max(worst, s / sh_s);
-    bounces.push_back({{"bounce", b}, {"seconds", s}, {"relative_to_shadowed", s / sh_s}});
+    worst_cpu = std::max(worst_cpu, c / sh_cpu);
+    bounces.push_back({{"bounce", b},
+                       {"seconds", s},
+                       {"relative_to_shadowed", s / sh_s},
+                       {"cpu_seconds", c},
+                       {"cpu_relative_to_shadowed", c / sh_cpu}});
   }
   j["bounces"] = bounces;
   j["bounce_relative_max"] = worst;
+  j["bounce_cpu_relative_max"] = worst_cpu;
   j["bounce_target"] = 0.25;
   j["meets_targets"] = ratio >= 0.9 && worst <= 0.25;
+  j["meets_targets_cpu"] = ratio_cpu >= 0.9 && worst_cpu <= 0.25;
+  j["load_average_after"] = load_average();
   return j;
 }
 
