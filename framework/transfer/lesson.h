@@ -79,16 +79,39 @@ struct VertexVisibility {
 /// The previous bounce's per-vertex transfer on the whole mesh, for interreflection.
 class TransferField {
  public:
+  /// indices: the mesh's triangles (3 per triangle); transfer: [vertex][coeffs]. Both must
+  /// outlive the field and stay where they are (it keeps their data pointers).
   TransferField(const std::vector<uint32_t>& indices, const std::vector<double>& transfer,
                 int coeffs)
-      : indices_(indices), transfer_(transfer), coeffs_(coeffs) {}
+      : indices_(indices.data()),
+        triangles_(indices.size() / 3),
+        transfer_(transfer.data()),
+        coeffs_(coeffs) {}
   /// out[k] = (1−u−v)·T[i0][k] + u·T[i1][k] + v·T[i2][k] for the hit triangle's vertices.
-  void interpolate(const SampleHit& hit, double* out) const;
+  /// Precondition: hit.triangle is a hit (not UINT32_MAX, the escaped marker) of this mesh;
+  /// otherwise the program stops naming the triangle. Inline: a bounce calls it once per
+  /// blocked ray, and a call per ray through another library kept the compiler from
+  /// overlapping one ray's loads with the next one's (see TransferSolver::bounce).
+  void interpolate(const SampleHit& hit, double* out) const {
+    if (hit.triangle >= triangles_) bad_hit(hit);
+    const size_t n = static_cast<size_t>(coeffs_);
+    const uint32_t* tri = indices_ + 3 * static_cast<size_t>(hit.triangle);
+    const double* t0 = transfer_ + tri[0] * n;
+    const double* t1 = transfer_ + tri[1] * n;
+    const double* t2 = transfer_ + tri[2] * n;
+    // Embree's barycentrics: p = (1−u−v)·p0 + u·p1 + v·p2.
+    const double u = hit.u, v = hit.v, w = 1.0 - u - v;
+    for (size_t k = 0; k < n; ++k) out[k] = w * t0[k] + u * t1[k] + v * t2[k];
+  }
   int coeffs() const { return coeffs_; }
 
  private:
-  const std::vector<uint32_t>& indices_;
-  const std::vector<double>& transfer_;
+  /// Stops with "interpolate(): triangle T is not a hit (escaped) | out of range (N triangles)".
+  [[noreturn]] void bad_hit(const SampleHit& hit) const;
+
+  const uint32_t* indices_;
+  size_t triangles_;
+  const double* transfer_;
   int coeffs_;
 };
 

@@ -13,6 +13,10 @@
 // (rtcIntersect1M) instead of occlusion and stores, per vertex, the occluded samples' triangle
 // and barycentrics. Bounce b is then a gather over those stored hits (no new rays):
 //   T^b(x) = lesson.transfer_bounce(x, hits(x), T^{b−1})      [Sloan02, §5]
+// A gather costs two dependent loads per blocked ray at random places of the mesh (the hit
+// triangle's indices, then its vertices' rows of T^{b−1}); TransferField::interpolate is
+// inline (lesson.h) and the solver prefetches the next vertices' triangles and rows while the
+// lesson sums the current one, which changes no bit of the result.
 // Memory: 14 bytes per occluded ray (hit_store.h) — for 100k vertices × 1024 samples with a
 // third of the traced rays blocked, about 0.24 GB, 2.4 GB at 1M. With set_memory() the vertices
 // are worked through in chunks and, past one chunk, each chunk's records go to an anonymous

@@ -23,6 +23,18 @@ TEST(TransferField, InterpolatesWithEmbreeBarycentrics) {
   EXPECT_DOUBLE_EQ(out[1], 0.25 * 30 + 0.25 * 20 + 0.5 * 40);
 }
 
+// interpolate() is inline in the lesson's code now; its checks must still stop a lesson that
+// interpolates an escaped ray or a triangle the mesh does not have, naming what was wrong.
+TEST(TransferFieldDeathTest, RefusesAnEscapedRayAndATriangleOutOfRange) {
+  const std::vector<uint32_t> indices = {0, 1, 2, 2, 1, 3};
+  const std::vector<double> t(8, 1.0);
+  const TransferField f(indices, t, 2);
+  double out[2];
+  EXPECT_DEATH(f.interpolate(SampleHit{}, out), "ray escaped");
+  EXPECT_DEATH(f.interpolate(SampleHit{2, 0.f, 0.f}, out),
+               "triangle 2 out of range \\(2 triangles\\)");
+}
+
 TEST(CheckFinite, NamesStageVertexAndCoefficient) {
   std::vector<double> v(4 * 9, 0.0);
   v[2 * 9 + 5] = INFINITY;
