@@ -29,7 +29,6 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
-
 #include <sys/resource.h>
 
 #include <embree3/rtcore.h>
@@ -98,8 +97,8 @@ double raw_embree_seconds(const TransferSolver& solver, const Visibility& vis, s
       ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
       for (size_t s = b; s < e; ++s) {
         const size_t first = s * kStream, n = std::min(kStream, m - first);
-        rtcOccluded1M(scene, &ctx, reinterpret_cast<RTCRay*>(&rays[first]), static_cast<unsigned>(n),
-                      sizeof(RTCRay));
+        rtcOccluded1M(scene, &ctx, reinterpret_cast<RTCRay*>(&rays[first]),
+                      static_cast<unsigned>(n), sizeof(RTCRay));
       }
     });
     seconds += since(t0);
@@ -192,8 +191,11 @@ nlohmann::json run_order(const Lesson& L, const Mesh& mesh, const std::vector<do
     worst = std::max(worst, s / sh_s);
     worst_cpu = std::max(worst_cpu, c / sh_c);
     bounce_sum += s;
-    bounces.push_back({{"bounce", b}, {"seconds", s}, {"relative_to_shadowed", s / sh_s},
-                       {"cpu_seconds", c}, {"cpu_relative_to_shadowed", c / sh_c}});
+    bounces.push_back({{"bounce", b},
+                       {"seconds", s},
+                       {"relative_to_shadowed", s / sh_s},
+                       {"cpu_seconds", c},
+                       {"cpu_relative_to_shadowed", c / sh_c}});
   }
   j["shadowed_with_hits_cpu_seconds"] = hits_c;
   j["bounce_cpu_relative_max"] = worst_cpu;
@@ -280,7 +282,8 @@ nlohmann::json bench_scale(const Lesson& L, const ScaleOptions& o) {
       checks[k]["shadowed_ns_per_ray_1M_over_100k"] =
           (*b)["shadowed_ns_per_ray"].get<double>() / (*a)["shadowed_ns_per_ray"].get<double>();
       checks[k]["interreflected_ns_per_ray_1M_over_100k"] =
-          (*b)["interreflected_ns_per_ray"].get<double>() / (*a)["interreflected_ns_per_ray"].get<double>();
+          (*b)["interreflected_ns_per_ray"].get<double>() /
+          (*a)["interreflected_ns_per_ray"].get<double>();
     }
     if (b) checks[k]["peak_rss_bytes_1M"] = (*b)["peak_rss_bytes"];
   }

@@ -15,9 +15,9 @@ struct ScaleOptions {
   std::vector<int> orders = {2, 4};
   int samples = 1024;
   int bounces = 2;
-  int rounds = 3;                  ///< raw/shadowed rounds below 500k vertices (1 above)
+  int rounds = 3;                       ///< raw/shadowed rounds below 500k vertices (1 above)
   uint64_t memory_budget = 4ull << 30;  ///< the hit-record chunks, as precompute plans them
-  std::string scratch_dir;         ///< where spilled records go ("": the temporary directory)
+  std::string scratch_dir;              ///< where spilled records go ("": the temporary directory)
 };
 
 /// CPU seconds of this process, all threads (user + system, getrusage): unlike wall time, not

@@ -67,7 +67,8 @@ uint64_t available_memory_bytes() {
 
 bool parse_memory_size(const std::string& text, uint64_t* bytes) {
   size_t i = 0;
-  while (i < text.size() && (std::isdigit(static_cast<unsigned char>(text[i])) || text[i] == '.')) ++i;
+  while (i < text.size() && (std::isdigit(static_cast<unsigned char>(text[i])) || text[i] == '.'))
+    ++i;
   if (i == 0) return false;
   double value = 0;
   try {
@@ -79,15 +80,21 @@ bool parse_memory_size(const std::string& text, uint64_t* bytes) {
   }
   std::string unit = text.substr(i);
   for (char& c : unit) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-  if (unit.size() > 1 && unit.back() == 'B') unit.pop_back();    // "MB", "MiB" → "M", "MI"
+  if (unit.size() > 1 && unit.back() == 'B') unit.pop_back();  // "MB", "MiB" → "M", "MI"
   if (unit.size() > 1 && unit.back() == 'I') unit.pop_back();
   double scale = 1;
-  if (unit == "" || unit == "B") scale = 1;
-  else if (unit == "K") scale = 1024.0;
-  else if (unit == "M") scale = 1024.0 * 1024;
-  else if (unit == "G") scale = 1024.0 * 1024 * 1024;
-  else if (unit == "T") scale = 1024.0 * 1024 * 1024 * 1024;
-  else return false;
+  if (unit == "" || unit == "B")
+    scale = 1;
+  else if (unit == "K")
+    scale = 1024.0;
+  else if (unit == "M")
+    scale = 1024.0 * 1024;
+  else if (unit == "G")
+    scale = 1024.0 * 1024 * 1024;
+  else if (unit == "T")
+    scale = 1024.0 * 1024 * 1024 * 1024;
+  else
+    return false;
   const double b = value * scale;
   if (!(b >= 1) || b > 1.8e19) return false;
   *bytes = static_cast<uint64_t>(b);
@@ -103,7 +110,9 @@ MemoryPlan plan_memory(const MemoryInputs& in, std::optional<uint64_t> budget,
     p.fixed_bytes += V * 24 + T * kBvhBytesPerTriangle;  // ray origins, BVH
     p.fixed_bytes += static_cast<uint64_t>(in.threads) * HitStore::kBlockVertices * in.samples * 84;
   }
-  p.fixed_bytes += V * K * (8 * static_cast<uint64_t>(in.double_arrays) + 4 * static_cast<uint64_t>(in.float_arrays));
+  p.fixed_bytes +=
+      V * K *
+      (8 * static_cast<uint64_t>(in.double_arrays) + 4 * static_cast<uint64_t>(in.float_arrays));
   p.fixed_bytes += in.glossy_bytes;
   if (budget) {
     p.budget = *budget;
@@ -112,10 +121,12 @@ MemoryPlan plan_memory(const MemoryInputs& in, std::optional<uint64_t> budget,
     const uint64_t avail = available_memory_bytes();
     // Unknown (no /proc): assume the records fit, as before chunking existed.
     p.budget = avail > 0 ? avail / 2 : UINT64_MAX;
-    p.budget_source = avail > 0 ? "half the available " + format_bytes(avail) : "available memory unknown";
+    p.budget_source =
+        avail > 0 ? "half the available " + format_bytes(avail) : "available memory unknown";
   }
-  const std::string head = grouped(V) + " vertices × " + std::to_string(K) + " coefficients: " +
-                           "arrays, mesh and BVH ≈ " + format_bytes(p.fixed_bytes);
+  const std::string head = grouped(V) + " vertices × " + std::to_string(K) +
+                           " coefficients: " + "arrays, mesh and BVH ≈ " +
+                           format_bytes(p.fixed_bytes);
   const std::string budget_text =
       "budget " + (p.budget == UINT64_MAX ? std::string("unlimited") : format_bytes(p.budget)) +
       " (" + p.budget_source + ")";
@@ -137,15 +148,16 @@ MemoryPlan plan_memory(const MemoryInputs& in, std::optional<uint64_t> budget,
   p.chunk_vertices = static_cast<size_t>(std::min<uint64_t>(fit, (V + block - 1) / block * block));
   p.chunks = (V + p.chunk_vertices - 1) / p.chunk_vertices;
   p.peak_bytes = p.fixed_bytes + p.chunk_vertices * p.record_bytes_per_vertex;
-  const std::string records =
-      "hit records ≤ " + format_bytes(p.record_bytes_per_vertex) + " a vertex (" +
-      std::to_string(in.samples) + " rays × " + std::to_string(hit_record_bytes(in.samples)) +
-      " B if all were blocked)";
+  const std::string records = "hit records ≤ " + format_bytes(p.record_bytes_per_vertex) +
+                              " a vertex (" + std::to_string(in.samples) + " rays × " +
+                              std::to_string(hit_record_bytes(in.samples)) +
+                              " B if all were blocked)";
   const std::string where =
-      p.chunks == 1 ? "1 chunk, records in memory"
-                    : grouped(p.chunks) + " chunks of " + grouped(p.chunk_vertices) +
-                          " vertices, records spilled to an unnamed scratch file in " +
-                          (scratch_dir.empty() ? std::string("the temporary directory") : scratch_dir);
+      p.chunks == 1
+          ? "1 chunk, records in memory"
+          : grouped(p.chunks) + " chunks of " + grouped(p.chunk_vertices) +
+                " vertices, records spilled to an unnamed scratch file in " +
+                (scratch_dir.empty() ? std::string("the temporary directory") : scratch_dir);
   p.line = "memory: " + head + "; " + records + "; " + budget_text + ": " + where + "; peak ≤ " +
            format_bytes(p.peak_bytes);
   return p;

@@ -39,24 +39,24 @@ constexpr uint64_t kBvhBytesPerTriangle = 160;
 struct MemoryInputs {
   size_t vertices = 0, triangles = 0;
   int coeffs = 1;
-  size_t samples = 0;          ///< directions of the sample set (0: no transfer computed)
+  size_t samples = 0;  ///< directions of the sample set (0: no transfer computed)
   int threads = 1;
-  bool trace = false;          ///< rays are traced (a BVH is built)
-  bool hits = false;           ///< interreflection: hit records are kept
-  int double_arrays = 0;       ///< V × K double arrays alive at the peak
-  int float_arrays = 0;        ///< V × K float32 results
-  uint64_t glossy_bytes = 0;   ///< glossy matrices (glossy_memory.h), all modes
+  bool trace = false;         ///< rays are traced (a BVH is built)
+  bool hits = false;          ///< interreflection: hit records are kept
+  int double_arrays = 0;      ///< V × K double arrays alive at the peak
+  int float_arrays = 0;       ///< V × K float32 results
+  uint64_t glossy_bytes = 0;  ///< glossy matrices (glossy_memory.h), all modes
 };
 
 struct MemoryPlan {
-  uint64_t budget = 0;         ///< bytes the run may use
-  std::string budget_source;   ///< "--memory-budget", or what the default was taken from
-  uint64_t fixed_bytes = 0;    ///< see the file comment
+  uint64_t budget = 0;                   ///< bytes the run may use
+  std::string budget_source;             ///< "--memory-budget", or what the default was taken from
+  uint64_t fixed_bytes = 0;              ///< see the file comment
   uint64_t record_bytes_per_vertex = 0;  ///< bound, 0 without hit records
-  size_t chunk_vertices = 0;   ///< 0: no hit records; else a multiple of 16 (≥ 16)
-  size_t chunks = 0;           ///< 1: records in memory; > 1: spilled
-  uint64_t peak_bytes = 0;     ///< fixed + one chunk's bound
-  std::string line;            ///< one line for the log (format_memory_plan)
+  size_t chunk_vertices = 0;             ///< 0: no hit records; else a multiple of 16 (≥ 16)
+  size_t chunks = 0;                     ///< 1: records in memory; > 1: spilled
+  uint64_t peak_bytes = 0;               ///< fixed + one chunk's bound
+  std::string line;                      ///< one line for the log (format_memory_plan)
 };
 
 /// The plan for `in` under `budget` (nullopt: the default above). scratch_dir is only named in
