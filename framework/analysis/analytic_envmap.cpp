@@ -15,8 +15,9 @@ namespace prt {
 
 double scaled_spherical_bessel_i(int l, double x) {
   if (!(x >= 0 && x <= 200) || l < 0)
-    throw InputError("", "kappa", "scaled_spherical_bessel_i needs 0 <= x <= 200 and l >= 0, got x = " +
-                                      std::to_string(x) + ", l = " + std::to_string(l));
+    throw InputError("", "kappa",
+                     "scaled_spherical_bessel_i needs 0 <= x <= 200 and l >= 0, got x = " +
+                         std::to_string(x) + ", l = " + std::to_string(l));
   // i_l(x) = x^l/(2l+1)!! · Σ_k (x²/2)^k / (k! Π_{j=1..k}(2l+2j+1))   [Abramowitz64, 10.2.5]
   // Multiply by e^{−x} inside the log of the prefactor so nothing overflows for x ≤ 200.
   double log_pref = -x;
@@ -53,14 +54,17 @@ std::vector<double> BandLimitedLight::coeffs(int order) const {
 RadianceFn VmfLight::radiance() const {
   const double k = kappa, a = amp, b = base;
   const glm::dvec3 d = glm::normalize(axis);
-  return [k, a, b, d](const glm::dvec3& w) { return glm::dvec3(b + a * std::exp(k * (glm::dot(w, d) - 1.0))); };
+  return [k, a, b, d](const glm::dvec3& w) {
+    return glm::dvec3(b + a * std::exp(k * (glm::dot(w, d) - 1.0)));
+  };
 }
 
 std::vector<double> VmfLight::coeffs(int order) const {
   std::vector<double> zonal(static_cast<size_t>(order + 1));
   for (int l = 0; l <= order; ++l)
-    zonal[static_cast<size_t>(l)] =
-        2.0 * std::numbers::pi * std::sqrt((2.0 * l + 1.0) / (4.0 * std::numbers::pi)) * amp * 2.0 * scaled_spherical_bessel_i(l, kappa);
+    zonal[static_cast<size_t>(l)] = 2.0 * std::numbers::pi *
+                                    std::sqrt((2.0 * l + 1.0) / (4.0 * std::numbers::pi)) * amp *
+                                    2.0 * scaled_spherical_bessel_i(l, kappa);
   zonal[0] += base * std::sqrt(4.0 * std::numbers::pi);
   std::vector<double> c(static_cast<size_t>(sh_count(order)));
   zonal_rotate(zonal.data(), order, glm::normalize(axis), c.data());

@@ -23,7 +23,8 @@ std::vector<glm::dvec3> disc_directions(const glm::dvec3& w, double r, int n) {
   std::vector<glm::dvec3> d;
   for (int s = 0; s < n; ++s) {
     const double th = r * std::sqrt((s + 0.5) / n), ph = s * kGoldenAngle;
-    d.push_back(glm::normalize(std::cos(th) * w + std::sin(th) * (std::cos(ph) * t + std::sin(ph) * b)));
+    d.push_back(
+        glm::normalize(std::cos(th) * w + std::sin(th) * (std::cos(ph) * t + std::sin(ph) * b)));
   }
   return d;
 }
@@ -32,9 +33,12 @@ std::vector<glm::dvec3> disc_directions(const glm::dvec3& w, double r, int n) {
 
 const char* to_string(HybridMode m) {
   switch (m) {
-    case HybridMode::PrtOnly: return "prt";
-    case HybridMode::Hybrid: return "hybrid";
-    case HybridMode::LightsOnly: return "lights";
+    case HybridMode::PrtOnly:
+      return "prt";
+    case HybridMode::Hybrid:
+      return "hybrid";
+    case HybridMode::LightsOnly:
+      return "lights";
   }
   return "?";
 }
@@ -45,14 +49,16 @@ bool parse_hybrid_mode(const std::string& name, HybridMode* out) {
   return false;
 }
 
-std::vector<double> light_visibility(const std::vector<PixelSurface>& px, const std::vector<ExtractedLight>& lights,
+std::vector<double> light_visibility(const std::vector<PixelSurface>& px,
+                                     const std::vector<ExtractedLight>& lights,
                                      const Visibility* vis, int rays_per_light) {
   PRT_ASSERT(rays_per_light >= 1, "at least one ray per light");
   const size_t nl = lights.size();
   std::vector<double> v(px.size() * nl, 1.0);
   if (!vis || nl == 0) return v;
   std::vector<std::vector<glm::dvec3>> dirs;
-  for (const auto& l : lights) dirs.push_back(disc_directions(l.direction, l.angular_radius, rays_per_light));
+  for (const auto& l : lights)
+    dirs.push_back(disc_directions(l.direction, l.angular_radius, rays_per_light));
   parallel_for(px.size(), 32, [&](size_t b, size_t e, int) {
     std::vector<VisRay> rays;
     std::vector<uint8_t> occluded;
@@ -74,15 +80,18 @@ std::vector<double> light_visibility(const std::vector<PixelSurface>& px, const 
   return v;
 }
 
-std::vector<glm::dvec3> light_pixels(const std::vector<PixelSurface>& px, const std::vector<ExtractedLight>& lights,
+std::vector<glm::dvec3> light_pixels(const std::vector<PixelSurface>& px,
+                                     const std::vector<ExtractedLight>& lights,
                                      const std::vector<double>& visibility) {
   const size_t nl = lights.size();
-  PRT_ASSERT(visibility.empty() || visibility.size() == px.size() * nl, "one visibility per pixel and light");
+  PRT_ASSERT(visibility.empty() || visibility.size() == px.size() * nl,
+             "one visibility per pixel and light");
   std::vector<glm::dvec3> out(px.size(), glm::dvec3(0.0));
   std::vector<double> v(nl, 1.0);
   for (size_t i = 0; i < px.size(); ++i) {
     if (!px[i].hit) continue;
-    if (!visibility.empty()) v.assign(visibility.begin() + i * nl, visibility.begin() + (i + 1) * nl);
+    if (!visibility.empty())
+      v.assign(visibility.begin() + i * nl, visibility.begin() + (i + 1) * nl);
     out[i] = shade_lights(lights, px[i].normal, px[i].albedo, v);
   }
   return out;
@@ -91,10 +100,11 @@ std::vector<glm::dvec3> light_pixels(const std::vector<PixelSurface>& px, const 
 std::vector<glm::dvec3> hybrid_pixels(const std::vector<PixelSurface>& px, const Mesh& mesh,
                                       const std::vector<double>& transfer, int coeffs,
                                       const std::vector<double>& residual_light, int order,
-                                      const std::vector<ExtractedLight>& lights, const Visibility* vis,
-                                      int rays_per_light) {
+                                      const std::vector<ExtractedLight>& lights,
+                                      const Visibility* vis, int rays_per_light) {
   std::vector<glm::dvec3> b = prt_pixels(px, mesh, transfer, coeffs, residual_light, order);
-  const std::vector<glm::dvec3> l = light_pixels(px, lights, light_visibility(px, lights, vis, rays_per_light));
+  const std::vector<glm::dvec3> l =
+      light_pixels(px, lights, light_visibility(px, lights, vis, rays_per_light));
   for (size_t i = 0; i < b.size(); ++i) b[i] += l[i];
   return b;
 }

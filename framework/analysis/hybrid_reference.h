@@ -31,12 +31,14 @@ bool parse_hybrid_mode(const std::string& name, HybridMode* out);
 
 /// V_j per pixel and light, row-major [pixel][light]: 1 for pixels not hit (unused). vis = null:
 /// every light visible (the unshadowed hybrid). rays_per_light ≥ 1 (above).
-std::vector<double> light_visibility(const std::vector<PixelSurface>& px, const std::vector<ExtractedLight>& lights,
+std::vector<double> light_visibility(const std::vector<PixelSurface>& px,
+                                     const std::vector<ExtractedLight>& lights,
                                      const Visibility* vis, int rays_per_light = 1);
 
 /// The lights' share Σ_j (ρ/π) E_j V_j max(0, n·ω_j) per pixel (0 where nothing was hit);
 /// visibility from light_visibility (empty: all visible).
-std::vector<glm::dvec3> light_pixels(const std::vector<PixelSurface>& px, const std::vector<ExtractedLight>& lights,
+std::vector<glm::dvec3> light_pixels(const std::vector<PixelSurface>& px,
+                                     const std::vector<ExtractedLight>& lights,
                                      const std::vector<double>& visibility = {});
 
 /// The hybrid per pixel: prt_pixels(px, mesh, transfer, coeffs, residual_light, order) +
@@ -44,7 +46,7 @@ std::vector<glm::dvec3> light_pixels(const std::vector<PixelSurface>& px, const 
 std::vector<glm::dvec3> hybrid_pixels(const std::vector<PixelSurface>& px, const Mesh& mesh,
                                       const std::vector<double>& transfer, int coeffs,
                                       const std::vector<double>& residual_light, int order,
-                                      const std::vector<ExtractedLight>& lights, const Visibility* vis,
-                                      int rays_per_light = 1);
+                                      const std::vector<ExtractedLight>& lights,
+                                      const Visibility* vis, int rays_per_light = 1);
 
 }  // namespace prt

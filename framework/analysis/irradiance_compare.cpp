@@ -14,7 +14,8 @@
 
 namespace prt {
 
-std::vector<glm::dvec3> exact_irradiance(const EnvMap& env, const std::vector<glm::dvec3>& normals) {
+std::vector<glm::dvec3> exact_irradiance(const EnvMap& env,
+                                         const std::vector<glm::dvec3>& normals) {
   // Texels once into flat arrays (EnvTexel is computed per call).
   const size_t nt = env.texel_count();
   std::vector<glm::dvec3> dir(nt), lw(nt);
@@ -56,7 +57,8 @@ std::vector<glm::dvec3> sh_irradiance(const std::vector<double>& light, int ligh
 
 std::vector<IrradianceError> irradiance_errors(const std::vector<double>& light, int light_order,
                                                const std::vector<glm::dvec3>& exact,
-                                               const std::vector<glm::dvec3>& normals, int max_order) {
+                                               const std::vector<glm::dvec3>& normals,
+                                               int max_order) {
   PRT_ASSERT(exact.size() == normals.size(), "irradiance_errors: one exact value per normal");
   std::vector<double> ref(exact.size());
   double mean = 0;

@@ -32,14 +32,15 @@ std::vector<glm::dvec3> sh_irradiance(const std::vector<double>& light, int ligh
 
 struct IrradianceError {
   int order = 0;
-  double rel_rms = 0;        ///< ε_N above
-  double max_rel = 0;        ///< max |E_N − E| / mean E (luminance)
-  double min_irradiance = 0; ///< min luminance of E_N over the normals (negative = ringing)
+  double rel_rms = 0;         ///< ε_N above
+  double max_rel = 0;         ///< max |E_N − E| / mean E (luminance)
+  double min_irradiance = 0;  ///< min luminance of E_N over the normals (negative = ringing)
 };
 
 /// ε_N etc. for N = 0 … max_order. exact: from exact_irradiance on the same normals.
 std::vector<IrradianceError> irradiance_errors(const std::vector<double>& light, int light_order,
                                                const std::vector<glm::dvec3>& exact,
-                                               const std::vector<glm::dvec3>& normals, int max_order);
+                                               const std::vector<glm::dvec3>& normals,
+                                               int max_order);
 
 }  // namespace prt

@@ -14,12 +14,14 @@
 namespace prt {
 
 std::vector<PixelSurface> trace_camera(const Mesh& mesh, const std::vector<double>& albedo,
-                                       const Visibility& vis, const Camera& cam, int width, int height) {
+                                       const Visibility& vis, const Camera& cam, int width,
+                                       int height) {
   PRT_ASSERT(albedo.size() == mesh.vertex_count(), "trace_camera: one albedo per vertex");
   const glm::dvec3 fwd = glm::normalize(cam.target - cam.eye);
   const glm::dvec3 right = glm::normalize(glm::cross(fwd, cam.up));
   const glm::dvec3 up = glm::cross(right, fwd);
-  const double th = std::tan(cam.fov_deg * std::numbers::pi / 360.0), aspect = double(width) / height;
+  const double th = std::tan(cam.fov_deg * std::numbers::pi / 360.0),
+               aspect = double(width) / height;
   std::vector<PixelSurface> px(static_cast<size_t>(width) * height);
   parallel_for(px.size(), 64, [&](size_t b, size_t e, int) {
     for (size_t i = b; i < e; ++i) {
@@ -34,7 +36,8 @@ std::vector<PixelSurface> trace_camera(const Mesh& mesh, const std::vector<doubl
       PixelSurface& s = px[i];
       s.hit = true;
       s.triangle = h.triangle, s.u = h.u, s.v = h.v;
-      s.position = w0 * glm::dvec3(mesh.positions[tri[0]]) + w1 * glm::dvec3(mesh.positions[tri[1]]) +
+      s.position = w0 * glm::dvec3(mesh.positions[tri[0]]) +
+                   w1 * glm::dvec3(mesh.positions[tri[1]]) +
                    w2 * glm::dvec3(mesh.positions[tri[2]]);
       glm::dvec3 n = w0 * glm::dvec3(mesh.normals[tri[0]]) + w1 * glm::dvec3(mesh.normals[tri[1]]) +
                      w2 * glm::dvec3(mesh.normals[tri[2]]);
@@ -64,7 +67,8 @@ std::vector<glm::dvec3> prt_pixels(const std::vector<PixelSurface>& px, const Me
                                    const std::vector<double>& transfer, int coeffs,
                                    const std::vector<double>& light, int order) {
   const size_t K = static_cast<size_t>(sh_count(order));
-  PRT_ASSERT(static_cast<int>(K) <= coeffs && light.size() >= K * 3, "prt_pixels: order within the data");
+  PRT_ASSERT(static_cast<int>(K) <= coeffs && light.size() >= K * 3,
+             "prt_pixels: order within the data");
   std::vector<glm::dvec3> out(px.size(), glm::dvec3(0.0));
   for (size_t i = 0; i < px.size(); ++i) {
     if (!px[i].hit) continue;
@@ -73,7 +77,8 @@ std::vector<glm::dvec3> prt_pixels(const std::vector<PixelSurface>& px, const Me
     glm::dvec3 s(0.0);
     for (int c = 0; c < 3; ++c) {
       const double* T = &transfer[static_cast<size_t>(tri[c]) * coeffs];
-      for (size_t k = 0; k < K; ++k) s += w[c] * T[k] * glm::dvec3(light[k * 3], light[k * 3 + 1], light[k * 3 + 2]);
+      for (size_t k = 0; k < K; ++k)
+        s += w[c] * T[k] * glm::dvec3(light[k * 3], light[k * 3 + 1], light[k * 3 + 2]);
     }
     out[i] = s;
   }

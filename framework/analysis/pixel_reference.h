@@ -34,7 +34,8 @@ struct PixelSurface {
 
 /// width × height pixel surfaces (row-major, row 0 at the top). albedo: per vertex.
 std::vector<PixelSurface> trace_camera(const Mesh& mesh, const std::vector<double>& albedo,
-                                       const Visibility& vis, const Camera& cam, int width, int height);
+                                       const Visibility& vis, const Camera& cam, int width,
+                                       int height);
 
 /// Brute-force radiance per pixel (RGB, row-major): transfer/brute_force.h's sum at each hit
 /// pixel (rays from Visibility::offset_origin), 0 where nothing was hit; parallel over pixels.

@@ -29,10 +29,12 @@
 namespace prt {
 
 /// L_lm of the sky + sun light above (one channel), sh_count(order) entries.
-std::vector<double> sun_sky_coeffs(int order, double sky, double sun_irradiance, const glm::dvec3& dir);
+std::vector<double> sun_sky_coeffs(int order, double sky, double sun_irradiance,
+                                   const glm::dvec3& dir);
 
 /// min over dirs of Σ_k c_k Y_k(ω), c of the given order.
-double min_over_directions(const std::vector<double>& c, int order, const std::vector<glm::dvec3>& dirs);
+double min_over_directions(const std::vector<double>& c, int order,
+                           const std::vector<glm::dvec3>& dirs);
 
 /// c with band l scaled by A_l (radiance → irradiance).
 std::vector<double> to_irradiance(const std::vector<double>& c, int order);
@@ -44,6 +46,7 @@ std::vector<double> windowed(const std::vector<double>& c, int order, ShWindow k
 /// ≥ 0 on dirs, by bisection (40 steps). h_max = 1e3 (≈ no window); returns h_max when the
 /// unwindowed function is already non-negative, 1 (band 0 only) when nothing else is —
 /// precondition: c₀ ≥ 0, so that band 0 alone is non-negative.
-double dering_hann_width(const std::vector<double>& c, int order, const std::vector<glm::dvec3>& dirs);
+double dering_hann_width(const std::vector<double>& c, int order,
+                         const std::vector<glm::dvec3>& dirs);
 
 }  // namespace prt

@@ -41,7 +41,8 @@ Args::Args(const std::vector<std::string>& args, const std::vector<std::string>&
 
 bool Args::has(const std::string& opt) const {
   if (std::find(switches_.begin(), switches_.end(), opt) != switches_.end()) return true;
-  for (auto& [k, v] : values_) if (k == opt) return true;
+  for (auto& [k, v] : values_)
+    if (k == opt) return true;
   return false;
 }
 
@@ -98,8 +99,8 @@ glm::dvec3 Args::get_vec3(const std::string& opt, const glm::dvec3& fallback) co
 
 void Args::expect_positional(size_t n, const char* what) const {
   if (positional_.size() != n)
-    throw UsageError{std::string("expected ") + what + ", got " + std::to_string(positional_.size()) +
-                     " argument(s)"};
+    throw UsageError{std::string("expected ") + what + ", got " +
+                     std::to_string(positional_.size()) + " argument(s)"};
 }
 
 }  // namespace prt::cli

@@ -27,8 +27,8 @@
 
 namespace prt::cli {
 
-nlohmann::json bench_render(const Lesson& lesson, const std::string& scene_path, int order, int width, int height,
-                            int frames, size_t vertices) {
+nlohmann::json bench_render(const Lesson& lesson, const std::string& scene_path, int order,
+                            int width, int height, int frames, size_t vertices) {
   Mesh mesh;
   Camera cam;
   std::string mesh_name = scene_path;

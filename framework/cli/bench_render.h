@@ -15,7 +15,7 @@ namespace prt::cli {
 /// vertex count) or a UV sphere of ≈`vertices` vertices (default 100k; `--vertices 1M` for the
 /// scale figures of docs/report.md). ratio = median over alternating rounds of
 /// prt_ms / lambert_ms (target ≤ 1.1).
-nlohmann::json bench_render(const Lesson& lesson, const std::string& scene_path, int order, int width, int height,
-                            int frames, size_t vertices = 100000);
+nlohmann::json bench_render(const Lesson& lesson, const std::string& scene_path, int order,
+                            int width, int height, int frames, size_t vertices = 100000);
 
 }  // namespace prt::cli

@@ -7,21 +7,21 @@
 //               lesson's per-vertex sums, i.e. what `precompute` spends.
 //   ratio = shadowed rays/s ÷ raw rays/s (target ≥ 0.9), the median of 5 alternating rounds
 //   (the machines are shared: one round is noisy). Both sides trace the same rays (built by
-//   the solver's generator), with the same flags and the same 1024-ray streams. Then the interreflection path:
-//   shadowed with hit records (rtcIntersect1M), and each bounce (a gather over stored hits,
-//   no rays) relative to the shadowed pass (target ≤ 0.25). Every pass is timed in wall seconds
-//   and in CPU seconds of the process (ratio_cpu, cpu_relative_to_shadowed: what compares on
-//   a loaded machine), with the load average before and after.
+//   the solver's generator), with the same flags and the same 1024-ray streams. Then the
+//   interreflection path: shadowed with hit records (rtcIntersect1M), and each bounce (a gather
+//   over stored hits, no rays) relative to the shadowed pass (target ≤ 0.25). Every pass is timed
+//   in wall seconds and in CPU seconds of the process (ratio_cpu, cpu_relative_to_shadowed: what
+//   compares on a loaded machine), with the load average before and after.
 // Default mesh (no --scene): an open box with a sphere inside, ~100k triangles.
 // project: the lesson's project_light at several cubemap / lat-long sizes and orders.
 #include <algorithm>
-#include <fstream>
-#include <sys/mman.h>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <sstream>
 #include <string>
+#include <sys/mman.h>
 #include <vector>
 
 #include <embree3/rtcore.h>
@@ -34,11 +34,11 @@
 #endif
 #include "core/parallel.h"
 #include "mesh/procedural_mesh.h"
+#include "precompute/memory_plan.h"
+#include "precompute/precompute.h"
 #include "sampling/sample_set.h"
 #include "scene/scene.h"
 #include "transfer/light.h"
-#include "precompute/memory_plan.h"
-#include "precompute/precompute.h"
 #include "transfer/transfer_solver.h"
 #include "visibility/visibility.h"
 
@@ -80,8 +80,8 @@ double raw_embree_seconds(const Visibility& vis, const std::vector<EmbreeRay>& p
     ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
     for (size_t s = b; s < e; ++s) {
       const size_t first = s * kStream, m = std::min(kStream, rays.size() - first);
-      rtcOccluded1M(scene, &ctx, reinterpret_cast<RTCRay*>(&rays[first]),
-                    static_cast<unsigned>(m), sizeof(RTCRay));
+      rtcOccluded1M(scene, &ctx, reinterpret_cast<RTCRay*>(&rays[first]), static_cast<unsigned>(m),
+                    sizeof(RTCRay));
     }
   });
   *cpu = cpu_seconds() - c0;
@@ -94,7 +94,8 @@ double median(std::vector<double> x) {
   return n % 2 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
 }
 
-nlohmann::json bench_transfer(const Lesson& L, const std::string& scene_path, int samples_n, int order) {
+nlohmann::json bench_transfer(const Lesson& L, const std::string& scene_path, int samples_n,
+                              int order) {
   Mesh mesh;
   std::vector<double> albedo;
   std::string name;
@@ -218,12 +219,14 @@ EnvMap bench_envmap(bool cubemap, int res) {
     for (int f = 0; f < 6; ++f) {
       faces[f].resize(size_t(res) * res * 3);
       for (size_t i = 0; i < faces[f].size(); ++i)
-        faces[f][i] = float(radiance(double(i % (3 * res)) / res, double(f) + i / (3.0 * res * res)));
+        faces[f][i] =
+            float(radiance(double(i % (3 * res)) / res, double(f) + i / (3.0 * res * res)));
     }
     return EnvMap::cubemap(res, std::move(faces), "procedural:bench");
   }
   std::vector<float> rgb(size_t(2 * res) * res * 3);
-  for (size_t i = 0; i < rgb.size(); ++i) rgb[i] = float(radiance(double(i) / res, double(i) / rgb.size()));
+  for (size_t i = 0; i < rgb.size(); ++i)
+    rgb[i] = float(radiance(double(i) / res, double(i) / rgb.size()));
   return EnvMap::latlong(2 * res, res, std::move(rgb), "procedural:bench");
 }
 
@@ -232,7 +235,10 @@ nlohmann::json bench_project(const Lesson& lesson) {
   j["bench"] = "project";
   j["lesson"] = lesson.name;
   nlohmann::json runs = nlohmann::json::array();
-  struct Case { bool cube; int res; };
+  struct Case {
+    bool cube;
+    int res;
+  };
   for (Case c : {Case{true, 64}, Case{true, 256}, Case{false, 256}, Case{false, 512}}) {
     const EnvMap env = bench_envmap(c.cube, c.res);
     for (int order : {2, 4, 8}) {
@@ -282,14 +288,16 @@ std::vector<size_t> parse_sizes(const std::string& opt, const std::string& text)
 }
 
 int run_bench(const Context& ctx, const std::vector<std::string>& argv) {
-  Args args(argv, {"--scene", "--samples", "--order", "--sizes", "--orders", "--bounces", "--rounds",
-                   "--memory-budget", "--vertices", "--frames"},
+  Args args(argv,
+            {"--scene", "--samples", "--order", "--sizes", "--orders", "--bounces", "--rounds",
+             "--memory-budget", "--vertices", "--frames"},
             {"--json"});
   args.expect_positional(1, "one of: transfer, project, scale, render");
   const std::string what = args.positional()[0];
   nlohmann::json j;
   if (what == "transfer") {
-    j = bench_transfer(ctx.lesson, args.get("--scene"), static_cast<int>(args.get_int("--samples", 256, 1, 1 << 20)),
+    j = bench_transfer(ctx.lesson, args.get("--scene"),
+                       static_cast<int>(args.get_int("--samples", 256, 1, 1 << 20)),
                        static_cast<int>(args.get_int("--order", 2, 0, 30)));
   } else if (what == "project") {
     j = bench_project(ctx.lesson);
@@ -304,17 +312,22 @@ int run_bench(const Context& ctx, const std::vector<std::string>& argv) {
     o.samples = static_cast<int>(args.get_int("--samples", 1024, 1, 1 << 20));
     o.bounces = static_cast<int>(args.get_int("--bounces", 2, 1, 16));
     o.rounds = static_cast<int>(args.get_int("--rounds", 3, 1, 99));
-    if (args.has("--memory-budget") && !parse_memory_size(args.get("--memory-budget"), &o.memory_budget))
-      throw UsageError{"--memory-budget: '" + args.get("--memory-budget") + "' is not a size (e.g. 4G)"};
+    if (args.has("--memory-budget") &&
+        !parse_memory_size(args.get("--memory-budget"), &o.memory_budget))
+      throw UsageError{"--memory-budget: '" + args.get("--memory-budget") +
+                       "' is not a size (e.g. 4G)"};
     j = bench_scale(ctx.lesson, o);
 #ifdef PRTLAB_WITH_RENDER
   } else if (what == "render") {
-    const size_t vertices = args.has("--vertices") ? parse_sizes("--vertices", args.get("--vertices")).at(0) : 100000;
-    j = bench_render(ctx.lesson, args.get("--scene"), static_cast<int>(args.get_int("--order", 2, 0, 10)), 1280, 720,
+    const size_t vertices =
+        args.has("--vertices") ? parse_sizes("--vertices", args.get("--vertices")).at(0) : 100000;
+    j = bench_render(ctx.lesson, args.get("--scene"),
+                     static_cast<int>(args.get_int("--order", 2, 0, 10)), 1280, 720,
                      static_cast<int>(args.get_int("--frames", 10, 1, 1000)), vertices);
 #endif
   } else {
-    throw UsageError{"unknown benchmark '" + what + "' (expected transfer, project, scale or render)"};
+    throw UsageError{"unknown benchmark '" + what +
+                     "' (expected transfer, project, scale or render)"};
   }
   std::printf("%s\n", j.dump(args.has("--json") ? -1 : 2).c_str());
   return 0;
@@ -323,21 +336,22 @@ int run_bench(const Context& ctx, const std::vector<std::string>& argv) {
 }  // namespace
 
 Command command_bench() {
-  return {"bench", "throughput benchmarks (transfer, project) as JSON",
-          "prtlab bench transfer|project|scale|render [--scene S] [--samples N] [--order N] --json",
-          "transfer  raw Embree rtcOccluded1M vs the full shadowed transfer on the same rays\n"
-          "          (ratio, target >= 0.9), and each interreflection bounce relative to the\n"
-          "          shadowed pass (target <= 0.25). Default mesh: open box + sphere, ~100k\n"
-          "          triangles; --scene uses a scene's mesh. --samples (default 256), --order (2).\n"
-          "project   the lesson's project_light at several cube-map / lat-long sizes and orders\n"
-          "scale     cost against size: the transfer scene tessellated to --sizes (10k,100k,1M),\n"
-          "          --orders (2,4), --samples (1024), --bounces (2): raw Embree vs shadowed, the\n"
-          "          pass with hit records chunked under --memory-budget (4G), each bounce, peak\n"
-          "          RSS, load average; --rounds (3) alternating rounds below 500k vertices\n"
-          "render    PRT vs Lambert frame time on lavapipe (1280x720), a UV sphere of --vertices\n"
-          "          (100k; 1M for the scale figures) or --scene's mesh; --order (2), --frames (10)\n"
-          "--json    one JSON object on one line (default: indented)",
-          run_bench};
+  return {
+      "bench", "throughput benchmarks (transfer, project) as JSON",
+      "prtlab bench transfer|project|scale|render [--scene S] [--samples N] [--order N] --json",
+      "transfer  raw Embree rtcOccluded1M vs the full shadowed transfer on the same rays\n"
+      "          (ratio, target >= 0.9), and each interreflection bounce relative to the\n"
+      "          shadowed pass (target <= 0.25). Default mesh: open box + sphere, ~100k\n"
+      "          triangles; --scene uses a scene's mesh. --samples (default 256), --order (2).\n"
+      "project   the lesson's project_light at several cube-map / lat-long sizes and orders\n"
+      "scale     cost against size: the transfer scene tessellated to --sizes (10k,100k,1M),\n"
+      "          --orders (2,4), --samples (1024), --bounces (2): raw Embree vs shadowed, the\n"
+      "          pass with hit records chunked under --memory-budget (4G), each bounce, peak\n"
+      "          RSS, load average; --rounds (3) alternating rounds below 500k vertices\n"
+      "render    PRT vs Lambert frame time on lavapipe (1280x720), a UV sphere of --vertices\n"
+      "          (100k; 1M for the scale figures) or --scene's mesh; --order (2), --frames (10)\n"
+      "--json    one JSON object on one line (default: indented)",
+      run_bench};
 }
 
 }  // namespace prt::cli

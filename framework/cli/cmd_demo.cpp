@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "analysis/error_metrics.h"
-#include "apps/demos/lecture_demos.h"
 #include "apps/common/machine_info.h"
+#include "apps/demos/lecture_demos.h"
 #include "cli/command.h"
 #include "transfer/lesson_table.h"
 
@@ -26,12 +26,15 @@ std::string quote(const std::string& s) {
 void make_gif(const std::string& root, const std::string& dir, const DemoResult& r) {
   const std::string py = root + "/.venv/bin/python";
   if (!std::filesystem::exists(py)) {
-    std::fprintf(stderr, "prtlab demo: %s not found: %s.gif skipped (frames written)\n", py.c_str(), r.name.c_str());
+    std::fprintf(stderr, "prtlab demo: %s not found: %s.gif skipped (frames written)\n", py.c_str(),
+                 r.name.c_str());
     return;
   }
-  std::string cmd = quote(py) + " " + quote(root + "/tools/report/make_gif.py") + " " + quote(dir + "/" + r.name + ".gif");
+  std::string cmd = quote(py) + " " + quote(root + "/tools/report/make_gif.py") + " " +
+                    quote(dir + "/" + r.name + ".gif");
   for (const auto& f : r.images) cmd.append(" ").append(quote(dir + "/" + f));
-  if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "prtlab demo: make_gif.py failed; frames kept\n");
+  if (std::system(cmd.c_str()) != 0)
+    std::fprintf(stderr, "prtlab demo: make_gif.py failed; frames kept\n");
 }
 
 int run_demo(const Context& ctx, const std::vector<std::string>& argv) {

@@ -43,13 +43,16 @@ int run_glossy_apply(const Context& ctx, const std::vector<std::string>& argv) {
   const NpyArray la = read_npy_checked(lpath, {-1, 3});
   check_npy_magnitude(la, lpath, kMaxArrayMagnitude);
   if (la.shape[0] < kc)
-    throw InputError(lpath, "shape", std::to_string(la.shape[0]) + " coefficients, order " +
-                                         std::to_string(order) + " needs " + std::to_string(kc));
+    throw InputError(lpath, "shape",
+                     std::to_string(la.shape[0]) + " coefficients, order " + std::to_string(order) +
+                         " needs " + std::to_string(kc));
   const std::vector<double> light = la.to_f64();
   for (size_t i = 0; i < M.size(); ++i)
-    if (!std::isfinite(M[i])) throw InputError(mpath, "entry " + std::to_string(i), "is not finite");
+    if (!std::isfinite(M[i]))
+      throw InputError(mpath, "entry " + std::to_string(i), "is not finite");
   for (size_t i = 0; i < kc * 3; ++i)
-    if (!std::isfinite(light[i])) throw InputError(lpath, "row " + std::to_string(i / 3), "is not finite");
+    if (!std::isfinite(light[i]))
+      throw InputError(lpath, "row " + std::to_string(i / 3), "is not finite");
 
   const Lesson& les = ctx.lesson;
   require_part(les, les.glossy_apply, "glossy_apply");
@@ -73,15 +76,16 @@ int run_glossy_apply(const Context& ctx, const std::vector<std::string>& argv) {
 }  // namespace
 
 Command command_glossy_apply() {
-  return {"glossy-apply", "glossy bonus: transferred radiance M*L of glossy transfer matrices",
-          "prtlab glossy-apply MATRICES.npy LIGHT.npy --out OUT.npy [--order N]",
-          "  MATRICES.npy   [Vg,K,K] glossy transfer matrices (DIR/transfer_glossy_<mode>.npy),\n"
-          "                 float32 or float16\n"
-          "  LIGHT.npy      [K',3] SH light, K' >= (N+1)^2 (DIR/light.npy)\n"
-          "  --out OUT.npy  written: [Vg,(N+1)^2,3] float64, out[g][j][c] = sum_k M[g][j][k] L[k][c]\n"
-          "                 by the lesson's glossy_apply (assignments/prt/glossy_transfer.cpp)\n"
-          "  --order N      the leading (N+1)^2 coefficients only (default: all)",
-          run_glossy_apply};
+  return {
+      "glossy-apply", "glossy bonus: transferred radiance M*L of glossy transfer matrices",
+      "prtlab glossy-apply MATRICES.npy LIGHT.npy --out OUT.npy [--order N]",
+      "  MATRICES.npy   [Vg,K,K] glossy transfer matrices (DIR/transfer_glossy_<mode>.npy),\n"
+      "                 float32 or float16\n"
+      "  LIGHT.npy      [K',3] SH light, K' >= (N+1)^2 (DIR/light.npy)\n"
+      "  --out OUT.npy  written: [Vg,(N+1)^2,3] float64, out[g][j][c] = sum_k M[g][j][k] L[k][c]\n"
+      "                 by the lesson's glossy_apply (assignments/prt/glossy_transfer.cpp)\n"
+      "  --order N      the leading (N+1)^2 coefficients only (default: all)",
+      run_glossy_apply};
 }
 
 }  // namespace prt::cli

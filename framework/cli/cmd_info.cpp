@@ -107,12 +107,18 @@ json info_envmap(const std::string& path) {
 
 const char* dtype_name(NpyType t) {
   switch (t) {
-    case NpyType::F16: return "float16";
-    case NpyType::F32: return "float32";
-    case NpyType::F64: return "float64";
-    case NpyType::I32: return "int32";
-    case NpyType::U32: return "uint32";
-    case NpyType::U8: return "uint8";
+    case NpyType::F16:
+      return "float16";
+    case NpyType::F32:
+      return "float32";
+    case NpyType::F64:
+      return "float64";
+    case NpyType::I32:
+      return "int32";
+    case NpyType::U32:
+      return "uint32";
+    case NpyType::U8:
+      return "uint8";
   }
   return "?";
 }
@@ -123,12 +129,18 @@ json info_npy(const std::string& path) {
   size_t nan = 0, inf = 0;
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (double x : v) {
-    if (std::isnan(x)) ++nan;
-    else if (std::isinf(x)) ++inf;
-    else { lo = std::min(lo, x); hi = std::max(hi, x); }
+    if (std::isnan(x))
+      ++nan;
+    else if (std::isinf(x))
+      ++inf;
+    else {
+      lo = std::min(lo, x);
+      hi = std::max(hi, x);
+    }
   }
-  json j = {{"type", "array"}, {"dtype", dtype_name(a.type)}, {"shape", a.shape},
-            {"size", a.size()}, {"nan", nan}, {"inf", inf}};
+  json j = {{"type", "array"},  {"dtype", dtype_name(a.type)},
+            {"shape", a.shape}, {"size", a.size()},
+            {"nan", nan},       {"inf", inf}};
   j["min"] = lo <= hi ? json(lo) : json(nullptr);  // null when there is no finite value
   j["max"] = lo <= hi ? json(hi) : json(nullptr);
   // What the array looks like to the other stages: [(N+1)², 3] is a light, [V, (N+1)²] transfer.
@@ -171,10 +183,13 @@ json info_dir(const std::string& path, const std::string& scene_path) {
   json files = json::array();
   for (const std::string& n : names) {
     const json& f = g.meta["files"][n];
-    files.push_back({{"name", n}, {"shape", f["shape"]}, {"dtype", f["dtype"]}, {"sha256", f["sha256"]}});
+    files.push_back(
+        {{"name", n}, {"shape", f["shape"]}, {"dtype", f["dtype"]}, {"sha256", f["sha256"]}});
   }
-  json j = {{"type", "precompute directory"}, {"files", files}, {"scene_checked", !scene_path.empty()}};
-  for (const char* k : {"scene", "order", "modes", "samples", "bounces", "seed", "vertices", "lesson", "stages"})
+  json j = {
+      {"type", "precompute directory"}, {"files", files}, {"scene_checked", !scene_path.empty()}};
+  for (const char* k :
+       {"scene", "order", "modes", "samples", "bounces", "seed", "vertices", "lesson", "stages"})
     if (g.meta.contains(k)) j[k] = g.meta[k];
   return j;
 }
@@ -210,12 +225,12 @@ json info_scene(const std::string& path, const Lesson& lesson) {
 
   json modes = json::array();
   for (TransferMode m : s.prt.modes) modes.push_back(to_string(m));
-  j["prt"] = {{"order", s.prt.order}, {"coeffs", sh_count(s.prt.order)}, {"modes", modes},
-              {"samples", s.prt.samples}, {"bounces", s.prt.bounces}, {"seed", s.prt.seed}};
+  j["prt"] = {{"order", s.prt.order},     {"coeffs", sh_count(s.prt.order)}, {"modes", modes},
+              {"samples", s.prt.samples}, {"bounces", s.prt.bounces},        {"seed", s.prt.seed}};
   j["stages"] = stages_json(s, lesson);
   j["camera"] = {{"eye", vec_json(s.camera.eye)}, {"target", vec_json(s.camera.target)},
-                 {"up", vec_json(s.camera.up)}, {"fov_deg", s.camera.fov_deg},
-                 {"width", s.camera.width}, {"height", s.camera.height}};
+                 {"up", vec_json(s.camera.up)},   {"fov_deg", s.camera.fov_deg},
+                 {"width", s.camera.width},       {"height", s.camera.height}};
   j["render"] = {{"exposure", s.render.exposure},
                  {"light_rotation_deg", vec_json(s.render.light_rotation_deg)}};
   j["warnings"] = warnings;
@@ -236,7 +251,8 @@ std::string num(const json& v) {
 
 std::string vec_text(const json& v) {
   std::string s = "(";  // appended: GCC 12's -Wrestrict misfires on "literal" + std::string
-  return s.append(num(v[0])).append(", ").append(num(v[1])).append(", ").append(num(v[2])).append(")");
+  return s.append(num(v[0])).append(", ").append(num(v[1])).append(", ").append(num(v[2])).append(
+      ")");
 }
 
 void print_mesh_text(const json& m, const char* indent) {
@@ -257,9 +273,10 @@ void print_envmap_text(const json& e, const char* indent) {
   for (const char* k : {"min", "max", "mean"})
     std::printf("%s%-5s radiance RGB %s\n", indent, k, vec_text(e[k]).c_str());
   std::printf("%spower (radiance x sr) RGB %s\n", indent, vec_text(e["power"]).c_str());
-  std::printf("%sinvalid texels zeroed by clamp_invalid: %s; compression-noise texels set to 0: %s%s\n",
-              indent, num(e["invalid_clamped"]).c_str(), num(e["noise_clamped"]).c_str(),
-              e["noise_clamped"] == 0 ? "" : (" (min " + num(e["noise_min"]) + ")").c_str());
+  std::printf(
+      "%sinvalid texels zeroed by clamp_invalid: %s; compression-noise texels set to 0: %s%s\n",
+      indent, num(e["invalid_clamped"]).c_str(), num(e["noise_clamped"]).c_str(),
+      e["noise_clamped"] == 0 ? "" : (" (min " + num(e["noise_min"]) + ")").c_str());
 }
 
 void print_warnings(const json& j) {
@@ -283,8 +300,9 @@ void print_text(const std::string& path, const json& j) {
                   f["dtype"].get<std::string>().c_str(), shape.c_str(),
                   f["sha256"].get<std::string>().substr(0, 16).c_str());
     }
-    std::printf("  %s\n", j["scene_checked"].get<bool>() ? "computed for the given scene"
-                                                          : "(give --scene SCENE to check what it was computed for)");
+    std::printf("  %s\n", j["scene_checked"].get<bool>()
+                              ? "computed for the given scene"
+                              : "(give --scene SCENE to check what it was computed for)");
   } else if (type == "array") {
     std::string shape;
     for (const auto& d : j["shape"]) shape += (shape.empty() ? "" : ", ") + d.dump();
@@ -328,7 +346,8 @@ void print_text(const std::string& path, const json& j) {
                 vec_text(c["eye"]).c_str(), vec_text(c["target"]).c_str(),
                 vec_text(c["up"]).c_str(), num(c["fov_deg"]).c_str(), num(c["width"]).c_str(),
                 num(c["height"]).c_str());
-    std::printf("  render: exposure %s, light rotation %s deg\n", num(j["render"]["exposure"]).c_str(),
+    std::printf("  render: exposure %s, light rotation %s deg\n",
+                num(j["render"]["exposure"]).c_str(),
                 vec_text(j["render"]["light_rotation_deg"]).c_str());
   }
   print_warnings(j);
@@ -351,11 +370,16 @@ int run_info(const Context& ctx, const std::vector<std::string>& argv) {
   if (std::filesystem::is_directory(path, ec))
     summarise = [&](const std::string& p) { return info_dir(p, args.get("--scene")); };
   else if (args.has("--scene"))
-    throw UsageError{"--scene SCENE goes with a precompute DIR (it checks what DIR was computed for)"};
-  else if (ext == ".json") summarise = [&](const std::string& p) { return info_scene(p, ctx.lesson); };
-  else if (ext == ".gltf" || ext == ".glb" || ext == ".obj") summarise = info_mesh;
-  else if (ext == ".exr") summarise = info_envmap;
-  else if (ext == ".npy") summarise = info_npy;
+    throw UsageError{
+        "--scene SCENE goes with a precompute DIR (it checks what DIR was computed for)"};
+  else if (ext == ".json")
+    summarise = [&](const std::string& p) { return info_scene(p, ctx.lesson); };
+  else if (ext == ".gltf" || ext == ".glb" || ext == ".obj")
+    summarise = info_mesh;
+  else if (ext == ".exr")
+    summarise = info_envmap;
+  else if (ext == ".npy")
+    summarise = info_npy;
   else
     throw UsageError{"cannot tell the file type of '" + path +
                      "' (expected .json, .gltf, .glb, .obj, .exr, .npy or a precompute DIR)"};
@@ -364,7 +388,8 @@ int run_info(const Context& ctx, const std::vector<std::string>& argv) {
     j = summarise(path);
   } catch (const InputError& e) {
     if (args.has("--json")) {
-      json err = {{"file", path}, {"valid", false},
+      json err = {{"file", path},
+                  {"valid", false},
                   {"error", {{"file", e.file()}, {"field", e.field()}, {"what", e.reason()}}},
                   {"message", e.what()}};
       std::printf("%s\n", err.dump(2).c_str());
@@ -374,8 +399,10 @@ int run_info(const Context& ctx, const std::vector<std::string>& argv) {
   }
   j["file"] = path;
   j["valid"] = true;
-  if (args.has("--json")) std::printf("%s\n", j.dump(2).c_str());
-  else print_text(path, j);
+  if (args.has("--json"))
+    std::printf("%s\n", j.dump(2).c_str());
+  else
+    print_text(path, j);
   return 0;
 }
 

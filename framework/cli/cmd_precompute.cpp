@@ -68,7 +68,8 @@ int run_precompute(const Context& ctx, const std::vector<std::string>& argv) {
   const PrecomputeInputs in = load_precompute_inputs(scene, ctx.lesson);
   // Glossy materials (docs/glossy.md): planned and memory-checked before any work.
   Plan plan = plan_precompute(in, opt);
-  if (!plan.compute.empty()) std::fprintf(stderr, "prtlab precompute: %s\n", plan.memory.line.c_str());
+  if (!plan.compute.empty())
+    std::fprintf(stderr, "prtlab precompute: %s\n", plan.memory.line.c_str());
   if (!plan.glossy.empty())
     std::fprintf(stderr, "prtlab precompute: %s\n", plan.glossy.memory_line.c_str());
   const PrecomputeResult res = run_plan(in, opt, std::move(plan));
@@ -86,28 +87,29 @@ int run_precompute(const Context& ctx, const std::vector<std::string>& argv) {
 }  // namespace
 
 Command command_precompute() {
-  return {"precompute", "precompute the SH light and per-vertex transfer of a scene",
-          "prtlab precompute SCENE --out DIR [--force] [--modes a,b] [--order N] [--samples S] "
-          "[--bounces B] [--seed S] [--lights auto|K] [--inputs-from REFDIR] [--no-cache] "
-          "[--memory-budget SIZE]",
-          "Writes DIR/light.npy [(N+1)^2,3] float64, DIR/transfer_<mode>.npy [V,(N+1)^2] float32\n"
-          "per mode and DIR/meta.json (stages with computed|cached|skipped|input and timings).\n"
-          "Scenes with glossy materials also get DIR/transfer_glossy_<mode>.npy [Vg,K,K] float32\n"
-          "and DIR/glossy_vertices.npy [Vg] uint32 (docs/glossy.md).\n"
-          "--modes a,b        override the scene's prt.modes (unshadowed, shadowed, interreflected)\n"
-          "--order --samples --bounces --seed   override the scene's prt settings\n"
-          "--lights auto|K    the hybrid's lights (docs/hybrid.md): cut K <= 4 compact lights out of\n"
-          "                   the envmap (auto: those with >= prt.light_threshold of its energy) ->\n"
-          "                   DIR/lights.npy [K,7] and DIR/light_residual.npy; 0: plain PRT\n"
-          "--inputs-from DIR  read what the requested modes depend on but do not include from DIR:\n"
-          "                   the light (DIR/light.npy) and, for interreflected without shadowed,\n"
-          "                   its bounce 0 (DIR/transfer_shadowed.npy)\n"
-          "--no-cache         neither read nor write the cache ($PRTLAB_CACHE, else .cache/prtlab)\n"
-          "--force            recompute everything and overwrite the cache entries\n"
-          "--memory-budget SIZE  memory the run may use (4G, 512M; default: half the available\n"
-          "                   memory); interreflection's hit records are worked through in chunks\n"
-          "                   that fit, spilled to an unnamed scratch file beside DIR past one",
-          run_precompute};
+  return {
+      "precompute", "precompute the SH light and per-vertex transfer of a scene",
+      "prtlab precompute SCENE --out DIR [--force] [--modes a,b] [--order N] [--samples S] "
+      "[--bounces B] [--seed S] [--lights auto|K] [--inputs-from REFDIR] [--no-cache] "
+      "[--memory-budget SIZE]",
+      "Writes DIR/light.npy [(N+1)^2,3] float64, DIR/transfer_<mode>.npy [V,(N+1)^2] float32\n"
+      "per mode and DIR/meta.json (stages with computed|cached|skipped|input and timings).\n"
+      "Scenes with glossy materials also get DIR/transfer_glossy_<mode>.npy [Vg,K,K] float32\n"
+      "and DIR/glossy_vertices.npy [Vg] uint32 (docs/glossy.md).\n"
+      "--modes a,b        override the scene's prt.modes (unshadowed, shadowed, interreflected)\n"
+      "--order --samples --bounces --seed   override the scene's prt settings\n"
+      "--lights auto|K    the hybrid's lights (docs/hybrid.md): cut K <= 4 compact lights out of\n"
+      "                   the envmap (auto: those with >= prt.light_threshold of its energy) ->\n"
+      "                   DIR/lights.npy [K,7] and DIR/light_residual.npy; 0: plain PRT\n"
+      "--inputs-from DIR  read what the requested modes depend on but do not include from DIR:\n"
+      "                   the light (DIR/light.npy) and, for interreflected without shadowed,\n"
+      "                   its bounce 0 (DIR/transfer_shadowed.npy)\n"
+      "--no-cache         neither read nor write the cache ($PRTLAB_CACHE, else .cache/prtlab)\n"
+      "--force            recompute everything and overwrite the cache entries\n"
+      "--memory-budget SIZE  memory the run may use (4G, 512M; default: half the available\n"
+      "                   memory); interreflection's hit records are worked through in chunks\n"
+      "                   that fit, spilled to an unnamed scratch file beside DIR past one",
+      run_precompute};
 }
 
 }  // namespace prt::cli

@@ -19,7 +19,8 @@ namespace prt::cli {
 namespace {
 
 bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 int run_project(const Context& ctx, const std::vector<std::string>& argv) {
@@ -50,7 +51,8 @@ int run_project(const Context& ctx, const std::vector<std::string>& argv) {
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const size_t coeffs = light.size() / 3;
   write_npy(out, light.data(), {coeffs, 3});
-  std::fprintf(stderr, "prtlab project: %s, order %d (%zu coefficients), %zu texels, %.3f s -> %s\n",
+  std::fprintf(stderr,
+               "prtlab project: %s, order %d (%zu coefficients), %zu texels, %.3f s -> %s\n",
                ctx.lesson.name.c_str(), order, coeffs, env.texel_count(), s, out.c_str());
   return 0;
 }

@@ -21,10 +21,10 @@
 #include "glossy/glossy_arrays.h"
 #include "image/exr_image.h"
 #include "image/png_io.h"
+#include "prtdir/prt_dir.h"
 #include "render/prt_arrays.h"
 #include "render/renderer.h"
 #include "scene/scene.h"
-#include "prtdir/prt_dir.h"
 #include "sh/sh_rotation.h"
 #include "transfer/light_rotation.h"
 
@@ -33,7 +33,8 @@ namespace prt::cli {
 std::string transfer_mode_arg(const Args& args, const Scene& scene) {
   if (!args.has("--mode")) return to_string(scene.prt.modes.front());
   const std::string m = args.get("--mode");
-  for (TransferMode t : {TransferMode::Unshadowed, TransferMode::Shadowed, TransferMode::Interreflected})
+  for (TransferMode t :
+       {TransferMode::Unshadowed, TransferMode::Shadowed, TransferMode::Interreflected})
     if (m == to_string(t)) return m;
   throw UsageError{"--mode: unknown transfer mode '" + m +
                    "' (expected unshadowed, shadowed or interreflected)"};
@@ -56,7 +57,8 @@ RendererOptions renderer_options(const Lesson& lesson, bool validate) {
 namespace {
 
 bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 /// --latlong: the whole envmap as a lat-long panorama (envmap.h's convention: +Y at the top, u = 0
@@ -65,8 +67,8 @@ bool ends_with(const std::string& s, const std::string& suffix) {
 Image envmap_panorama(const EnvMap& env, int width, int height, const glm::dmat3& light_rotation) {
   const glm::dmat3 env_from_world = glm::transpose(light_rotation);  // L'(ω) = L(R⁻¹ω)
   const EnvMap pano = bake_latlong(
-      width, height, 1, [&](const glm::dvec3& d) { return env.lookup_bilinear(env_from_world * d); },
-      env.source());
+      width, height, 1,
+      [&](const glm::dvec3& d) { return env.lookup_bilinear(env_from_world * d); }, env.source());
   Image img;
   img.width = width;
   img.height = height;
@@ -93,7 +95,8 @@ int run_render(const Context& ctx, const std::vector<std::string>& argv) {
   const Scene scene = load_scene(args.positional()[0]);
   FrameSettings f;
   f.camera = scene.camera;
-  f.width = static_cast<int>(args.get_int("--width", latlong ? 1024 : scene.camera.width, 1, 16384));
+  f.width =
+      static_cast<int>(args.get_int("--width", latlong ? 1024 : scene.camera.width, 1, 16384));
   f.height = static_cast<int>(
       args.get_int("--height", latlong ? (f.width + 1) / 2 : scene.camera.height, 1, 16384));
   f.order = static_cast<int>(args.get_int("--order", -1, 0, 100));
@@ -105,7 +108,8 @@ int run_render(const Context& ctx, const std::vector<std::string>& argv) {
     throw UsageError{"--exposure must be in [-64, 64] stops"};
 
   if (latlong) {
-    const Image img = envmap_panorama(build_scene_envmap(scene), f.width, f.height, f.light_rotation);
+    const Image img =
+        envmap_panorama(build_scene_envmap(scene), f.width, f.height, f.light_rotation);
     exr ? write_exr(out, img) : write_png(out, img, exposure);
     std::fprintf(stderr, "prtlab render: wrote %s (%dx%d, the whole envmap, lat-long)\n",
                  out.c_str(), f.width, f.height);

@@ -48,8 +48,12 @@ int run_report(const Context& ctx, const std::vector<std::string>& argv) {
   opt.quick = args.has("--quick");
   make_directories(dir);
 
-  json data = {{"prtlab_report", 1}, {"quick", opt.quick}, {"lesson", ctx.lesson.name},
-               {"machine", machine_info()}, {"sections", json::object()}, {"errors", json::object()},
+  json data = {{"prtlab_report", 1},
+               {"quick", opt.quick},
+               {"lesson", ctx.lesson.name},
+               {"machine", machine_info()},
+               {"sections", json::object()},
+               {"errors", json::object()},
                {"section_seconds", json::object()}};
   auto section = [&](const char* name, const std::function<json()>& fn) {
     std::fprintf(stderr, "prtlab report: %s ...\n", name);
@@ -77,9 +81,10 @@ int run_report(const Context& ctx, const std::vector<std::string>& argv) {
   section("transfer", [&] { return sweep_transfer(ctx.lesson, opt); });
   section("image", [&] { return sweep_image(ctx.lesson, scene, opt, budget); });
   section("glossy", [&] { return sweep_glossy(ctx.lesson, opt); });
-  section("hybrid", [&] {  // docs/hybrid.md: needs `make models envmaps`, else skipped with the reason
-    return sweep_hybrid(ctx.lesson, root + "/assignments/scenes/bunny_city.json", opt);
-  });
+  section("hybrid",
+          [&] {  // docs/hybrid.md: needs `make models envmaps`, else skipped with the reason
+            return sweep_hybrid(ctx.lesson, root + "/assignments/scenes/bunny_city.json", opt);
+          });
   section("scenes", [&] {
     std::vector<std::string> scenes;
     std::error_code ec;
@@ -94,8 +99,8 @@ int run_report(const Context& ctx, const std::vector<std::string>& argv) {
   if (data["sections"].contains("image") && data["sections"]["image"].contains("error_budget")) {
     const json& b = data["sections"]["image"]["error_budget"];
     if (b.value("met", false))
-      std::printf("  --error-budget %g: order %d, %d samples (error %.4g)\n", budget, b["order"].get<int>(),
-                  b["samples"].get<int>(), b["error"].get<double>());
+      std::printf("  --error-budget %g: order %d, %d samples (error %.4g)\n", budget,
+                  b["order"].get<int>(), b["samples"].get<int>(), b["error"].get<double>());
     else
       std::printf("  --error-budget %g: not met (%s)\n", budget, b.value("note", "").c_str());
   }
@@ -106,7 +111,8 @@ int run_report(const Context& ctx, const std::vector<std::string>& argv) {
   if (!fs::exists(py, ec)) {
     std::fprintf(stderr,
                  "prtlab report: %s not found (run `make setup`): plots and report.html skipped, "
-                 "data.json kept\n", py.c_str());
+                 "data.json kept\n",
+                 py.c_str());
     return 1;
   }
   const std::string cmd = shell_quote(py) + " " + shell_quote(script) + " " + shell_quote(dir);
@@ -122,22 +128,24 @@ int run_report(const Context& ctx, const std::vector<std::string>& argv) {
 }  // namespace
 
 Command command_report() {
-  return {"report", "error-vs-time sweeps, stability figures -> DIR/data.json + report.html",
-          "prtlab report --out DIR [--quick] [--error-budget E] [--scene SCENE] [--no-html]",
-          "Runs the sweeps of docs/report.md: light projection vs resolution and MC samples,\n"
-          "irradiance maps vs exact irradiance on every envmap (assets/envmaps/*.exr when present),\n"
-          "ringing and windows, float vs double accumulation, transfer vs samples and bounces,\n"
-          "PRT image vs per-pixel brute force for orders 1..8 (with the headless Vulkan frame\n"
-          "time per order), brute force vs PRT per frame, glossy\n"
-          "transfer matrices (error, precompute time and memory vs order), and\n"
-          "the stages each shipped scene runs. Writes DIR/data.json, then the plots and\n"
-          "DIR/report.html via .venv/bin/python tools/report/make_report.py DIR.\n"
-          "  --quick           fewer, smaller points (about a minute)\n"
-          "  --error-budget E  pick the smallest SH order, then sample count, with image error <= E\n"
-          "  --scene SCENE     the scene of the image section (default assignments/scenes/default.json)\n"
-          "  --no-html         data.json only\n"
-          "Exit 1 if a section failed (its error is in data.json), 3 if the HTML step failed.",
-          run_report};
+  return {
+      "report", "error-vs-time sweeps, stability figures -> DIR/data.json + report.html",
+      "prtlab report --out DIR [--quick] [--error-budget E] [--scene SCENE] [--no-html]",
+      "Runs the sweeps of docs/report.md: light projection vs resolution and MC samples,\n"
+      "irradiance maps vs exact irradiance on every envmap (assets/envmaps/*.exr when present),\n"
+      "ringing and windows, float vs double accumulation, transfer vs samples and bounces,\n"
+      "PRT image vs per-pixel brute force for orders 1..8 (with the headless Vulkan frame\n"
+      "time per order), brute force vs PRT per frame, glossy\n"
+      "transfer matrices (error, precompute time and memory vs order), and\n"
+      "the stages each shipped scene runs. Writes DIR/data.json, then the plots and\n"
+      "DIR/report.html via .venv/bin/python tools/report/make_report.py DIR.\n"
+      "  --quick           fewer, smaller points (about a minute)\n"
+      "  --error-budget E  pick the smallest SH order, then sample count, with image error <= E\n"
+      "  --scene SCENE     the scene of the image section (default "
+      "assignments/scenes/default.json)\n"
+      "  --no-html         data.json only\n"
+      "Exit 1 if a section failed (its error is in data.json), 3 if the HTML step failed.",
+      run_report};
 }
 
 }  // namespace prt::cli

@@ -39,8 +39,9 @@ int run_rotate_light(const Context& ctx, const std::vector<std::string>& argv) {
   const size_t rows = light.shape[0];
   const int order = sh_order_of(rows);
   if (order < 0)
-    throw InputError(in_path, "shape",
-                     std::to_string(rows) + " rows is not (N+1)^2 for any order N (1, 4, 9, 16, ...)");
+    throw InputError(
+        in_path, "shape",
+        std::to_string(rows) + " rows is not (N+1)^2 for any order N (1, 4, 9, 16, ...)");
   const std::vector<double> in = light.to_f64();
   for (size_t i = 0; i < in.size(); ++i)
     if (!std::isfinite(in[i]))
@@ -51,23 +52,25 @@ int run_rotate_light(const Context& ctx, const std::vector<std::string>& argv) {
   std::vector<double> out(in.size());
   const std::string bands12 = rotate_light_rgb(ctx.lesson, R, order, in.data(), out.data());
   write_npy(out_path, out.data(), {rows, 3});
-  std::printf("rotated order-%d light (%zu coefficients) by R = Rz(%g) Ry(%g) Rx(%g); bands 1-2: %s, "
-              "other bands: framework -> %s\n",
-              order, rows, deg.z, deg.y, deg.x, bands12.c_str(), out_path.c_str());
+  std::printf(
+      "rotated order-%d light (%zu coefficients) by R = Rz(%g) Ry(%g) Rx(%g); bands 1-2: %s, "
+      "other bands: framework -> %s\n",
+      order, rows, deg.z, deg.y, deg.x, bands12.c_str(), out_path.c_str());
   return 0;
 }
 
 }  // namespace
 
 Command command_rotate_light() {
-  return {"rotate-light", "rotate an SH light by XYZ Euler angles",
-          "prtlab rotate-light LIGHT.npy --rotate-deg X,Y,Z --out OUT.npy",
-          "  LIGHT.npy            [(N+1)^2,3] float64 SH light (prtlab project)\n"
-          "  --rotate-deg X,Y,Z   Euler angles in degrees: R = Rz(Z) Ry(Y) Rx(X), the environment\n"
-          "                       turns by R: L'(w) = L(R^-1 w) (docs/conventions.md)\n"
-          "  --out OUT.npy        written: the rotated light, [(N+1)^2,3] float64; bands 1-2 by the\n"
-          "                       lesson's rotate_sh_bands12 (Part 6), the others by the framework",
-          run_rotate_light};
+  return {
+      "rotate-light", "rotate an SH light by XYZ Euler angles",
+      "prtlab rotate-light LIGHT.npy --rotate-deg X,Y,Z --out OUT.npy",
+      "  LIGHT.npy            [(N+1)^2,3] float64 SH light (prtlab project)\n"
+      "  --rotate-deg X,Y,Z   Euler angles in degrees: R = Rz(Z) Ry(Y) Rx(X), the environment\n"
+      "                       turns by R: L'(w) = L(R^-1 w) (docs/conventions.md)\n"
+      "  --out OUT.npy        written: the rotated light, [(N+1)^2,3] float64; bands 1-2 by the\n"
+      "                       lesson's rotate_sh_bands12 (Part 6), the others by the framework",
+      run_rotate_light};
 }
 
 }  // namespace prt::cli

@@ -68,8 +68,9 @@ int run_sh_eval(const Context& ctx, const std::vector<std::string>& argv) {
     if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
       throw InputError(dirs_path, row, "direction " + format_row(v.x, v.y, v.z) + " is not finite");
     if (!normalize_direction(v, &unit[i]))
-      throw InputError(dirs_path, row, "direction " + format_row(v.x, v.y, v.z) +
-                                           " has zero length and cannot be normalised");
+      throw InputError(
+          dirs_path, row,
+          "direction " + format_row(v.x, v.y, v.z) + " has zero length and cannot be normalised");
   }
 
   std::vector<double> y(n * coeffs);

@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
+#include "apps/viewer/viewer.h"
 #include "cli/command.h"
 #include "cli/render_args.h"
-#include "apps/viewer/viewer.h"
 
 namespace prt::cli {
 namespace {
@@ -29,8 +29,9 @@ int run_view(const Context& ctx, const std::vector<std::string>& argv) {
     throw UsageError{"--screenshot FILE.png needs --frames N (the frame to capture is the last)"};
   script.screenshot_after_reload = args.get("--screenshot-after-reload");
   if (!script.screenshot_after_reload.empty() && script.screenshot.empty())
-    throw UsageError{"--screenshot-after-reload FILE2.png needs --frames N --screenshot FILE.png "
-                     "(the reload is waited for after that screenshot)"};
+    throw UsageError{
+        "--screenshot-after-reload FILE2.png needs --frames N --screenshot FILE.png "
+        "(the reload is waited for after that screenshot)"};
   o.shaders = lesson_shader_library(ctx.lesson.name, ctx.lesson.shaders);
   o.rotate_light = lesson_light_rotation(ctx.lesson);
   o.validate = args.has("--validate");

@@ -19,18 +19,11 @@ Command command_view();
 
 const std::vector<Command>& all_commands() {
   static const std::vector<Command> table = {
-      command_info(),
-      command_project(),
-      command_precompute(),
-      command_bench(),
-      command_sh_eval(),
-      command_rotate_light(),
-      command_report(),
-      command_demo(),
-      command_glossy_apply(),
+      command_info(),   command_project(), command_precompute(),
+      command_bench(),  command_sh_eval(), command_rotate_light(),
+      command_report(), command_demo(),    command_glossy_apply(),
 #ifdef PRTLAB_WITH_RENDER
-      command_render(),
-      command_view(),
+      command_render(), command_view(),
 #endif
   };
   return table;

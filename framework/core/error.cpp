@@ -6,7 +6,8 @@
 
 namespace prt {
 
-static std::string join(const std::string& file, const std::string& field, const std::string& what) {
+static std::string join(const std::string& file, const std::string& field,
+                        const std::string& what) {
   std::string s = file.empty() ? std::string("<input>") : file;
   if (!field.empty()) s += ": " + field;
   return s + ": " + what;
@@ -14,7 +15,9 @@ static std::string join(const std::string& file, const std::string& field, const
 
 InputError::InputError(std::string file, std::string field, std::string what)
     : std::runtime_error(join(file, field, what)),
-      file_(std::move(file)), field_(std::move(field)), reason_(std::move(what)) {}
+      file_(std::move(file)),
+      field_(std::move(field)),
+      reason_(std::move(what)) {}
 
 NumericError::NumericError(std::string stage, std::string where)
     : std::runtime_error(stage + ": " + where) {}

@@ -1,13 +1,12 @@
 #include "core/file_io.h"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <atomic>
 #include <cerrno>
 #include <cstring>
+#include <fcntl.h>
 #include <filesystem>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "core/error.h"
 
@@ -40,12 +39,14 @@ std::string read_file(const std::string& path) {
   struct stat st;
   if (::stat(path.c_str(), &st) != 0)
     throw InputError(path, "", "cannot open: " + errno_text(errno));
-  if (!S_ISREG(st.st_mode)) throw InputError(path, "", kind_of(st.st_mode) + ", not a regular file");
+  if (!S_ISREG(st.st_mode))
+    throw InputError(path, "", kind_of(st.st_mode) + ", not a regular file");
   Fd f;
   f.fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
   if (f.fd < 0) throw InputError(path, "", "cannot open: " + errno_text(errno));
   if (::fstat(f.fd, &st) != 0) throw InputError(path, "", "cannot stat: " + errno_text(errno));
-  if (!S_ISREG(st.st_mode)) throw InputError(path, "", kind_of(st.st_mode) + ", not a regular file");
+  if (!S_ISREG(st.st_mode))
+    throw InputError(path, "", kind_of(st.st_mode) + ", not a regular file");
   std::string out;
   out.resize(static_cast<size_t>(st.st_size));
   size_t have = 0;
@@ -74,9 +75,10 @@ void check_output_path(const std::string& path) {
   struct stat st;
   if (::stat(path.c_str(), &st) == 0) {
     if (!S_ISREG(st.st_mode))
-      throw InputError(path, "", kind_of(st.st_mode) +
-                                     "; an output must be a regular file or a new path (refusing "
-                                     "to replace it)");
+      throw InputError(path, "",
+                       kind_of(st.st_mode) +
+                           "; an output must be a regular file or a new path (refusing "
+                           "to replace it)");
     return;
   }
   if (errno != ENOENT) throw InputError(path, "", "cannot write: " + errno_text(errno));
@@ -96,8 +98,8 @@ void write_file_atomic(const std::string& path, const std::string& bytes) {
   }
   if (target.has_parent_path()) make_directories(target.parent_path().string());
   static std::atomic<unsigned> counter{0};
-  const std::string tmp = target.string() + ".tmp." + std::to_string(::getpid()) + "." +
-                          std::to_string(counter++);
+  const std::string tmp =
+      target.string() + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
   {
     Fd f;
     f.fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);

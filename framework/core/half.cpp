@@ -39,7 +39,7 @@ uint16_t float_to_half(float x) {
   const int e = static_cast<int>(a >> 23);      // biased float exponent
   const uint32_t m = (a & 0x7FFFFFu) | 0x800000u;  // significand with the implicit 1 (unused for 0)
   if (e < 113) {  // |x| < 2⁻¹⁴: a half subnormal (or 0), value/2⁻²⁴ = m · 2^(e−126)
-    const int shift = 126 - e;  // ≥ 14
+    const int shift = 126 - e;    // ≥ 14
     if (shift > 24) return sign;  // |x| < 2⁻²⁵: below half the smallest subnormal → ±0
     const uint32_t q = m >> shift, rem = m & ((1u << shift) - 1u);
     return sign | static_cast<uint16_t>(round_nearest_even(q, rem, shift));  // 0x400: 2⁻¹⁴

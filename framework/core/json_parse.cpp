@@ -60,7 +60,8 @@ class PointerAtError : public nlohmann::json_sax<json> {
         pointer += std::to_string(l.index);
         continue;
       }
-      for (char c : l.key) pointer += c == '~' ? std::string("~0") : c == '/' ? std::string("~1") : std::string(1, c);
+      for (char c : l.key)
+        pointer += c == '~' ? std::string("~0") : c == '/' ? std::string("~1") : std::string(1, c);
     }
     return false;
   }
@@ -90,9 +91,12 @@ void check_json_depth(const std::string& text, const std::string& path, int max_
   for (size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
     if (in_string) {
-      if (escaped) escaped = false;
-      else if (c == '\\') escaped = true;
-      else if (c == '"') in_string = false;
+      if (escaped)
+        escaped = false;
+      else if (c == '\\')
+        escaped = true;
+      else if (c == '"')
+        in_string = false;
       continue;
     }
     if (c == '"') {
@@ -125,9 +129,9 @@ json parse_json(const std::string& text, const std::string& path) {
     json::sax_parse(text, &where);
     if (where.failed)
       throw InputError(path, where.pointer.empty() ? "/" : where.pointer,
-                       e.id == 406 ? "number " + where.token +
-                                         " is out of range (it overflows a double)"
-                                   : std::string("not valid JSON: ") + e.what());
+                       e.id == 406
+                           ? "number " + where.token + " is out of range (it overflows a double)"
+                           : std::string("not valid JSON: ") + e.what());
     throw InputError(path, "", std::string("not valid JSON: ") + e.what());
   }
 }

@@ -16,10 +16,14 @@ struct LimitInfo {
 
 LimitInfo info(Limit limit) {
   switch (limit) {
-    case Limit::ImagePixels: return {"PRTLAB_MAX_IMAGE_PIXELS", uint64_t(1) << 27};
-    case Limit::MeshVertices: return {"PRTLAB_MAX_VERTICES", uint64_t(1) << 24};
-    case Limit::FaceCorners: return {"PRTLAB_MAX_FACE_CORNERS", 4096};
-    case Limit::ArrayBytes: return {"PRTLAB_MAX_ARRAY_BYTES", uint64_t(1) << 30};
+    case Limit::ImagePixels:
+      return {"PRTLAB_MAX_IMAGE_PIXELS", uint64_t(1) << 27};
+    case Limit::MeshVertices:
+      return {"PRTLAB_MAX_VERTICES", uint64_t(1) << 24};
+    case Limit::FaceCorners:
+      return {"PRTLAB_MAX_FACE_CORNERS", 4096};
+    case Limit::ArrayBytes:
+      return {"PRTLAB_MAX_ARRAY_BYTES", uint64_t(1) << 30};
   }
   assert_fail("known Limit", __FILE__, __LINE__, "unknown Limit");
 }
@@ -60,8 +64,8 @@ void check_array_bytes(uint64_t a, uint64_t b, uint64_t elem, const std::string&
   throw InputError(file, field,
                    what + ": " + std::to_string(a) + " x " + std::to_string(b) + " x " +
                        std::to_string(elem) + " bytes" +
-                       (fits ? " = " + std::to_string(bytes) : std::string(" (over 2^64)")) +
-                       "; " + limit_note(Limit::ArrayBytes));
+                       (fits ? " = " + std::to_string(bytes) : std::string(" (over 2^64)")) + "; " +
+                       limit_note(Limit::ArrayBytes));
 }
 
 bool checked_mul(uint64_t a, uint64_t b, uint64_t* out) {

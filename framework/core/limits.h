@@ -40,7 +40,7 @@ enum class Limit {
   ImagePixels,   ///< pixels of one EXR image (W·H); 2^27 = 16384 × 8192, 1.5 GiB of float RGB
   MeshVertices,  ///< vertices of one loaded mesh (after glTF instancing) and of one scene; 2^24
   FaceCorners,   ///< corners of one OBJ polygon (triangulation is quadratic in it); 4096
-  ArrayBytes,    ///< bytes of an array whose size the arguments decide (sh-eval's N·(L+1)²·8); 1 GiB
+  ArrayBytes,  ///< bytes of an array whose size the arguments decide (sh-eval's N·(L+1)²·8); 1 GiB
 };
 
 /// The limit's value: its environment variable when set, else the default above.

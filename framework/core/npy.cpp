@@ -17,22 +17,34 @@ namespace {
 
 const char* descr(NpyType t) {
   switch (t) {
-    case NpyType::F16: return "<f2";
-    case NpyType::F32: return "<f4";
-    case NpyType::F64: return "<f8";
-    case NpyType::I32: return "<i4";
-    case NpyType::U32: return "<u4";
-    case NpyType::U8: return "|u1";
+    case NpyType::F16:
+      return "<f2";
+    case NpyType::F32:
+      return "<f4";
+    case NpyType::F64:
+      return "<f8";
+    case NpyType::I32:
+      return "<i4";
+    case NpyType::U32:
+      return "<u4";
+    case NpyType::U8:
+      return "|u1";
   }
   return "?";
 }
 
 size_t item_size(NpyType t) {
   switch (t) {
-    case NpyType::F32: case NpyType::I32: case NpyType::U32: return 4;
-    case NpyType::F64: return 8;
-    case NpyType::F16: return 2;
-    case NpyType::U8: return 1;
+    case NpyType::F32:
+    case NpyType::I32:
+    case NpyType::U32:
+      return 4;
+    case NpyType::F64:
+      return 8;
+    case NpyType::F16:
+      return 2;
+    case NpyType::U8:
+      return 1;
   }
   return 0;
 }
@@ -47,7 +59,8 @@ void write_raw(const std::string& path, NpyType type, const void* data,
                const std::vector<size_t>& shape) {
   std::ostringstream h;
   h << "{'descr': '" << descr(type) << "', 'fortran_order': False, 'shape': (";
-  for (size_t i = 0; i < shape.size(); ++i) h << shape[i] << (shape.size() == 1 || i + 1 < shape.size() ? "," : "");
+  for (size_t i = 0; i < shape.size(); ++i)
+    h << shape[i] << (shape.size() == 1 || i + 1 < shape.size() ? "," : "");
   h << "), }";
   std::string header = h.str();
   // Pad so that magic(6) + version(2) + len(2) + header + '\n' is a multiple of 64.
@@ -100,12 +113,39 @@ static std::vector<Out> convert(const NpyArray& a) {
   const uint8_t* p = a.bytes.data();
   for (size_t i = 0; i < v.size(); ++i) {
     switch (a.type) {
-      case NpyType::F16: { uint16_t h; std::memcpy(&h, p + 2 * i, 2); v[i] = static_cast<Out>(half_to_float(h)); break; }
-      case NpyType::F32: { float x; std::memcpy(&x, p + 4 * i, 4); v[i] = static_cast<Out>(x); break; }
-      case NpyType::F64: { double x; std::memcpy(&x, p + 8 * i, 8); v[i] = static_cast<Out>(x); break; }
-      case NpyType::I32: { int32_t x; std::memcpy(&x, p + 4 * i, 4); v[i] = static_cast<Out>(x); break; }
-      case NpyType::U32: { uint32_t x; std::memcpy(&x, p + 4 * i, 4); v[i] = static_cast<Out>(x); break; }
-      case NpyType::U8: v[i] = static_cast<Out>(p[i]); break;
+      case NpyType::F16: {
+        uint16_t h;
+        std::memcpy(&h, p + 2 * i, 2);
+        v[i] = static_cast<Out>(half_to_float(h));
+        break;
+      }
+      case NpyType::F32: {
+        float x;
+        std::memcpy(&x, p + 4 * i, 4);
+        v[i] = static_cast<Out>(x);
+        break;
+      }
+      case NpyType::F64: {
+        double x;
+        std::memcpy(&x, p + 8 * i, 8);
+        v[i] = static_cast<Out>(x);
+        break;
+      }
+      case NpyType::I32: {
+        int32_t x;
+        std::memcpy(&x, p + 4 * i, 4);
+        v[i] = static_cast<Out>(x);
+        break;
+      }
+      case NpyType::U32: {
+        uint32_t x;
+        std::memcpy(&x, p + 4 * i, 4);
+        v[i] = static_cast<Out>(x);
+        break;
+      }
+      case NpyType::U8:
+        v[i] = static_cast<Out>(p[i]);
+        break;
     }
   }
   return v;
@@ -119,11 +159,21 @@ std::vector<uint16_t> NpyArray::f16_bits() const {
   return h;
 }
 
-void write_npy(const std::string& p, const float* d, const std::vector<size_t>& s) { write_raw(p, NpyType::F32, d, s); }
-void write_npy(const std::string& p, const double* d, const std::vector<size_t>& s) { write_raw(p, NpyType::F64, d, s); }
-void write_npy(const std::string& p, const int32_t* d, const std::vector<size_t>& s) { write_raw(p, NpyType::I32, d, s); }
-void write_npy(const std::string& p, const uint32_t* d, const std::vector<size_t>& s) { write_raw(p, NpyType::U32, d, s); }
-void write_npy(const std::string& p, const uint8_t* d, const std::vector<size_t>& s) { write_raw(p, NpyType::U8, d, s); }
+void write_npy(const std::string& p, const float* d, const std::vector<size_t>& s) {
+  write_raw(p, NpyType::F32, d, s);
+}
+void write_npy(const std::string& p, const double* d, const std::vector<size_t>& s) {
+  write_raw(p, NpyType::F64, d, s);
+}
+void write_npy(const std::string& p, const int32_t* d, const std::vector<size_t>& s) {
+  write_raw(p, NpyType::I32, d, s);
+}
+void write_npy(const std::string& p, const uint32_t* d, const std::vector<size_t>& s) {
+  write_raw(p, NpyType::U32, d, s);
+}
+void write_npy(const std::string& p, const uint8_t* d, const std::vector<size_t>& s) {
+  write_raw(p, NpyType::U8, d, s);
+}
 
 void write_npy_f16(const std::string& path, const float* data, const std::vector<size_t>& shape) {
   std::vector<uint16_t> h(product(shape));
@@ -162,15 +212,24 @@ NpyArray read_npy(const std::string& path) {
   std::string header = data.substr(offset, header_len);
   NpyArray a;
   std::string d = dict_value(header, "descr", path);
-  if (d == "<f2") a.type = NpyType::F16;
-  else if (d == "<f4") a.type = NpyType::F32;
-  else if (d == "<f8") a.type = NpyType::F64;
-  else if (d == "<i4") a.type = NpyType::I32;
-  else if (d == "<u4") a.type = NpyType::U32;
-  else if (d == "|u1" || d == "<u1") a.type = NpyType::U8;
-  else throw InputError(path, "descr", "unsupported dtype '" + d + "' (want <f2, <f4, <f8, <i4, <u4 or |u1)");
+  if (d == "<f2")
+    a.type = NpyType::F16;
+  else if (d == "<f4")
+    a.type = NpyType::F32;
+  else if (d == "<f8")
+    a.type = NpyType::F64;
+  else if (d == "<i4")
+    a.type = NpyType::I32;
+  else if (d == "<u4")
+    a.type = NpyType::U32;
+  else if (d == "|u1" || d == "<u1")
+    a.type = NpyType::U8;
+  else
+    throw InputError(path, "descr",
+                     "unsupported dtype '" + d + "' (want <f2, <f4, <f8, <i4, <u4 or |u1)");
   if (dict_value(header, "fortran_order", path) != "False")
-    throw InputError(path, "fortran_order", "Fortran-ordered arrays are not supported; save with np.ascontiguousarray");
+    throw InputError(path, "fortran_order",
+                     "Fortran-ordered arrays are not supported; save with np.ascontiguousarray");
   std::string shape = dict_value(header, "shape", path);
   std::stringstream ss(shape);
   std::string tok;
@@ -192,8 +251,9 @@ NpyArray read_npy(const std::string& path) {
       throw InputError(path, "shape", "(" + shape + ") has more elements than fit in 64 bits");
   size_t have = data.size() - offset - header_len;
   if (have != expected)
-    throw InputError(path, "shape", "payload has " + std::to_string(have) + " bytes, the shape needs " +
-                                        std::to_string(expected) + " (truncated file?)");
+    throw InputError(path, "shape",
+                     "payload has " + std::to_string(have) + " bytes, the shape needs " +
+                         std::to_string(expected) + " (truncated file?)");
   a.bytes.assign(data.begin() + static_cast<long>(offset + header_len), data.end());
   return a;
 }
@@ -222,7 +282,10 @@ void check_npy_magnitude(const NpyArray& a, const std::string& path, double boun
                     "float; core/limits.h)",
                     v[i], bound);
     else
-      std::snprintf(buf, sizeof buf, "value %s is not finite", std::isnan(v[i]) ? "NaN" : v[i] > 0 ? "+Inf" : "-Inf");
+      std::snprintf(buf, sizeof buf, "value %s is not finite",
+                    std::isnan(v[i]) ? "NaN"
+                    : v[i] > 0       ? "+Inf"
+                                     : "-Inf");
     throw InputError(path, npy_index(a.shape, i), buf);
   }
 }
@@ -240,7 +303,8 @@ NpyArray read_npy_checked(const std::string& path, const std::vector<long>& expe
   if (!ok) {
     std::string want = "(";
     for (size_t i = 0; i < expected.size(); ++i)
-      want += (i ? ", " : "") + (expected[i] < 0 ? std::string("any") : std::to_string(expected[i]));
+      want +=
+          (i ? ", " : "") + (expected[i] < 0 ? std::string("any") : std::to_string(expected[i]));
     throw InputError(path, "shape", "expected " + want + "), got " + shape_str(a.shape));
   }
   return a;

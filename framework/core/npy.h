@@ -3,10 +3,10 @@
 // Written arrays are little-endian, C order, dtype <f2, <f4, <f8, <i4, <u4 or |u1, and load with
 // numpy.load unchanged. read_npy accepts versions 1.0–3.0, any of those dtypes, C order only,
 // and checks that the payload length matches the shape (the shape's product computed without
-// wrapping, so no shape can claim more elements than its bytes hold); every failure is an InputError naming
-// the file and the header field ("descr", "fortran_order", "shape").
-// <f2 is IEEE binary16 (NumPy's float16; core/half.h converts, round to nearest even): written
-// from float by write_npy_f16, read back exactly by to_f32 / to_f64 (every half is a float).
+// wrapping, so no shape can claim more elements than its bytes hold); every failure is an
+// InputError naming the file and the header field ("descr", "fortran_order", "shape"). <f2 is IEEE
+// binary16 (NumPy's float16; core/half.h converts, round to nearest even): written from float by
+// write_npy_f16, read back exactly by to_f32 / to_f64 (every half is a float).
 #pragma once
 
 #include <cstddef>

@@ -18,8 +18,7 @@ int num_threads() {
   return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
-void parallel_for(size_t n, size_t chunk,
-                  const std::function<void(size_t, size_t, int)>& body) {
+void parallel_for(size_t n, size_t chunk, const std::function<void(size_t, size_t, int)>& body) {
   if (n == 0) return;
   chunk = std::max<size_t>(1, chunk);
   int threads = static_cast<int>(std::min<size_t>(num_threads(), (n + chunk - 1) / chunk));

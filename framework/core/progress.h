@@ -4,7 +4,8 @@
 // Styles (ProgressStyle), chosen once per process by default_progress_style():
 //   Bar    stderr is a terminal: one line redrawn in place (at most every 0.1 s), ended with a
 //          newline when the stage is done:
-//            prtlab: transfer_shadowed [##########..........]  52%  9984/19108 vertices  3.2 s, ~3 s left
+//            prtlab: transfer_shadowed [##########..........]  52%  9984/19108 vertices  3.2 s, ~3
+//            s left
 //   Lines  a pipe or a file (CI logs, `make demo | tee`, the grader): a plain line per tenth,
 //          so a log stays readable (no carriage returns):
 //            prtlab: transfer_shadowed: 50% (9554/19108 vertices, 3.1 s)

@@ -22,16 +22,37 @@ CubeCoord direction_to_face(const glm::dvec3& d) {
   // Major axis, ties to the first of x, y, z. Rows of the table in cube_faces.h [VkSpec].
   if (ax >= ay && ax >= az) {
     ma = ax;
-    if (d.x >= 0) { face = kFacePosX; sc = -d.z; tc = -d.y; }
-    else          { face = kFaceNegX; sc = +d.z; tc = -d.y; }
+    if (d.x >= 0) {
+      face = kFacePosX;
+      sc = -d.z;
+      tc = -d.y;
+    } else {
+      face = kFaceNegX;
+      sc = +d.z;
+      tc = -d.y;
+    }
   } else if (ay >= az) {
     ma = ay;
-    if (d.y >= 0) { face = kFacePosY; sc = +d.x; tc = +d.z; }
-    else          { face = kFaceNegY; sc = +d.x; tc = -d.z; }
+    if (d.y >= 0) {
+      face = kFacePosY;
+      sc = +d.x;
+      tc = +d.z;
+    } else {
+      face = kFaceNegY;
+      sc = +d.x;
+      tc = -d.z;
+    }
   } else {
     ma = az;
-    if (d.z >= 0) { face = kFacePosZ; sc = +d.x; tc = -d.y; }
-    else          { face = kFaceNegZ; sc = -d.x; tc = -d.y; }
+    if (d.z >= 0) {
+      face = kFacePosZ;
+      sc = +d.x;
+      tc = -d.y;
+    } else {
+      face = kFaceNegZ;
+      sc = -d.x;
+      tc = -d.y;
+    }
   }
   return {face, 0.5 * (sc / ma + 1.0), 0.5 * (tc / ma + 1.0)};
 }
@@ -41,13 +62,27 @@ glm::dvec3 face_to_direction(int face, double s, double t) {
   glm::dvec3 d;
   // The table inverted with |ma| = 1: each row solves sc, tc for the two minor components.
   switch (face) {
-    case kFacePosX: d = {1.0, -tc, -sc}; break;
-    case kFaceNegX: d = {-1.0, -tc, sc}; break;
-    case kFacePosY: d = {sc, 1.0, tc}; break;
-    case kFaceNegY: d = {sc, -1.0, -tc}; break;
-    case kFacePosZ: d = {sc, -tc, 1.0}; break;
-    case kFaceNegZ: d = {-sc, -tc, -1.0}; break;
-    default: PRT_ASSERT(false, "face_to_direction: face must be in 0..5"); return {};
+    case kFacePosX:
+      d = {1.0, -tc, -sc};
+      break;
+    case kFaceNegX:
+      d = {-1.0, -tc, sc};
+      break;
+    case kFacePosY:
+      d = {sc, 1.0, tc};
+      break;
+    case kFaceNegY:
+      d = {sc, -1.0, -tc};
+      break;
+    case kFacePosZ:
+      d = {sc, -tc, 1.0};
+      break;
+    case kFaceNegZ:
+      d = {-sc, -tc, -1.0};
+      break;
+    default:
+      PRT_ASSERT(false, "face_to_direction: face must be in 0..5");
+      return {};
   }
   return glm::normalize(d);
 }

@@ -50,7 +50,14 @@
 
 namespace prt {
 
-enum CubeFace : int { kFacePosX = 0, kFaceNegX = 1, kFacePosY = 2, kFaceNegY = 3, kFacePosZ = 4, kFaceNegZ = 5 };
+enum CubeFace : int {
+  kFacePosX = 0,
+  kFaceNegX = 1,
+  kFacePosY = 2,
+  kFaceNegY = 3,
+  kFacePosZ = 4,
+  kFaceNegZ = 5
+};
 
 /// "+X", "-X", "+Y", "-Y", "+Z", "-Z" for faces 0..5.
 const char* cube_face_name(int face);

@@ -157,12 +157,14 @@ std::string format_envmap_stats(const EnvMapStats& s, const std::string& source)
   row("mean radiance:", s.mean);
   row("power (radiance*sr):", s.power);
   if (s.cleanup.noise_clamped > 0) {
-    std::snprintf(buf, sizeof buf, "  compression noise: %zu slightly negative texels set to 0 (min %.3g)\n",
+    std::snprintf(buf, sizeof buf,
+                  "  compression noise: %zu slightly negative texels set to 0 (min %.3g)\n",
                   s.cleanup.noise_clamped, s.cleanup.noise_min);
     out += buf;
   }
   if (s.cleanup.invalid_clamped > 0) {
-    std::snprintf(buf, sizeof buf, "  clamp_invalid: %zu invalid texels set to 0\n", s.cleanup.invalid_clamped);
+    std::snprintf(buf, sizeof buf, "  clamp_invalid: %zu invalid texels set to 0\n",
+                  s.cleanup.invalid_clamped);
     out += buf;
   }
   return out;

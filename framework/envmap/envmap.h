@@ -38,9 +38,9 @@ struct EnvTexel {
 
 /// Texels a loader replaced by 0, counted per texel (a texel counts once per category).
 struct TexelCleanup {
-  size_t noise_clamped = 0;     ///< small negatives taken for compression noise (exr_io.h)
-  double noise_min = 0.0;       ///< the most negative of those values
-  size_t invalid_clamped = 0;   ///< NaN / Inf / large negative texels zeroed by clamp_invalid
+  size_t noise_clamped = 0;    ///< small negatives taken for compression noise (exr_io.h)
+  double noise_min = 0.0;      ///< the most negative of those values
+  size_t invalid_clamped = 0;  ///< NaN / Inf / large negative texels zeroed by clamp_invalid
 };
 
 class EnvMap {
@@ -51,9 +51,9 @@ class EnvMap {
   static EnvMap latlong(int width, int height, std::vector<float> rgb, std::string source);
 
   EnvLayout layout() const { return layout_; }
-  int face_res() const { return face_res_; }  ///< cubemap only
-  int width() const { return width_; }        ///< lat-long: W; cubemap: face_res
-  int height() const { return height_; }      ///< lat-long: H; cubemap: face_res
+  int face_res() const { return face_res_; }             ///< cubemap only
+  int width() const { return width_; }                   ///< lat-long: W; cubemap: face_res
+  int height() const { return height_; }                 ///< lat-long: H; cubemap: face_res
   const std::string& source() const { return source_; }  ///< file or "procedural:<name>"
 
   /// Total texel count (6·res² or W·H) and the i-th texel; i in [0, texel_count()).

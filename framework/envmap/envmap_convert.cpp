@@ -64,14 +64,15 @@ EnvMap bake_cubemap(int res, int ss, const RadianceFn& fn, std::string source) {
 
 EnvMap resample_to_latlong(const EnvMap& src, int width, int height, int ss) {
   PRT_ASSERT(width > 0 && height > 0 && ss >= 1, "resample_to_latlong: bad size or supersample");
-  return bake_latlong(width, height, ss, [&src](const glm::dvec3& d) { return src.lookup_bilinear(d); },
-                      src.source());
+  return bake_latlong(
+      width, height, ss, [&src](const glm::dvec3& d) { return src.lookup_bilinear(d); },
+      src.source());
 }
 
 EnvMap resample_to_cubemap(const EnvMap& src, int res, int ss) {
   PRT_ASSERT(res > 0 && ss >= 1, "resample_to_cubemap: bad size or supersample");
-  return bake_cubemap(res, ss, [&src](const glm::dvec3& d) { return src.lookup_bilinear(d); },
-                      src.source());
+  return bake_cubemap(
+      res, ss, [&src](const glm::dvec3& d) { return src.lookup_bilinear(d); }, src.source());
 }
 
 }  // namespace prt

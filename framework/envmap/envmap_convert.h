@@ -3,7 +3,8 @@
 //
 // Each destination texel is the average of ss×ss sub-samples on a regular grid inside it
 // (ss = supersample ≥ 1; ss = 1 is the texel centre), each read from the source with
-// the radiance function (EnvMap::lookup_bilinear when resampling) and weighted by the solid-angle Jacobian at the sub-sample:
+// the radiance function (EnvMap::lookup_bilinear when resampling) and weighted by the solid-angle
+// Jacobian at the sub-sample:
 //   lat-long destination: sin θ           (dΩ = sin θ dθ dφ)
 //   cube destination:     (1+x²+y²)^{−3/2} (dΩ on the face plane, texel_weights.h)
 // so that a sub-texel-sized light keeps its power when ss is large enough to resolve it.
@@ -30,7 +31,8 @@ using RadianceFn = std::function<glm::dvec3(const glm::dvec3&)>;
 /// texel, as above). source names the map ("procedural:sky", or the resampled file).
 EnvMap bake_cubemap(int face_res, int supersample, const RadianceFn& fn, std::string source);
 /// `fn` baked into a width×height lat-long map (ss×ss weighted sub-samples per texel).
-EnvMap bake_latlong(int width, int height, int supersample, const RadianceFn& fn, std::string source);
+EnvMap bake_latlong(int width, int height, int supersample, const RadianceFn& fn,
+                    std::string source);
 
 /// `src` (either layout) resampled to a width×height lat-long map.
 EnvMap resample_to_latlong(const EnvMap& src, int width, int height, int supersample = 1);

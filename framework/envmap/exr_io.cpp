@@ -52,7 +52,8 @@ std::vector<float> extract_face(const Image& img, CrossLayout layout, int face, 
     for (int c = 0; c < res; ++c) {
       int x, y;
       cross_pixel(layout, face, res, r, c, &x, &y);
-      const size_t src = 3 * (static_cast<size_t>(y) * img.width + x), dst = 3 * (static_cast<size_t>(r) * res + c);
+      const size_t src = 3 * (static_cast<size_t>(y) * img.width + x),
+                   dst = 3 * (static_cast<size_t>(r) * res + c);
       std::copy_n(&img.rgb[src], 3, &out[dst]);
     }
   return out;
@@ -134,7 +135,8 @@ TexelCleanup validate_radiance(const std::string& file, std::vector<float>& rgb,
     throw InputError(file, "pixels", what + "; set clamp_invalid to replace them by 0");
   for (size_t i : bad) std::fill_n(&rgb[3 * i], 3, 0.0f);
   cleanup.invalid_clamped = bad.size();
-  std::fprintf(stderr, "prtlab: warning: %s: clamp_invalid: replaced %s by 0\n", file.c_str(), what.c_str());
+  std::fprintf(stderr, "prtlab: warning: %s: clamp_invalid: replaced %s by 0\n", file.c_str(),
+               what.c_str());
   return cleanup;
 }
 
@@ -148,19 +150,24 @@ EnvMap load_latlong_exr(const std::string& path, const EnvLoadOptions& opts) {
 
 EnvMap load_cubemap_faces_exr(const std::vector<std::string>& paths, const EnvLoadOptions& opts) {
   if (paths.size() != 6)
-    throw InputError("", "faces", "expected 6 face files (+X, -X, +Y, -Y, +Z, -Z), got " + std::to_string(paths.size()));
+    throw InputError(
+        "", "faces",
+        "expected 6 face files (+X, -X, +Y, -Y, +Z, -Z), got " + std::to_string(paths.size()));
   std::array<std::vector<float>, 6> faces;
   TexelCleanup cleanup;
   int res = 0;
   for (int f = 0; f < 6; ++f) {
     Image img = read_exr(paths[f]);
     if (img.width != img.height)
-      throw InputError(paths[f], "dataWindow", std::string("face ") + cube_face_name(f) + " must be square, got " +
-                                                   std::to_string(img.width) + " x " + std::to_string(img.height));
+      throw InputError(paths[f], "dataWindow",
+                       std::string("face ") + cube_face_name(f) + " must be square, got " +
+                           std::to_string(img.width) + " x " + std::to_string(img.height));
     if (f == 0) res = img.width;
     if (img.width != res)
-      throw InputError(paths[f], "dataWindow", std::string("face ") + cube_face_name(f) + " is " +
-                                                   std::to_string(img.width) + "², face +X is " + std::to_string(res) + "²");
+      throw InputError(paths[f], "dataWindow",
+                       std::string("face ") + cube_face_name(f) + " is " +
+                           std::to_string(img.width) + "², face +X is " + std::to_string(res) +
+                           "²");
     cleanup = merge(cleanup, validate_radiance(paths[f], img.rgb, opts));
     faces[f] = std::move(img.rgb);
   }
@@ -185,8 +192,9 @@ EnvMap cubemap_from_cross(const std::string& path, const Image& img, const EnvLo
     layout = CrossLayout::Vertical;
     res = img.width / 3;
   } else {
-    throw InputError(path, "dataWindow", "a cubemap cross must be 4:3 (horizontal) or 3:4 (vertical), got " +
-                                             std::to_string(img.width) + " x " + std::to_string(img.height));
+    throw InputError(path, "dataWindow",
+                     "a cubemap cross must be 4:3 (horizontal) or 3:4 (vertical), got " +
+                         std::to_string(img.width) + " x " + std::to_string(img.height));
   }
   std::array<std::vector<float>, 6> faces;
   // Validate the six used squares together (one mean, one message for the file).
@@ -197,7 +205,9 @@ EnvMap cubemap_from_cross(const std::string& path, const Image& img, const EnvLo
   }
   const TexelCleanup cleanup = validate_radiance(path, all, opts);
   const size_t per_face = static_cast<size_t>(res) * res * 3;
-  for (int f = 0; f < 6; ++f) std::copy_n(all.begin() + static_cast<std::ptrdiff_t>(f * per_face), per_face, faces[f].begin());
+  for (int f = 0; f < 6; ++f)
+    std::copy_n(all.begin() + static_cast<std::ptrdiff_t>(f * per_face), per_face,
+                faces[f].begin());
   EnvMap map = EnvMap::cubemap(res, std::move(faces), path);
   map.set_cleanup(cleanup);
   return map;
@@ -213,7 +223,8 @@ EnvMap load_envmap(const std::string& path, const std::string& hint, const EnvLo
   if (hint == "latlong") return load_latlong_exr(path, opts);
   if (hint == "cubemap-cross") return load_cubemap_cross_exr(path, opts);
   if (!hint.empty() && hint != "auto")
-    throw InputError(path, "layout", "unknown layout \"" + hint + "\" (expected latlong, cubemap-cross or auto)");
+    throw InputError(path, "layout",
+                     "unknown layout \"" + hint + "\" (expected latlong, cubemap-cross or auto)");
   Image img = read_exr(path);
   if (is_cross_aspect(img.width, img.height)) return cubemap_from_cross(path, img, opts);
   const TexelCleanup cleanup = validate_radiance(path, img.rgb, opts);

@@ -59,7 +59,8 @@ enum class CrossLayout { Horizontal, Vertical };
 /// A lat-long map from one EXR file.
 EnvMap load_latlong_exr(const std::string& path, const EnvLoadOptions& opts = {});
 /// A cubemap from six EXR files in face order +X, −X, +Y, −Y, +Z, −Z.
-EnvMap load_cubemap_faces_exr(const std::vector<std::string>& paths, const EnvLoadOptions& opts = {});
+EnvMap load_cubemap_faces_exr(const std::vector<std::string>& paths,
+                              const EnvLoadOptions& opts = {});
 /// A cubemap from one cross image (horizontal or vertical, by aspect ratio; see above).
 EnvMap load_cubemap_cross_exr(const std::string& path, const EnvLoadOptions& opts = {});
 

@@ -23,16 +23,17 @@ constexpr double kMaxParam = 1e14;
 // Parameters with defaults; unknown names and bad values are InputErrors.
 class Params {
  public:
-  Params(const std::string& map, const std::map<std::string, double>& given, const std::string& file,
-         std::vector<std::pair<std::string, double>> defaults)
+  Params(const std::string& map, const std::map<std::string, double>& given,
+         const std::string& file, std::vector<std::pair<std::string, double>> defaults)
       : map_(map), file_(file), values_(defaults.begin(), defaults.end()) {
     for (const auto& [name, value] : given) {
       auto it = values_.find(name);
       if (it == values_.end()) {
         std::string expected;
         for (const auto& d : defaults) expected += (expected.empty() ? "" : ", ") + d.first;
-        throw InputError(file_, "/envmap/params/" + name,
-                         "unknown parameter for procedural \"" + map_ + "\" (expected: " + expected + ")");
+        throw InputError(
+            file_, "/envmap/params/" + name,
+            "unknown parameter for procedural \"" + map_ + "\" (expected: " + expected + ")");
       }
       // Texels are sums of a few parameters: ±1e14 keeps them within kMaxTexelMagnitude.
       if (!std::isfinite(value) || std::fabs(value) > kMaxParam)
@@ -46,7 +47,8 @@ class Params {
   double get(const std::string& name) const { return values_.at(name); }
   double nonneg(const std::string& name) const {
     const double v = get(name);
-    if (v < 0) throw InputError(file_, "/envmap/params/" + name, "must be >= 0, got " + std::to_string(v));
+    if (v < 0)
+      throw InputError(file_, "/envmap/params/" + name, "must be >= 0, got " + std::to_string(v));
     return v;
   }
   glm::dvec3 rgb(const std::string& prefix) const {
@@ -56,7 +58,8 @@ class Params {
     const double v = get(name);
     if (!(v >= lo && v <= hi))
       throw InputError(file_, "/envmap/params/" + name,
-                       "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(v));
+                       "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                           std::to_string(v));
     return v;
   }
 
@@ -81,7 +84,8 @@ struct AreaLight {
     const double c = glm::dot(w, centre);
     if (cos_radius > -2) return c >= cos_radius;
     if (c <= 0) return false;
-    return std::abs(glm::dot(w, right)) <= tan_half_w * c && std::abs(glm::dot(w, up)) <= tan_half_h * c;
+    return std::abs(glm::dot(w, right)) <= tan_half_w * c &&
+           std::abs(glm::dot(w, up)) <= tan_half_h * c;
   }
 };
 
@@ -89,8 +93,8 @@ AreaLight rect_light(double el, double az, double w_deg, double h_deg, double ra
   const double a = az * kDeg, e = el * kDeg;
   AreaLight l;
   l.centre = direction_el_az(el, az);
-  l.right = {std::cos(a), 0.0, std::sin(a)};                                       // ∂ω/∂az
-  l.up = {-std::sin(e) * std::sin(a), std::cos(e), std::sin(e) * std::cos(a)};     // ∂ω/∂el
+  l.right = {std::cos(a), 0.0, std::sin(a)};                                    // ∂ω/∂az
+  l.up = {-std::sin(e) * std::sin(a), std::cos(e), std::sin(e) * std::cos(a)};  // ∂ω/∂el
   l.tan_half_w = std::tan(0.5 * w_deg * kDeg);
   l.tan_half_h = std::tan(0.5 * h_deg * kDeg);
   l.cos_radius = -3;
@@ -108,7 +112,9 @@ AreaLight disc_light(double el, double az, double radius_deg, double radiance) {
 
 }  // namespace
 
-std::vector<std::string> procedural_envmap_names() { return {"constant", "sky", "studio", "colored-faces"}; }
+std::vector<std::string> procedural_envmap_names() {
+  return {"constant", "sky", "studio", "colored-faces"};
+}
 
 RadianceFn procedural_radiance(const std::string& name, const std::map<std::string, double>& given,
                                const std::string& file) {
@@ -119,14 +125,23 @@ RadianceFn procedural_radiance(const std::string& name, const std::map<std::stri
   }
   if (name == "sky") {
     const Params p(name, given, file,
-                   {{"zenith_r", 0.3}, {"zenith_g", 0.5}, {"zenith_b", 1.0},
-                    {"horizon_r", 0.9}, {"horizon_g", 0.95}, {"horizon_b", 1.0},
-                    {"ground_r", 0.25}, {"ground_g", 0.22}, {"ground_b", 0.2},
-                    {"sun_elevation_deg", 35}, {"sun_azimuth_deg", 30}, {"sun_radius_deg", 3},
+                   {{"zenith_r", 0.3},
+                    {"zenith_g", 0.5},
+                    {"zenith_b", 1.0},
+                    {"horizon_r", 0.9},
+                    {"horizon_g", 0.95},
+                    {"horizon_b", 1.0},
+                    {"ground_r", 0.25},
+                    {"ground_g", 0.22},
+                    {"ground_b", 0.2},
+                    {"sun_elevation_deg", 35},
+                    {"sun_azimuth_deg", 30},
+                    {"sun_radius_deg", 3},
                     {"sun_intensity", 100}});
     const glm::dvec3 zenith = p.rgb("zenith"), horizon = p.rgb("horizon"), ground = p.rgb("ground");
-    const AreaLight sun = disc_light(p.in_range("sun_elevation_deg", -90, 90), p.get("sun_azimuth_deg"),
-                                     p.in_range("sun_radius_deg", 1e-3, 90), p.nonneg("sun_intensity"));
+    const AreaLight sun =
+        disc_light(p.in_range("sun_elevation_deg", -90, 90), p.get("sun_azimuth_deg"),
+                   p.in_range("sun_radius_deg", 1e-3, 90), p.nonneg("sun_intensity"));
     return [=](const glm::dvec3& w) {
       glm::dvec3 L = w.y >= 0 ? horizon + (zenith - horizon) * w.y : ground;
       if (sun.contains(w)) L += glm::dvec3(sun.radiance);
@@ -150,13 +165,15 @@ RadianceFn procedural_radiance(const std::string& name, const std::map<std::stri
     const Params p(name, given, file, {{"intensity", 1}});
     const double k = p.nonneg("intensity");
     return [k](const glm::dvec3& w) {
-      static const glm::dvec3 colours[6] = {{1, 0, 0}, {0, 1, 1}, {0, 1, 0}, {1, 0, 1}, {0, 0, 1}, {1, 1, 0}};
+      static const glm::dvec3 colours[6] = {{1, 0, 0}, {0, 1, 1}, {0, 1, 0},
+                                            {1, 0, 1}, {0, 0, 1}, {1, 1, 0}};
       return k * colours[direction_to_face(w).face];
     };
   }
   std::string names;
   for (const auto& n : procedural_envmap_names()) names += (names.empty() ? "" : ", ") + n;
-  throw InputError(file, "/envmap/procedural", "unknown procedural envmap \"" + name + "\" (expected " + names + ")");
+  throw InputError(file, "/envmap/procedural",
+                   "unknown procedural envmap \"" + name + "\" (expected " + names + ")");
 }
 
 EnvMap bake_envmap(const RadianceFn& fn, EnvLayout layout, int res, int ss, std::string source) {
@@ -165,11 +182,14 @@ EnvMap bake_envmap(const RadianceFn& fn, EnvLayout layout, int res, int ss, std:
   return bake_latlong(4 * res, 2 * res, ss, fn, std::move(source));
 }
 
-EnvMap make_procedural_envmap(const std::string& name, int res, const std::map<std::string, double>& params,
-                              EnvLayout layout, const std::string& file) {
+EnvMap make_procedural_envmap(const std::string& name, int res,
+                              const std::map<std::string, double>& params, EnvLayout layout,
+                              const std::string& file) {
   if (res < 1 || res > 4096)
-    throw InputError(file, "/envmap/resolution", "must be in [1, 4096], got " + std::to_string(res));
-  return bake_envmap(procedural_radiance(name, params, file), layout, res, kSupersample, "procedural:" + name);
+    throw InputError(file, "/envmap/resolution",
+                     "must be in [1, 4096], got " + std::to_string(res));
+  return bake_envmap(procedural_radiance(name, params, file), layout, res, kSupersample,
+                     "procedural:" + name);
 }
 
 }  // namespace prt

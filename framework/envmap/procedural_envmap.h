@@ -14,7 +14,8 @@
 //   constant       r, g, b = 1, 1, 1                     uniform radiance
 //   sky            zenith_r/g/b = 0.3, 0.5, 1.0           sky radiance straight up
 //                  horizon_r/g/b = 0.9, 0.95, 1.0         sky radiance at the horizon;
-//                                                         above it L = horizon + (zenith − horizon)·ω_y
+//                                                         above it L = horizon + (zenith −
+//                                                         horizon)·ω_y
 //                  ground_r/g/b = 0.25, 0.22, 0.2         uniform radiance below the horizon
 //                  sun_elevation_deg = 35, sun_azimuth_deg = 30
 //                  sun_radius_deg = 3 (angular radius, in (0, 90])
@@ -48,12 +49,15 @@ namespace prt {
 /// Bake `fn` into a cubemap (res² per face) or a lat-long map (4res × 2res) with ss×ss
 /// Jacobian-weighted sub-samples per texel (bake_cubemap / bake_latlong of envmap_convert.h).
 /// source names the map ("procedural:sky").
-EnvMap bake_envmap(const RadianceFn& fn, EnvLayout layout, int res, int supersample, std::string source);
+EnvMap bake_envmap(const RadianceFn& fn, EnvLayout layout, int res, int supersample,
+                   std::string source);
 
 /// The named map (table above). res in [1, 4096], else InputError(file, "/envmap/resolution").
 /// file_for_errors: the scene file, for the messages ("" if none).
-EnvMap make_procedural_envmap(const std::string& name, int res, const std::map<std::string, double>& params,
-                              EnvLayout layout = EnvLayout::Cubemap, const std::string& file_for_errors = "");
+EnvMap make_procedural_envmap(const std::string& name, int res,
+                              const std::map<std::string, double>& params,
+                              EnvLayout layout = EnvLayout::Cubemap,
+                              const std::string& file_for_errors = "");
 
 /// The names make_procedural_envmap accepts: constant, sky, studio, colored-faces.
 std::vector<std::string> procedural_envmap_names();

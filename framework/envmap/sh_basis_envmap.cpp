@@ -24,8 +24,9 @@ EnvMap sh_basis_envmap(int res, int l, int m) {
         for (int k = 0; k < 3; ++k) faces[f][3 * (static_cast<size_t>(r) * res + c) + k] = v;
       }
   }
-  return EnvMap::cubemap(res, std::move(faces),
-                         "procedural:sh_basis(" + std::to_string(l) + "," + std::to_string(m) + ")");
+  return EnvMap::cubemap(
+      res, std::move(faces),
+      "procedural:sh_basis(" + std::to_string(l) + "," + std::to_string(m) + ")");
 }
 
 }  // namespace prt

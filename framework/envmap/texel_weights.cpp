@@ -7,8 +7,7 @@
 
 namespace prt {
 
-namespace {
-}
+namespace {}
 
 double face_rect_solid_angle(double x, double y) {
   return std::atan2(x * y, std::sqrt(x * x + y * y + 1.0));
@@ -37,7 +36,8 @@ std::vector<double> cube_face_weights(int res) {
   std::vector<double> w(static_cast<size_t>(res) * res);
   for (size_t i = 0; i < static_cast<size_t>(res); ++i)
     for (size_t j = 0; j < static_cast<size_t>(res); ++j)
-      w[i * res + j] = f[i * n + j] - f[(i + 1) * n + j] - f[i * n + j + 1] + f[(i + 1) * n + j + 1];
+      w[i * res + j] =
+          f[i * n + j] - f[(i + 1) * n + j] - f[i * n + j + 1] + f[(i + 1) * n + j + 1];
   return w;
 }
 
@@ -52,7 +52,8 @@ double latlong_texel_solid_angle(int row, int width, int height) {
 
 std::vector<double> latlong_row_weights(int width, int height) {
   std::vector<double> w(static_cast<size_t>(height));
-  for (int j = 0; j < height; ++j) w[static_cast<size_t>(j)] = latlong_texel_solid_angle(j, width, height);
+  for (int j = 0; j < height; ++j)
+    w[static_cast<size_t>(j)] = latlong_texel_solid_angle(j, width, height);
   return w;
 }
 

@@ -10,8 +10,8 @@
 //   * The popular approximation ΔΩ ≈ 4/(N²(1+u²+v²)^{3/2}) (the Jacobian at the texel centre)
 //     overshoots: its sum exceeds 4π by 3.8e-3 (relative) at N = 8 and 6e-5 at N = 64.
 //   * The exact formula evaluated in float *looks* right — its sum is 4π to < 1e-6 — but each
-//     term is a difference of O(1) numbers that nearly cancel: the worst per-texel relative error is
-//     9e-3 at N = 256 and 0.24 at N = 1024 (measured). The tests compare every texel against a
+//     term is a difference of O(1) numbers that nearly cancel: the worst per-texel relative error
+//     is 9e-3 at N = 256 and 0.24 at N = 1024 (measured). The tests compare every texel against a
 //     high-accuracy numerical integral, not only the sum. Everything here is double.
 //
 // Face coordinates: x = 2s − 1, y = 2t − 1 ∈ [−1, 1] on the plane at distance 1 from the

@@ -5,8 +5,8 @@
 
 #include "core/error.h"
 #include "core/npy.h"
-#include "glossy/glossy_precompute.h"
 #include "glossy/glossy_materials.h"
+#include "glossy/glossy_precompute.h"
 #include "sh/sh.h"
 
 namespace prt {
@@ -31,7 +31,8 @@ GlossyRenderArrays load_glossy_render_arrays(const std::string& dir, const std::
     if (rows[i] != double(expected[i]))
       throw InputError(vfile, "row " + std::to_string(i),
                        "vertex " + std::to_string(static_cast<long long>(rows[i])) +
-                           ", the scene's glossy vertex there is " + std::to_string(expected[i]) + rerun);
+                           ", the scene's glossy vertex there is " + std::to_string(expected[i]) +
+                           rerun);
   g.source = glossy_transfer_file(dir, mode);
   const long K = coeffs;
   const NpyArray m = read_npy_checked(g.source, {static_cast<long>(expected.size()), K, K});

@@ -26,8 +26,8 @@
 namespace prt {
 
 struct GlossyRenderArrays {
-  int coeffs = 0;  ///< K
-  int bands = 0;   ///< N + 1 factors per row
+  int coeffs = 0;                                    ///< K
+  int bands = 0;                                     ///< N + 1 factors per row
   GlossyPrecision precision = GlossyPrecision::F32;  ///< the file's dtype (<f4 or <f2)
   std::vector<float> matrices;
   std::vector<uint16_t> half_matrices;  ///< F16 only: even length, see above

@@ -40,8 +40,9 @@ std::string format_glossy_memory(size_t vertices, int order, GlossyPrecision pre
   const int k = sh_count(order);
   return "glossy transfer: " + grouped(vertices) + " vertices × " + std::to_string(k) + " × " +
          std::to_string(k) + " × " + std::to_string(bytes_per_value(precision)) + " B (" +
-         (precision == GlossyPrecision::F16 ? "float16" : "float32") + ") = " +
-         mib(glossy_matrix_bytes(vertices, order, precision)) + " (limit " + mib(limit) + ")";
+         (precision == GlossyPrecision::F16 ? "float16" : "float32") +
+         ") = " + mib(glossy_matrix_bytes(vertices, order, precision)) + " (limit " + mib(limit) +
+         ")";
 }
 
 void check_glossy_memory(size_t vertices, int order, GlossyPrecision precision,
@@ -49,8 +50,8 @@ void check_glossy_memory(size_t vertices, int order, GlossyPrecision precision,
   const uint64_t bytes = glossy_matrix_bytes(vertices, order, precision);
   if (bytes <= limit) return;
   std::string msg = "the glossy transfer matrices need " + mib(bytes) + " (" + grouped(vertices) +
-                    " glossy vertices at order " + std::to_string(order) +
-                    "), more than the " + mib(limit) +
+                    " glossy vertices at order " + std::to_string(order) + "), more than the " +
+                    mib(limit) +
                     " storage-buffer range of lavapipe (maxStorageBufferRange). Options:";
   int fit = order - 1;
   while (fit >= 0 && glossy_matrix_bytes(vertices, fit, precision) > limit) --fit;

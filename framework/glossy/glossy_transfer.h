@@ -52,7 +52,8 @@ void glossy_matrix_shadowed(const TransferVertex& v, const SampleSet& samples,
 
 /// The lesson's M·l (Lesson::glossy_apply, transfer/lesson_table.h): out[j*3 + c] =
 /// Σ_k M[j*coeffs + k] · light_rgb[k*3 + c] for one vertex's coeffs × coeffs matrix.
-using GlossyApplyFn = std::function<void(const float* M, int coeffs, const double* light_rgb, double* out)>;
+using GlossyApplyFn =
+    std::function<void(const float* M, int coeffs, const double* light_rgb, double* out)>;
 
 /// The leading coeffs × coeffs block of a stored matrix M [stride × stride] (coeffs ≤ stride),
 /// contiguous, as GlossyApplyFn takes it: truncating M to a lower order.

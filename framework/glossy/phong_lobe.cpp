@@ -11,7 +11,6 @@
 namespace prt {
 namespace {
 
-
 std::string num(double x) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.9g", x);
@@ -47,7 +46,8 @@ double legendre_p(int l, double t) {
 double phong_moment(int l, double s) {
   PRT_ASSERT(l >= 0 && s >= 0.0, "phong_moment: l >= 0, s >= 0");
   double i = (l % 2 == 0) ? 1.0 / (s + 1.0) : 1.0 / (s + 2.0);  // I_0 or I_1
-  for (int j = (l % 2 == 0) ? 2 : 3; j <= l; j += 2) i *= (s - j + 2.0) / (s + j + 1.0);  // Note [1]
+  for (int j = (l % 2 == 0) ? 2 : 3; j <= l; j += 2)
+    i *= (s - j + 2.0) / (s + j + 1.0);  // Note [1]
   return i;
 }
 
@@ -94,7 +94,8 @@ double eval_lobe_truncated(const GlossyLobe& lobe, double t) {
       p0 = p1;
       p1 = p;
     }
-    sum += lobe.zonal[static_cast<size_t>(l)] * std::sqrt((2.0 * l + 1.0) / (4.0 * std::numbers::pi)) * p;
+    sum += lobe.zonal[static_cast<size_t>(l)] *
+           std::sqrt((2.0 * l + 1.0) / (4.0 * std::numbers::pi)) * p;
   }
   return sum;
 }
@@ -115,7 +116,8 @@ std::vector<double> project_zonal_quadrature(const std::function<double(double)>
   std::vector<double> zonal(sum.size());
   for (int l = 0; l <= order; ++l)
     zonal[static_cast<size_t>(l)] = static_cast<double>(
-        2.0L * std::numbers::pi * std::sqrt((2.0L * l + 1.0L) / (4.0L * std::numbers::pi)) * sum[static_cast<size_t>(l)]);
+        2.0L * std::numbers::pi * std::sqrt((2.0L * l + 1.0L) / (4.0L * std::numbers::pi)) *
+        sum[static_cast<size_t>(l)]);
   return zonal;
 }
 

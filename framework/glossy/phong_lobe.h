@@ -52,10 +52,10 @@ constexpr double kMaxPhongExponent = 1e5;
 /// A glossy material's lobe, projected to a given order (one per material, shared by all its
 /// vertices). Build with make_phong_lobe / make_lambert_lobe.
 struct GlossyLobe {
-  double albedo = 0;              ///< ρ_s in [0, 1)
-  double exponent = 0;            ///< s ≥ 0 (Phong); −1 marks the Lambert lobe
-  std::vector<double> zonal;      ///< G_l, l = 0 … order (about +Z)
-  std::vector<double> factors;    ///< Ĝ_l = √(4π/(2l+1)) G_l: what the shader multiplies by
+  double albedo = 0;            ///< ρ_s in [0, 1)
+  double exponent = 0;          ///< s ≥ 0 (Phong); −1 marks the Lambert lobe
+  std::vector<double> zonal;    ///< G_l, l = 0 … order (about +Z)
+  std::vector<double> factors;  ///< Ĝ_l = √(4π/(2l+1)) G_l: what the shader multiplies by
   int order() const { return static_cast<int>(zonal.size()) - 1; }
 };
 

@@ -52,7 +52,8 @@ class MemoryOStream : public Imf::OStream {
 // Imf::InputFile over the bytes already read (the DWAA/DWAB path, see exr_image.h).
 class MemoryIStream : public Imf::IStream {
  public:
-  MemoryIStream(const std::string& bytes, const std::string& name) : Imf::IStream(name.c_str()), bytes_(bytes) {}
+  MemoryIStream(const std::string& bytes, const std::string& name)
+      : Imf::IStream(name.c_str()), bytes_(bytes) {}
   bool read(char c[], int n) override {
     if (n < 0 || pos_ + static_cast<uint64_t>(n) > bytes_.size())
       throw Iex::InputExc("unexpected end of file");
@@ -83,7 +84,8 @@ void imf_decode(const std::string& path, const std::string& bytes,
       for (int c = 0; c < 3; ++c)
         fb.insert(names[c].c_str(), Imf::Slice::Make(Imf::FLOAT, img.rgb.data() + c, dw, xs, ys));
     } else {
-      fb.insert("Y", Imf::Slice::Make(Imf::FLOAT, grey.data(), dw, sizeof(float), sizeof(float) * w));
+      fb.insert("Y",
+                Imf::Slice::Make(Imf::FLOAT, grey.data(), dw, sizeof(float), sizeof(float) * w));
     }
     file.setFrameBuffer(fb);
     file.readPixels(dw.min.y, dw.max.y);
@@ -177,29 +179,38 @@ class CoreFile {
 /// How many times its stored size one chunk can expand to under each codec (exr_image.h).
 uint64_t max_expansion(exr_compression_t c) {
   switch (c) {
-    case EXR_COMPRESSION_NONE: return 1;
-    case EXR_COMPRESSION_RLE: return 128;
+    case EXR_COMPRESSION_NONE:
+      return 1;
+    case EXR_COMPRESSION_RLE:
+      return 128;
     case EXR_COMPRESSION_ZIPS:
-    case EXR_COMPRESSION_ZIP: return 1032;
-    case EXR_COMPRESSION_PIZ: return 1024;
-    case EXR_COMPRESSION_PXR24: return 1400;
+    case EXR_COMPRESSION_ZIP:
+      return 1032;
+    case EXR_COMPRESSION_PIZ:
+      return 1024;
+    case EXR_COMPRESSION_PXR24:
+      return 1400;
     case EXR_COMPRESSION_B44:
-    case EXR_COMPRESSION_B44A: return 16;
+    case EXR_COMPRESSION_B44A:
+      return 16;
     case EXR_COMPRESSION_DWAA:
-    case EXR_COMPRESSION_DWAB: return uint64_t(1) << 17;
-    default: return 1;
+    case EXR_COMPRESSION_DWAB:
+      return uint64_t(1) << 17;
+    default:
+      return 1;
   }
 }
 
 const char* compression_name(exr_compression_t c) {
-  static const char* names[] = {"NONE", "RLE", "ZIPS", "ZIP", "PIZ",
+  static const char* names[] = {"NONE",  "RLE", "ZIPS", "ZIP",  "PIZ",
                                 "PXR24", "B44", "B44A", "DWAA", "DWAB"};
   return c >= 0 && c < EXR_COMPRESSION_LAST_TYPE ? names[c] : "unknown";
 }
 
 std::string channel_names(const exr_attr_chlist_t* channels) {
   std::vector<std::string> names;
-  for (int i = 0; i < channels->num_channels; ++i) names.emplace_back(channels->entries[i].name.str);
+  for (int i = 0; i < channels->num_channels; ++i)
+    names.emplace_back(channels->entries[i].name.str);
   std::sort(names.begin(), names.end());
   std::string s;
   for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
@@ -231,8 +242,9 @@ Image read_exr(const std::string& path, ExrReadInfo* info) {
   exr_storage_t storage;
   file.check(exr_get_storage(ctx, 0, &storage), "type", "unreadable");
   if (storage != EXR_STORAGE_SCANLINE && storage != EXR_STORAGE_TILED)
-    throw InputError(path, "type", "deep images are not supported (expected a flat scanline or "
-                                   "tiled image)");
+    throw InputError(path, "type",
+                     "deep images are not supported (expected a flat scanline or "
+                     "tiled image)");
   const bool tiled = storage == EXR_STORAGE_TILED;
   const exr_attr_chlist_t* channels = nullptr;
   file.check(exr_get_channels(ctx, 0, &channels), "channels", "unreadable");
@@ -247,8 +259,9 @@ Image read_exr(const std::string& path, ExrReadInfo* info) {
     read_names = {"R", "G", "B"};
   } else {
     if (find_channel(channels, "RY") || find_channel(channels, "BY"))
-      throw InputError(path, "channels", "luminance/chroma (Y, RY, BY) files are not supported; "
-                                         "convert to RGB");
+      throw InputError(path, "channels",
+                       "luminance/chroma (Y, RY, BY) files are not supported; "
+                       "convert to RGB");
     read_names = {"Y"};
   }
   bool had_half = false;
@@ -267,11 +280,12 @@ Image read_exr(const std::string& path, ExrReadInfo* info) {
   file.check(exr_get_data_window(ctx, 0, &dw), "dataWindow", "unreadable");
   const int64_t w = int64_t(dw.max.x) - dw.min.x + 1, h = int64_t(dw.max.y) - dw.min.y + 1;
   if (w <= 0 || h <= 0)
-    throw InputError(path, "dataWindow", "empty or inverted: " + std::to_string(w) + " x " +
-                                             std::to_string(h));
+    throw InputError(path, "dataWindow",
+                     "empty or inverted: " + std::to_string(w) + " x " + std::to_string(h));
   if (uint64_t(w) * uint64_t(h) > limit_value(Limit::ImagePixels))
-    throw InputError(path, "dataWindow", std::to_string(w) + " x " + std::to_string(h) +
-                                             " pixels; " + limit_note(Limit::ImagePixels));
+    throw InputError(path, "dataWindow",
+                     std::to_string(w) + " x " + std::to_string(h) + " pixels; " +
+                         limit_note(Limit::ImagePixels));
   exr_compression_t compression;
   file.check(exr_get_compression(ctx, 0, &compression), "compression", "unreadable");
   // The offset table has one 8-byte entry per chunk: a file cannot hold more chunks than that
@@ -293,9 +307,9 @@ Image read_exr(const std::string& path, ExrReadInfo* info) {
     file.check(exr_get_level_sizes(ctx, 0, 0, 0, &lw, &lh), "tiles", "unreadable");
     if (tw <= 0 || th <= 0) throw InputError(path, "tiles", "tile size must be positive");
     if (lw != w || lh != h)
-      throw InputError(path, "tiles", "level 0 is " + std::to_string(lw) + " x " +
-                                          std::to_string(lh) + ", the dataWindow " +
-                                          std::to_string(w) + " x " + std::to_string(h));
+      throw InputError(path, "tiles",
+                       "level 0 is " + std::to_string(lw) + " x " + std::to_string(lh) +
+                           ", the dataWindow " + std::to_string(w) + " x " + std::to_string(h));
     tile_w = tw;
     tile_h = th;
     for (int32_t ty = 0; ty < (lh + th - 1) / th; ++ty)
@@ -306,8 +320,9 @@ Image read_exr(const std::string& path, ExrReadInfo* info) {
                    "missing or corrupt chunk");
         if (c.start_x != tx || c.start_y != ty || int64_t(tx) * tw + c.width > w ||
             int64_t(ty) * th + c.height > h)
-          throw InputError(path, "tiles", "tile (" + std::to_string(tx) + ", " +
-                                              std::to_string(ty) + ") does not fit the image");
+          throw InputError(path, "tiles",
+                           "tile (" + std::to_string(tx) + ", " + std::to_string(ty) +
+                               ") does not fit the image");
         chunks.push_back(c);
       }
   } else {
@@ -322,7 +337,8 @@ Image read_exr(const std::string& path, ExrReadInfo* info) {
   }
   const uint64_t ratio = max_expansion(compression);
   for (const exr_chunk_info_t& c : chunks) {
-    const bool fits = c.data_offset <= bytes.size() && c.packed_size <= bytes.size() - c.data_offset;
+    const bool fits =
+        c.data_offset <= bytes.size() && c.packed_size <= bytes.size() - c.data_offset;
     const bool plausible = compression == EXR_COMPRESSION_NONE
                                ? c.packed_size == c.unpacked_size
                                : c.unpacked_size <= ratio * c.packed_size + 1024;
@@ -353,10 +369,10 @@ Image read_exr(const std::string& path, ExrReadInfo* info) {
         exr_coding_channel_info_t& ch = d.channels[k];
         ch.decode_to_ptr = nullptr;  // channels we do not read are skipped
         // A tile's start is its tile index; a scanline chunk's is in file coordinates.
-        const size_t x0 = tiled ? size_t(c.start_x) * size_t(tile_w)
-                                : size_t(int64_t(c.start_x) - dw.min.x);
-        const size_t y0 = tiled ? size_t(c.start_y) * size_t(tile_h)
-                                : size_t(int64_t(c.start_y) - dw.min.y);
+        const size_t x0 =
+            tiled ? size_t(c.start_x) * size_t(tile_w) : size_t(int64_t(c.start_x) - dw.min.x);
+        const size_t y0 =
+            tiled ? size_t(c.start_y) * size_t(tile_h) : size_t(int64_t(c.start_y) - dw.min.y);
         const size_t first = x0 + y0 * size_t(w);
         int c_index = -1;
         for (size_t r = 0; r < read_names.size(); ++r)
@@ -367,7 +383,8 @@ Image read_exr(const std::string& path, ExrReadInfo* info) {
         if (grey.empty()) {
           ch.user_pixel_stride = 3 * sizeof(float);
           ch.user_line_stride = int32_t(3 * sizeof(float) * size_t(w));
-          ch.decode_to_ptr = reinterpret_cast<uint8_t*>(img.rgb.data() + 3 * first + size_t(c_index));
+          ch.decode_to_ptr =
+              reinterpret_cast<uint8_t*>(img.rgb.data() + 3 * first + size_t(c_index));
         } else {
           ch.user_pixel_stride = sizeof(float);
           ch.user_line_stride = int32_t(sizeof(float) * size_t(w));

@@ -31,7 +31,8 @@
 //   "sky.exr: channel B: missing (file has channels: G, R)"
 //   "sky.jpg: not an OpenEXR file (no EXR magic number)"
 //   "sky.exr: pixel data, line 64: truncated or corrupt (...)"
-//   "sky.exr: dataWindow: 16384 x 16384 pixels; the limit is 134217728; PRTLAB_MAX_IMAGE_PIXELS raises it"
+//   "sky.exr: dataWindow: 16384 x 16384 pixels; the limit is 134217728; PRTLAB_MAX_IMAGE_PIXELS
+//   raises it"
 // Values are returned as stored — NaN, Inf and negatives included; validating them is the
 // caller's business (envmap/exr_io.h does it for environment maps).
 //
@@ -45,8 +46,8 @@
 namespace prt {
 
 struct ExrReadInfo {
-  std::string channels;    ///< the channels read, e.g. "RGB" or "Y"
-  bool had_half = false;   ///< any channel stored as HALF
+  std::string channels;                ///< the channels read, e.g. "RGB" or "Y"
+  bool had_half = false;               ///< any channel stored as HALF
   int data_min_x = 0, data_min_y = 0;  ///< the data window's min corner
 };
 

@@ -8,8 +8,8 @@
 #include <cstddef>
 #include <vector>
 
-#include <glm/vec3.hpp>
 #include <glm/ext/vector_int3.hpp>
+#include <glm/vec3.hpp>
 
 namespace prt {
 

@@ -15,9 +15,10 @@
 namespace prt {
 namespace {
 
-constexpr double kGrowth = 1.25;     // cone radius step
-constexpr double kRingOuter = 1.5;   // the fill ring is (θ, 1.5θ]
-constexpr double kPlateau = 0.02;    // widening by kGrowth changes the excess by < 2%: the light ended
+constexpr double kGrowth = 1.25;    // cone radius step
+constexpr double kRingOuter = 1.5;  // the fill ring is (θ, 1.5θ]
+constexpr double kPlateau =
+    0.02;  // widening by kGrowth changes the excess by < 2%: the light ended
 
 /// Angle between unit vectors, stable at 0 (acos loses half the digits there).
 double angle_between(const glm::dvec3& a, const glm::dvec3& b) {
@@ -65,7 +66,8 @@ EnvMap residual_map(const EnvMap& env, const std::vector<float>& rgb) {
   } else {
     const size_t per = static_cast<size_t>(env.face_res()) * env.face_res() * 3;
     std::array<std::vector<float>, 6> faces;
-    for (size_t f = 0; f < 6; ++f) faces[f].assign(rgb.begin() + f * per, rgb.begin() + (f + 1) * per);
+    for (size_t f = 0; f < 6; ++f)
+      faces[f].assign(rgb.begin() + f * per, rgb.begin() + (f + 1) * per);
     m = EnvMap::cubemap(env.face_res(), std::move(faces), source);
   }
   m.set_cleanup(env.cleanup());
@@ -79,7 +81,8 @@ glm::dvec3 rgb_at(const std::vector<float>& rgb, size_t i) {
 /// The texels near a peak sorted by angle, with prefix sums: cone and ring sums in O(log n).
 class ConeSums {
  public:
-  ConeSums(const TexelTable& t, const std::vector<float>& rgb, const glm::dvec3& peak, double max_angle) {
+  ConeSums(const TexelTable& t, const std::vector<float>& rgb, const glm::dvec3& peak,
+           double max_angle) {
     const double c = std::cos(max_angle);
     for (size_t i = 0; i < t.dir.size(); ++i)
       if (glm::dot(t.dir[i], peak) >= c) idx_.push_back(i);
@@ -101,7 +104,8 @@ class ConeSums {
   }
   /// How many of the sorted texels lie within angle θ.
   size_t upto(double theta) const {
-    return static_cast<size_t>(std::upper_bound(angle_.begin(), angle_.end(), theta) - angle_.begin());
+    return static_cast<size_t>(std::upper_bound(angle_.begin(), angle_.end(), theta) -
+                               angle_.begin());
   }
   /// The ring (θ, 1.5θ]'s mean RGB; false if the ring holds no texel.
   bool ring_mean(double theta, glm::dvec3* fill) const {
@@ -165,7 +169,8 @@ LightExtraction extract_lights(const EnvMap& env, const LightExtractionOptions& 
       const double y = rgb_luminance(rgb_at(rgb, i));
       if (y <= peak_y) continue;
       bool inside = false;
-      for (const Examined& e : examined) inside = inside || angle_between(t.dir[i], e.peak) <= e.radius;
+      for (const Examined& e : examined)
+        inside = inside || angle_between(t.dir[i], e.peak) <= e.radius;
       if (!inside) peak = i, peak_y = y;
     }
     if (peak == n || peak_y < kPeakOverMean * mean) {
@@ -232,12 +237,15 @@ LightExtraction extract_lights(const EnvMap& env, const LightExtractionOptions& 
     }
     out.lights.push_back(L);
   }
-  std::stable_sort(out.lights.begin(), out.lights.end(), [](const ExtractedLight& a, const ExtractedLight& b) {
-    return rgb_luminance(a.power) > rgb_luminance(b.power);
-  });
-  std::string head = std::to_string(out.lights.size()) + " light(s) extracted (" +
-                     (automatic ? "auto, threshold " + percent(opt.threshold) + " of the map's energy"
-                                : std::to_string(opt.count) + " asked for") + ")";
+  std::stable_sort(out.lights.begin(), out.lights.end(),
+                   [](const ExtractedLight& a, const ExtractedLight& b) {
+                     return rgb_luminance(a.power) > rgb_luminance(b.power);
+                   });
+  std::string head =
+      std::to_string(out.lights.size()) + " light(s) extracted (" +
+      (automatic ? "auto, threshold " + percent(opt.threshold) + " of the map's energy"
+                 : std::to_string(opt.count) + " asked for") +
+      ")";
   if (!why.empty()) head += "; stopped: " + why;
   if (!out.note.empty()) head += "; " + out.note;
   out.note = head;
@@ -245,18 +253,20 @@ LightExtraction extract_lights(const EnvMap& env, const LightExtractionOptions& 
   return out;
 }
 
-glm::dvec3 shade_lights(const std::vector<ExtractedLight>& lights, const glm::dvec3& n, double albedo,
-                        const std::vector<double>& visibility) {
+glm::dvec3 shade_lights(const std::vector<ExtractedLight>& lights, const glm::dvec3& n,
+                        double albedo, const std::vector<double>& visibility) {
   PRT_ASSERT(visibility.empty() || visibility.size() == lights.size(), "one visibility per light");
   glm::dvec3 b(0.0);
   for (size_t j = 0; j < lights.size(); ++j) {
     const double v = visibility.empty() ? 1.0 : visibility[j];
-    b += (albedo / std::numbers::pi) * lights[j].power * v * std::max(0.0, glm::dot(n, lights[j].direction));
+    b += (albedo / std::numbers::pi) * lights[j].power * v *
+         std::max(0.0, glm::dot(n, lights[j].direction));
   }
   return b;
 }
 
-std::vector<ExtractedLight> rotate_lights(const std::vector<ExtractedLight>& lights, const glm::dmat3& R) {
+std::vector<ExtractedLight> rotate_lights(const std::vector<ExtractedLight>& lights,
+                                          const glm::dmat3& R) {
   std::vector<ExtractedLight> out = lights;
   for (ExtractedLight& l : out) l.direction = glm::normalize(R * l.direction);
   return out;

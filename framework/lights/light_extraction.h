@@ -16,8 +16,8 @@
 //      left brighter than kPeakOverMean × the map's mean luminance → stop ("nothing compact").
 //   2. grow a cone about the peak, radius θ_n = θ_0 · 1.25ⁿ (θ_0 = two texel widths there), up to
 //      max_radius_deg. At each θ the fill is the solid-angle-weighted mean RGB of the ring
-//      (θ, 1.5θ] just outside, and the excess X(θ) = Σ_{cone θ} (Y − Y_fill) ΔΩ. The light's cone is
-//      the first θ where widening by 25% changes X by less than 2%: the light has ended and the
+//      (θ, 1.5θ] just outside, and the excess X(θ) = Σ_{cone θ} (Y − Y_fill) ΔΩ. The light's cone
+//      is the first θ where widening by 25% changes X by less than 2%: the light has ended and the
 //      ring is sky. No such θ before the cap → not compact (a broad window, an overcast sky).
 //   3. the light: direction = the excess-weighted centroid of the cone's texels (positive excess
 //      only); angular_radius = √(2⟨θ²⟩) of that excess about the direction (a uniform disc of
@@ -51,9 +51,9 @@
 
 namespace prt {
 
-inline constexpr int kMaxLights = 4;        ///< the most lights extract_lights returns
-inline constexpr int kMaxExamined = 12;     ///< peaks looked at before giving up
-inline constexpr double kPeakOverMean = 10; ///< a peak dimmer than this × the mean is not a light
+inline constexpr int kMaxLights = 4;         ///< the most lights extract_lights returns
+inline constexpr int kMaxExamined = 12;      ///< peaks looked at before giving up
+inline constexpr double kPeakOverMean = 10;  ///< a peak dimmer than this × the mean is not a light
 
 /// Rec. 709 luminance of linear RGB: the weight the extraction ranks texels and lights by.
 double rgb_luminance(const glm::dvec3& rgb);
@@ -69,8 +69,9 @@ struct ExtractedLight {
 };
 
 struct LightExtractionOptions {
-  int count = -1;           ///< -1 = auto (by threshold); 0..kMaxLights = exactly that many if compact
-  double threshold = 0.05;  ///< auto: a light must carry ≥ this fraction of the map's luminous energy
+  int count = -1;  ///< -1 = auto (by threshold); 0..kMaxLights = exactly that many if compact
+  double threshold =
+      0.05;  ///< auto: a light must carry ≥ this fraction of the map's luminous energy
   double max_radius_deg = 20;  ///< the largest cone that still counts as a compact light
 };
 
@@ -88,10 +89,11 @@ LightExtraction extract_lights(const EnvMap& env, const LightExtractionOptions& 
 /// Σ_j (ρ/π) E_j V_j max(0, n·ω_j): the lights' share of the hybrid's outgoing radiance at a
 /// point with unit normal n and albedo ρ. visibility[j] ∈ [0, 1] (1 = light j unoccluded); an
 /// empty vector means all visible. Directions are used as stored (rotate them first).
-glm::dvec3 shade_lights(const std::vector<ExtractedLight>& lights, const glm::dvec3& n, double albedo,
-                        const std::vector<double>& visibility = {});
+glm::dvec3 shade_lights(const std::vector<ExtractedLight>& lights, const glm::dvec3& n,
+                        double albedo, const std::vector<double>& visibility = {});
 
 /// The lights turned with the environment by R (directions R·ω_j; sizes and powers unchanged).
-std::vector<ExtractedLight> rotate_lights(const std::vector<ExtractedLight>& lights, const glm::dmat3& R);
+std::vector<ExtractedLight> rotate_lights(const std::vector<ExtractedLight>& lights,
+                                          const glm::dmat3& R);
 
 }  // namespace prt

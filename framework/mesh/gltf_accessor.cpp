@@ -11,51 +11,78 @@ namespace {
 int component_size(int ct) {
   switch (ct) {
     case TINYGLTF_COMPONENT_TYPE_BYTE:
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+      return 1;
     case TINYGLTF_COMPONENT_TYPE_SHORT:
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+      return 2;
     case TINYGLTF_COMPONENT_TYPE_INT:
     case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
-    case TINYGLTF_COMPONENT_TYPE_DOUBLE: return 8;
-    default: return 0;
+    case TINYGLTF_COMPONENT_TYPE_FLOAT:
+      return 4;
+    case TINYGLTF_COMPONENT_TYPE_DOUBLE:
+      return 8;
+    default:
+      return 0;
   }
 }
 
 const char* component_name(int ct) {
   switch (ct) {
-    case TINYGLTF_COMPONENT_TYPE_BYTE: return "BYTE";
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return "UNSIGNED_BYTE";
-    case TINYGLTF_COMPONENT_TYPE_SHORT: return "SHORT";
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return "UNSIGNED_SHORT";
-    case TINYGLTF_COMPONENT_TYPE_INT: return "INT";
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: return "UNSIGNED_INT";
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: return "FLOAT";
-    case TINYGLTF_COMPONENT_TYPE_DOUBLE: return "DOUBLE";
-    default: return "unknown";
+    case TINYGLTF_COMPONENT_TYPE_BYTE:
+      return "BYTE";
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+      return "UNSIGNED_BYTE";
+    case TINYGLTF_COMPONENT_TYPE_SHORT:
+      return "SHORT";
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+      return "UNSIGNED_SHORT";
+    case TINYGLTF_COMPONENT_TYPE_INT:
+      return "INT";
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+      return "UNSIGNED_INT";
+    case TINYGLTF_COMPONENT_TYPE_FLOAT:
+      return "FLOAT";
+    case TINYGLTF_COMPONENT_TYPE_DOUBLE:
+      return "DOUBLE";
+    default:
+      return "unknown";
   }
 }
 
 int type_components(int type) {
   switch (type) {
-    case TINYGLTF_TYPE_SCALAR: return 1;
-    case TINYGLTF_TYPE_VEC2: return 2;
-    case TINYGLTF_TYPE_VEC3: return 3;
-    case TINYGLTF_TYPE_VEC4: return 4;
-    case TINYGLTF_TYPE_MAT2: return 4;
-    case TINYGLTF_TYPE_MAT3: return 9;
-    case TINYGLTF_TYPE_MAT4: return 16;
-    default: return 0;
+    case TINYGLTF_TYPE_SCALAR:
+      return 1;
+    case TINYGLTF_TYPE_VEC2:
+      return 2;
+    case TINYGLTF_TYPE_VEC3:
+      return 3;
+    case TINYGLTF_TYPE_VEC4:
+      return 4;
+    case TINYGLTF_TYPE_MAT2:
+      return 4;
+    case TINYGLTF_TYPE_MAT3:
+      return 9;
+    case TINYGLTF_TYPE_MAT4:
+      return 16;
+    default:
+      return 0;
   }
 }
 
 const char* type_name(int type) {
   switch (type) {
-    case TINYGLTF_TYPE_SCALAR: return "SCALAR";
-    case TINYGLTF_TYPE_VEC2: return "VEC2";
-    case TINYGLTF_TYPE_VEC3: return "VEC3";
-    case TINYGLTF_TYPE_VEC4: return "VEC4";
-    default: return "a matrix or unknown type";
+    case TINYGLTF_TYPE_SCALAR:
+      return "SCALAR";
+    case TINYGLTF_TYPE_VEC2:
+      return "VEC2";
+    case TINYGLTF_TYPE_VEC3:
+      return "VEC3";
+    case TINYGLTF_TYPE_VEC4:
+      return "VEC4";
+    default:
+      return "a matrix or unknown type";
   }
 }
 
@@ -68,7 +95,8 @@ double read_component(const unsigned char* p, int ct, bool normalized) {
       std::memcpy(&v, p, 1);
       return normalized ? std::max(v / 127.0, -1.0) : v;
     }
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return normalized ? p[0] / 255.0 : p[0];
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+      return normalized ? p[0] / 255.0 : p[0];
     case TINYGLTF_COMPONENT_TYPE_SHORT: {
       int16_t v;
       std::memcpy(&v, p, 2);
@@ -89,7 +117,8 @@ double read_component(const unsigned char* p, int ct, bool normalized) {
       std::memcpy(&v, p, 4);
       return v;
     }
-    default: return 0.0;  // excluded by the rule check
+    default:
+      return 0.0;  // excluded by the rule check
   }
 }
 
@@ -102,7 +131,8 @@ void AccessorReader::fail(const std::string& field, const std::string& what) con
 }
 
 const unsigned char* AccessorReader::view_range(int bv_index, uint64_t offset, uint64_t need,
-                                            const std::string& field, const std::string& what) const {
+                                                const std::string& field,
+                                                const std::string& what) const {
   if (bv_index < 0 || size_t(bv_index) >= model_.bufferViews.size())
     fail(field, "bufferView " + std::to_string(bv_index) + " out of range (file has " +
                     std::to_string(model_.bufferViews.size()) + ")");
@@ -124,7 +154,7 @@ const unsigned char* AccessorReader::view_range(int bv_index, uint64_t offset, u
 }
 
 std::vector<double> AccessorReader::read(int index, const std::string& usage,
-                                              const AccessorRule& rule, size_t* count_out) const {
+                                         const AccessorRule& rule, size_t* count_out) const {
   if (index < 0 || size_t(index) >= model_.accessors.size())
     fail(usage, "accessor " + std::to_string(index) + " out of range (file has " +
                     std::to_string(model_.accessors.size()) + " accessors)");
@@ -132,8 +162,8 @@ std::vector<double> AccessorReader::read(int index, const std::string& usage,
   const std::string field = idx("accessors", index);
   const std::string used = " (used as " + usage + ")";
   if (a.type != rule.type)
-    fail(field, std::string("type must be ") + type_name(rule.type) + ", got " + type_name(a.type) +
-                    used);
+    fail(field,
+         std::string("type must be ") + type_name(rule.type) + ", got " + type_name(a.type) + used);
   bool allowed = false;
   for (int c : rule.components) allowed |= (c == a.componentType);
   const bool is_float = a.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT;
@@ -157,7 +187,8 @@ std::vector<double> AccessorReader::read(int index, const std::string& usage,
     fail(field, "count " + std::to_string(count) + " without a bufferView exceeds the " +
                     std::to_string(file_bytes_) +
                     " bytes of the file and its buffers (an accessor without data may not "
-                    "describe more elements than the file has bytes)" + used);
+                    "describe more elements than the file has bytes)" +
+                    used);
   const unsigned char* base = nullptr;
   int stride = 0;
   if (a.bufferView >= 0 && count > 0) {  // check the whole byte range before reading anything
@@ -186,8 +217,8 @@ std::vector<double> AccessorReader::read(int index, const std::string& usage,
     // tightly packed values of the accessor's own type.
     const std::string sfield = field + ".sparse";
     if (a.sparse.count < 1 || size_t(a.sparse.count) > count)
-      fail(sfield + ".count", "must be in [1, " + std::to_string(count) + "], got " +
-                                  std::to_string(a.sparse.count));
+      fail(sfield + ".count",
+           "must be in [1, " + std::to_string(count) + "], got " + std::to_string(a.sparse.count));
     const size_t n = size_t(a.sparse.count);
     const int ict = a.sparse.indices.componentType;
     if (ict != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
@@ -199,12 +230,12 @@ std::vector<double> AccessorReader::read(int index, const std::string& usage,
     if (a.sparse.indices.byteOffset < 0 || a.sparse.values.byteOffset < 0)
       fail(sfield, "negative byteOffset");
     const size_t isize = size_t(component_size(ict));
-    const unsigned char* ip = view_range(a.sparse.indices.bufferView,
-                                         uint64_t(a.sparse.indices.byteOffset), n * isize,
-                                         sfield + ".indices", "sparse indices");
-    const unsigned char* vp = view_range(a.sparse.values.bufferView,
-                                         uint64_t(a.sparse.values.byteOffset), n * elem,
-                                         sfield + ".values", "sparse values");
+    const unsigned char* ip =
+        view_range(a.sparse.indices.bufferView, uint64_t(a.sparse.indices.byteOffset), n * isize,
+                   sfield + ".indices", "sparse indices");
+    const unsigned char* vp =
+        view_range(a.sparse.values.bufferView, uint64_t(a.sparse.values.byteOffset), n * elem,
+                   sfield + ".values", "sparse values");
     for (size_t k = 0; k < n; ++k) {
       const double target = read_component(ip + k * isize, ict, false);
       if (target >= double(count))

@@ -7,11 +7,11 @@
 // against the bytes actually loaded before anything is read. References: see gltf_loader.h.
 #pragma once
 
-#include <tiny_gltf.h>
-
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include <tiny_gltf.h>
 
 namespace prt::gltf {
 
@@ -26,10 +26,10 @@ constexpr size_t kMaxAccessorCount = size_t(1) << 26;
 
 /// Which encodings an accessor may use for one purpose.
 struct AccessorRule {
-  int type;                       ///< TINYGLTF_TYPE_*
-  std::vector<int> components;    ///< allowed TINYGLTF_COMPONENT_TYPE_*
-  bool allow_unnormalized_int;    ///< integer values read as-is (indices, [Quant] positions)
-  bool allow_normalized_int;      ///< integer values mapped by [glTF §3.11]
+  int type;                     ///< TINYGLTF_TYPE_*
+  std::vector<int> components;  ///< allowed TINYGLTF_COMPONENT_TYPE_*
+  bool allow_unnormalized_int;  ///< integer values read as-is (indices, [Quant] positions)
+  bool allow_normalized_int;    ///< integer values mapped by [glTF §3.11]
 };
 
 class AccessorReader {

@@ -11,8 +11,6 @@
 // ourselves, checking each byte range against the loaded buffer.
 #include "mesh/gltf_loader.h"
 
-#include <tiny_gltf.h>
-
 #include <cctype>
 #include <cmath>
 #include <cstring>
@@ -25,6 +23,7 @@
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
 #include <nlohmann/json.hpp>
+#include <tiny_gltf.h>
 
 #include "core/error.h"
 #include "core/file_io.h"
@@ -53,15 +52,17 @@ uint32_t read_u32le(const std::string& b, size_t off) {
 std::string glb_json_chunk(const std::string& path, const std::string& bytes,
                            std::vector<std::string>* warnings) {
   if (bytes.size() < 12)
-    throw InputError(path, "", "truncated GLB: " + std::to_string(bytes.size()) +
-                                   " bytes, the header alone is 12");
+    throw InputError(
+        path, "",
+        "truncated GLB: " + std::to_string(bytes.size()) + " bytes, the header alone is 12");
   if (read_u32le(bytes, 0) != kGlbMagic) throw InputError(path, "", "not a GLB file (bad magic)");
   const uint32_t version = read_u32le(bytes, 4), length = read_u32le(bytes, 8);
   if (version != 2)
     throw InputError(path, "", "GLB version " + std::to_string(version) + " (only 2 is supported)");
   if (length > bytes.size())
-    throw InputError(path, "", "truncated GLB: header declares " + std::to_string(length) +
-                                   " bytes, file has " + std::to_string(bytes.size()));
+    throw InputError(path, "",
+                     "truncated GLB: header declares " + std::to_string(length) +
+                         " bytes, file has " + std::to_string(bytes.size()));
   if (length < bytes.size())
     emit_mesh_warning(warnings, path,
                       std::to_string(bytes.size() - length) + " bytes after the GLB's end ignored");
@@ -72,9 +73,10 @@ std::string glb_json_chunk(const std::string& path, const std::string& bytes,
       throw InputError(path, "", "truncated GLB: chunk " + std::to_string(chunk) + " header");
     const uint32_t clen = read_u32le(bytes, off), ctype = read_u32le(bytes, off + 4);
     if (clen > length - off - 8)
-      throw InputError(path, "", "truncated GLB: chunk " + std::to_string(chunk) + " declares " +
-                                     std::to_string(clen) + " bytes, " +
-                                     std::to_string(length - off - 8) + " remain");
+      throw InputError(path, "",
+                       "truncated GLB: chunk " + std::to_string(chunk) + " declares " +
+                           std::to_string(clen) + " bytes, " + std::to_string(length - off - 8) +
+                           " remain");
     if (chunk == 0) {
       if (ctype != kGlbChunkJson) throw InputError(path, "", "GLB: first chunk is not JSON");
       json.assign(bytes, off + 8, clen);
@@ -116,8 +118,9 @@ void precheck_json(const std::string& path, const std::string& json_text, bool b
       if (name == "KHR_draco_mesh_compression" || name == "EXT_meshopt_compression" ||
           name == "KHR_meshopt_compression" || name == "EXT_mesh_gpu_instancing")
         throw InputError(path, "extensionsRequired",
-                         name + " is not supported by this build (re-export the file without it, "
-                                "e.g. gltf-transform copy --no-compression)");
+                         name +
+                             " is not supported by this build (re-export the file without it, "
+                             "e.g. gltf-transform copy --no-compression)");
       if (name != "KHR_mesh_quantization")
         emit_mesh_warning(warnings, path,
                           "required extension " + name + " ignored (it does not change geometry)");
@@ -188,7 +191,10 @@ class GltfReader {
  public:
   GltfReader(const std::string& path, tinygltf::Model& model, uint64_t file_bytes,
              std::vector<std::string>* warnings)
-      : path_(path), model_(model), accessors_(path, model, file_bytes), warnings_(warnings),
+      : path_(path),
+        model_(model),
+        accessors_(path, model, file_bytes),
+        warnings_(warnings),
         max_vertices_(limit_value(Limit::MeshVertices)) {}
 
   Mesh read_scene();
@@ -225,8 +231,8 @@ glm::dmat4 GltfReader::local_matrix(int n) const {
   const std::string f = idx("nodes", n);
   auto check = [&](const std::vector<double>& v, size_t len, const char* name) {
     if (!v.empty() && v.size() != len)
-      fail(f + "." + name, "must have " + std::to_string(len) + " numbers, got " +
-                               std::to_string(v.size()));
+      fail(f + "." + name,
+           "must have " + std::to_string(len) + " numbers, got " + std::to_string(v.size()));
     for (double x : v)
       if (!std::isfinite(x)) fail(f + "." + name, "not finite");
   };
@@ -274,21 +280,21 @@ void GltfReader::read_primitive(int mi, int pi, const glm::dmat4& world, Mesh& o
     fail(base + ".extensions", "KHR_draco_mesh_compression is not supported by this build");
 
   using C = std::vector<int>;
-  const AccessorRule pos_rule{TINYGLTF_TYPE_VEC3,
-                              C{TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE,
-                                TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
-                                TINYGLTF_COMPONENT_TYPE_SHORT,
-                                TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
-                              true, true};
-  const AccessorRule nrm_rule{TINYGLTF_TYPE_VEC3,
-                              C{TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE,
-                                TINYGLTF_COMPONENT_TYPE_SHORT},
-                              false, true};
-  const AccessorRule idx_rule{TINYGLTF_TYPE_SCALAR,
-                              C{TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
-                                TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
-                                TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT},
-                              true, false};
+  const AccessorRule pos_rule{
+      TINYGLTF_TYPE_VEC3,
+      C{TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE,
+        TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_SHORT,
+        TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
+      true, true};
+  const AccessorRule nrm_rule{
+      TINYGLTF_TYPE_VEC3,
+      C{TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_COMPONENT_TYPE_SHORT},
+      false, true};
+  const AccessorRule idx_rule{
+      TINYGLTF_TYPE_SCALAR,
+      C{TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
+        TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT},
+      true, false};
 
   const std::string pos_usage = base + ".attributes.POSITION";
   size_t nv = 0;
@@ -320,8 +326,8 @@ void GltfReader::read_primitive(int mi, int pi, const glm::dmat4& world, Mesh& o
     }
   } else {
     if (nv % 3 != 0)
-      fail(pos_usage, "non-indexed primitive with " + std::to_string(nv) +
-                          " vertices (not a multiple of 3)");
+      fail(pos_usage,
+           "non-indexed primitive with " + std::to_string(nv) + " vertices (not a multiple of 3)");
     prim.indices.resize(nv);
     for (size_t k = 0; k < nv; ++k) prim.indices[k] = uint32_t(k);
   }
@@ -509,8 +515,9 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* warnings) {
   const std::string ext = path.size() >= 4 ? path.substr(path.size() - 4) : "";
   if (!binary && (ext == ".glb" || ext == ".GLB")) {
     if (bytes.size() < 12)
-      throw InputError(path, "", "truncated GLB: " + std::to_string(bytes.size()) +
-                                     " bytes, the header alone is 12");
+      throw InputError(
+          path, "",
+          "truncated GLB: " + std::to_string(bytes.size()) + " bytes, the header alone is 12");
     throw InputError(path, "", "not a GLB file (bad magic)");
   }
   const std::string base_dir = std::filesystem::path(path).parent_path().string();

@@ -111,9 +111,9 @@ MeshStats validate_mesh(const Mesh& mesh) {
   st.vertices = mesh.vertex_count();
   st.triangles = mesh.triangle_count();
   if (mesh.indices.size() % 3 != 0)
-    throw InputError(file, "indices",
-                     "index count " + std::to_string(mesh.indices.size()) +
-                         " is not a multiple of 3");
+    throw InputError(
+        file, "indices",
+        "index count " + std::to_string(mesh.indices.size()) + " is not a multiple of 3");
   if (mesh.positions.empty()) throw InputError(file, "positions", "mesh has no vertices");
   if (st.triangles == 0) throw InputError(file, "indices", "mesh has no triangles");
   if (mesh.normals.size() != mesh.positions.size())
@@ -172,10 +172,12 @@ void emit_mesh_warning(std::vector<std::string>* sink, const std::string& path,
   }
 }
 
-void validate_loaded_mesh(const Mesh& mesh, std::vector<std::string>* sink, const std::string& path) {
+void validate_loaded_mesh(const Mesh& mesh, std::vector<std::string>* sink,
+                          const std::string& path) {
   const MeshStats st = validate_mesh(mesh);
   if (st.zero_area_triangles)
-    emit_mesh_warning(sink, path, std::to_string(st.zero_area_triangles) + " zero-area triangles (kept)");
+    emit_mesh_warning(sink, path,
+                      std::to_string(st.zero_area_triangles) + " zero-area triangles (kept)");
 }
 
 static std::string lower_extension(const std::string& path) {

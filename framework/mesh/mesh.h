@@ -28,10 +28,10 @@ struct Bounds {
 
 struct Mesh {
   std::vector<glm::vec3> positions;
-  std::vector<glm::vec3> normals;       ///< same length as positions, unit
-  std::vector<uint32_t> indices;        ///< 3 per triangle
+  std::vector<glm::vec3> normals;         ///< same length as positions, unit
+  std::vector<uint32_t> indices;          ///< 3 per triangle
   std::vector<uint32_t> vertex_material;  ///< same length as positions
-  std::string source;                   ///< file path or "procedural:<name>"
+  std::string source;                     ///< file path or "procedural:<name>"
 
   size_t vertex_count() const { return positions.size(); }
   size_t triangle_count() const { return indices.size() / 3; }

@@ -19,5 +19,6 @@ void emit_mesh_warning(std::vector<std::string>* sink, const std::string& path,
 
 /// Every loader's last step: validate_mesh (InputError on a bad mesh), then one warning
 /// "N zero-area triangles (kept)" when there are any.
-void validate_loaded_mesh(const Mesh& mesh, std::vector<std::string>* sink, const std::string& path);
+void validate_loaded_mesh(const Mesh& mesh, std::vector<std::string>* sink,
+                          const std::string& path);
 }  // namespace prt

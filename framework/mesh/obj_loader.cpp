@@ -1,7 +1,5 @@
 #include "mesh/obj_loader.h"
 
-#include <tiny_obj_loader.h>
-
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -10,6 +8,7 @@
 #include <unordered_map>
 
 #include <glm/geometric.hpp>
+#include <tiny_obj_loader.h>
 
 #include "core/error.h"
 #include "core/file_io.h"
@@ -55,9 +54,12 @@ void for_each_line(const std::string& text, F&& f) {
 void prescan_obj(const std::string& path, const std::string& text) {
   size_t total[3] = {0, 0, 0};  // v, vt, vn in the whole file
   for_each_line(text, [&](size_t, const std::vector<std::string_view>& t) {
-    if (t[0] == "v") ++total[0];
-    else if (t[0] == "vt") ++total[1];
-    else if (t[0] == "vn") ++total[2];
+    if (t[0] == "v")
+      ++total[0];
+    else if (t[0] == "vt")
+      ++total[1];
+    else if (t[0] == "vn")
+      ++total[2];
   });
   const uint64_t max_corners = limit_value(Limit::FaceCorners);
   size_t seen[3] = {0, 0, 0}, face_no = 0;
@@ -72,11 +74,13 @@ void prescan_obj(const std::string& path, const std::string& text) {
         char* end = nullptr;
         const double x = std::strtod(tok.c_str(), &end);
         if (end == tok.c_str() || *end != '\0' || !std::isfinite(x))
-          throw InputError(path, field, at(line) + "coordinate '" + tok + "' is not a finite number");
+          throw InputError(path, field,
+                           at(line) + "coordinate '" + tok + "' is not a finite number");
         if (is_v && std::fabs(x) > kMaxCoordinateMagnitude)
-          throw InputError(path, field, at(line) + "coordinate " + tok + " exceeds " +
-                                            format_limit(kMaxCoordinateMagnitude) +
-                                            " in magnitude (core/limits.h)");
+          throw InputError(path, field,
+                           at(line) + "coordinate " + tok + " exceeds " +
+                               format_limit(kMaxCoordinateMagnitude) +
+                               " in magnitude (core/limits.h)");
       }
       return;
     }
@@ -87,8 +91,9 @@ void prescan_obj(const std::string& path, const std::string& text) {
     if (t[0] != "f") return;
     const std::string field = "face " + std::to_string(++face_no);
     if (t.size() - 1 > max_corners)
-      throw InputError(path, field, at(line) + "polygon with " + std::to_string(t.size() - 1) +
-                                        " corners; " + limit_note(Limit::FaceCorners));
+      throw InputError(path, field,
+                       at(line) + "polygon with " + std::to_string(t.size() - 1) + " corners; " +
+                           limit_note(Limit::FaceCorners));
     static const char* kinds[3] = {"position", "texture", "normal"};
     for (size_t k = 1; k < t.size(); ++k) {
       std::string_view corner = t[k];
@@ -107,8 +112,11 @@ void prescan_obj(const std::string& path, const std::string& text) {
                         (i > 0 ? uint64_t(i) <= n : uint64_t(-(i + 1)) < before);
         if (!ok)
           throw InputError(path, field,
-                           at(line) + kinds[part] + " index '" + num + "' out of range (the file has " +
-                               std::to_string(n) + " " + (part == 0 ? "v" : part == 1 ? "vt" : "vn") +
+                           at(line) + kinds[part] + " index '" + num +
+                               "' out of range (the file has " + std::to_string(n) + " " +
+                               (part == 0   ? "v"
+                                : part == 1 ? "vt"
+                                            : "vn") +
                                (i < 0 ? ", " + std::to_string(before) + " before this face" : "") +
                                ")");
       }
@@ -140,9 +148,9 @@ Mesh load_obj(const std::string& path, std::vector<std::string>* warnings) {
         emit_mesh_warning(warnings, path, "tinyobjloader: " + trim_lines(line));
   }
   if (!ok || !reader.Error().empty())
-    throw InputError(path, "",
-                     "tinyobjloader: " + trim_lines(reader.Error().empty() ? "parse failed"
-                                                                           : reader.Error()));
+    throw InputError(
+        path, "",
+        "tinyobjloader: " + trim_lines(reader.Error().empty() ? "parse failed" : reader.Error()));
 
   const tinyobj::attrib_t& attrib = reader.GetAttrib();
   const size_t np = attrib.vertices.size() / 3, nn = attrib.normals.size() / 3;
@@ -233,9 +241,9 @@ Mesh load_obj(const std::string& path, std::vector<std::string>* warnings) {
   if (!use_file_normals) {
     const size_t fallback = compute_area_weighted_normals(mesh);
     if (fallback)
-      emit_mesh_warning(warnings, path,
-                        std::to_string(fallback) +
-                            " vertices touch only zero-area triangles; normal set to +Y");
+      emit_mesh_warning(
+          warnings, path,
+          std::to_string(fallback) + " vertices touch only zero-area triangles; normal set to +Y");
   }
   mesh.vertex_material.assign(mesh.positions.size(), 0);
   validate_loaded_mesh(mesh, warnings, path);

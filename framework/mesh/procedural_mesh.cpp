@@ -13,7 +13,6 @@ namespace prt {
 
 namespace {
 
-
 void finish(Mesh& m, const std::string& name) {
   m.vertex_material.assign(m.positions.size(), 0);
   m.source = "procedural:" + name;
@@ -189,19 +188,23 @@ const std::vector<Entry>& entries() {
     };
     auto i = [](const std::map<std::string, double>& p, const char* k) { return int(p.at(k)); };
     std::vector<Entry> t;
-    t.push_back({{"sphere", "UV sphere centred at the origin",
+    t.push_back({{"sphere",
+                  "UV sphere centred at the origin",
                   {R("radius", 1, "sphere radius"), I("segments", 64, 3, "vertices around Y"),
                    I("rings", 32, 2, "latitude bands, pole to pole")}},
                  [=](const auto& p) {
                    return make_sphere(p.at("radius"), i(p, "segments"), i(p, "rings"));
                  }});
-    t.push_back({{"plane", "square in y = 0, normal +Y",
+    t.push_back({{"plane",
+                  "square in y = 0, normal +Y",
                   {R("size", 4, "side length"), I("divisions", 32, 1, "grid cells per side")}},
                  [=](const auto& p) { return make_plane(p.at("size"), i(p, "divisions")); }});
-    t.push_back({{"box", "cube centred at the origin, outward normals",
+    t.push_back({{"box",
+                  "cube centred at the origin, outward normals",
                   {R("size", 1, "edge length"), I("divisions", 8, 1, "grid cells per face side")}},
                  [=](const auto& p) { return make_box(p.at("size"), i(p, "divisions")); }});
-    t.push_back({{"torus", "torus around Y in y = 0",
+    t.push_back({{"torus",
+                  "torus around Y in y = 0",
                   {R("major_radius", 1, "radius of the tube's centre circle"),
                    R("minor_radius", 0.25, "tube radius (< major_radius)"),
                    I("segments", 64, 3, "vertices around Y"),
@@ -210,7 +213,8 @@ const std::vector<Entry>& entries() {
                    return make_torus(p.at("major_radius"), p.at("minor_radius"), i(p, "segments"),
                                      i(p, "sides"));
                  }});
-    t.push_back({{"sphere-on-plane", "sphere resting on a plane at y = 0 (shadows)",
+    t.push_back({{"sphere-on-plane",
+                  "sphere resting on a plane at y = 0 (shadows)",
                   {R("radius", 1, "sphere radius"), R("plane_size", 6, "plane side length"),
                    I("plane_divisions", 64, 1, "plane grid cells per side"),
                    I("segments", 64, 3, "sphere vertices around Y"),
@@ -220,7 +224,8 @@ const std::vector<Entry>& entries() {
                                                i(p, "plane_divisions"), i(p, "segments"),
                                                i(p, "rings"));
                  }});
-    t.push_back({{"open-box", "box open at +Y, inward normals, floor y = 0, sphere inside",
+    t.push_back({{"open-box",
+                  "box open at +Y, inward normals, floor y = 0, sphere inside",
                   {R("size", 2, "edge length"), I("divisions", 16, 1, "grid cells per face side"),
                    R("object_radius", 0.5, "radius of the sphere on the floor (< size/2)"),
                    I("segments", 48, 3, "sphere vertices around Y"),
@@ -230,7 +235,8 @@ const std::vector<Entry>& entries() {
                                                     p.at("object_radius"), i(p, "segments"),
                                                     i(p, "rings"));
                  }});
-    t.push_back({{"closed-box", "closed cube centred at the origin, inward normals (a room)",
+    t.push_back({{"closed-box",
+                  "closed cube centred at the origin, inward normals (a room)",
                   {R("size", 2, "edge length"), I("divisions", 16, 1, "grid cells per face side")}},
                  [=](const auto& p) { return make_closed_box(p.at("size"), i(p, "divisions")); }});
     return t;

@@ -78,7 +78,7 @@ Mesh make_open_box_with_object(double size = 2.0, int divisions = 16, double obj
 struct PrimitiveParam {
   std::string name;
   double default_value;
-  double min_value;       ///< inclusive for integers, exclusive for reals (a radius > 0)
+  double min_value;  ///< inclusive for integers, exclusive for reals (a radius > 0)
   bool integer;
   std::string doc;
 };

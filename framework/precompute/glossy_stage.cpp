@@ -25,7 +25,9 @@ GlossyPlan plan_glossy(std::vector<uint32_t> vertices, const PrtSettings& prt,
   if (plan.vertices.empty()) return plan;
   plan.order = prt.order;
   plan.precision = prt.glossy_precision;
-  const auto has = [&](TransferMode m) { return std::find(prt.modes.begin(), prt.modes.end(), m) != prt.modes.end(); };
+  const auto has = [&](TransferMode m) {
+    return std::find(prt.modes.begin(), prt.modes.end(), m) != prt.modes.end();
+  };
   if (has(TransferMode::Unshadowed)) plan.modes.push_back(TransferMode::Unshadowed);
   if (has(TransferMode::Shadowed) || has(TransferMode::Interreflected))
     plan.modes.push_back(TransferMode::Shadowed);
@@ -55,9 +57,9 @@ std::string glossy_cache_key(TransferMode mode, const Mesh& mesh,
   return h.hex();
 }
 
-GlossyStageResult run_glossy_stage(const Mesh& mesh, const GlossyPlan& plan,
-                                   const PrtSettings& prt, const PrecomputeOptions* opt,
-                                   const SampleSet* shared_samples, const Visibility* shared_vis) {
+GlossyStageResult run_glossy_stage(const Mesh& mesh, const GlossyPlan& plan, const PrtSettings& prt,
+                                   const PrecomputeOptions* opt, const SampleSet* shared_samples,
+                                   const Visibility* shared_vis) {
   using Clock = std::chrono::steady_clock;
   GlossyStageResult r;
   r.vertices = plan.vertices;
@@ -99,7 +101,8 @@ GlossyStageResult run_glossy_stage(const Mesh& mesh, const GlossyPlan& plan,
     }
     ProgressOptions progress;  // set by name: a braced list of the first member warns
     progress.enabled = opt != nullptr && opt->progress;
-    GlossyMatrices g = compute_glossy_matrices(mesh, plan.vertices, *samples, vis, shadowed, progress);
+    GlossyMatrices g =
+        compute_glossy_matrices(mesh, plan.vertices, *samples, vis, shadowed, progress);
     cache.store(kind, key, g.data.data(), {vg, k, k});
     r.matrices.emplace_back(m, std::move(g.data));
     r.stages.push_back({kind, StageStatus::Computed, detail,

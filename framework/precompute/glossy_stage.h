@@ -41,11 +41,11 @@
 namespace prt {
 
 struct GlossyPlan {
-  std::vector<uint32_t> vertices;     ///< glossy scene-mesh vertices, ascending; empty: no glossy
-  std::vector<TransferMode> modes;    ///< Unshadowed and/or Shadowed
+  std::vector<uint32_t> vertices;   ///< glossy scene-mesh vertices, ascending; empty: no glossy
+  std::vector<TransferMode> modes;  ///< Unshadowed and/or Shadowed
   int order = 2;
   GlossyPrecision precision = GlossyPrecision::F32;  ///< scene.prt.glossy_precision
-  std::string memory_line;            ///< format_glossy_memory(...) (printed by the caller)
+  std::string memory_line;  ///< format_glossy_memory(...) (printed by the caller)
   bool empty() const { return vertices.empty(); }
 };
 
@@ -77,8 +77,7 @@ std::string glossy_cache_key(TransferMode mode, const Mesh& mesh,
 /// prt: the settings the diffuse pass used (PrecomputeResult::prt). opt: the cache settings
 /// of the diffuse pass (cache_dir, use_cache, force); nullptr = no cache (tests). samples, vis:
 /// the driver's (shared with the diffuse stages); null → built here on the first miss.
-GlossyStageResult run_glossy_stage(const Mesh& mesh, const GlossyPlan& plan,
-                                   const PrtSettings& prt,
+GlossyStageResult run_glossy_stage(const Mesh& mesh, const GlossyPlan& plan, const PrtSettings& prt,
                                    const PrecomputeOptions* opt = nullptr,
                                    const SampleSet* samples = nullptr,
                                    const Visibility* vis = nullptr);

@@ -6,9 +6,9 @@
 #include "core/content_hash.h"
 #include "core/error.h"
 #include "core/limits.h"
+#include "core/npy.h"
 #include "core/parallel.h"
 #include "glossy/glossy_memory.h"
-#include "core/npy.h"
 #include "lights/light_extraction.h"
 #include "sh/sh.h"
 #include "transfer/cache.h"
@@ -33,10 +33,14 @@ std::string kind_of(TransferMode m) { return std::string("transfer_") + to_strin
 
 const char* to_string(StageStatus s) {
   switch (s) {
-    case StageStatus::Computed: return "computed";
-    case StageStatus::Cached: return "cached";
-    case StageStatus::Input: return "input";
-    case StageStatus::Skipped: return "skipped";
+    case StageStatus::Computed:
+      return "computed";
+    case StageStatus::Cached:
+      return "cached";
+    case StageStatus::Input:
+      return "input";
+    case StageStatus::Skipped:
+      return "skipped";
   }
   return "?";
 }
@@ -79,7 +83,8 @@ Plan plan_precompute(const PrecomputeInputs& in, const PrecomputeOptions& opt) {
   if (contains(prt.modes, TransferMode::Interreflected))
     check_array_bytes(nv, uint64_t(prt.samples) / 2 + 1, 16, in.scene_path, "/prt/samples",
                       "interreflection hit records (vertices x samples above the horizon)");
-  const ArrayCache cache(opt.cache_dir.empty() ? default_cache_dir() : opt.cache_dir, opt.use_cache);
+  const ArrayCache cache(opt.cache_dir.empty() ? default_cache_dir() : opt.cache_dir,
+                         opt.use_cache);
   const bool read_cache = opt.use_cache && !opt.force;
   const std::string& ref = opt.inputs_from;
   const std::string lesson_extra = "lesson=" + in.lesson.name + ";" + in.lesson.identity;
@@ -113,7 +118,8 @@ Plan plan_precompute(const PrecomputeInputs& in, const PrecomputeOptions& opt) {
     add("lights", StageStatus::Computed, std::to_string(prt.lights) + " asked for");
   else
     add("lights", StageStatus::Computed,
-        "auto: lights with at least " + std::to_string(static_cast<int>(prt.light_threshold * 100 + 0.5)) +
+        "auto: lights with at least " +
+            std::to_string(static_cast<int>(prt.light_threshold * 100 + 0.5)) +
             "% of the map's energy");
 
   // ---- which transfer modes are served by the cache, which are computed ----------------------
@@ -139,7 +145,8 @@ Plan plan_precompute(const PrecomputeInputs& in, const PrecomputeOptions& opt) {
   p.trace = ir || contains(p.compute, TransferMode::Shadowed);
 
   // ---- glossy (planned here, so that its memory check comes before any work) -----------------
-  p.glossy = plan_glossy(in.glossy_vertices, prt, in.scene_path, opt.order ? "--order" : "/prt/order");
+  p.glossy =
+      plan_glossy(in.glossy_vertices, prt, in.scene_path, opt.order ? "--order" : "/prt/order");
   const std::string glossy_detail =
       std::to_string(p.glossy.vertices.size()) + " glossy vertices, " +
       (p.glossy.precision == GlossyPrecision::F16 ? "float16" : "float32");
@@ -148,7 +155,8 @@ Plan plan_precompute(const PrecomputeInputs& in, const PrecomputeOptions& opt) {
     const std::string key = glossy_cache_key(m, in.mesh, p.glossy.vertices, prt);
     p.keys[kind] = key;
     const size_t vg = p.glossy.vertices.size();
-    (read_cache && cache.has(kind, key, {vg, nc, nc}) ? p.glossy_cached : p.glossy_compute).push_back(m);
+    (read_cache && cache.has(kind, key, {vg, nc, nc}) ? p.glossy_cached : p.glossy_compute)
+        .push_back(m);
   }
 
   // ---- the stages, in pipeline order ----------------------------------------------------------
@@ -174,7 +182,8 @@ Plan plan_precompute(const PrecomputeInputs& in, const PrecomputeOptions& opt) {
   if (want_sh) {
     mode_stage(TransferMode::Shadowed, "");
     if (p.bounce0_cached)
-      p.stage("transfer_shadowed")->reason = "its rays traced again for the hit records of interreflected";
+      p.stage("transfer_shadowed")->reason =
+          "its rays traced again for the hit records of interreflected";
   } else if (p.bounce0_input) {
     add("transfer_shadowed", StageStatus::Input,
         "bounce 0 read from " + ref + "/transfer_shadowed.npy (--inputs-from)");
@@ -184,14 +193,17 @@ Plan plan_precompute(const PrecomputeInputs& in, const PrecomputeOptions& opt) {
     add("transfer_shadowed", StageStatus::Skipped, "not requested");
   }
   if (ir)
-    for (int b = 1; b <= prt.bounces; ++b) add("bounce_" + std::to_string(b), StageStatus::Computed, "");
-  mode_stage(TransferMode::Interreflected, "shadowed + " + std::to_string(prt.bounces) + " bounce(s)");
+    for (int b = 1; b <= prt.bounces; ++b)
+      add("bounce_" + std::to_string(b), StageStatus::Computed, "");
+  mode_stage(TransferMode::Interreflected,
+             "shadowed + " + std::to_string(prt.bounces) + " bounce(s)");
   if (p.glossy.empty()) {
     add("transfer_glossy", StageStatus::Skipped, "no glossy materials in the scene");
   } else {
     for (TransferMode m : p.glossy.modes)
       add("transfer_glossy_" + std::string(to_string(m)),
-          contains(p.glossy_cached, m) ? StageStatus::Cached : StageStatus::Computed, glossy_detail);
+          contains(p.glossy_cached, m) ? StageStatus::Cached : StageStatus::Computed,
+          glossy_detail);
   }
   // ---- memory (memory_plan.h): printed before any work, like the glossy check ----------------
   MemoryInputs mem;
@@ -205,7 +217,8 @@ Plan plan_precompute(const PrecomputeInputs& in, const PrecomputeOptions& opt) {
   mem.double_arrays = ir ? 3 : (p.compute.empty() ? 0 : 1);
   mem.float_arrays = static_cast<int>(p.compute.size() + p.cached.size());
   for (size_t i = 0; i < p.glossy_compute.size() + p.glossy_cached.size(); ++i)
-    mem.glossy_bytes += glossy_matrix_bytes(p.glossy.vertices.size(), prt.order, GlossyPrecision::F32);
+    mem.glossy_bytes +=
+        glossy_matrix_bytes(p.glossy.vertices.size(), prt.order, GlossyPrecision::F32);
   p.memory = plan_memory(mem, opt.memory_budget, opt.scratch_dir, in.scene_path);
   p.prt = prt;
   return p;

@@ -24,19 +24,19 @@ struct Plan {
   PrtSettings prt;  ///< resolved: the scene's settings with the options applied, modes canonical
   int coeffs = 0;
   size_t vertices = 0;
-  std::vector<StageRecord> stages;  ///< every stage in pipeline order (seconds = 0)
+  std::vector<StageRecord> stages;                 ///< every stage in pipeline order (seconds = 0)
   nlohmann::json keys = nlohmann::json::object();  ///< the cache key of each cached stage
 
   // The decisions, as the run reads them.
-  bool light_input = false;   ///< light from --inputs-from
+  bool light_input = false;  ///< light from --inputs-from
   bool light_cached = false;
   std::vector<TransferMode> cached;   ///< requested modes served by the cache
   std::vector<TransferMode> compute;  ///< requested modes to compute (canonical order)
-  bool bounce0_input = false;   ///< interreflected's bounce 0 from --inputs-from
-  bool bounce0_cached = false;  ///< ... from the cached shadowed transfer
-  bool trace = false;           ///< shadowed rays are traced (shadowed or interreflected computed)
-  GlossyPlan glossy;            ///< empty without glossy materials
-  MemoryPlan memory;            ///< the estimate and the hit-record chunks (memory_plan.h)
+  bool bounce0_input = false;         ///< interreflected's bounce 0 from --inputs-from
+  bool bounce0_cached = false;        ///< ... from the cached shadowed transfer
+  bool trace = false;  ///< shadowed rays are traced (shadowed or interreflected computed)
+  GlossyPlan glossy;   ///< empty without glossy materials
+  MemoryPlan memory;   ///< the estimate and the hit-record chunks (memory_plan.h)
   std::vector<TransferMode> glossy_cached, glossy_compute;
   bool need_samples() const { return !compute.empty() || !glossy_compute.empty(); }
   bool need_visibility() const;  ///< trace, or a shadowed glossy mode to compute

@@ -60,7 +60,8 @@ class TodoWatch {
   void mark(StageRecord* r, const std::vector<std::string>& messages) const {
     if (messages.empty()) return;
     r->todo = true;
-    const std::string what = "a part is still a TODO: its placeholder (zeros) stands in for the result";
+    const std::string what =
+        "a part is still a TODO: its placeholder (zeros) stands in for the result";
     r->reason = r->reason.empty() ? what : r->reason + "; " + what;
   }
 
@@ -116,7 +117,8 @@ PrecomputeResult run_plan(const PrecomputeInputs& in, const PrecomputeOptions& o
   res.vertices = nv;
   res.lesson = in.lesson.name;
   res.keys = plan.keys;
-  const ArrayCache cache(opt.cache_dir.empty() ? default_cache_dir() : opt.cache_dir, opt.use_cache);
+  const ArrayCache cache(opt.cache_dir.empty() ? default_cache_dir() : opt.cache_dir,
+                         opt.use_cache);
   auto key_of = [&](const std::string& kind) { return plan.keys[kind].get<std::string>(); };
   // Stores a computed result with the TODO warnings it was made through (none: no note).
   auto store_with_note = [&](const std::string& kind, const auto& data, std::vector<size_t> shape,
@@ -152,7 +154,8 @@ PrecomputeResult run_plan(const PrecomputeInputs& in, const PrecomputeOptions& o
       res.light = a.to_f64();
       replay_note(cache, "light", key_of("light"), r);
     } else {
-      if (plan.light_cached) *r = {"light", StageStatus::Computed, "the cache entry was unreadable"};
+      if (plan.light_cached)
+        *r = {"light", StageStatus::Computed, "the cache entry was unreadable"};
       const TodoWatch watch;
       res.light = compute_light(lesson, in.env, prt.order);
       const auto todos = watch.new_messages();
@@ -209,7 +212,8 @@ PrecomputeResult run_plan(const PrecomputeInputs& in, const PrecomputeOptions& o
     const auto t0 = Clock::now();
     samples = std::make_unique<SampleSet>(make_sample_set(prt.order, prt.samples, prt.seed));
     StageRecord* r = plan.stage("samples");
-    *r = {"samples", StageStatus::Computed, std::to_string(samples->count()) + " directions", since(t0)};
+    *r = {"samples", StageStatus::Computed, std::to_string(samples->count()) + " directions",
+          since(t0)};
     prt.samples = static_cast<int>(samples->count());
   }
   std::unique_ptr<Visibility> vis;
@@ -231,7 +235,8 @@ PrecomputeResult run_plan(const PrecomputeInputs& in, const PrecomputeOptions& o
     solver->set_memory({plan.memory.chunk_vertices, opt.scratch_dir});
   }
   std::vector<std::pair<TransferMode, std::vector<float>>> computed;
-  auto keep = [&](TransferMode m, const std::vector<double>& t, const std::vector<std::string>& todos) {
+  auto keep = [&](TransferMode m, const std::vector<double>& t,
+                  const std::vector<std::string>& todos) {
     std::vector<float> f = to_f32(t);
     store_with_note(kind_of(m), f, {nv, nc}, todos);
     computed.emplace_back(m, std::move(f));
@@ -253,12 +258,14 @@ PrecomputeResult run_plan(const PrecomputeInputs& in, const PrecomputeOptions& o
     // served by a replay while the rays are traced again for their hit records.
     Lesson bounce0 = lesson;
     if (plan.bounce0_cached) {
-      const auto cached = std::find_if(res.transfers.begin(), res.transfers.end(),
-                                        [](const auto& t) { return t.first == TransferMode::Shadowed; });
+      const auto cached =
+          std::find_if(res.transfers.begin(), res.transfers.end(),
+                       [](const auto& t) { return t.first == TransferMode::Shadowed; });
       PRT_ASSERT(cached != res.transfers.end(), "a cached shadowed transfer");
       ReplayData d;
       d.coeffs = plan.coeffs;
-      d.shadowed = std::make_shared<const std::vector<double>>(cached->second.begin(), cached->second.end());
+      d.shadowed =
+          std::make_shared<const std::vector<double>>(cached->second.begin(), cached->second.end());
       bounce0 = replay_lesson(lesson, d);
     }
     const TodoWatch watch;
@@ -269,14 +276,17 @@ PrecomputeResult run_plan(const PrecomputeInputs& in, const PrecomputeOptions& o
                        std::to_string(solver->rays_occluded()) + " occluded";
     if (do_ir) {
       const HitStore& h = solver->hits();
-      rays += "; hit records " + format_bytes(h.bytes()) + " in " + std::to_string(h.chunk_count()) +
-              (h.chunk_count() == 1 ? " chunk, in memory" : " chunks, spilled (largest " +
-                                                              format_bytes(h.max_chunk_bytes()) + ")");
+      rays += "; hit records " + format_bytes(h.bytes()) + " in " +
+              std::to_string(h.chunk_count()) +
+              (h.chunk_count() == 1
+                   ? " chunk, in memory"
+                   : " chunks, spilled (largest " + format_bytes(h.max_chunk_bytes()) + ")");
     }
     StageRecord* r = plan.stage("transfer_shadowed");
     r->reason = r->reason.empty() ? rays : r->reason + "; " + rays;
     watch.mark(r, shadowed_todos);
-    if (contains(compute, TransferMode::Shadowed)) keep(TransferMode::Shadowed, shadowed, shadowed_todos);
+    if (contains(compute, TransferMode::Shadowed))
+      keep(TransferMode::Shadowed, shadowed, shadowed_todos);
     r->seconds = since(t0);
   }
   if (do_ir) {
@@ -307,7 +317,8 @@ PrecomputeResult run_plan(const PrecomputeInputs& in, const PrecomputeOptions& o
 
   // ---- glossy ----------------------------------------------------------------------------------
   if (!plan.glossy.empty()) {
-    GlossyStageResult g = run_glossy_stage(in.mesh, plan.glossy, prt, &opt, samples.get(), vis.get());
+    GlossyStageResult g =
+        run_glossy_stage(in.mesh, plan.glossy, prt, &opt, samples.get(), vis.get());
     for (const StageRecord& s : g.stages)
       if (StageRecord* r = plan.stage(s.name)) *r = s;
     res.glossy_vertices = std::move(g.vertices);
@@ -316,8 +327,7 @@ PrecomputeResult run_plan(const PrecomputeInputs& in, const PrecomputeOptions& o
   res.stages = std::move(plan.stages);
   res.prt = prt;
   SceneKeys keys = scene_keys(in.mesh, in.albedo, in.env);
-  if (!res.glossy_vertices.empty())
-    keys.glossy_vertices = glossy_vertices_key(res.glossy_vertices);
+  if (!res.glossy_vertices.empty()) keys.glossy_vertices = glossy_vertices_key(res.glossy_vertices);
   res.scene_keys = keys.to_json();
   return res;
 }
@@ -347,8 +357,10 @@ nlohmann::json PrecomputeResult::meta(const std::string& scene_path) const {
        "(visibility.h)"}};
   if (!lights.empty()) {
     j["conventions"]["lights"] =
-        "lights.npy[j] = direction x, y, z (unit, towards the light), solid angle (sr), power R, G, B "
-        "(integral of L - fill over the light's cone: irradiance at normal incidence), brightest first; "
+        "lights.npy[j] = direction x, y, z (unit, towards the light), solid angle (sr), power R, "
+        "G, B "
+        "(integral of L - fill over the light's cone: irradiance at normal incidence), brightest "
+        "first; "
         "light_residual.npy: light.npy's projection of the envmap without them; hybrid B_c(v) = "
         "sum_k T[v][k] R[k][c] + sum_j (albedo/pi) E_j,c V_j max(0, n.w_j) (docs/hybrid.md)";
     nlohmann::json ls = nlohmann::json::array();
@@ -358,14 +370,19 @@ nlohmann::json PrecomputeResult::meta(const std::string& scene_path) const {
                     {"solid_angle", l.solid_angle},
                     {"angular_radius_deg", l.angular_radius * 180 / std::numbers::pi},
                     {"energy_fraction", l.energy_fraction}});
-    j["lights"] = {{"count", lights.size()}, {"note", lights_note}, {"lights", ls},
-                   {"setting", prt.lights < 0 ? nlohmann::json("auto") : nlohmann::json(prt.lights)},
-                   {"threshold", prt.light_threshold}};
+    j["lights"] = {
+        {"count", lights.size()},
+        {"note", lights_note},
+        {"lights", ls},
+        {"setting", prt.lights < 0 ? nlohmann::json("auto") : nlohmann::json(prt.lights)},
+        {"threshold", prt.light_threshold}};
   }
   j["rays"] = rays_traced;
   j["stages"] = nlohmann::json::array();
   for (const auto& s : stages) {
-    nlohmann::json st = {{"name", s.name}, {"status", to_string(s.status)}, {"reason", s.reason},
+    nlohmann::json st = {{"name", s.name},
+                         {"status", to_string(s.status)},
+                         {"reason", s.reason},
                          {"seconds", s.seconds}};
     if (s.todo) st["todo"] = true;
     j["stages"].push_back(st);
@@ -378,24 +395,29 @@ nlohmann::json PrecomputeResult::meta(const std::string& scene_path) const {
 std::vector<double> lights_array(const std::vector<ExtractedLight>& lights) {
   std::vector<double> a;
   for (const auto& l : lights)
-    a.insert(a.end(), {l.direction.x, l.direction.y, l.direction.z, l.solid_angle, l.power.x, l.power.y, l.power.z});
+    a.insert(a.end(), {l.direction.x, l.direction.y, l.direction.z, l.solid_angle, l.power.x,
+                       l.power.y, l.power.z});
   return a;
 }
 
-std::vector<ExtractedLight> lights_from_array(const std::vector<double>& rows, const std::string& path) {
+std::vector<ExtractedLight> lights_from_array(const std::vector<double>& rows,
+                                              const std::string& path) {
   if (rows.size() % kLightColumns != 0 || rows.size() / kLightColumns > size_t(kMaxLights))
-    throw InputError(path, "", "expected a [k, 7] array with k <= 4 (direction, solid angle, power)");
+    throw InputError(path, "",
+                     "expected a [k, 7] array with k <= 4 (direction, solid angle, power)");
   std::vector<ExtractedLight> out;
   for (size_t i = 0; i < rows.size(); i += kLightColumns) {
     ExtractedLight l;
     l.direction = glm::dvec3(rows[i], rows[i + 1], rows[i + 2]);
     const double len = glm::length(l.direction);
     if (!(std::abs(len - 1) < 1e-6))
-      throw InputError(path, "row " + std::to_string(i / kLightColumns), "direction is not unit length");
+      throw InputError(path, "row " + std::to_string(i / kLightColumns),
+                       "direction is not unit length");
     l.direction /= len;
     l.solid_angle = rows[i + 3];
     if (!(l.solid_angle >= 0 && l.solid_angle < 2 * std::numbers::pi))
-      throw InputError(path, "row " + std::to_string(i / kLightColumns), "solid angle out of [0, 2pi)");
+      throw InputError(path, "row " + std::to_string(i / kLightColumns),
+                       "solid angle out of [0, 2pi)");
     l.angular_radius = std::acos(1 - l.solid_angle / (2 * std::numbers::pi));
     l.power = glm::dvec3(rows[i + 4], rows[i + 5], rows[i + 6]);
     if (!std::isfinite(l.power.x + l.power.y + l.power.z))
@@ -409,16 +431,24 @@ void write_precompute(const std::string& dir, const PrecomputeResult& r,
                       const std::string& scene_path) {
   const size_t nc = static_cast<size_t>(r.coeffs);
   std::vector<GenerationFile> files;
-  files.push_back({"light.npy", [&](const std::string& p) { write_npy(p, r.light.data(), {nc, 3}); }});
+  files.push_back({"light.npy", [&](const std::string& p) {
+                     write_npy(p, r.light.data(), {nc, 3});
+                   }});
   std::vector<double> lights = lights_array(r.lights);
   if (!r.lights.empty()) {
-    files.push_back({"lights.npy", [&](const std::string& p) { write_npy(p, lights.data(), {r.lights.size(), size_t(kLightColumns)}); }});
-    files.push_back({"light_residual.npy", [&](const std::string& p) { write_npy(p, r.light_residual.data(), {nc, 3}); }});
+    files.push_back({"lights.npy", [&](const std::string& p) {
+                       write_npy(p, lights.data(), {r.lights.size(), size_t(kLightColumns)});
+                     }});
+    files.push_back({"light_residual.npy", [&](const std::string& p) {
+                       write_npy(p, r.light_residual.data(), {nc, 3});
+                     }});
   }
   for (const auto& [mode, t] : r.transfers) {
     const std::vector<float>* data = &t;
-    files.push_back({"transfer_" + std::string(to_string(mode)) + ".npy",
-                     [&r, data, nc](const std::string& p) { write_npy(p, data->data(), {r.vertices, nc}); }});
+    files.push_back(
+        {"transfer_" + std::string(to_string(mode)) + ".npy", [&r, data, nc](const std::string& p) {
+           write_npy(p, data->data(), {r.vertices, nc});
+         }});
   }
   GlossyStageResult g;
   g.coeffs = r.coeffs;

@@ -83,7 +83,7 @@ struct StageRecord {
   StageStatus status = StageStatus::Skipped;
   std::string reason;  ///< why skipped / where the input came from / what was done
   double seconds = 0;
-  bool todo = false;   ///< a part it ran (now or when it was cached) was still a TODO
+  bool todo = false;  ///< a part it ran (now or when it was cached) was still a TODO
 };
 
 /// Everything the driver needs, already loaded (tests build these in code).
@@ -92,9 +92,9 @@ struct PrecomputeInputs {
   Mesh mesh;                   ///< world space, validated
   std::vector<double> albedo;  ///< ρ per vertex
   EnvMap env;
-  PrtSettings prt;             ///< the scene's settings (options override them)
+  PrtSettings prt;                        ///< the scene's settings (options override them)
   std::vector<uint32_t> glossy_vertices;  ///< scene-mesh vertices with a glossy material
-  std::string scene_path;      ///< for meta.json and messages ("" when built in code)
+  std::string scene_path;                 ///< for meta.json and messages ("" when built in code)
 };
 
 /// The scene's mesh, per-vertex albedo (from its materials), envmap and glossy vertices; the
@@ -111,18 +111,19 @@ struct PrecomputeResult {
   std::vector<ExtractedLight> lights;
   std::vector<double> light_residual;
   std::string lights_note;  ///< extract_lights' note
-  std::vector<std::pair<TransferMode, std::vector<float>>> transfers;  ///< requested modes, V × coeffs
-  std::vector<uint32_t> glossy_vertices;                               ///< Vg (empty: no glossy)
-  std::vector<std::pair<TransferMode, std::vector<float>>> glossy;     ///< Vg × coeffs × coeffs
-  std::vector<StageRecord> stages;  ///< pipeline order
+  std::vector<std::pair<TransferMode, std::vector<float>>>
+      transfers;                          ///< requested modes, V × coeffs
+  std::vector<uint32_t> glossy_vertices;  ///< Vg (empty: no glossy)
+  std::vector<std::pair<TransferMode, std::vector<float>>> glossy;  ///< Vg × coeffs × coeffs
+  std::vector<StageRecord> stages;                                  ///< pipeline order
   nlohmann::json keys = nlohmann::json::object();  ///< cache key per stage, and the executable
   nlohmann::json scene_keys = nlohmann::json::object();  ///< prtdir SceneKeys of the inputs
-  std::string lesson;             ///< Lesson::name
-  bool built_visibility = false;  ///< an Embree scene was built in this run
+  std::string lesson;                                    ///< Lesson::name
+  bool built_visibility = false;                         ///< an Embree scene was built in this run
   uint64_t rays_traced = 0;
 
-  const StageRecord* stage(const std::string& name) const;  ///< nullptr if absent
-  nlohmann::json meta(const std::string& scene_path) const;   ///< the meta.json document
+  const StageRecord* stage(const std::string& name) const;   ///< nullptr if absent
+  nlohmann::json meta(const std::string& scene_path) const;  ///< the meta.json document
 };
 
 PrecomputeResult run_precompute(const PrecomputeInputs& in, const PrecomputeOptions& options);
@@ -133,7 +134,8 @@ inline constexpr int kLightColumns = 7;
 std::vector<double> lights_array(const std::vector<ExtractedLight>& lights);
 /// The rows of a lights.npy back as lights (angular_radius from the solid angle; the cone and
 /// energy fraction are not stored). InputError(path) if the shape is not [k, 7] with k ≤ 4.
-std::vector<ExtractedLight> lights_from_array(const std::vector<double>& rows, const std::string& path);
+std::vector<ExtractedLight> lights_from_array(const std::vector<double>& rows,
+                                              const std::string& path);
 
 /// Publishes DIR as one generation (prtdir/prt_dir.h): light.npy, transfer_<mode>.npy, the
 /// glossy arrays (float16 when the settings say so) and meta.json listing them with their

@@ -1,18 +1,18 @@
 #include "prtdir/prt_dir.h"
 
-#include <fcntl.h>
-#include <signal.h>
-#include <openssl/evp.h>
-#include <unistd.h>
-
 #include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fcntl.h>
 #include <filesystem>
 #include <memory>
 #include <set>
+#include <signal.h>
+#include <unistd.h>
+
+#include <openssl/evp.h>
 
 #include "core/content_hash.h"
 #include "core/error.h"
@@ -25,12 +25,18 @@ namespace {
 
 const char* dtype_name(NpyType t) {
   switch (t) {
-    case NpyType::F16: return "<f2";
-    case NpyType::F32: return "<f4";
-    case NpyType::F64: return "<f8";
-    case NpyType::I32: return "<i4";
-    case NpyType::U32: return "<u4";
-    case NpyType::U8: return "|u1";
+    case NpyType::F16:
+      return "<f2";
+    case NpyType::F32:
+      return "<f4";
+    case NpyType::F64:
+      return "<f8";
+    case NpyType::I32:
+      return "<i4";
+    case NpyType::U32:
+      return "<u4";
+    case NpyType::U8:
+      return "|u1";
   }
   return "?";
 }
@@ -52,7 +58,8 @@ void fsync_path(const std::string& path, bool directory) {
 }
 
 /// Files of the old DIR that no generation owns, hard-linked (or copied) into staging.
-void carry_over(const fs::path& old_dir, const fs::path& staging, const std::set<std::string>& listed) {
+void carry_over(const fs::path& old_dir, const fs::path& staging,
+                const std::set<std::string>& listed) {
   std::error_code ec;
   if (!fs::is_directory(old_dir, ec)) return;
   for (const auto& e : fs::directory_iterator(old_dir, ec)) {
@@ -64,7 +71,9 @@ void carry_over(const fs::path& old_dir, const fs::path& staging, const std::set
       ec.clear();
       fs::copy(e.path(), staging / name, fs::copy_options::recursive, ec);
     }
-    if (ec) throw InputError(e.path().string(), "", "cannot carry over into the new generation: " + ec.message());
+    if (ec)
+      throw InputError(e.path().string(), "",
+                       "cannot carry over into the new generation: " + ec.message());
   }
 }
 
@@ -90,14 +99,16 @@ void remove_dead_staging(const fs::path& parent, const std::string& name) {
     const std::string f = e.path().filename().string();
     if (f.rfind(prefix, 0) != 0) continue;
     const long pid = std::strtol(f.c_str() + prefix.size(), nullptr, 10);
-    if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) fs::remove_all(e.path(), ec);
+    if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH)
+      fs::remove_all(e.path(), ec);
   }
 }
 
 }  // namespace
 
 nlohmann::json SceneKeys::to_json() const {
-  return {{"mesh", mesh}, {"albedo", albedo}, {"envmap", envmap}, {"glossy_vertices", glossy_vertices}};
+  return {
+      {"mesh", mesh}, {"albedo", albedo}, {"envmap", envmap}, {"glossy_vertices", glossy_vertices}};
 }
 
 SceneKeys SceneKeys::from_json(const nlohmann::json& j) {
@@ -114,7 +125,10 @@ SceneKeys SceneKeys::from_json(const nlohmann::json& j) {
 
 std::string mesh_key(const Mesh& mesh) {
   ContentHash h;
-  h.add(std::string("mesh/v1")).add_vector(mesh.positions).add_vector(mesh.normals).add_vector(mesh.indices);
+  h.add(std::string("mesh/v1"))
+      .add_vector(mesh.positions)
+      .add_vector(mesh.normals)
+      .add_vector(mesh.indices);
   return h.hex();
 }
 
@@ -195,7 +209,9 @@ void publish_generation(const std::string& dir_arg, const std::vector<Generation
       const std::string path = (staging / f.name).string();
       f.write(path);
       const NpyArray a = read_npy(path);  // what was really written, not what was meant
-      listed[f.name] = {{"shape", a.shape}, {"dtype", dtype_name(a.type)}, {"sha256", file_sha256(path)},
+      listed[f.name] = {{"shape", a.shape},
+                        {"dtype", dtype_name(a.type)},
+                        {"sha256", file_sha256(path)},
                         {"bytes", fs::file_size(path)}};
       fsync_path(path, false);
     }
@@ -208,7 +224,8 @@ void publish_generation(const std::string& dir_arg, const std::vector<Generation
     if (!fs::exists(dir, ec)) {
       if (::rename(staging.c_str(), dir.c_str()) != 0)
         throw InputError(dir_arg, "", std::string("cannot publish: ") + std::strerror(errno));
-    } else if (::renameat2(AT_FDCWD, staging.c_str(), AT_FDCWD, dir.c_str(), RENAME_EXCHANGE) != 0) {
+    } else if (::renameat2(AT_FDCWD, staging.c_str(), AT_FDCWD, dir.c_str(), RENAME_EXCHANGE) !=
+               0) {
       if (errno != EINVAL && errno != ENOSYS)
         throw InputError(dir_arg, "", std::string("cannot publish: ") + std::strerror(errno));
       // No RENAME_EXCHANGE here: old DIR aside, new one in, old one removed below.
@@ -235,9 +252,11 @@ Generation open_generation(const std::string& dir, const std::vector<std::string
   const std::string meta_path = dir + "/meta.json";
   std::error_code ec;
   if (!fs::is_directory(dir, ec))
-    throw InputError(dir, "", "is not a directory (expected the DIR of prtlab precompute --out DIR)");
+    throw InputError(dir, "",
+                     "is not a directory (expected the DIR of prtlab precompute --out DIR)");
   if (!fs::exists(meta_path, ec))
-    throw InputError(meta_path, "", "missing: " + dir + " is not a complete precompute directory" + rerun);
+    throw InputError(meta_path, "",
+                     "missing: " + dir + " is not a complete precompute directory" + rerun);
   Generation g{dir, {}};
   try {
     g.meta = nlohmann::json::parse(read_file(meta_path));
@@ -251,9 +270,9 @@ Generation open_generation(const std::string& dir, const std::vector<std::string
   for (const std::string& name : need) {
     const std::string path = g.path(name);
     if (!g.lists(name))
-      throw InputError(path, "", "is not part of the last precompute of " + dir +
-                                     " (meta.json does not list it; ask for its mode with --modes)" +
-                                     rerun);
+      throw InputError(path, "",
+                       "is not part of the last precompute of " + dir +
+                           " (meta.json does not list it; ask for its mode with --modes)" + rerun);
     const nlohmann::json& f = g.meta["files"][name];
     if (!fs::is_regular_file(path, ec)) {
       // Present but not a regular file (a FIFO, a device, a directory): read_file refuses it
@@ -263,14 +282,17 @@ Generation open_generation(const std::string& dir, const std::vector<std::string
     }
     if (f.contains("bytes") && f["bytes"].is_number_unsigned() &&
         fs::file_size(path, ec) != f["bytes"].get<uint64_t>())
-      throw InputError(path, "", "has another size than meta.json records (changed since precompute wrote it)" + rerun);
+      throw InputError(
+          path, "",
+          "has another size than meta.json records (changed since precompute wrote it)" + rerun);
     const std::string want = f.value("sha256", std::string());
     if (want.empty() || file_sha256(path) != want)
       throw InputError(path, "sha256",
                        "does not match meta.json (changed since precompute wrote it)" + rerun);
   }
   const SceneKeys have = SceneKeys::from_json(g.meta.value("scene_keys", nlohmann::json::object()));
-  auto check = [&](const std::string& want, const std::string& got, const char* key, const char* what) {
+  auto check = [&](const std::string& want, const std::string& got, const char* key,
+                   const char* what) {
     if (want.empty() || want == got) return;
     throw InputError(meta_path, std::string("scene_keys/") + key,
                      std::string("the arrays were computed for another ") + what +

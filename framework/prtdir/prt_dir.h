@@ -64,7 +64,7 @@ std::string file_sha256(const std::string& path);
 
 /// One file of a generation: written by `write(path)` into the staging directory.
 struct GenerationFile {
-  std::string name;                               ///< "light.npy", a plain name (no '/')
+  std::string name;  ///< "light.npy", a plain name (no '/')
   std::function<void(const std::string& path)> write;
 };
 

@@ -1,9 +1,8 @@
 #include "render/mesh_pass.h"
 
-#include <sys/stat.h>
-
 #include <algorithm>
 #include <cstring>
+#include <sys/stat.h>
 
 #include <glm/gtc/type_ptr.hpp>
 
@@ -34,10 +33,14 @@ const std::vector<VkDescriptorType> kBindings = {
 /// The entry point of each MeshShading (framework/render/shaders; render/shader_library.h).
 const char* entry_point(MeshShading shading) {
   switch (shading) {
-    case MeshShading::Prt: return "prt_mesh_prt.vert";
-    case MeshShading::Lambert: return "prt_mesh_lambert.vert";
-    case MeshShading::PrtDifference: return "prt_mesh_difference.vert";
-    case MeshShading::PrtGlossy: return "prt_mesh_glossy.vert";
+    case MeshShading::Prt:
+      return "prt_mesh_prt.vert";
+    case MeshShading::Lambert:
+      return "prt_mesh_lambert.vert";
+    case MeshShading::PrtDifference:
+      return "prt_mesh_difference.vert";
+    case MeshShading::PrtGlossy:
+      return "prt_mesh_glossy.vert";
   }
   return "prt_mesh_prt.vert";
 }
@@ -51,7 +54,7 @@ std::string mib(size_t bytes) {
 }  // namespace
 
 long long file_mtime_ns(const std::string& path) {
-  struct stat st{};
+  struct stat st {};
   if (stat(path.c_str(), &st) != 0) return 0;
   return static_cast<long long>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec;
 }
@@ -103,7 +106,8 @@ Buffer MeshPass::make_uniform(const void* data, size_t bytes, const std::string&
   const size_t limit = device_.limits().maxUniformBufferRange;
   if (bytes > limit)
     throw InputError(source, "shape",
-                     "the light needs " + mib(bytes) + " as a uniform buffer but this Vulkan device (" +
+                     "the light needs " + mib(bytes) +
+                         " as a uniform buffer but this Vulkan device (" +
                          std::string(device_.properties().deviceName) + ") allows " + mib(limit) +
                          " (maxUniformBufferRange); use a lower --order");
   Buffer b(device_, bytes, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
@@ -123,8 +127,8 @@ void MeshPass::set_mesh(const Mesh& mesh) {
   };
   positions_ = upload(mesh.positions.data(), vertices_ * sizeof(glm::vec3),
                       VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
-  normals_ = upload(mesh.normals.data(), vertices_ * sizeof(glm::vec3),
-                    VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+  normals_ =
+      upload(mesh.normals.data(), vertices_ * sizeof(glm::vec3), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
   indices_ = upload(mesh.indices.data(), mesh.indices.size() * sizeof(uint32_t),
                     VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
   coeffs_ = 0;
@@ -159,9 +163,9 @@ void MeshPass::set_transfer(const std::vector<float>& transfer, int coeffs,
     for (size_t v = 0; v < vertices_; ++v)
       std::memcpy(&padded[v * row], &transfer[v * coeffs], coeffs * sizeof(float));
     const size_t bytes = padded.size() * sizeof(float);
-    transfer_attr_ = Buffer(device_, bytes,
-                            VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
-                            false);
+    transfer_attr_ =
+        Buffer(device_, bytes, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+               false);
     upload_buffer(device_, pool_, transfer_attr_, padded.data(), bytes);
     transfer_attributes_ = n_attr;
   }
@@ -179,8 +183,7 @@ void MeshPass::set_light(const std::vector<float>& light) {
 }
 
 void MeshPass::set_glossy(const std::vector<float>& matrices, const std::vector<int32_t>& rows,
-                          const std::vector<float>& factors, int bands,
-                          const std::string& source) {
+                          const std::vector<float>& factors, int bands, const std::string& source) {
   const size_t kk = static_cast<size_t>(coeffs_) * coeffs_;
   PRT_ASSERT(kk > 0 && matrices.size() % kk == 0, "glossy matrices [Vg, K, K]");
   bind_glossy(matrices.data(), matrices.size() * sizeof(float), matrices.size() / kk, false, rows,
@@ -207,8 +210,8 @@ void MeshPass::bind_glossy(const void* matrices, size_t bytes, size_t count, boo
              "glossy arrays consistent with the transfer (checked by glossy_arrays.h)");
   glossy_matrices_ = make_storage(matrices, bytes, "glossy transfer", source);
   glossy_rows_ = make_storage(rows.data(), rows.size() * sizeof(int32_t), "glossy rows", source);
-  glossy_factors_ = make_storage(factors.data(), factors.size() * sizeof(float), "glossy factors",
-                                 source);
+  glossy_factors_ =
+      make_storage(factors.data(), factors.size() * sizeof(float), "glossy factors", source);
   write_storage_buffer(device_, set_.set, 3, glossy_matrices_.handle());
   write_storage_buffer(device_, set_.set, 4, glossy_rows_.handle());
   write_storage_buffer(device_, set_.set, 5, glossy_factors_.handle());
@@ -295,8 +298,8 @@ void MeshPass::draw(VkCommandBuffer cmd, MeshShading shading, const MeshDrawPara
   pc.eye[2] = p.eye.z;
 
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, v.pipeline.get());
-  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.get(), 0, 1, &set_.set,
-                          0, nullptr);
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.get(), 0, 1, &set_.set, 0,
+                          nullptr);
   vkCmdPushConstants(cmd, layout_.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT,
                      0, sizeof pc, &pc);
   VkBuffer vbs[3] = {positions_.handle(), normals_.handle(), transfer_attr_.handle()};

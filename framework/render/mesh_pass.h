@@ -46,11 +46,11 @@ enum class MeshShading { Prt, Lambert, PrtDifference, PrtGlossy };
 
 struct MeshDrawParams {
   glm::mat4 view_proj{1.0f};
-  int coeffs = 1;                    ///< K' ≤ K coefficients used
-  float scale = 1.0f;                ///< 2^exposure for display; 1 for radiance output
-  glm::vec3 lambert_dir{0, 1, 0};    ///< Lambert variant: unit direction to the light
-  float lambert_radiance = 1.0f;     ///< Lambert variant: B = max(0, n·l) · this
-  glm::vec3 eye{0.0f};               ///< PrtGlossy: camera position (view direction per vertex)
+  int coeffs = 1;                  ///< K' ≤ K coefficients used
+  float scale = 1.0f;              ///< 2^exposure for display; 1 for radiance output
+  glm::vec3 lambert_dir{0, 1, 0};  ///< Lambert variant: unit direction to the light
+  float lambert_radiance = 1.0f;   ///< Lambert variant: B = max(0, n·l) · this
+  glm::vec3 eye{0.0f};             ///< PrtGlossy: camera position (view direction per vertex)
 };
 
 class MeshPass {
@@ -97,8 +97,8 @@ class MeshPass {
  private:
   struct Variant {
     Pipeline pipeline;
-    int coeffs = 0;  ///< K the pipeline was compiled for
-    int transfer_attributes = 0;  ///< vec4 transfer attributes it reads (0: storage buffer)
+    int coeffs = 0;                  ///< K the pipeline was compiled for
+    int transfer_attributes = 0;     ///< vec4 transfer attributes it reads (0: storage buffer)
     std::vector<std::string> files;  ///< the files read from disk (ShaderSource::disk_files)
     std::vector<long long> mtimes;
   };

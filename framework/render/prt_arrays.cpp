@@ -16,13 +16,14 @@ namespace {
 template <typename T>
 void check_finite(const std::vector<T>& v, size_t row, const std::string& file) {
   for (size_t i = 0; i < v.size(); ++i) {
-    const std::string at = "value [" + std::to_string(i / row) + ", " + std::to_string(i % row) + "]";
+    const std::string at =
+        "value [" + std::to_string(i / row) + ", " + std::to_string(i % row) + "]";
     if (!std::isfinite(v[i]))
       throw InputError(file, "data", at + " is " + (std::isnan(v[i]) ? "NaN" : "Inf"));
     if (std::fabs(double(v[i])) > kMaxArrayMagnitude)
-      throw InputError(file, "data", at + " is " + format_limit(double(v[i])) + ", beyond " +
-                                         format_limit(kMaxArrayMagnitude) +
-                                         " in magnitude (core/limits.h)");
+      throw InputError(file, "data",
+                       at + " is " + format_limit(double(v[i])) + ", beyond " +
+                           format_limit(kMaxArrayMagnitude) + " in magnitude (core/limits.h)");
   }
 }
 
@@ -34,13 +35,13 @@ void validate_prt_arrays(const PrtArrays& a, size_t expected_vertices) {
     throw InputError(a.light_file, "shape",
                      "K = " + std::to_string(a.coeffs) + " is not a square (N+1)^2" + rerun);
   if (a.light.size() != static_cast<size_t>(a.coeffs) * 3)
-    throw InputError(a.light_file, "shape", "expected [K, 3] with K = " +
-                                                std::to_string(a.coeffs) + rerun);
+    throw InputError(a.light_file, "shape",
+                     "expected [K, 3] with K = " + std::to_string(a.coeffs) + rerun);
   if (a.transfer.size() != a.vertices * static_cast<size_t>(a.coeffs))
     throw InputError(a.transfer_file, "shape",
                      "expected [V, " + std::to_string(a.coeffs) + "] (K of light.npy), got " +
-                         std::to_string(a.transfer.size()) + " values for V = " +
-                         std::to_string(a.vertices) + rerun);
+                         std::to_string(a.transfer.size()) +
+                         " values for V = " + std::to_string(a.vertices) + rerun);
   if (a.vertices != expected_vertices)
     throw InputError(a.transfer_file, "shape",
                      "has " + std::to_string(a.vertices) + " vertices but the scene mesh has " +
@@ -50,8 +51,8 @@ void validate_prt_arrays(const PrtArrays& a, size_t expected_vertices) {
   check_finite(a.transfer, static_cast<size_t>(a.coeffs), a.transfer_file);
 }
 
-PrtArrays load_prt_arrays(const std::string& dir, const std::string& mode,
-                          size_t expected_vertices, const SceneKeys& keys) {
+PrtArrays load_prt_arrays(const std::string& dir, const std::string& mode, size_t expected_vertices,
+                          const SceneKeys& keys) {
   PrtArrays a;
   const Generation g = open_generation(dir, {"light.npy", "transfer_" + mode + ".npy"}, keys);
   a.light_file = g.path("light.npy");

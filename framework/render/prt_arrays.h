@@ -26,15 +26,15 @@ struct PrtArrays {
   std::vector<float> transfer;  ///< V*K, row-major
   std::vector<double> light;    ///< K*3, row-major, unrotated
   size_t vertices = 0;
-  int coeffs = 0;               ///< K
+  int coeffs = 0;  ///< K
   std::string transfer_file, light_file;
 };
 
 /// Open DIR as a generation (checking the two files and `keys`), load DIR/light.npy and
 /// DIR/transfer_<mode>.npy and check them against each other and against expected_vertices
 /// (the scene mesh).
-PrtArrays load_prt_arrays(const std::string& dir, const std::string& mode,
-                          size_t expected_vertices, const SceneKeys& keys);
+PrtArrays load_prt_arrays(const std::string& dir, const std::string& mode, size_t expected_vertices,
+                          const SceneKeys& keys);
 
 /// Check an in-memory pair (tests build analytic ones): shapes, squares, finiteness.
 void validate_prt_arrays(const PrtArrays& a, size_t expected_vertices);

@@ -9,11 +9,11 @@
 
 #include "core/error.h"
 #include "render/camera.h"
-#include "sh/sh.h"
 #include "render/mesh_pass.h"
 #include "render/sky_pass.h"
 #include "render/vk_check.h"
 #include "render/vk_pipeline.h"
+#include "sh/sh.h"
 
 namespace prt {
 namespace {
@@ -68,8 +68,9 @@ struct HeadlessRenderer::Impl {
   void ensure_target(int w, int h) {
     if (target && target->width == w && target->height == h) return;
     if (w <= 0 || h <= 0 || w > 16384 || h > 16384)
-      throw InputError("--width/--height", "", "image size " + std::to_string(w) + "x" +
-                                                  std::to_string(h) + " not in 1..16384");
+      throw InputError(
+          "--width/--height", "",
+          "image size " + std::to_string(w) + "x" + std::to_string(h) + " not in 1..16384");
     vkDeviceWaitIdle(ctx.device.handle());
     Target t;
     t.width = w;
@@ -77,8 +78,8 @@ struct HeadlessRenderer::Impl {
     t.color = vk::Image(ctx.device, w, h, kColorFormat,
                         VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
                         VK_IMAGE_ASPECT_COLOR_BIT);
-    t.depth = vk::Image(ctx.device, w, h, kDepthFormat,
-                        VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, VK_IMAGE_ASPECT_DEPTH_BIT);
+    t.depth = vk::Image(ctx.device, w, h, kDepthFormat, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
+                        VK_IMAGE_ASPECT_DEPTH_BIT);
     VkImageView views[2] = {t.color.view(), t.depth.view()};
     VkFramebufferCreateInfo fi{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
     fi.renderPass = render_pass.get();
@@ -103,8 +104,7 @@ struct HeadlessRenderer::Impl {
                        "order " + std::to_string(f.order) + " needs " + std::to_string(k) +
                            " coefficients but " + prt.light_file + " has " +
                            std::to_string(prt.coeffs) + " (order " +
-                           std::to_string(sh_order_of(static_cast<size_t>(prt.coeffs))) +
-                           ")");
+                           std::to_string(sh_order_of(static_cast<size_t>(prt.coeffs))) + ")");
     return k;
   }
 

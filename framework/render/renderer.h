@@ -37,18 +37,18 @@ enum class Shading {
 };
 
 struct FrameSettings {
-  Camera camera;                     ///< eye, target, up, vertical fov
+  Camera camera;  ///< eye, target, up, vertical fov
   int width = 512, height = 512;
   Shading shading = Shading::Prt;
-  int order = -1;                    ///< SH order truncation N' (K' = (N'+1)²); -1 = all of K
-  glm::dmat3 light_rotation{1.0};    ///< R: environment and light SH turned by R
-  bool background_only = false;      ///< skip the mesh
+  int order = -1;                         ///< SH order truncation N' (K' = (N'+1)²); -1 = all of K
+  glm::dmat3 light_rotation{1.0};         ///< R: environment and light SH turned by R
+  bool background_only = false;           ///< skip the mesh
   glm::dvec3 lambert_dir{0.0, 1.0, 0.0};  ///< Lambert: direction to the light (normalised here)
 };
 
 struct RendererOptions {
-  bool validate = false;   ///< VK_LAYER_KHRONOS_validation; any message throws (exit 3)
-  ShaderLibrary shaders;   ///< lesson_shader_library(lesson…) in the CLI (shader_library.h)
+  bool validate = false;       ///< VK_LAYER_KHRONOS_validation; any message throws (exit 3)
+  ShaderLibrary shaders;       ///< lesson_shader_library(lesson…) in the CLI (shader_library.h)
   LightRotation rotate_light;  ///< how R turns the light (prt_arrays.h); empty: ShRotation
 };
 

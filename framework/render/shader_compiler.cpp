@@ -54,16 +54,16 @@ struct Expander {
       if (std::regex_search(line, m, todo_re)) {
         static const std::regex see_re(R"(see\s+(\S+))");
         std::smatch d;
-        out.todos.push_back({m[1].str(), path, n,
-                             std::regex_search(line, d, see_re) ? d[1].str() : std::string()});
+        out.todos.push_back(
+            {m[1].str(), path, n, std::regex_search(line, d, see_re) ? d[1].str() : std::string()});
       }
       if (std::regex_match(line, m, include_re)) {
         const std::string name = m[1].str();
         const std::optional<ShaderFile> found = library.find(name);
         if (!found)
-          throw InputError(path + ":" + std::to_string(n), "",
-                           "error: include \"" + name + "\" not found (searched " +
-                               library.searched() + ")");
+          throw InputError(
+              path + ":" + std::to_string(n), "",
+              "error: include \"" + name + "\" not found (searched " + library.searched() + ")");
         add_line("", path, n);  // keep the #include line's slot
         expand(*found, depth + 1, path, n, nullptr);
         continue;
@@ -75,7 +75,8 @@ struct Expander {
       }
     }
     if (!defines_done)
-      throw InputError(path, "", "error: no #version line (the framework inserts defines after it)");
+      throw InputError(path, "",
+                       "error: no #version line (the framework inserts defines after it)");
   }
 };
 
@@ -86,8 +87,7 @@ std::once_flag g_glslang_init;
 ShaderSource load_shader_source(const ShaderLibrary& library, const std::string& name,
                                 const ShaderDefines& defines) {
   const std::optional<ShaderFile> entry = library.find(name);
-  if (!entry)
-    throw InputError(name, "", "shader not found (searched " + library.searched() + ")");
+  if (!entry) throw InputError(name, "", "shader not found (searched " + library.searched() + ")");
   ShaderSource src;
   Expander ex{library, src, {}};
   ex.expand(*entry, 0, "", 0, &defines);
@@ -133,8 +133,8 @@ std::vector<uint32_t> compile_glsl(const ShaderSource& src, ShaderStage stage) {
   input.code = src.text.c_str();
   input.default_version = 450;
   input.default_profile = GLSLANG_NO_PROFILE;
-  input.messages = static_cast<glslang_messages_t>(GLSLANG_MSG_SPV_RULES_BIT |
-                                                   GLSLANG_MSG_VULKAN_RULES_BIT);
+  input.messages =
+      static_cast<glslang_messages_t>(GLSLANG_MSG_SPV_RULES_BIT | GLSLANG_MSG_VULKAN_RULES_BIT);
   input.resource = glslang_default_resource();
 
   const std::string main_file = src.files.empty() ? "<shader>" : src.files.front();

@@ -39,11 +39,11 @@ struct ShaderSource {
     int line = 0;
     std::string doc;  ///< the marker's "see <doc>" (docs/glossy.md#…), "" → the Part 5 handout
   };
-  std::string text;                 ///< the expanded source glslang compiles
-  std::vector<Origin> origins;      ///< origins[i]: where line i+1 of text came from
-  std::vector<std::string> files;   ///< every file's origin, the entry point first (messages)
+  std::string text;                     ///< the expanded source glslang compiles
+  std::vector<Origin> origins;          ///< origins[i]: where line i+1 of text came from
+  std::vector<std::string> files;       ///< every file's origin, the entry point first (messages)
   std::vector<std::string> disk_files;  ///< the files read from disk (hot reload polls them)
-  std::vector<Todo> todos;          ///< TODO( markers found, in order
+  std::vector<Todo> todos;              ///< TODO( markers found, in order
 };
 
 using ShaderDefines = std::vector<std::pair<std::string, std::string>>;

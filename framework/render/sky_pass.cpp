@@ -61,8 +61,7 @@ SkyPass::SkyPass(const Device& device, const CommandPool& pool, VkRenderPass ren
 
   VkFormatProperties fp;
   vkGetPhysicalDeviceFormatProperties(device_.physical(), VK_FORMAT_R32G32B32A32_SFLOAT, &fp);
-  const bool linear =
-      fp.optimalTilingFeatures & VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT;
+  const bool linear = fp.optimalTilingFeatures & VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT;
   VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
   si.magFilter = si.minFilter = linear ? VK_FILTER_LINEAR : VK_FILTER_NEAREST;
   si.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
@@ -92,8 +91,8 @@ void SkyPass::set_envmap(const EnvMap& env) {
   Buffer staging(device_, rgba.size() * sizeof(float), VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true);
   std::memcpy(staging.mapped(), rgba.data(), rgba.size() * sizeof(float));
   pool_.submit_and_wait([&](VkCommandBuffer cmd) {
-    transition_image(cmd, cube_.handle(), VK_IMAGE_ASPECT_COLOR_BIT, 6,
-                     VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
+    transition_image(cmd, cube_.handle(), VK_IMAGE_ASPECT_COLOR_BIT, 6, VK_IMAGE_LAYOUT_UNDEFINED,
+                     VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
     VkBufferImageCopy region{};
     region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 6};  // layers = faces, in order
     region.imageExtent = {static_cast<uint32_t>(res), static_cast<uint32_t>(res), 1};
@@ -114,8 +113,8 @@ void SkyPass::draw(VkCommandBuffer cmd, const SkyDrawParams& p) const {
     for (int r = 0; r < 3; ++r) pc.env_from_world[c][r] = p.env_from_world[c][r];
   pc.scale = p.scale;
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline_.get());
-  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.get(), 0, 1, &set_.set,
-                          0, nullptr);
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.get(), 0, 1, &set_.set, 0,
+                          nullptr);
   vkCmdPushConstants(cmd, layout_.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT,
                      0, sizeof pc, &pc);
   vkCmdDraw(cmd, 3, 1, 0, 0);

@@ -21,8 +21,8 @@
 namespace prt::vk {
 
 struct SkyDrawParams {
-  glm::mat4 ray_from_ndc{1.0f};      ///< inverse(projection · view-rotation)
-  glm::mat3 env_from_world{1.0f};    ///< R⁻¹ for a light rotation R
+  glm::mat4 ray_from_ndc{1.0f};    ///< inverse(projection · view-rotation)
+  glm::mat3 env_from_world{1.0f};  ///< R⁻¹ for a light rotation R
   float scale = 1.0f;
 };
 

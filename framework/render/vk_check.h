@@ -26,9 +26,9 @@ std::string result_name(VkResult r);
 
 }  // namespace prt::vk
 
-#define PRT_VK(call)                                                            \
-  do {                                                                          \
-    VkResult prt_vk_result_ = (call);                                           \
-    if (prt_vk_result_ != VK_SUCCESS)                                           \
-      ::prt::vk::throw_vk_error(prt_vk_result_, #call, __FILE__, __LINE__);     \
+#define PRT_VK(call)                                                        \
+  do {                                                                      \
+    VkResult prt_vk_result_ = (call);                                       \
+    if (prt_vk_result_ != VK_SUCCESS)                                       \
+      ::prt::vk::throw_vk_error(prt_vk_result_, #call, __FILE__, __LINE__); \
   } while (0)

@@ -13,9 +13,10 @@ namespace {
 
 constexpr const char* kValidationLayer = "VK_LAYER_KHRONOS_validation";
 
-VKAPI_ATTR VkBool32 VKAPI_CALL on_debug_message(
-    VkDebugUtilsMessageSeverityFlagBitsEXT severity, VkDebugUtilsMessageTypeFlagsEXT,
-    const VkDebugUtilsMessengerCallbackDataEXT* data, void* user) {
+VKAPI_ATTR VkBool32 VKAPI_CALL on_debug_message(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
+                                                VkDebugUtilsMessageTypeFlagsEXT,
+                                                const VkDebugUtilsMessengerCallbackDataEXT* data,
+                                                void* user) {
   // Never throw through the C callback: record, print, and let check_validation() throw.
   auto* log = static_cast<Instance::MessageLog*>(user);
   const char* level =
@@ -44,11 +45,16 @@ std::string lower(std::string s) {
 
 int type_rank(VkPhysicalDeviceType t) {
   switch (t) {
-    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU: return 0;
-    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU: return 1;
-    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU: return 2;
-    case VK_PHYSICAL_DEVICE_TYPE_CPU: return 3;
-    default: return 4;
+    case VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU:
+      return 0;
+    case VK_PHYSICAL_DEVICE_TYPE_INTEGRATED_GPU:
+      return 1;
+    case VK_PHYSICAL_DEVICE_TYPE_VIRTUAL_GPU:
+      return 2;
+    case VK_PHYSICAL_DEVICE_TYPE_CPU:
+      return 3;
+    default:
+      return 4;
   }
 }
 
@@ -154,10 +160,10 @@ PhysicalDeviceChoice select_physical_device(VkInstance instance, VkSurfaceKHR su
     if (wanted && *wanted)
       throw VulkanError(std::string("PRTLAB_VK_DEVICE=") + wanted +
                         " matches no usable Vulkan device (devices: " + seen + ")");
-    throw VulkanError("no Vulkan device with a graphics queue" +
-                      std::string(surface ? " that can present" : "") + " (devices: " +
-                      (seen.empty() ? "none; install mesa-vulkan-drivers for lavapipe" : seen) +
-                      ")");
+    throw VulkanError(
+        "no Vulkan device with a graphics queue" + std::string(surface ? " that can present" : "") +
+        " (devices: " + (seen.empty() ? "none; install mesa-vulkan-drivers for lavapipe" : seen) +
+        ")");
   }
   std::stable_sort(usable.begin(), usable.end(), [](const auto& a, const auto& b) {
     return type_rank(a.properties.deviceType) < type_rank(b.properties.deviceType);
@@ -194,8 +200,7 @@ Device::Device(Device&& o) noexcept : choice_(o.choice_), device_(o.device_), qu
 
 uint32_t Device::memory_type(uint32_t type_bits, VkMemoryPropertyFlags flags) const {
   for (uint32_t i = 0; i < choice_.memory.memoryTypeCount; ++i)
-    if ((type_bits & (1u << i)) &&
-        (choice_.memory.memoryTypes[i].propertyFlags & flags) == flags)
+    if ((type_bits & (1u << i)) && (choice_.memory.memoryTypes[i].propertyFlags & flags) == flags)
       return i;
   throw VulkanError("no Vulkan memory type with flags " + std::to_string(flags) + " on " +
                     choice_.properties.deviceName);

@@ -23,8 +23,7 @@ Semaphore make_semaphore(const Device& device) {
 
 // ---- Buffer ----------------------------------------------------------------------------------
 
-Buffer::Buffer(const Device& device, VkDeviceSize size, VkBufferUsageFlags usage,
-               bool host_visible)
+Buffer::Buffer(const Device& device, VkDeviceSize size, VkBufferUsageFlags usage, bool host_visible)
     : device_(device.handle()), size_(size) {
   VkBufferCreateInfo ci{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
   ci.size = size;
@@ -36,9 +35,9 @@ Buffer::Buffer(const Device& device, VkDeviceSize size, VkBufferUsageFlags usage
   VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
   ai.allocationSize = req.size;
   ai.memoryTypeIndex = device.memory_type(
-      req.memoryTypeBits, host_visible ? (VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT |
-                                          VK_MEMORY_PROPERTY_HOST_COHERENT_BIT)
-                                       : VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+      req.memoryTypeBits,
+      host_visible ? (VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT)
+                   : VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
   try {
     PRT_VK(vkAllocateMemory(device_, &ai, nullptr, &memory_));
     PRT_VK(vkBindBufferMemory(device_, buffer_, memory_, 0));
@@ -78,7 +77,10 @@ Buffer& Buffer::operator=(Buffer&& o) noexcept {
 
 Image::Image(const Device& device, uint32_t width, uint32_t height, VkFormat format,
              VkImageUsageFlags usage, VkImageAspectFlags aspect, bool cube)
-    : device_(device.handle()), width_(width), height_(height), layers_(cube ? 6 : 1),
+    : device_(device.handle()),
+      width_(width),
+      height_(height),
+      layers_(cube ? 6 : 1),
       format_(format) {
   VkImageCreateInfo ci{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
   ci.flags = cube ? VK_IMAGE_CREATE_CUBE_COMPATIBLE_BIT : 0;
@@ -207,8 +209,8 @@ void transition_image(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags asp
   b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
   b.image = image;
   b.subresourceRange = {aspect, 0, 1, 0, layers};
-  vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT,
-                       VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, 0, 0, nullptr, 0, nullptr, 1, &b);
+  vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT, VK_PIPELINE_STAGE_ALL_COMMANDS_BIT,
+                       0, 0, nullptr, 0, nullptr, 1, &b);
 }
 
 }  // namespace prt::vk

@@ -25,7 +25,8 @@ inline void gauss_legendre(int n, std::vector<double>& x, std::vector<double>& w
   x.assign(static_cast<size_t>(n), 0.0);
   w.assign(static_cast<size_t>(n), 0.0);
   for (int i = 0; i < (n + 1) / 2; ++i) {
-    double z = std::cos(std::numbers::pi * (i + 0.75) / (n + 0.5)), dp = 0;  // [Press07] initial guess
+    double z = std::cos(std::numbers::pi * (i + 0.75) / (n + 0.5)),
+           dp = 0;  // [Press07] initial guess
     for (int it = 0; it < 100; ++it) {
       double p0 = 1.0, p1 = z;  // P_0, P_1 → P_{n−1}, P_n
       for (int k = 2; k <= n; ++k) {
@@ -40,7 +41,8 @@ inline void gauss_legendre(int n, std::vector<double>& x, std::vector<double>& w
     }
     x[static_cast<size_t>(i)] = -z;
     x[static_cast<size_t>(n - 1 - i)] = z;
-    w[static_cast<size_t>(i)] = w[static_cast<size_t>(n - 1 - i)] = 2.0 / ((1.0 - z * z) * dp * dp);  // [AS64]
+    w[static_cast<size_t>(i)] = w[static_cast<size_t>(n - 1 - i)] =
+        2.0 / ((1.0 - z * z) * dp * dp);  // [AS64]
   }
 }
 

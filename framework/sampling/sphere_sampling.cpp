@@ -61,10 +61,13 @@ glm::dvec3 square_to_uniform_hemisphere(const glm::dvec2& u) {
 double uniform_hemisphere_pdf() { return 1.0 / (2.0 * std::numbers::pi); }
 
 glm::dvec3 square_to_cosine_hemisphere(const glm::dvec2& u) {
-  return from_cos_phi(std::max(std::sqrt(1.0 - u.x), kMinHemisphereCos), 2.0 * std::numbers::pi * u.y);
+  return from_cos_phi(std::max(std::sqrt(1.0 - u.x), kMinHemisphereCos),
+                      2.0 * std::numbers::pi * u.y);
 }
 
-double cosine_hemisphere_pdf(double cos_theta) { return std::max(cos_theta, 0.0) / std::numbers::pi; }
+double cosine_hemisphere_pdf(double cos_theta) {
+  return std::max(cos_theta, 0.0) / std::numbers::pi;
+}
 
 void orthonormal_basis(const glm::dvec3& n, glm::dvec3& t, glm::dvec3& b) {
   // [Duff17, Listing 3]: branch-free except the sign, no singularity at n = −Z.

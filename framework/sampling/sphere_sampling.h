@@ -72,8 +72,7 @@ enum class HemisphereDensity { Uniform, Cosine };
 /// here; else InputError field "normal"), uniform or cosine-weighted (stream kHemisphereStream).
 /// Every returned ω satisfies dot(normal, ω) > 0.
 std::vector<glm::dvec3> sample_hemisphere_stratified(size_t n, const glm::dvec3& normal,
-                                                     uint64_t seed,
-                                                     HemisphereDensity density);
+                                                     uint64_t seed, HemisphereDensity density);
 
 /// The PCG32 streams used above, so that the same seed gives unrelated sets.
 constexpr uint64_t kSphereStream = 1;

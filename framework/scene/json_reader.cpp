@@ -15,9 +15,12 @@ void JsonReader::fail(const std::string& pointer, const std::string& what) const
 std::string JsonReader::child(const std::string& pointer, const std::string& key) {
   std::string out = pointer + "/";
   for (char c : key) {
-    if (c == '~') out += "~0";
-    else if (c == '/') out += "~1";
-    else out += c;
+    if (c == '~')
+      out += "~0";
+    else if (c == '/')
+      out += "~1";
+    else
+      out += c;
   }
   return out;
 }
@@ -28,11 +31,14 @@ std::string JsonReader::child(const std::string& pointer, size_t index) {
 
 std::string JsonReader::describe(const json& v) {
   switch (v.type()) {
-    case json::value_t::null: return "null";
-    case json::value_t::boolean: return std::string("boolean ") + (v.get<bool>() ? "true" : "false");
+    case json::value_t::null:
+      return "null";
+    case json::value_t::boolean:
+      return std::string("boolean ") + (v.get<bool>() ? "true" : "false");
     case json::value_t::number_integer:
     case json::value_t::number_unsigned:
-    case json::value_t::number_float: return "number " + v.dump();
+    case json::value_t::number_float:
+      return "number " + v.dump();
     case json::value_t::string: {
       std::string s = v.dump();  // quoted and escaped
       if (s.size() > 64) s = s.substr(0, 60) + "...\"";
@@ -40,8 +46,10 @@ std::string JsonReader::describe(const json& v) {
     }
     case json::value_t::array:
       return "array of " + std::to_string(v.size()) + (v.size() == 1 ? " element" : " elements");
-    case json::value_t::object: return "object";
-    default: return "unsupported value";
+    case json::value_t::object:
+      return "object";
+    default:
+      return "unsupported value";
   }
 }
 
@@ -54,7 +62,8 @@ void JsonReader::check_object(const json& v, const std::string& pointer,
     if (known) continue;
     std::string list;
     for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-    fail(child(pointer, it.key()), "unknown key \"" + it.key() + "\" (expected one of: " + list + ")");
+    fail(child(pointer, it.key()),
+         "unknown key \"" + it.key() + "\" (expected one of: " + list + ")");
   }
 }
 

@@ -8,9 +8,12 @@ namespace prt {
 
 const char* to_string(TransferMode m) {
   switch (m) {
-    case TransferMode::Unshadowed: return "unshadowed";
-    case TransferMode::Shadowed: return "shadowed";
-    case TransferMode::Interreflected: return "interreflected";
+    case TransferMode::Unshadowed:
+      return "unshadowed";
+    case TransferMode::Shadowed:
+      return "shadowed";
+    case TransferMode::Interreflected:
+      return "interreflected";
   }
   return "?";
 }
@@ -23,8 +26,8 @@ const std::vector<std::string>& transfer_mode_names() {
 }
 
 bool parse_transfer_mode(const std::string& name, TransferMode* out) {
-  for (TransferMode m : {TransferMode::Unshadowed, TransferMode::Shadowed,
-                         TransferMode::Interreflected})
+  for (TransferMode m :
+       {TransferMode::Unshadowed, TransferMode::Shadowed, TransferMode::Interreflected})
     if (name == to_string(m)) {
       *out = m;
       return true;

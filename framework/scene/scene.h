@@ -4,14 +4,16 @@
 // {
 //   "name": "sphere_on_plane",                   // default: the file name without .json
 //   "description": "free text",
-//   "envmap": {                                  // required; exactly one of file / faces / procedural
+//   "envmap": {                                  // required; exactly one of file / faces /
+//   procedural
 //     "file": "envmaps/studio.exr",              // path relative to the scene file
 //     "layout": "latlong" | "cubemap-cross",     // how "file" is laid out (default latlong)
 //     "faces": ["px.exr","nx.exr","py.exr","ny.exr","pz.exr","nz.exr"],  // six face files
 //     "procedural": "constant" | "sky" | "studio" | "colored-faces",
 //     "resolution": 64,                          // procedural only: cube-face size, 1..4096
-//     "params": { ... },                         // procedural parameters (envmap/procedural_envmap.h)
-//     "clamp_invalid": false                     // replace NaN/Inf/negative texels by 0, warning
+//     "params": { ... },                         // procedural parameters
+//     (envmap/procedural_envmap.h) "clamp_invalid": false                     // replace
+//     NaN/Inf/negative texels by 0, warning
 //   },
 //   "materials": { "white": { "type": "diffuse", "albedo": 0.8 } },   // albedo in [0, 1)
 //                                                // or { "type": "glossy", "albedo": 0.5,
@@ -51,16 +53,16 @@
 namespace prt {
 
 enum class TransferMode { Unshadowed, Shadowed, Interreflected };
-const char* to_string(TransferMode m);  ///< "unshadowed", "shadowed", "interreflected"
+const char* to_string(TransferMode m);       ///< "unshadowed", "shadowed", "interreflected"
 bool mode_needs_visibility(TransferMode m);  ///< shadowed and interreflected
 
 struct EnvSpec {
-  std::string file;                  ///< resolved path (absolute or relative to cwd), or ""
-  std::string layout = "latlong";    ///< for file: "latlong" or "cubemap-cross"
-  std::vector<std::string> faces;    ///< six resolved paths, or empty
-  std::string procedural;            ///< procedural name, or ""
+  std::string file;                ///< resolved path (absolute or relative to cwd), or ""
+  std::string layout = "latlong";  ///< for file: "latlong" or "cubemap-cross"
+  std::vector<std::string> faces;  ///< six resolved paths, or empty
+  std::string procedural;          ///< procedural name, or ""
   int resolution = 64;
-  std::map<std::string, double> params;     ///< procedural parameters, numbers only
+  std::map<std::string, double> params;  ///< procedural parameters, numbers only
   bool clamp_invalid = false;
 };
 
@@ -73,13 +75,13 @@ struct Material {
 };
 
 struct SceneObject {
-  std::string name;                       ///< "name" key, else "object<i>" (for messages)
-  std::string mesh;                       ///< resolved mesh path, or ""
-  std::string primitive;                  ///< procedural mesh name, or ""
-  std::map<std::string, double> params;   ///< primitive parameters
-  int material = 0;                       ///< index into Scene::materials
-  glm::dmat4 transform{1.0};              ///< object → world, scene/transform.h
-  std::string pointer;                    ///< JSON pointer of the object ("/objects/3")
+  std::string name;                      ///< "name" key, else "object<i>" (for messages)
+  std::string mesh;                      ///< resolved mesh path, or ""
+  std::string primitive;                 ///< procedural mesh name, or ""
+  std::map<std::string, double> params;  ///< primitive parameters
+  int material = 0;                      ///< index into Scene::materials
+  glm::dmat4 transform{1.0};             ///< object → world, scene/transform.h
+  std::string pointer;                   ///< JSON pointer of the object ("/objects/3")
 };
 
 /// How the glossy transfer matrices are stored (docs/glossy.md#float16): float32, or IEEE
@@ -109,8 +111,8 @@ struct Camera {
 };
 
 struct RenderSettings {
-  double exposure = 0.0;                 ///< stops: pixel = radiance · 2^exposure before tone map
-  glm::dvec3 light_rotation_deg{0.0};    ///< XYZ Euler angles applied to the environment
+  double exposure = 0.0;               ///< stops: pixel = radiance · 2^exposure before tone map
+  glm::dvec3 light_rotation_deg{0.0};  ///< XYZ Euler angles applied to the environment
 };
 
 struct Scene {

@@ -48,8 +48,8 @@ Mesh build_scene_mesh(const Scene& scene, std::vector<std::string>* warnings) {
     const uint64_t total = all.positions.size() + m.positions.size();
     if (total > max_vertices)
       throw InputError(scene.path, scene.objects[i].pointer,
-                       "the scene reaches " + std::to_string(total) + " vertices with this object; " +
-                           limit_note(Limit::MeshVertices));
+                       "the scene reaches " + std::to_string(total) +
+                           " vertices with this object; " + limit_note(Limit::MeshVertices));
     all.append(m);
   }
   all.source = scene.path.empty() ? "scene" : scene.path;

@@ -64,9 +64,10 @@ std::string SceneParser::resolve(const json& v, const std::string& ptr) const {
   const fs::file_status st = fs::status(resolved, ec);  // follows symlinks
   if (!fs::exists(st)) {
     // The real assets are unpacked from Debian packages, not shipped: say which target does it.
-    const std::string hint = resolved.find("assets/models/") != std::string::npos ? " (run `make models`)"
-                             : resolved.find("assets/envmaps/") != std::string::npos ? " (run `make envmaps`)"
-                                                                                      : "";
+    const std::string hint =
+        resolved.find("assets/models/") != std::string::npos    ? " (run `make models`)"
+        : resolved.find("assets/envmaps/") != std::string::npos ? " (run `make envmaps`)"
+                                                                : "";
     r_.fail(ptr, "file not found: \"" + s + "\" (resolved to " + resolved + ")" + hint);
   }
   if (!fs::is_regular_file(st))  // a FIFO would block the loader, a device never end
@@ -86,8 +87,8 @@ std::map<std::string, double> SceneParser::parse_params(const json& j,
 }
 
 void SceneParser::parse_envmap(const json& j, const std::string& ptr, EnvSpec& env) const {
-  r_.check_object(j, ptr,
-                  {"file", "layout", "faces", "procedural", "resolution", "params", "clamp_invalid"});
+  r_.check_object(
+      j, ptr, {"file", "layout", "faces", "procedural", "resolution", "params", "clamp_invalid"});
   const char* sources[] = {"file", "faces", "procedural"};
   std::vector<std::string> given;
   for (const char* s : sources)
@@ -97,8 +98,8 @@ void SceneParser::parse_envmap(const json& j, const std::string& ptr, EnvSpec& e
     r_.fail(ptr, "has both \"" + given[0] + "\" and \"" + given[1] + "\"; give exactly one source");
   auto only_with = [&](const char* key, const char* source) {
     if (JsonReader::find(j, key) && given[0] != source)
-      r_.fail(JsonReader::child(ptr, key),
-              std::string("only applies to \"") + source + "\" (this envmap uses \"" + given[0] + "\")");
+      r_.fail(JsonReader::child(ptr, key), std::string("only applies to \"") + source +
+                                               "\" (this envmap uses \"" + given[0] + "\")");
   };
   only_with("layout", "file");
   only_with("resolution", "procedural");
@@ -148,7 +149,8 @@ void SceneParser::parse_materials(const json& j, const std::string& ptr,
     }
     if (const json* e = JsonReader::find(m, "exponent")) {  // glossy: docs/glossy.md
       if (mat.type != "glossy")
-        r_.fail(mp + "/exponent", "only glossy materials have an exponent (add \"type\": \"glossy\")");
+        r_.fail(mp + "/exponent",
+                "only glossy materials have an exponent (add \"type\": \"glossy\")");
       mat.exponent = r_.number(*e, mp + "/exponent");
       if (!(mat.exponent >= 0 && mat.exponent <= 1e5))  // glossy/phong_lobe.h kMaxPhongExponent
         r_.fail(mp + "/exponent", "must be in [0, 100000], got " + e->dump());
@@ -173,9 +175,12 @@ glm::dmat4 SceneParser::parse_transform(const json& j, const std::string& ptr) c
   if (const json* v = JsonReader::find(j, "rotate_deg")) rot = r_.vec3(*v, ptr + "/rotate_deg");
   if (const json* v = JsonReader::find(j, "scale")) {
     const std::string sp = ptr + "/scale";
-    if (v->is_number()) s = glm::dvec3(r_.number(*v, sp));
-    else if (v->is_array()) s = r_.vec3(*v, sp);
-    else r_.fail(sp, "expected a number or an array of 3 numbers, got " + JsonReader::describe(*v));
+    if (v->is_number())
+      s = glm::dvec3(r_.number(*v, sp));
+    else if (v->is_array())
+      s = r_.vec3(*v, sp);
+    else
+      r_.fail(sp, "expected a number or an array of 3 numbers, got " + JsonReader::describe(*v));
     for (int i = 0; i < 3; ++i)
       if (!(s[i] > 0))
         r_.fail(v->is_array() ? JsonReader::child(sp, static_cast<size_t>(i)) : sp,
@@ -198,7 +203,8 @@ void SceneParser::parse_objects(const json& j, const std::string& ptr, Scene& sc
     if (const json* n = JsonReader::find(o, "name")) obj.name = r_.string(*n, op + "/name");
     const json* mesh = JsonReader::find(o, "mesh");
     const json* prim = JsonReader::find(o, "primitive");
-    if (!mesh && !prim) r_.fail(op, "needs \"mesh\" (a file) or \"primitive\" (a procedural shape)");
+    if (!mesh && !prim)
+      r_.fail(op, "needs \"mesh\" (a file) or \"primitive\" (a procedural shape)");
     if (mesh && prim) r_.fail(op, "has both \"mesh\" and \"primitive\"; give exactly one");
     if (mesh) obj.mesh = resolve(*mesh, op + "/mesh");
     if (prim) {
@@ -216,13 +222,14 @@ void SceneParser::parse_objects(const json& j, const std::string& ptr, Scene& sc
       implicit = false;
     }
     auto& mats = scene.materials;
-    auto it = std::find_if(mats.begin(), mats.end(), [&](const Material& x) { return x.name == mat; });
+    auto it =
+        std::find_if(mats.begin(), mats.end(), [&](const Material& x) { return x.name == mat; });
     if (it == mats.end()) {
       if (!implicit) {
         std::string defined;
         for (const auto& x : mats) defined += (defined.empty() ? "" : ", ") + x.name;
-        r_.fail(op + "/material", "unknown material \"" + mat + "\" (defined: " +
-                                      (defined.empty() ? "none" : defined) + ")");
+        r_.fail(op + "/material", "unknown material \"" + mat +
+                                      "\" (defined: " + (defined.empty() ? "none" : defined) + ")");
       }
       Material d;
       d.name = kDefaultMaterial;
@@ -237,12 +244,14 @@ void SceneParser::parse_objects(const json& j, const std::string& ptr, Scene& sc
 }
 
 void SceneParser::parse_prt(const json& j, const std::string& ptr, PrtSettings& prt) const {
-  r_.check_object(j, ptr, {"order", "modes", "samples", "bounces", "seed", "glossy_precision", "lights",
-                           "light_threshold"});
+  r_.check_object(j, ptr,
+                  {"order", "modes", "samples", "bounces", "seed", "glossy_precision", "lights",
+                   "light_threshold"});
   if (const json* v = JsonReader::find(j, "lights")) {  // docs/hybrid.md
     if (v->is_string()) {
       if (v->get<std::string>() != "auto")
-        r_.fail(ptr + "/lights", "expected \"auto\" or an integer 0..4, got \"" + v->get<std::string>() + "\"");
+        r_.fail(ptr + "/lights",
+                "expected \"auto\" or an integer 0..4, got \"" + v->get<std::string>() + "\"");
       prt.lights = -1;
     } else {
       prt.lights = static_cast<int>(r_.integer(*v, ptr + "/lights", 0, 4));
@@ -260,16 +269,22 @@ void SceneParser::parse_prt(const json& j, const std::string& ptr, PrtSettings& 
     prt.samples = static_cast<int>(r_.integer(*v, ptr + "/samples", 1, kMaxSamples));
   if (const json* v = JsonReader::find(j, "bounces"))
     prt.bounces = static_cast<int>(r_.integer(*v, ptr + "/bounces", 0, kMaxBounces));
-  if (const json* v = JsonReader::find(j, "seed")) prt.seed = r_.unsigned_integer(*v, ptr + "/seed");
+  if (const json* v = JsonReader::find(j, "seed"))
+    prt.seed = r_.unsigned_integer(*v, ptr + "/seed");
   if (const json* v = JsonReader::find(j, "glossy_precision")) {  // docs/glossy.md#float16
     const std::string name = r_.string(*v, ptr + "/glossy_precision");
-    if (name == "float32") prt.glossy_precision = GlossyPrecision::F32;
-    else if (name == "float16") prt.glossy_precision = GlossyPrecision::F16;
-    else r_.fail(ptr + "/glossy_precision", "unknown precision \"" + name + "\" (expected float32 or float16)");
+    if (name == "float32")
+      prt.glossy_precision = GlossyPrecision::F32;
+    else if (name == "float16")
+      prt.glossy_precision = GlossyPrecision::F16;
+    else
+      r_.fail(ptr + "/glossy_precision",
+              "unknown precision \"" + name + "\" (expected float32 or float16)");
   }
   if (const json* v = JsonReader::find(j, "modes")) {
     const std::string mp = ptr + "/modes";
-    if (!v->is_array()) r_.fail(mp, "expected an array of mode names, got " + JsonReader::describe(*v));
+    if (!v->is_array())
+      r_.fail(mp, "expected an array of mode names, got " + JsonReader::describe(*v));
     if (v->empty()) r_.fail(mp, "needs at least one mode");
     prt.modes.clear();
     for (size_t i = 0; i < v->size(); ++i) {
@@ -338,8 +353,8 @@ void SceneParser::parse_render(const json& j, const std::string& ptr, RenderSett
 }
 
 Scene SceneParser::parse(const json& j) {
-  r_.check_object(j, "", {"name", "description", "envmap", "materials", "objects", "prt", "camera",
-                          "render"});
+  r_.check_object(
+      j, "", {"name", "description", "envmap", "materials", "objects", "prt", "camera", "render"});
   Scene scene;
   scene.path = r_.file();
   scene.name = fs::path(r_.file()).stem().string();
@@ -348,7 +363,8 @@ Scene SceneParser::parse(const json& j) {
   const json* env = JsonReader::find(j, "envmap");
   if (!env) r_.fail("/envmap", "missing: a scene needs an environment map");
   parse_envmap(*env, "/envmap", scene.envmap);
-  if (const json* v = JsonReader::find(j, "materials")) parse_materials(*v, "/materials", scene.materials);
+  if (const json* v = JsonReader::find(j, "materials"))
+    parse_materials(*v, "/materials", scene.materials);
   const json* objs = JsonReader::find(j, "objects");
   if (!objs) r_.fail("/objects", "missing: a scene needs at least one object");
   parse_objects(*objs, "/objects", scene);
@@ -365,7 +381,8 @@ Scene parse_scene(const json& j, const std::string& path_for_errors, const std::
 }
 
 Scene load_scene(const std::string& path) {
-  // Depth, syntax and number-range errors with the position or the JSON pointer (core/json_parse.h).
+  // Depth, syntax and number-range errors with the position or the JSON pointer
+  // (core/json_parse.h).
   const json j = parse_json(read_file(path), path);
   return parse_scene(j, path, fs::path(path).parent_path().string());
 }

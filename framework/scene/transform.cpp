@@ -1,6 +1,5 @@
 #include "scene/transform.h"
 
-
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 

@@ -84,8 +84,9 @@ void check_rotation(const glm::dmat3& R) {
     for (int r = 0; r < 3; ++r) worst = std::max(worst, std::abs(g[c][r] - (c == r ? 1.0 : 0.0)));
   const double det = glm::determinant(R);
   if (!(worst <= 1e-6) || !(std::abs(det - 1.0) <= 1e-6)) {  // also rejects NaN
-    throw InputError("", "rotation", "not a proper rotation: max |RᵀR − I| = " + fmt(worst) +
-                                         ", det = " + fmt(det));
+    throw InputError(
+        "", "rotation",
+        "not a proper rotation: max |RᵀR − I| = " + fmt(worst) + ", det = " + fmt(det));
   }
 }
 

@@ -55,8 +55,8 @@ class ShRotation {
 
  private:
   int order_;
-  std::vector<double> data_;      // bands back to back
-  std::vector<size_t> offsets_;   // start of band l in data_
+  std::vector<double> data_;     // bands back to back
+  std::vector<size_t> offsets_;  // start of band l in data_
   void apply_strided(const double* in, double* out, int channels) const;
 };
 

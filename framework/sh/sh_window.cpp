@@ -11,9 +11,9 @@ namespace prt {
 namespace {
 
 void check_param(ShWindow kind, double param) {
-  const bool ok = kind == ShWindow::None || (kind == ShWindow::Regularized
-                                                 ? std::isfinite(param) && param >= 0
-                                                 : std::isfinite(param) && param > 0);
+  const bool ok =
+      kind == ShWindow::None || (kind == ShWindow::Regularized ? std::isfinite(param) && param >= 0
+                                                               : std::isfinite(param) && param > 0);
   if (!ok) {
     throw InputError("", "sh_window",
                      std::string(sh_window_name(kind)) +
@@ -28,9 +28,12 @@ void check_param(ShWindow kind, double param) {
 double default_sh_window_param(ShWindow kind, int order) {
   switch (kind) {
     case ShWindow::Hann:
-    case ShWindow::Lanczos: return order + 1.0;
-    case ShWindow::Regularized: return 0.005;
-    case ShWindow::None: break;
+    case ShWindow::Lanczos:
+      return order + 1.0;
+    case ShWindow::Regularized:
+      return 0.005;
+    case ShWindow::None:
+      break;
   }
   return 0.0;
 }
@@ -39,14 +42,17 @@ double sh_window_weight(ShWindow kind, int l, double param) {
   check_param(kind, param);
   if (l == 0) return 1.0;
   switch (kind) {
-    case ShWindow::None: return 1.0;
-    case ShWindow::Hann: return l < param ? 0.5 * (1.0 + std::cos(std::numbers::pi * l / param)) : 0.0;
+    case ShWindow::None:
+      return 1.0;
+    case ShWindow::Hann:
+      return l < param ? 0.5 * (1.0 + std::cos(std::numbers::pi * l / param)) : 0.0;
     case ShWindow::Lanczos: {
       if (l >= param) return 0.0;
       const double x = std::numbers::pi * l / param;
       return std::sin(x) / x;
     }
-    case ShWindow::Regularized: return 1.0 / (1.0 + param * double(l) * l * (l + 1.0) * (l + 1.0));
+    case ShWindow::Regularized:
+      return 1.0 / (1.0 + param * double(l) * l * (l + 1.0) * (l + 1.0));
   }
   return 1.0;
 }
@@ -69,10 +75,14 @@ ShWindow sh_window_from_name(const std::string& name) {
 
 const char* sh_window_name(ShWindow kind) {
   switch (kind) {
-    case ShWindow::None: return "none";
-    case ShWindow::Hann: return "hann";
-    case ShWindow::Lanczos: return "lanczos";
-    case ShWindow::Regularized: return "regularized";
+    case ShWindow::None:
+      return "none";
+    case ShWindow::Hann:
+      return "hann";
+    case ShWindow::Lanczos:
+      return "lanczos";
+    case ShWindow::Regularized:
+      return "regularized";
   }
   return "none";
 }

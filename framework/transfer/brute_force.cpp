@@ -10,8 +10,8 @@
 
 namespace prt {
 
-std::vector<glm::dvec3> brute_force_radiance(const std::vector<ShadingPoint>& points, const EnvMap& env,
-                                             const Visibility* vis) {
+std::vector<glm::dvec3> brute_force_radiance(const std::vector<ShadingPoint>& points,
+                                             const EnvMap& env, const Visibility* vis) {
   const size_t nt = env.texel_count();
   std::vector<EnvTexel> texels(nt);
   for (size_t i = 0; i < nt; ++i) texels[i] = env.texel(i);

@@ -3,8 +3,9 @@
 // Direct lighting of a diffuse vertex by the environment, with no SH anywhere:
 //   B(x) = (ρ/π) Σ_texels L(ω_t) · V(x, ω_t) · max(0, n·ω_t) · ΔΩ_t        (per colour channel)
 // over every texel t of the map (EnvMap::texel: centre direction, exact solid angle). V comes
-// from the same Visibility (rays from Visibility::vertex_origin, visibility.h); vis = null gives the unshadowed
-// integral (V = 1). Cost: texels × vertices rays — for tests on a few vertices and small maps.
+// from the same Visibility (rays from Visibility::vertex_origin, visibility.h); vis = null gives
+// the unshadowed integral (V = 1). Cost: texels × vertices rays — for tests on a few vertices and
+// small maps.
 //
 // The PRT radiance Σ_k T_k L_k equals this when L is band-limited to the SH order (then the
 // projection of the transfer function onto the light's span is exact), up to the Monte Carlo
@@ -37,8 +38,8 @@ struct ShadingPoint {
 /// B(x) as above at arbitrary surface points (e.g. the pixels of analysis/pixel_reference.h),
 /// parallel over points; vis = null → V = 1 (origins unused). The vertex overload above is this
 /// with origin = vis->vertex_origin(v), n = the normalised mesh normal, ρ = albedo[v].
-std::vector<glm::dvec3> brute_force_radiance(const std::vector<ShadingPoint>& points, const EnvMap& env,
-                                             const Visibility* vis);
+std::vector<glm::dvec3> brute_force_radiance(const std::vector<ShadingPoint>& points,
+                                             const EnvMap& env, const Visibility* vis);
 
 /// Σ_k T[v][k] · L[k][c]: the radiance PRT reconstructs at each vertex (T: V × coeffs row-major,
 /// L: coeffs × 3 row-major), the shader's dot products in double.

@@ -135,8 +135,8 @@ void transfer_shadowed(const TransferVertex& v, const SampleSet& samples,
                        const VertexVisibility& vis, double* out);
 
 /// Part 4 (bonus). out[k] = one interreflection bounce T^b from prev = T^{b−1}.
-void transfer_bounce(const TransferVertex& v, const SampleSet& samples,
-                     const VertexVisibility& vis, const TransferField& prev, double* out);
+void transfer_bounce(const TransferVertex& v, const SampleSet& samples, const VertexVisibility& vis,
+                     const TransferField& prev, double* out);
 
 /// Part 6 (bonus). Rotate the band-1 and band-2 coefficients of one colour channel by the
 /// rotation R (the environment turns by R: L'(ω) = L(R⁻¹ω)). in/out have 9 entries; out[0]

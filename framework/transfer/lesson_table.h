@@ -34,11 +34,11 @@ struct Lesson {
   std::function<void(const EnvMap& env, int order, double* out)> project_light;
   std::function<void(const TransferVertex& v, const SampleSet& samples, double* out)>
       transfer_unshadowed;
-  std::function<void(const TransferVertex& v, const SampleSet& samples,
-                     const VertexVisibility& vis, double* out)>
+  std::function<void(const TransferVertex& v, const SampleSet& samples, const VertexVisibility& vis,
+                     double* out)>
       transfer_shadowed;
-  std::function<void(const TransferVertex& v, const SampleSet& samples,
-                     const VertexVisibility& vis, const TransferField& prev, double* out)>
+  std::function<void(const TransferVertex& v, const SampleSet& samples, const VertexVisibility& vis,
+                     const TransferField& prev, double* out)>
       transfer_bounce;
   std::function<void(const glm::dmat3& R, const double* in, double* out)> rotate_sh_bands12;
   std::function<void(const float* M, int coeffs, const double* light_rgb, double* out)>

@@ -10,8 +10,8 @@
 
 namespace prt {
 
-std::string rotate_light_rgb(const Lesson& lesson, const glm::dmat3& R, int order,
-                             const double* in, double* out) {
+std::string rotate_light_rgb(const Lesson& lesson, const glm::dmat3& R, int order, const double* in,
+                             double* out) {
   PRT_ASSERT(order >= 0, "rotate_light_rgb: order >= 0");
   const size_t rows = static_cast<size_t>(sh_count(order));
   const std::vector<double> src(in, in + rows * 3);  // in and out may alias
@@ -24,9 +24,8 @@ std::string rotate_light_rgb(const Lesson& lesson, const glm::dmat3& R, int orde
     lesson.rotate_sh_bands12(R, in9, out9);
     for (size_t k = 1; k < k12; ++k) {
       if (!std::isfinite(out9[k]))
-        throw NumericError("rotate_sh_bands12", "channel " + std::to_string(c) +
-                                                    ", coefficient " + std::to_string(k) +
-                                                    " is not finite");
+        throw NumericError("rotate_sh_bands12", "channel " + std::to_string(c) + ", coefficient " +
+                                                    std::to_string(k) + " is not finite");
       out[k * 3 + c] = out9[k];
     }
   }

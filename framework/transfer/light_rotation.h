@@ -21,7 +21,7 @@ namespace prt {
 /// coefficient K is not finite")), the others by ShRotation. A lesson without the part (an
 /// empty member) gets every band from ShRotation. Returns who rotated bands 1–2: "lesson
 /// (<name>)" or "framework".
-std::string rotate_light_rgb(const Lesson& lesson, const glm::dmat3& R, int order,
-                             const double* in, double* out);
+std::string rotate_light_rgb(const Lesson& lesson, const glm::dmat3& R, int order, const double* in,
+                             double* out);
 
 }  // namespace prt

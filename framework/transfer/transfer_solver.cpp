@@ -23,8 +23,8 @@ constexpr size_t kVertexChunk = HitStore::kBlockVertices;
 
 /// The sample directions in the layouts the ray generator reads (TransferSolver members).
 struct SampleDirs {
-  const double *x, *y, *z;   ///< for the n·ω > 0 test
-  const EmbreeRay* rays;     ///< per sample: the ray with its direction, origin 0
+  const double *x, *y, *z;  ///< for the n·ω > 0 test
+  const EmbreeRay* rays;    ///< per sample: the ray with its direction, origin 0
   size_t count;
 };
 
@@ -178,7 +178,8 @@ void TransferSolver::vertex_rays(size_t v, std::vector<VisRay>& rays,
 }
 
 size_t TransferSolver::vertex_rays_embree(size_t v, EmbreeRay* rays, uint32_t* sample_index) const {
-  const SampleDirs d{dir_x_.data(), dir_y_.data(), dir_z_.data(), sample_rays_.data(), samples_.count()};
+  const SampleDirs d{dir_x_.data(), dir_y_.data(), dir_z_.data(), sample_rays_.data(),
+                     samples_.count()};
   return emit_vertex_rays(d, glm::normalize(glm::dvec3(mesh_.normals[v])),
                           vis_->vertex_origin_embree(v), rays, sample_index);
 }
@@ -211,7 +212,8 @@ std::vector<double> TransferSolver::shadowed(const Lesson& lesson, bool keep_hit
   // One chunk of vertices at a time (hit_store.h); without hit records, all in one.
   const size_t chunks = keep_hits ? hits_.chunk_count() : 1;
   for (size_t c = 0; c < chunks; ++c) {
-    const size_t c0 = keep_hits ? hits_.chunk_begin(c) : 0, c1 = keep_hits ? hits_.chunk_end(c) : nv;
+    const size_t c0 = keep_hits ? hits_.chunk_begin(c) : 0,
+                 c1 = keep_hits ? hits_.chunk_end(c) : nv;
     std::vector<std::vector<uint32_t>> blocks(keep_hits ? hits_.chunk_blocks(c) : 0);
     parallel_for(c1 - c0, kVertexChunk, [&](size_t bb, size_t be, int thread) {
       const size_t b = c0 + bb, e = c0 + be;
@@ -229,9 +231,10 @@ std::vector<double> TransferSolver::shadowed(const Lesson& lesson, bool keep_hit
         s.start[v - b] = n_rays;
         const glm::dvec3 n = glm::normalize(glm::dvec3(mesh_.normals[v]));
         const glm::vec3 o = vis_->vertex_origin_embree(v);
-        n_rays += keep_hits
-                      ? emit_vertex_rays(dirs, n, o, s.ray_hits.data() + n_rays, s.index.data() + n_rays)
-                      : emit_vertex_rays(dirs, n, o, s.rays.data() + n_rays, s.index.data() + n_rays);
+        n_rays +=
+            keep_hits
+                ? emit_vertex_rays(dirs, n, o, s.ray_hits.data() + n_rays, s.index.data() + n_rays)
+                : emit_vertex_rays(dirs, n, o, s.rays.data() + n_rays, s.index.data() + n_rays);
       }
       s.start[e - b] = n_rays;
       if (keep_hits)
@@ -262,7 +265,8 @@ std::vector<double> TransferSolver::shadowed(const Lesson& lesson, bool keep_hit
       for (size_t v = b; v < e; ++v) {
         const size_t r0 = s.start[v - b], r1 = s.start[v - b + 1];
         if (keep_hits) {
-          for (size_t r = r0; r < r1; ++r) s.occluded[s.index[r]] = s.ray_hits[r].geom_id != UINT32_MAX;
+          for (size_t r = r0; r < r1; ++r)
+            s.occluded[s.index[r]] = s.ray_hits[r].geom_id != UINT32_MAX;
         } else {
           for (size_t r = r0; r < r1; ++r) {
             const uint8_t blocked = s.rays[r].tfar < 0.0f ? 1 : 0;  // Embree's −inf marker

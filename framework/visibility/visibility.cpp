@@ -23,15 +23,15 @@ namespace {
 thread_local std::string t_embree_message;
 
 void error_callback(void*, RTCError code, const char* message) {
-  t_embree_message = std::string("Embree error ") + std::to_string(static_cast<int>(code)) +
-                     ": " + (message ? message : "(no message)");
+  t_embree_message = std::string("Embree error ") + std::to_string(static_cast<int>(code)) + ": " +
+                     (message ? message : "(no message)");
 }
 
 void check(RTCDevice device, const char* what) {
   RTCError code = rtcGetDeviceError(device);
   if (code == RTC_ERROR_NONE) return;
-  std::string msg = t_embree_message.empty() ? "Embree error " + std::to_string(int(code))
-                                             : t_embree_message;
+  std::string msg =
+      t_embree_message.empty() ? "Embree error " + std::to_string(int(code)) : t_embree_message;
   t_embree_message.clear();
   throw std::runtime_error(std::string(what) + ": " + msg);
 }
@@ -160,8 +160,9 @@ void Visibility::compute_vertex_origins(const Mesh& mesh) {
   std::vector<uint32_t> count(nv, 0);
   for (size_t t = 0; t < triangles_; ++t) {
     const uint32_t* i = &mesh.indices[3 * t];
-    const glm::dvec3 c =
-        (glm::dvec3(mesh.positions[i[0]]) + glm::dvec3(mesh.positions[i[1]]) + glm::dvec3(mesh.positions[i[2]])) / 3.0;
+    const glm::dvec3 c = (glm::dvec3(mesh.positions[i[0]]) + glm::dvec3(mesh.positions[i[1]]) +
+                          glm::dvec3(mesh.positions[i[2]])) /
+                         3.0;
     for (int k = 0; k < 3; ++k) {
       mean[i[k]] += c;
       spread[i[k]] += glm::length(c - glm::dvec3(mesh.positions[i[k]]));
@@ -235,8 +236,8 @@ void Visibility::intersect_embree(EmbreeRayHit* rays, size_t n) const {
   RTCIntersectContext ctx = incoherent_context();
   for (size_t b = 0; b < n; b += kStreamChunk) {
     const size_t m = std::min(kStreamChunk, n - b);
-    rtcIntersect1M(scene_, &ctx, reinterpret_cast<RTCRayHit*>(rays + b),
-                   static_cast<unsigned>(m), sizeof(RTCRayHit));
+    rtcIntersect1M(scene_, &ctx, reinterpret_cast<RTCRayHit*>(rays + b), static_cast<unsigned>(m),
+                   sizeof(RTCRayHit));
   }
   check(device_, "rtcIntersect1M");
 }
@@ -245,8 +246,7 @@ void Visibility::occluded_stream(const VisRay* rays, size_t n, uint8_t* occluded
   EmbreeRay buf[kStreamChunk];
   for (size_t b = 0; b < n; b += kStreamChunk) {
     const size_t m = std::min(kStreamChunk, n - b);
-    for (size_t i = 0; i < m; ++i)
-      fill_ray(buf[i], rays[b + i], centre_);
+    for (size_t i = 0; i < m; ++i) fill_ray(buf[i], rays[b + i], centre_);
     occlude_embree(buf, m);
     for (size_t i = 0; i < m; ++i) occluded[b + i] = buf[i].tfar < 0.0f ? 1 : 0;
   }

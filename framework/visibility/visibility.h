@@ -105,7 +105,9 @@ class Visibility {
   /// δ above, in world units.
   double ray_offset() const { return offset_; }
   /// p + δ·n (n unit): where a ray leaving the surface at an arbitrary point p starts.
-  glm::dvec3 offset_origin(const glm::dvec3& p, const glm::dvec3& n) const { return p + offset_ * n; }
+  glm::dvec3 offset_origin(const glm::dvec3& p, const glm::dvec3& n) const {
+    return p + offset_ * n;
+  }
   /// Where the rays of mesh vertex v start: p + δ·n + δ·t̂ (point 3 above; n = the mesh normal).
   glm::dvec3 vertex_origin(size_t v) const;
   size_t triangle_count() const { return triangles_; }

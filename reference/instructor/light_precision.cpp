@@ -33,7 +33,8 @@ void project_light_float32(const EnvMap& env, int order, double* out) {
         eval_sh(order, t.dir, y.data());
         for (size_t k = 0; k < nc; ++k)
           for (size_t c = 0; c < 3; ++c)
-            acc[k * 3 + c] += static_cast<float>(t.radiance[static_cast<int>(c)] * y[k] * t.solid_angle);
+            acc[k * 3 + c] +=
+                static_cast<float>(t.radiance[static_cast<int>(c)] * y[k] * t.solid_angle);
       }
     }
   });
@@ -55,7 +56,8 @@ void project_light_exact(const EnvMap& env, int order, double* out) {
         // Kahan: comp carries the low-order bits lost by the previous addition.
         const size_t j = k * 3 + c;
         const long double term =
-            static_cast<long double>(t.radiance[static_cast<int>(c)]) * y[k] * t.solid_angle - comp[j];
+            static_cast<long double>(t.radiance[static_cast<int>(c)]) * y[k] * t.solid_angle -
+            comp[j];
         const long double s = sum[j] + term;
         comp[j] = (s - sum[j]) - term;
         sum[j] = s;

@@ -26,8 +26,8 @@ constexpr double kPi = std::numbers::pi;  // the lesson's formulas spell π kPi
 //   prev.interpolate(hit_i, t) writes T^{b−1}_k at that point into t[0 … prev.coeffs()).
 //   T^{b−1} already holds the hit surface's own ρ/π: multiply by this vertex's ρ/π only.
 //   Output one bounce: no sum over bounces, no T^{b−1}(x) added, no recursion.
-void transfer_bounce(const TransferVertex& v, const SampleSet& samples,
-                     const VertexVisibility& vis, const TransferField& prev, double* out) {
+void transfer_bounce(const TransferVertex& v, const SampleSet& samples, const VertexVisibility& vis,
+                     const TransferField& prev, double* out) {
   std::vector<double> t(static_cast<size_t>(prev.coeffs()));
   // BEGIN SOLUTION
   // HINT: like Part 3, but only over the occluded samples, and with T^{b−1}(hit) in place of

@@ -33,8 +33,10 @@ double legendre(int l, double t) {
 /// ∫_{-1}^{1} f(t) dt by composite Gauss–Legendre (4 points on each of m panels).
 template <typename F>
 double integrate(F f, int m = 2000) {
-  const double x[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563, 0.8611363115940526};
-  const double w[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461, 0.3478548451374538};
+  const double x[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563,
+                       0.8611363115940526};
+  const double w[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
+                       0.3478548451374538};
   double s = 0;
   for (int p = 0; p < m; ++p) {
     const double a = -1 + 2.0 * p / m, b = -1 + 2.0 * (p + 1) / m, h = (b - a) / 2, c = (a + b) / 2;
@@ -47,7 +49,8 @@ TEST(AnalyticEnvmap, ScaledBesselMatchesLegendreIntegral) {
   // e^{-κ} i_l(κ) = ½ ∫ e^{κ(t−1)} P_l(t) dt; the panel rule is exact to ~1e-15 here.
   for (double kappa : {0.5, 3.0, 8.0, 30.0})
     for (int l : {0, 1, 2, 5, 10}) {
-      const double ref = 0.5 * integrate([&](double t) { return std::exp(kappa * (t - 1)) * legendre(l, t); });
+      const double ref =
+          0.5 * integrate([&](double t) { return std::exp(kappa * (t - 1)) * legendre(l, t); });
       EXPECT_NEAR(scaled_spherical_bessel_i(l, kappa), ref, 1e-12 * std::max(1.0, std::abs(ref)))
           << "l=" << l << " kappa=" << kappa;
     }
@@ -64,7 +67,8 @@ TEST(AnalyticEnvmap, ClosedFormsMatchStratifiedMonteCarlo) {
     const RadianceFn fn = which == 0 ? bl.radiance() : vmf.radiance();
     const auto exact = which == 0 ? bl.coeffs(4) : vmf.coeffs(4);
     const auto got = project_function_mc(fn, 4, size_t{1} << 18, 5, MonteCarloKind::Stratified);
-    for (int k = 0; k < sh_count(4); ++k) EXPECT_NEAR(got[k * 3], exact[k], 2e-3 * exact[0]) << which << " k=" << k;
+    for (int k = 0; k < sh_count(4); ++k)
+      EXPECT_NEAR(got[k * 3], exact[k], 2e-3 * exact[0]) << which << " k=" << k;
   }
 }
 
@@ -98,7 +102,8 @@ TEST(Irradiance, ConstantMapGivesPi) {
   // ∫ 1·max(0, n·ω) dω = π for every n; texel sums with exact weights: error O(N⁻²) ≈ 1e-3 at N=32.
   const EnvMap env = sample_envmap_at_centres([](const glm::dvec3&) { return glm::dvec3(1.0); },
                                               EnvLayout::Cubemap, 32, "one");
-  for (const auto& E : exact_irradiance(env, fibonacci_sphere(20))) EXPECT_NEAR(E.x, std::numbers::pi, 2e-3);
+  for (const auto& E : exact_irradiance(env, fibonacci_sphere(20)))
+    EXPECT_NEAR(E.x, std::numbers::pi, 2e-3);
 }
 
 TEST(Irradiance, BandLimitedLightMatchesAnalyticIrradiance) {
@@ -142,7 +147,8 @@ TEST(Ringing, DeringingRemovesNegativeIrradiance) {
   const glm::dvec3 d = glm::normalize(glm::dvec3(0.3, 0.9, 0.2));
   auto dirs = fibonacci_sphere(2000);
   dirs.push_back(-d);
-  const auto E = to_irradiance(sun_sky_coeffs(2, 1.0, 1e3 * std::numbers::pi, d), 2);  // ratio 1000 ≫ 25.3
+  const auto E =
+      to_irradiance(sun_sky_coeffs(2, 1.0, 1e3 * std::numbers::pi, d), 2);  // ratio 1000 ≫ 25.3
   ASSERT_LT(min_over_directions(E, 2, dirs), 0);
   const double h = dering_hann_width(E, 2, dirs);
   EXPECT_GE(min_over_directions(windowed(E, 2, ShWindow::Hann, h), 2, dirs), 0);

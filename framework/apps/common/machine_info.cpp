@@ -3,9 +3,8 @@
 
 #include <filesystem>
 #include <fstream>
-#include <thread>
-
 #include <sys/utsname.h>
+#include <thread>
 
 #include "core/parallel.h"
 
@@ -27,8 +26,10 @@ nlohmann::json machine_info() {
   std::string os = "unknown";
   struct utsname u;
   if (uname(&u) == 0) os = std::string(u.sysname) + " " + u.release + " " + u.machine;
-  return {{"cpu", cpu}, {"logical_cores", std::thread::hardware_concurrency()},
-          {"threads_used", num_threads()}, {"os", os}};
+  return {{"cpu", cpu},
+          {"logical_cores", std::thread::hardware_concurrency()},
+          {"threads_used", num_threads()},
+          {"os", os}};
 }
 
 std::string repo_root() {

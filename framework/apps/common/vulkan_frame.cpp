@@ -30,7 +30,8 @@ struct VulkanPrtView::Impl {
   }
   explicit Impl(const Lesson& lesson) : renderer(options(lesson)) {}
 
-  static FrameSettings frame(const Camera& cam, int width, int height, int order, const glm::dmat3& R) {
+  static FrameSettings frame(const Camera& cam, int width, int height, int order,
+                             const glm::dmat3& R) {
     FrameSettings f;
     f.camera = cam;
     f.width = width;
@@ -54,7 +55,8 @@ VulkanPrtView::VulkanPrtView(const Mesh& mesh, const EnvMap& env, const Lesson& 
   }
 }
 
-void VulkanPrtView::set_prt(const std::vector<double>& transfer, int coeffs, const std::vector<double>& light) {
+void VulkanPrtView::set_prt(const std::vector<double>& transfer, int coeffs,
+                            const std::vector<double>& light) {
   if (!impl_) return;
   try {
     PrtArrays prt;
@@ -70,7 +72,8 @@ void VulkanPrtView::set_prt(const std::vector<double>& transfer, int coeffs, con
   }
 }
 
-std::optional<Image> VulkanPrtView::render(const Camera& cam, int width, int height, int order, const glm::dmat3& R) {
+std::optional<Image> VulkanPrtView::render(const Camera& cam, int width, int height, int order,
+                                           const glm::dmat3& R) {
   if (!impl_) return std::nullopt;
   try {
     return impl_->renderer.render(Impl::frame(cam, width, height, order, R));
@@ -80,16 +83,20 @@ std::optional<Image> VulkanPrtView::render(const Camera& cam, int width, int hei
   }
 }
 
-std::optional<double> VulkanPrtView::frame_ms(const Camera& cam, int width, int height, int order, int reps) {
+std::optional<double> VulkanPrtView::frame_ms(const Camera& cam, int width, int height, int order,
+                                              int reps) {
   if (!impl_) return std::nullopt;
   try {
     const FrameSettings f = Impl::frame(cam, width, height, order, glm::dmat3(1.0));
-    impl_->renderer.time_frames(f, 1, true);  // warm-up: builds this order's pipeline state, fills caches
+    impl_->renderer.time_frames(f, 1,
+                                true);  // warm-up: builds this order's pipeline state, fills caches
     std::vector<double> t;
-    for (int i = 0; i < std::max(1, reps); ++i) t.push_back(impl_->renderer.time_frames(f, 1, false));
+    for (int i = 0; i < std::max(1, reps); ++i)
+      t.push_back(impl_->renderer.time_frames(f, 1, false));
     std::sort(t.begin(), t.end());
     const size_t n = t.size();
-    return n % 2 ? t[n / 2] : 0.5 * (t[n / 2 - 1] + t[n / 2]);  // median: robust to a background build
+    return n % 2 ? t[n / 2]
+                 : 0.5 * (t[n / 2 - 1] + t[n / 2]);  // median: robust to a background build
   } catch (const std::exception& e) {
     fail(e.what());
     return std::nullopt;
@@ -108,8 +115,12 @@ struct VulkanPrtView::Impl {};
 VulkanPrtView::VulkanPrtView(const Mesh&, const EnvMap&, const Lesson&)
     : reason_("built without the renderer (PRTLAB_WITH_RENDER=OFF)") {}
 void VulkanPrtView::set_prt(const std::vector<double>&, int, const std::vector<double>&) {}
-std::optional<Image> VulkanPrtView::render(const Camera&, int, int, int, const glm::dmat3&) { return std::nullopt; }
-std::optional<double> VulkanPrtView::frame_ms(const Camera&, int, int, int, int) { return std::nullopt; }
+std::optional<Image> VulkanPrtView::render(const Camera&, int, int, int, const glm::dmat3&) {
+  return std::nullopt;
+}
+std::optional<double> VulkanPrtView::frame_ms(const Camera&, int, int, int, int) {
+  return std::nullopt;
+}
 void VulkanPrtView::fail(const std::string& what) { reason_ = what; }
 
 #endif
@@ -122,12 +133,19 @@ json vulkan_frame_times(const VulkanFrameInputs& in) {
   const int reps = std::max(1, in.reps);
   json ms = json::object();
   for (int N = 1; N <= in.max_order && view.available(); ++N)
-    if (const auto t = view.frame_ms(in.camera, in.width, in.height, N, reps)) ms[std::to_string(N)] = *t;
-  if (!view.available()) return {{"available", false}, {"frame_ms", nullptr}, {"reason", view.reason()}};
-  return {{"available", true}, {"device", view.device_name()}, {"reps", reps},
-          {"width", in.width}, {"height", in.height}, {"frame_ms", ms},
-          {"note", "median of reps frames after one warm-up (submit + wait, no readback); order "
-                   "truncation of the highest order's data"}};
+    if (const auto t = view.frame_ms(in.camera, in.width, in.height, N, reps))
+      ms[std::to_string(N)] = *t;
+  if (!view.available())
+    return {{"available", false}, {"frame_ms", nullptr}, {"reason", view.reason()}};
+  return {{"available", true},
+          {"device", view.device_name()},
+          {"reps", reps},
+          {"width", in.width},
+          {"height", in.height},
+          {"frame_ms", ms},
+          {"note",
+           "median of reps frames after one warm-up (submit + wait, no readback); order "
+           "truncation of the highest order's data"}};
 }
 
 }  // namespace prt

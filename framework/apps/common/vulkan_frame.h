@@ -42,8 +42,8 @@ struct VulkanFrameInputs {
   int coeffs = 0;                ///< (max_order+1)²
   std::vector<double> light;     ///< coeffs × 3, row-major
   int max_order = 0;
-  int reps = 5;                  ///< timed frames per order (≥ 1)
-  const Lesson* lesson = nullptr; ///< its shader_dir (prt_diffuse.glsl), as render_args does
+  int reps = 5;                    ///< timed frames per order (≥ 1)
+  const Lesson* lesson = nullptr;  ///< its shader_dir (prt_diffuse.glsl), as render_args does
 };
 
 /// {"available": true, "device": name, "reps": n, "frame_ms": {"1": ms, …, "N": ms}} or

@@ -18,7 +18,6 @@
 #include "analysis/pixel_reference.h"
 #include "analysis/sh_projection.h"
 #include "apps/common/vulkan_frame.h"
-#include "precompute/precompute.h"
 #include "core/error.h"
 #include "core/file_io.h"
 #include "envmap/envmap_convert.h"
@@ -26,6 +25,7 @@
 #include "envmap/procedural_envmap.h"
 #include "image/image.h"
 #include "image/png_io.h"
+#include "precompute/precompute.h"
 #include "sampling/sample_set.h"
 #include "scene/scene.h"
 #include "sh/sh.h"
@@ -64,10 +64,12 @@ double auto_exposure(const Image& img) {
 }
 
 /// A lat-long image of fn(direction) (texel centres, envmap.h convention).
-Image latlong_image(const std::function<glm::dvec3(const glm::dvec3&)>& fn, int W = kMapW, int H = kMapH) {
+Image latlong_image(const std::function<glm::dvec3(const glm::dvec3&)>& fn, int W = kMapW,
+                    int H = kMapH) {
   Image img(W, H);
   for (int y = 0; y < H; ++y)
-    for (int x = 0; x < W; ++x) img.set(x, y, glm::vec3(fn(latlong_to_direction((x + 0.5) / W, (y + 0.5) / H))));
+    for (int x = 0; x < W; ++x)
+      img.set(x, y, glm::vec3(fn(latlong_to_direction((x + 0.5) / W, (y + 0.5) / H))));
   return img;
 }
 
@@ -87,7 +89,8 @@ Image from_values(const std::vector<glm::dvec3>& v, int W, int H) {
 glm::dvec3 sh_rgb(const std::vector<double>& L, int order, const glm::dvec3& d) {
   const auto y = eval_sh(order, d);
   glm::dvec3 s(0.0);
-  for (size_t k = 0; k < y.size(); ++k) s += y[k] * glm::dvec3(L[3 * k], L[3 * k + 1], L[3 * k + 2]);
+  for (size_t k = 0; k < y.size(); ++k)
+    s += y[k] * glm::dvec3(L[3 * k], L[3 * k + 1], L[3 * k + 2]);
   return s;
 }
 
@@ -100,8 +103,9 @@ EnvMap demo_envmap(const std::string& root, std::string* name) {
     return resample_to_latlong(load_envmap(file), kMapW, kMapH, 4);
   }
   *name = "procedural sky";
-  return resample_to_latlong(make_procedural_envmap("sky", 64, {{"sun_intensity", 300}}, EnvLayout::Cubemap),
-                             kMapW, kMapH, 2);
+  return resample_to_latlong(
+      make_procedural_envmap("sky", 64, {{"sun_intensity", 300}}, EnvLayout::Cubemap), kMapW, kMapH,
+      2);
 }
 
 struct SceneView {
@@ -124,7 +128,8 @@ SceneView load_view(const std::string& root, int W, const Lesson& lesson) {
 }
 
 /// Background pixels show the envmap along the view ray (rotated by R).
-Image compose(const SceneView& v, const std::vector<glm::dvec3>& shaded, const glm::dmat3& R = glm::dmat3(1.0)) {
+Image compose(const SceneView& v, const std::vector<glm::dvec3>& shaded,
+              const glm::dmat3& R = glm::dmat3(1.0)) {
   const glm::dvec3 fwd = glm::normalize(v.cam.target - v.cam.eye);
   const glm::dvec3 right = glm::normalize(glm::cross(fwd, v.cam.up)), up = glm::cross(right, fwd);
   const double th = std::tan(v.cam.fov_deg * std::numbers::pi / 360.0), aspect = double(v.W) / v.H;
@@ -135,8 +140,9 @@ Image compose(const SceneView& v, const std::vector<glm::dvec3>& shaded, const g
       if (v.px[i].hit) {
         img.set(x, y, glm::vec3(shaded[i]));
       } else {
-        const glm::dvec3 d = glm::normalize(fwd + (2.0 * (x + 0.5) / v.W - 1) * th * aspect * right +
-                                            (1 - 2.0 * (y + 0.5) / v.H) * th * up);
+        const glm::dvec3 d =
+            glm::normalize(fwd + (2.0 * (x + 0.5) / v.W - 1) * th * aspect * right +
+                           (1 - 2.0 * (y + 0.5) / v.H) * th * up);
         img.set(x, y, glm::vec3(v.in.env.lookup_bilinear(glm::transpose(R) * d)));
       }
     }
@@ -155,14 +161,17 @@ DemoResult demo_sh_basis(const std::string& out) {
   Image8 img{W, H, std::vector<unsigned char>(static_cast<size_t>(W) * H * 3, 255)};
   for (int l = 0; l <= L; ++l)
     for (int m = -l; m <= l; ++m) {
-      const double peak = std::sqrt((2 * l + 1) / (4 * std::numbers::pi));  // |Y_lm| ≤ this (addition theorem)
+      const double peak =
+          std::sqrt((2 * l + 1) / (4 * std::numbers::pi));  // |Y_lm| ≤ this (addition theorem)
       const int x0 = (m + L) * (tw + pad) + pad / 2, y0 = l * (th + pad) + pad / 2;
       for (int y = 0; y < th; ++y)
         for (int x = 0; x < tw; ++x) {
-          const double v = eval_sh_slow(l, m, latlong_to_direction((x + 0.5) / tw, (y + 0.5) / th)) / peak;
+          const double v =
+              eval_sh_slow(l, m, latlong_to_direction((x + 0.5) / tw, (y + 0.5) / th)) / peak;
           const glm::ivec3 c = diverging(v);
           unsigned char* p = &img.rgb[(static_cast<size_t>(y0 + y) * W + x0 + x) * 3];
-          p[0] = static_cast<unsigned char>(c.x), p[1] = static_cast<unsigned char>(c.y), p[2] = static_cast<unsigned char>(c.z);
+          p[0] = static_cast<unsigned char>(c.x), p[1] = static_cast<unsigned char>(c.y),
+          p[2] = static_cast<unsigned char>(c.z);
         }
     }
   write_png8(out + "/sh_basis.png", img);
@@ -181,19 +190,23 @@ std::vector<std::pair<std::string, EnvMap>> sharp_and_soft_envmaps(const std::st
   std::vector<std::pair<std::string, EnvMap>> maps;
   if (fs::is_regular_file(dir + "city.exr", ec) && fs::is_regular_file(dir + "courtyard.exr", ec)) {
     for (const char* n : {"city", "courtyard"})
-      maps.emplace_back(std::string(n) + ".exr", resample_to_latlong(load_envmap(dir + n + ".exr"), kMapW, kMapH, 4));
+      maps.emplace_back(std::string(n) + ".exr",
+                        resample_to_latlong(load_envmap(dir + n + ".exr"), kMapW, kMapH, 4));
     return maps;
   }
   maps.emplace_back("procedural sky with a sun",
-                    resample_to_latlong(make_procedural_envmap("sky", 64, {{"sun_intensity", 300}}, EnvLayout::Cubemap),
+                    resample_to_latlong(make_procedural_envmap("sky", 64, {{"sun_intensity", 300}},
+                                                               EnvLayout::Cubemap),
                                         kMapW, kMapH, 2));
   maps.emplace_back("the same sky without its sun",
-                    resample_to_latlong(make_procedural_envmap("sky", 64, {{"sun_intensity", 0}}, EnvLayout::Cubemap),
+                    resample_to_latlong(make_procedural_envmap("sky", 64, {{"sun_intensity", 0}},
+                                                               EnvLayout::Cubemap),
                                         kMapW, kMapH, 2));
   return maps;
 }
 
-DemoResult demo_envmap_orders(const std::string& out, const std::string& root, const Lesson& lesson) {
+DemoResult demo_envmap_orders(const std::string& out, const std::string& root,
+                              const Lesson& lesson) {
   DemoResult r{"envmap-orders", "", {}};
   const char* kind[] = {"sharp", "soft"};
   const char* prefix[] = {"envmap_", "envmap_soft_"};  // the sharp map keeps the old file names
@@ -221,12 +234,16 @@ DemoResult demo_envmap_orders(const std::string& out, const std::string& root, c
       }
       errs += fmt(" %g:%.0f%%", N, 100 * relative_rms_error(a, b));
     }
-    cap += std::string(m ? "; " : "") + kind[m] + ": " + maps[m].first + " (relative RMS radiance error per order" +
-           errs + ")";
+    cap += std::string(m ? "; " : "") + kind[m] + ": " + maps[m].first +
+           " (relative RMS radiance error per order" + errs + ")";
   }
-  r.caption = "Each map beside its SH reconstruction at orders 0, 1, 2, 4, 8 (same exposure per map, negative "
-              "lobes black) - " + cap + ": the soft map's error falls with every band, the sun's stays near 100% (it only rings "
-              "and smears), which is what the hybrid's shadow-mapped lights are for (docs/hybrid.md).";
+  r.caption =
+      "Each map beside its SH reconstruction at orders 0, 1, 2, 4, 8 (same exposure per map, "
+      "negative "
+      "lobes black) - " +
+      cap +
+      ": the soft map's error falls with every band, the sun's stays near 100% (it only rings "
+      "and smears), which is what the hybrid's shadow-mapped lights are for (docs/hybrid.md).";
   return r;
 }
 
@@ -243,7 +260,8 @@ DemoResult demo_irradiance(const std::string& out, const std::string& root, cons
   const double ex = auto_exposure(ex_img);
   write_png(out + "/irradiance_exact.png", ex_img, ex);
   const auto errs = irradiance_errors(L, 2, exact, dirs, 2);
-  std::string cap = "Irradiance of " + name + ": exact (every texel) and SH order 0/1/2 (relative RMS error";
+  std::string cap =
+      "Irradiance of " + name + ": exact (every texel) and SH order 0/1/2 (relative RMS error";
   for (int N = 0; N <= 2; ++N) {
     auto E = sh_irradiance(L, 2, N, dirs);
     for (auto& e : E) e = glm::max(e, glm::dvec3(0.0));
@@ -269,12 +287,16 @@ DemoResult demo_filtering(const std::string& out, const std::string& root, const
   // Result: E_lm = A_l L_lm, shown as radiance E/π of a white diffuse surface.
   std::vector<double> E(L.size());
   irradiance_coeffs(L.data(), 8, E.data(), 3);
-  Image res = latlong_image([&](const glm::dvec3& d) { return glm::max(sh_rgb(E, 8, d) / std::numbers::pi, glm::dvec3(0.0)); });
+  Image res = latlong_image([&](const glm::dvec3& d) {
+    return glm::max(sh_rgb(E, 8, d) / std::numbers::pi, glm::dvec3(0.0));
+  });
   write_png(out + "/filter_result.png", res, auto_exposure(res));
   return {"filtering",
-          "The product integral is a low-pass filter: " + name + " (left) convolved with the clamped cosine "
-          "(middle, n = +Y) gives the irradiance (right, order 8); A_l = " +
-              fmt("%.3f, %.3f, %.3f", clamped_cosine_factor(0), clamped_cosine_factor(1), clamped_cosine_factor(2)) +
+          "The product integral is a low-pass filter: " + name +
+              " (left) convolved with the clamped cosine "
+              "(middle, n = +Y) gives the irradiance (right, order 8); A_l = " +
+              fmt("%.3f, %.3f, %.3f", clamped_cosine_factor(0), clamped_cosine_factor(1),
+                  clamped_cosine_factor(2)) +
               fmt(", 0, %.4f ... falls as l^-5/2.", clamped_cosine_factor(4)),
           {"filter_envmap.png", "filter_kernel.png", "filter_result.png"}};
 }
@@ -290,7 +312,8 @@ class ScenePainter {
 
   /// The CPU image: T (V × 9, order 2) shaded with the light turned by R (the lesson's rotation
   /// of the 9×3 coefficients, transfer/light_rotation.h), the background looked up along R⁻¹·ray.
-  Image cpu(const std::vector<double>& T, const std::vector<double>& light, const glm::dmat3& R = glm::dmat3(1.0)) const {
+  Image cpu(const std::vector<double>& T, const std::vector<double>& light,
+            const glm::dmat3& R = glm::dmat3(1.0)) const {
     std::vector<double> L = light;
     if (R != glm::dmat3(1.0)) rotate_light_rgb(lesson_, R, 2, light.data(), L.data());
     return compose(v_, prt_pixels(v_.px, v_.in.mesh, T, 9, L, 2), R);
@@ -298,7 +321,8 @@ class ScenePainter {
 
   /// The Vulkan frame of the same data (the renderer turns light and sky by R, as
   /// `prtlab render --light-rotation`), else cpu(); records which one drew it.
-  Image draw(const std::vector<double>& T, const std::vector<double>& light, const glm::dmat3& R = glm::dmat3(1.0)) {
+  Image draw(const std::vector<double>& T, const std::vector<double>& light,
+             const glm::dmat3& R = glm::dmat3(1.0)) {
     gpu_.set_prt(T, 9, light);
     if (auto img = gpu_.render(v_.cam, v_.W, v_.H, 2, R)) {
       ++by_gpu_;
@@ -311,7 +335,8 @@ class ScenePainter {
   /// "drawn by: Vulkan (device)", "drawn by: CPU rasteriser (reason)", or both with counts if
   /// the device failed part-way.
   std::string drawn_by() const {
-    const std::string g = "Vulkan (" + gpu_.device_name() + ")", c = "CPU rasteriser (" + gpu_.reason() + ")";
+    const std::string g = "Vulkan (" + gpu_.device_name() + ")",
+                      c = "CPU rasteriser (" + gpu_.reason() + ")";
     if (by_cpu_ == 0) return "drawn by: " + g;
     if (by_gpu_ == 0) return "drawn by: " + c;
     return "drawn by: " + g + " for the first " + std::to_string(by_gpu_) + " images, then " + c;
@@ -349,12 +374,15 @@ DemoResult demo_shadowing(const std::string& out, const std::string& root, const
     write_png(out + "/" + f, painter.draw(*Ts[m], light), ex);
     r.images.push_back(f);
   }
-  r.caption = "Default scene, order 2, 256 samples: unshadowed, shadowed (contact shadow under the ball), "
-              "interreflected (2 bounces: the floor lights the ball's underside); " + painter.drawn_by() + ".";
+  r.caption =
+      "Default scene, order 2, 256 samples: unshadowed, shadowed (contact shadow under the ball), "
+      "interreflected (2 bounces: the floor lights the ball's underside); " +
+      painter.drawn_by() + ".";
   return r;
 }
 
-DemoResult demo_brute_vs_prt(const std::string& out, const std::string& root, const Lesson& lesson) {
+DemoResult demo_brute_vs_prt(const std::string& out, const std::string& root,
+                             const Lesson& lesson) {
   SceneView v = load_view(root, 160, lesson);
   Stopwatch sb;
   const auto ref = brute_force_pixels(v.px, v.env, *v.vis);
@@ -376,26 +404,32 @@ DemoResult demo_brute_vs_prt(const std::string& out, const std::string& root, co
   for (size_t i = 0; i < ref.size(); ++i) diff[i] = glm::abs(prt[i] - ref[i]) * 4.0;
   write_png(out + "/difference_x4.png", from_values(diff, v.W, v.H), ex);
   DemoResult r{"brute-vs-prt", "", {"brute_force.png", "prt.png", "difference_x4.png"}};
-  r.caption = fmt("Per-pixel brute force over all %g texels with shadow rays (1st, %.2f s) vs order-2 PRT "
-                  "(2nd, CPU rasteriser: the brute force's pixels, so the difference is PRT's error alone; "
-                  "%.4f s per frame", double(v.env.texel_count()), tb, tp) +
-              fmt(" after %.2f s precompute): %.0fx faster; |difference| x4 (3rd), relative RMS error %.3f", tpre,
-                  tb / std::max(tp, 1e-9), image_error(v.px, prt, ref));
+  r.caption =
+      fmt("Per-pixel brute force over all %g texels with shadow rays (1st, %.2f s) vs order-2 PRT "
+          "(2nd, CPU rasteriser: the brute force's pixels, so the difference is PRT's error alone; "
+          "%.4f s per frame",
+          double(v.env.texel_count()), tb, tp) +
+      fmt(" after %.2f s precompute): %.0fx faster; |difference| x4 (3rd), relative RMS error %.3f",
+          tpre, tb / std::max(tp, 1e-9), image_error(v.px, prt, ref));
   ScenePainter painter(v, v.in.env, lesson);
   const Image g = painter.draw(S, light);  // uploads S: frame_ms times the same frame
   const auto ms = painter.gpu().frame_ms(v.cam, v.W, v.H, 2, 5);
   if (ms) {  // failures are sticky: a frame time means the image above is Vulkan's too
     write_png(out + "/prt_vulkan.png", g, ex);
     r.images.push_back("prt_vulkan.png");
-    r.caption += fmt("; the same PRT frame from the Vulkan renderer (4th, %.3f ms per frame, median of 5: "
-                     "%.0fx faster than brute force), ", *ms, tb / std::max(*ms * 1e-3, 1e-9)) + painter.drawn_by() + ".";
+    r.caption +=
+        fmt("; the same PRT frame from the Vulkan renderer (4th, %.3f ms per frame, median of 5: "
+            "%.0fx faster than brute force), ",
+            *ms, tb / std::max(*ms * 1e-3, 1e-9)) +
+        painter.drawn_by() + ".";
   } else {
     r.caption += "; drawn by: CPU rasteriser only (" + painter.gpu().reason() + ").";
   }
   return r;
 }
 
-DemoResult demo_light_rotation(const std::string& out, const std::string& root, const Lesson& lesson) {
+DemoResult demo_light_rotation(const std::string& out, const std::string& root,
+                               const Lesson& lesson) {
   SceneView v = load_view(root, 200, lesson);
   const auto light = compute_light(lesson, v.in.env, 2);
   const SampleSet set = make_sample_set(2, 256, 1);
@@ -403,7 +437,8 @@ DemoResult demo_light_rotation(const std::string& out, const std::string& root, 
   const auto S = solver.shadowed(lesson, false);
   DemoResult r{"light-rotation", "", {}};
   ScenePainter painter(v, v.in.env, lesson);
-  const double ex = auto_exposure(painter.cpu(S, light));  // frame 0 on the CPU: the same in either path
+  const double ex =
+      auto_exposure(painter.cpu(S, light));  // frame 0 on the CPU: the same in either path
   for (int f = 0; f < 8; ++f) {
     const glm::dmat3 R = rotation_from_euler_xyz_deg({0, 45.0 * f, 0});
     char name[64];
@@ -411,9 +446,11 @@ DemoResult demo_light_rotation(const std::string& out, const std::string& root, 
     write_png(out + "/" + name, painter.draw(S, light, R), ex);
     r.images.push_back(name);
   }
-  r.caption = "The environment turned about +Y in steps of 45 degrees: only the 9x3 light coefficients are "
-              "rotated (SH rotation: bands 1-2 by the lesson's Part 6, transfer/light_rotation.h), the transfer stays; shadows follow the sun; " +
-              painter.drawn_by() + ".";
+  r.caption =
+      "The environment turned about +Y in steps of 45 degrees: only the 9x3 light coefficients are "
+      "rotated (SH rotation: bands 1-2 by the lesson's Part 6, transfer/light_rotation.h), the "
+      "transfer stays; shadows follow the sun; " +
+      painter.drawn_by() + ".";
   return r;
 }
 
@@ -465,19 +502,24 @@ DemoResult run_lecture_demo(const std::string& name, const std::string& out, con
 void write_demo_gallery(const std::string& out, const std::vector<DemoResult>& results) {
   auto esc = [](const std::string& s) {
     std::string o;
-    for (char c : s) o += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
+    for (char c : s)
+      o += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
     return o;
   };
-  std::string h = "<!doctype html><html><head><meta charset='utf-8'><title>prtlab lecture demos</title><style>"
-                  "body{font-family:sans-serif;max-width:1200px;margin:auto}img{margin:2px;max-width:32%}"
-                  "</style></head><body><h1>prtlab lecture demos</h1>\n";
+  std::string h =
+      "<!doctype html><html><head><meta charset='utf-8'><title>prtlab lecture demos</title><style>"
+      "body{font-family:sans-serif;max-width:1200px;margin:auto}img{margin:2px;max-width:32%}"
+      "</style></head><body><h1>prtlab lecture demos</h1>\n";
   for (const auto& r : results) {
     h += "<h2 id='" + r.name + "'>" + esc(r.name) + "</h2><p>" + esc(r.caption) + "</p>\n<div>";
-    for (const auto& f : r.images) h += "<a href='" + f + "'><img src='" + f + "' alt='" + f + "'></a>";
-    if (fs::exists(out + "/" + r.name + ".gif")) h += "<img src='" + r.name + ".gif' alt='animation'>";
+    for (const auto& f : r.images)
+      h += "<a href='" + f + "'><img src='" + f + "' alt='" + f + "'></a>";
+    if (fs::exists(out + "/" + r.name + ".gif"))
+      h += "<img src='" + r.name + ".gif' alt='animation'>";
     h += "</div>\n";
   }
-  write_file_atomic(out + "/index.html", h + "<p>docs/lecture-demos.md explains each figure.</p></body></html>\n");
+  write_file_atomic(out + "/index.html",
+                    h + "<p>docs/lecture-demos.md explains each figure.</p></body></html>\n");
 }
 
 }  // namespace prt

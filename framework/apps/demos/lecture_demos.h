@@ -39,8 +39,8 @@ const std::vector<DemoInfo>& lecture_demos();
 
 /// Runs one demo, writing its images into out_dir (created). Unknown name → InputError
 /// (field "demo", listing the names). repo_root: for assets/ and assignments/scenes/.
-DemoResult run_lecture_demo(const std::string& name, const std::string& out_dir, const Lesson& lesson,
-                            const std::string& repo_root);
+DemoResult run_lecture_demo(const std::string& name, const std::string& out_dir,
+                            const Lesson& lesson, const std::string& repo_root);
 
 /// The real HDR the demos use from envmap_dir (assets/envmaps, filled by `make envmaps`): the
 /// first *.exr whose name contains "courtyard", else the first *.exr in name order; "" when

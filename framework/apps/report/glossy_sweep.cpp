@@ -10,13 +10,13 @@
 
 #include "analysis/error_metrics.h"
 #include "analysis/sh_projection.h"
-#include "transfer/light.h"
 #include "envmap/procedural_envmap.h"
 #include "glossy/glossy_memory.h"
 #include "glossy/glossy_transfer.h"
 #include "glossy/phong_lobe.h"
 #include "sampling/sample_set.h"
 #include "sh/sh.h"
+#include "transfer/light.h"
 
 namespace prt {
 namespace {
@@ -24,8 +24,8 @@ namespace {
 using nlohmann::json;
 
 constexpr int kMinOrder = 2, kMaxOrder = 8;
-constexpr double kAlbedo = 0.6;                   // scenes/glossy.json's glossy material
-const glm::dvec3 kEye(0.0, 0.8, 4.5);             // glossy.json's camera, sphere at the origin
+constexpr double kAlbedo = 0.6;        // scenes/glossy.json's glossy material
+const glm::dvec3 kEye(0.0, 0.8, 4.5);  // glossy.json's camera, sphere at the origin
 constexpr uint64_t kSeed = 1;
 
 // Normals of the sphere vertices (p = n on the unit sphere): the Fibonacci points that face the
@@ -73,7 +73,9 @@ json memory_table() {
   for (int order = 1; order <= kMaxOrder; ++order) {
     const uint64_t f32 = glossy_matrix_bytes(1, order, GlossyPrecision::F32);
     const uint64_t f16 = glossy_matrix_bytes(1, order, GlossyPrecision::F16);
-    rows.push_back({{"order", order}, {"coeffs", sh_count(order)}, {"bytes_per_vertex_f32", f32},
+    rows.push_back({{"order", order},
+                    {"coeffs", sh_count(order)},
+                    {"bytes_per_vertex_f32", f32},
                     {"bytes_per_vertex_f16", f16},
                     {"max_vertices_f32", kLavapipeMaxStorageBufferRange / f32},
                     {"max_vertices_f16", kLavapipeMaxStorageBufferRange / f16}});
@@ -98,14 +100,16 @@ json sweep_glossy(const Lesson& lesson, const SweepOptions& opt) {
   struct OrderData {
     std::vector<std::vector<float>> M;  // per vertex, K×K
     double precompute_s_per_vertex = 0;
-    EnvMap light_n;                     // L_N baked to the same texels
+    EnvMap light_n;  // L_N baked to the same texels
   };
   std::vector<OrderData> per_order;
   for (int order = kMinOrder; order <= kMaxOrder; ++order) {
     const int K = sh_count(order);
     const SampleSet ss = make_sample_set(order, samples, kSeed);
-    OrderData od{{}, 0.0, bake_envmap(truncated_light(light, order), env.layout(), res, 1,
-                                      "report:studio-truncated")};
+    OrderData od{{},
+                 0.0,
+                 bake_envmap(truncated_light(light, order), env.layout(), res, 1,
+                             "report:studio-truncated")};
     std::vector<double> Md(static_cast<size_t>(K) * K);
     std::vector<double> seconds;
     for (const glm::dvec3& n : normals) {
@@ -136,31 +140,42 @@ json sweep_glossy(const Lesson& lesson, const SweepOptions& opt) {
       for (size_t i = 0; i < normals.size(); ++i) {
         const glm::dvec3 n = normals[i], view = glm::normalize(kEye - n);
         glm::dvec3 b(0.0);
-        apply_s += min_seconds_per_call([&] {  // µs per call: 3 batches of 100
-          b = glossy_radiance(lobe, lesson.glossy_apply, od.M[i].data(), sh_count(order), order, light.data(), n, view);
-        }, 3, 100);
-        const glm::dvec3 exact_n = brute_force_glossy(od.light_n, lobe_n, n, reflect_view(n, view),
-                                                      nullptr, n);
+        apply_s += min_seconds_per_call(
+            [&] {  // µs per call: 3 batches of 100
+              b = glossy_radiance(lobe, lesson.glossy_apply, od.M[i].data(), sh_count(order), order,
+                                  light.data(), n, view);
+            },
+            3, 100);
+        const glm::dvec3 exact_n =
+            brute_force_glossy(od.light_n, lobe_n, n, reflect_view(n, view), nullptr, n);
         const double et = rel_rgb(b, truth[i], truth[i]), em = rel_rgb(b, exact_n, truth[i]);
         tot_mean += et / double(normals.size());
         mc_mean += em / double(normals.size());
         tot_max = std::max(tot_max, et);
         mc_max = std::max(mc_max, em);
       }
-      points.push_back({{"exponent", s}, {"order", order}, {"coeffs", sh_count(order)},
-                        {"error_total_mean", tot_mean}, {"error_total_max", tot_max},
-                        {"error_mc_mean", mc_mean}, {"error_mc_max", mc_max},
+      points.push_back({{"exponent", s},
+                        {"order", order},
+                        {"coeffs", sh_count(order)},
+                        {"error_total_mean", tot_mean},
+                        {"error_total_max", tot_max},
+                        {"error_mc_mean", mc_mean},
+                        {"error_mc_max", mc_max},
                         {"precompute_seconds_per_vertex", od.precompute_s_per_vertex},
                         {"apply_seconds_per_vertex", apply_s / double(normals.size())}});
     }
   }
-  return {{"scene", "unit glossy sphere (convex, unshadowed) under glossy.json's studio map"},
-          {"envmap", {{"name", "studio"}, {"layout", "cubemap"}, {"resolution", res}}},
-          {"albedo", kAlbedo}, {"samples", samples}, {"vertices", normals.size()},
-          {"threads", 1},
-          {"timing", "least over the vertices (precompute) / over 3 batches of 100 calls (M·l + lobe)"},
-          {"metric", "|B - B_ref| / |B_true| (RGB), mean and max over the vertices"},
-          {"points", points}, {"memory", memory_table()}};
+  return {
+      {"scene", "unit glossy sphere (convex, unshadowed) under glossy.json's studio map"},
+      {"envmap", {{"name", "studio"}, {"layout", "cubemap"}, {"resolution", res}}},
+      {"albedo", kAlbedo},
+      {"samples", samples},
+      {"vertices", normals.size()},
+      {"threads", 1},
+      {"timing", "least over the vertices (precompute) / over 3 batches of 100 calls (M·l + lobe)"},
+      {"metric", "|B - B_ref| / |B_true| (RGB), mean and max over the vertices"},
+      {"points", points},
+      {"memory", memory_table()}};
 }
 
 }  // namespace prt

@@ -18,17 +18,17 @@
 #include "precompute/precompute.h"
 #include "sampling/sample_set.h"
 #include "scene/scene.h"
-#include "transfer/light.h"
 #include "sh/sh.h"
+#include "transfer/light.h"
 #include "transfer/transfer_solver.h"
 
 namespace prt {
 namespace {
 
-
 /// The brute force over the texels where env and residual differ: Σ (ρ/π)(L − L_res) ΔΩ V (n·ω)⁺.
-std::vector<glm::dvec3> changed_texels_pixels(const std::vector<PixelSurface>& px, const EnvMap& env,
-                                              const EnvMap& residual, const Visibility& vis) {
+std::vector<glm::dvec3> changed_texels_pixels(const std::vector<PixelSurface>& px,
+                                              const EnvMap& env, const EnvMap& residual,
+                                              const Visibility& vis) {
   std::vector<EnvTexel> delta;
   for (size_t i = 0; i < env.texel_count(); ++i) {
     EnvTexel a = env.texel(i);
@@ -52,7 +52,8 @@ std::vector<glm::dvec3> changed_texels_pixels(const std::vector<PixelSurface>& p
       vis.occluded_stream(rays.data(), rays.size(), occ.data());
       glm::dvec3 s(0.0);
       for (size_t r = 0; r < rays.size(); ++r)
-        if (!occ[r]) s += lit[r]->radiance * lit[r]->solid_angle * glm::dot(lit[r]->dir, px[i].normal);
+        if (!occ[r])
+          s += lit[r]->radiance * lit[r]->solid_angle * glm::dot(lit[r]->dir, px[i].normal);
       out[i] = s * (px[i].albedo / std::numbers::pi);
     }
   });
@@ -61,7 +62,8 @@ std::vector<glm::dvec3> changed_texels_pixels(const std::vector<PixelSurface>& p
 
 }  // namespace
 
-nlohmann::json sweep_hybrid(const Lesson& lesson, const std::string& scene_path, const SweepOptions& opt) {
+nlohmann::json sweep_hybrid(const Lesson& lesson, const std::string& scene_path,
+                            const SweepOptions& opt) {
   using nlohmann::json;
   Scene scene;
   try {
@@ -85,7 +87,8 @@ nlohmann::json sweep_hybrid(const Lesson& lesson, const std::string& scene_path,
   LightExtractionOptions all;
   all.count = kMaxLights;
   const LightExtraction split = extract_lights(in.env, all);
-  std::vector<glm::dvec3> truth = brute_force_pixels(px, resample_to_cubemap(split.residual, 32, 4), vis);
+  std::vector<glm::dvec3> truth =
+      brute_force_pixels(px, resample_to_cubemap(split.residual, 32, 4), vis);
   const auto suns = changed_texels_pixels(px, in.env, split.residual, vis);
   for (size_t i = 0; i < truth.size(); ++i) truth[i] += suns[i];
   j["truth_seconds"] = st.seconds();
@@ -105,7 +108,8 @@ nlohmann::json sweep_hybrid(const Lesson& lesson, const std::string& scene_path,
   for (int N : {2, 4, 8}) {
     Stopwatch s;
     const double e = image_error(px, prt_pixels(px, in.mesh, T, C, full, N), truth);
-    points.push_back({{"mode", "prt"}, {"k", 0}, {"order", N}, {"error", e}, {"seconds", s.seconds()}});
+    points.push_back(
+        {{"mode", "prt"}, {"k", 0}, {"order", N}, {"error", e}, {"seconds", s.seconds()}});
     err["prt/" + std::to_string(N)] = e;
   }
   json per_k = json::array();
@@ -118,15 +122,20 @@ nlohmann::json sweep_hybrid(const Lesson& lesson, const std::string& scene_path,
     Stopwatch sr;
     const std::vector<double> R = compute_light(lesson, x.residual, top);
     const double residual_s = sr.seconds();
-    per_k.push_back({{"k", k}, {"found", x.lights.size()}, {"extract_seconds", extract_s},
-                     {"residual_projection_seconds", residual_s}, {"note", x.note}});
-    const std::vector<glm::dvec3> lp = light_pixels(px, x.lights, light_visibility(px, x.lights, &vis, 16));
+    per_k.push_back({{"k", k},
+                     {"found", x.lights.size()},
+                     {"extract_seconds", extract_s},
+                     {"residual_projection_seconds", residual_s},
+                     {"note", x.note}});
+    const std::vector<glm::dvec3> lp =
+        light_pixels(px, x.lights, light_visibility(px, x.lights, &vis, 16));
     for (int N : {2, 4, 8}) {
       Stopwatch s;
       std::vector<glm::dvec3> b = prt_pixels(px, in.mesh, T, C, R, N);
       for (size_t i = 0; i < b.size(); ++i) b[i] += lp[i];
       const double e = image_error(px, b, truth);
-      points.push_back({{"mode", "hybrid"}, {"k", k}, {"order", N}, {"error", e}, {"seconds", s.seconds()}});
+      points.push_back(
+          {{"mode", "hybrid"}, {"k", k}, {"order", N}, {"error", e}, {"seconds", s.seconds()}});
       err["hybrid" + std::to_string(k) + "/" + std::to_string(N)] = e;
     }
   }
@@ -134,9 +143,14 @@ nlohmann::json sweep_hybrid(const Lesson& lesson, const std::string& scene_path,
   j["lights"] = per_k;
   const double h2 = err["hybrid1/2"], p2 = err["prt/2"], p8 = err["prt/8"];
   j["targets"] = {
-      {"hybrid_k1_order2_vs_prt_order2", {{"ratio", p2 / h2}, {"want", ">= 2.5"}, {"met", p2 / h2 >= 2.5}}},
-      {"hybrid_k1_order2_vs_prt_order8", {{"hybrid", h2}, {"prt8", p8}, {"want", "hybrid < prt8"}, {"met", h2 < p8}}},
-      {"frame_time_k1_vs_prt_1280x720", {{"met", nullptr}, {"note", "not measured: the renderer's shadow-map pass is not built yet (issue 14 item 3)"}}}};
+      {"hybrid_k1_order2_vs_prt_order2",
+       {{"ratio", p2 / h2}, {"want", ">= 2.5"}, {"met", p2 / h2 >= 2.5}}},
+      {"hybrid_k1_order2_vs_prt_order8",
+       {{"hybrid", h2}, {"prt8", p8}, {"want", "hybrid < prt8"}, {"met", h2 < p8}}},
+      {"frame_time_k1_vs_prt_1280x720",
+       {{"met", nullptr},
+        {"note",
+         "not measured: the renderer's shadow-map pass is not built yet (issue 14 item 3)"}}}};
   return j;
 }
 

@@ -28,6 +28,7 @@ namespace prt {
 /// The section's JSON: "scene", "pixels", "orders", "points" (one per mode, k and order: error,
 /// seconds), "precompute_seconds", "targets". A scene whose files are missing (no `make models`)
 /// → {"skipped": reason}.
-nlohmann::json sweep_hybrid(const Lesson& lesson, const std::string& scene_path, const SweepOptions& opt);
+nlohmann::json sweep_hybrid(const Lesson& lesson, const std::string& scene_path,
+                            const SweepOptions& opt);
 
 }  // namespace prt

@@ -10,12 +10,12 @@
 #include "apps/common/vulkan_frame.h"
 #include "envmap/envmap_convert.h"
 #include "mesh/procedural_mesh.h"
+#include "precompute/precompute.h"
 #include "sampling/sample_set.h"
 #include "scene/scene.h"
 #include "sh/sh.h"
 #include "transfer/brute_force.h"
 #include "transfer/light.h"
-#include "precompute/precompute.h"
 #include "transfer/transfer_solver.h"
 #include "visibility/visibility.h"
 
@@ -33,8 +33,7 @@ std::vector<double> add(std::vector<double> a, const std::vector<double>& b) {
 std::vector<double> truncate_columns(const std::vector<double>& T, int coeffs, int order) {
   const size_t K = static_cast<size_t>(sh_count(order)), V = T.size() / coeffs;
   std::vector<double> out(V * K);
-  for (size_t v = 0; v < V; ++v)
-    std::copy_n(&T[v * coeffs], K, &out[v * K]);
+  for (size_t v = 0; v < V; ++v) std::copy_n(&T[v * coeffs], K, &out[v * K]);
   return out;
 }
 
@@ -45,7 +44,8 @@ json sweep_transfer(const Lesson& lesson, const SweepOptions& opt) {
   // (b1) samples per vertex: a sphere on a plane, shadowed, order 2.
   {
     constexpr int kOrder = 2;
-    const Mesh mesh = make_sphere_on_plane(1.0, 6.0, opt.quick ? 12 : 24, opt.quick ? 16 : 32, opt.quick ? 8 : 16);
+    const Mesh mesh = make_sphere_on_plane(1.0, 6.0, opt.quick ? 12 : 24, opt.quick ? 16 : 32,
+                                           opt.quick ? 8 : 16);
     const std::vector<double> albedo(mesh.vertex_count(), 0.8);
     const Visibility vis(mesh);
     const size_t ref_n = opt.quick ? 4096 : 16384;
@@ -53,9 +53,13 @@ json sweep_transfer(const Lesson& lesson, const SweepOptions& opt) {
     TransferSolver ref_solver(mesh, albedo, ref_set, &vis);
     Stopwatch swr;
     const auto ref = ref_solver.shadowed(lesson, false);
-    json j = {{"mesh", mesh.source}, {"vertices", mesh.vertex_count()}, {"order", kOrder},
-              {"reference_samples", ref_n}, {"reference_seconds", swr.seconds()},
-              {"metric", "relative RMS of shadowed transfer (all vertices, coefficients) vs the reference"},
+    json j = {{"mesh", mesh.source},
+              {"vertices", mesh.vertex_count()},
+              {"order", kOrder},
+              {"reference_samples", ref_n},
+              {"reference_seconds", swr.seconds()},
+              {"metric",
+               "relative RMS of shadowed transfer (all vertices, coefficients) vs the reference"},
               {"points", json::array()}};
     std::vector<double> xs, ys;
     for (size_t n = 16; n <= (opt.quick ? 1024u : 4096u); n *= 4) {
@@ -65,7 +69,8 @@ json sweep_transfer(const Lesson& lesson, const SweepOptions& opt) {
       const auto T = solver.shadowed(lesson, false);
       const double t = sw.seconds();
       const double e = relative_rms_error(T, ref);
-      j["points"].push_back({{"samples", n}, {"error", e}, {"seconds", t}, {"rays", solver.rays_traced()}});
+      j["points"].push_back(
+          {{"samples", n}, {"error", e}, {"seconds", t}, {"rays", solver.rays_traced()}});
       xs.push_back(double(n)), ys.push_back(e);
     }
     const PowerLawFit f = fit_power_law(xs, ys);
@@ -75,7 +80,8 @@ json sweep_transfer(const Lesson& lesson, const SweepOptions& opt) {
   // (b2) bounces: an open box with a ball, albedo 0.8, interreflected = shadowed + Σ bounces.
   {
     constexpr int kOrder = 2;
-    const Mesh mesh = make_open_box_with_object(2.0, opt.quick ? 6 : 10, 0.5, opt.quick ? 16 : 24, opt.quick ? 8 : 12);
+    const Mesh mesh = make_open_box_with_object(2.0, opt.quick ? 6 : 10, 0.5, opt.quick ? 16 : 24,
+                                                opt.quick ? 8 : 12);
     const double rho = 0.8;
     const std::vector<double> albedo(mesh.vertex_count(), rho);
     const Visibility vis(mesh);
@@ -96,33 +102,44 @@ json sweep_transfer(const Lesson& lesson, const SweepOptions& opt) {
       sums.push_back(add(sums.back(), Tb));
       prev = std::move(Tb);
     }
-    json j = {{"mesh", mesh.source}, {"vertices", mesh.vertex_count()}, {"albedo", rho},
-              {"samples", set.count()}, {"reference_bounces", max_b},
-              {"metric", "relative RMS of interreflected transfer with b bounces vs max bounces; increment = "
-                         "|T^b| / |sum so far| (stop when below a tolerance)"},
+    json j = {{"mesh", mesh.source},
+              {"vertices", mesh.vertex_count()},
+              {"albedo", rho},
+              {"samples", set.count()},
+              {"reference_bounces", max_b},
+              {"metric",
+               "relative RMS of interreflected transfer with b bounces vs max bounces; increment = "
+               "|T^b| / |sum so far| (stop when below a tolerance)"},
               {"points", json::array()}};
     double cumulative = 0;
     for (int b = 0; b <= max_b; ++b) {
       cumulative += secs[b];
-      j["points"].push_back({{"bounces", b}, {"error", relative_rms_error(sums[b], sums[max_b])},
-                             {"increment", incr[b]}, {"seconds", cumulative}});
+      j["points"].push_back({{"bounces", b},
+                             {"error", relative_rms_error(sums[b], sums[max_b])},
+                             {"increment", incr[b]},
+                             {"seconds", cumulative}});
     }
     // The bounce count a tolerance of 1e-3 on the increment picks.
     int chosen = max_b;
     for (int b = 1; b <= max_b; ++b)
-      if (incr[b] < 1e-3) { chosen = b; break; }
+      if (incr[b] < 1e-3) {
+        chosen = b;
+        break;
+      }
     j["convergence"] = {{"tolerance", 1e-3}, {"bounces", chosen}};
     out["bounces"] = j;
   }
   return out;
 }
 
-json sweep_image(const Lesson& lesson, const std::string& scene_path, const SweepOptions& opt, double budget) {
+json sweep_image(const Lesson& lesson, const std::string& scene_path, const SweepOptions& opt,
+                 double budget) {
   const Scene scene = load_scene(scene_path);
   const PrecomputeInputs in = load_precompute_inputs(scene, lesson);
   const int cube = opt.quick ? 8 : 16;
   const EnvMap env = resample_to_cubemap(in.env, cube, 8);
-  const int W = opt.quick ? 48 : 96, H = std::max(1, W * scene.camera.height / std::max(1, scene.camera.width));
+  const int W = opt.quick ? 48 : 96,
+            H = std::max(1, W * scene.camera.height / std::max(1, scene.camera.width));
   const int max_order = opt.quick ? 4 : 8;
   const size_t samples = opt.quick ? 256 : 1024;
   const Visibility vis(in.mesh);
@@ -133,11 +150,18 @@ json sweep_image(const Lesson& lesson, const std::string& scene_path, const Swee
   const auto ref = brute_force_pixels(px, env, vis);
   const double t_brute_image = swb.seconds();
   const auto light = compute_light(lesson, env, max_order);
-  json j = {{"scene", scene_path}, {"vertices", in.mesh.vertex_count()}, {"width", W}, {"height", H},
-            {"hit_pixels", hits}, {"envmap", "resampled to a " + std::to_string(cube) + "^2 cubemap"},
-            {"texels", env.texel_count()}, {"samples", samples}, {"mode", "shadowed"},
+  json j = {{"scene", scene_path},
+            {"vertices", in.mesh.vertex_count()},
+            {"width", W},
+            {"height", H},
+            {"hit_pixels", hits},
+            {"envmap", "resampled to a " + std::to_string(cube) + "^2 cubemap"},
+            {"texels", env.texel_count()},
+            {"samples", samples},
+            {"mode", "shadowed"},
             {"brute_force_image_seconds", t_brute_image},
-            {"metric", "relative RMS of RGB over the pixels covered by the mesh vs per-pixel brute force"},
+            {"metric",
+             "relative RMS of RGB over the pixels covered by the mesh vs per-pixel brute force"},
             {"orders", json::array()}};
   std::vector<double> T_max;
   std::vector<double> errors(static_cast<size_t>(max_order + 1), 0.0);
@@ -155,10 +179,13 @@ json sweep_image(const Lesson& lesson, const std::string& scene_path, const Swee
     const auto img = prt_pixels(px, in.mesh, T, sh_count(N), light, N);
     const double t_img = swp.seconds();
     errors[N] = image_error(px, img, ref);
-    j["orders"].push_back({{"order", N}, {"coeffs", sh_count(N)}, {"error", errors[N]},
+    j["orders"].push_back({{"order", N},
+                           {"coeffs", sh_count(N)},
+                           {"error", errors[N]},
                            {"precompute_seconds", t_pre},
                            {"transfer_bytes", in.mesh.vertex_count() * sh_count(N) * sizeof(float)},
-                           {"frame_seconds_cpu", t_frame}, {"prt_image_seconds", t_img}});
+                           {"frame_seconds_cpu", t_frame},
+                           {"prt_image_seconds", t_img}});
     if (N == max_order) T_max = T;
     (void)B;
   }
@@ -201,12 +228,18 @@ json sweep_image(const Lesson& lesson, const std::string& scene_path, const Swee
     for (int r = 0; r < reps; ++r) (void)prt_radiance(T2, 9, L2);
     const double prt_frame = swp2.seconds() / reps;
     const double brute_frame = per_vertex_brute * V;
-    j["brute_vs_prt"] = {{"vertices", V}, {"brute_force_vertices_timed", subset}, {"texels", env.texel_count()},
-                         {"brute_force_frame_seconds", brute_frame}, {"prt_frame_seconds_order2", prt_frame},
-                         {"ratio", brute_frame / prt_frame},
-                         {"image_ratio", t_brute_image / std::max(1e-9, j["orders"][1]["prt_image_seconds"].get<double>())},
-                         {"note", "per-vertex radiance of one frame on the CPU; brute force extrapolated from the "
-                                  "timed subset; PRT = 9 dot products x 3 channels per vertex"}};
+    j["brute_vs_prt"] = {
+        {"vertices", V},
+        {"brute_force_vertices_timed", subset},
+        {"texels", env.texel_count()},
+        {"brute_force_frame_seconds", brute_frame},
+        {"prt_frame_seconds_order2", prt_frame},
+        {"ratio", brute_frame / prt_frame},
+        {"image_ratio",
+         t_brute_image / std::max(1e-9, j["orders"][1]["prt_image_seconds"].get<double>())},
+        {"note",
+         "per-vertex radiance of one frame on the CPU; brute force extrapolated from the "
+         "timed subset; PRT = 9 dot products x 3 channels per vertex"}};
     // The same brute-force frame over the measured Vulkan PRT frame at order 2 (the whole frame:
     // sky pass, vertex shading, raster; no readback).
     json& d = j["brute_vs_prt"];
@@ -224,7 +257,10 @@ json sweep_image(const Lesson& lesson, const std::string& scene_path, const Swee
   if (budget > 0) {
     int order = -1;
     for (int N = 1; N <= max_order; ++N)
-      if (errors[N] <= budget) { order = N; break; }
+      if (errors[N] <= budget) {
+        order = N;
+        break;
+      }
     json b = {{"target", budget}};
     if (order < 0) {
       b["met"] = false;
@@ -238,8 +274,12 @@ json sweep_image(const Lesson& lesson, const std::string& scene_path, const Swee
         const SampleSet set = make_sample_set(order, n, 1);
         TransferSolver solver(in.mesh, in.albedo, set, &vis);
         const auto T = solver.shadowed(lesson, false);
-        const double e = image_error(px, prt_pixels(px, in.mesh, T, sh_count(order), light, order), ref);
-        if (e <= budget) { chosen = n, err = e; break; }
+        const double e =
+            image_error(px, prt_pixels(px, in.mesh, T, sh_count(order), light, order), ref);
+        if (e <= budget) {
+          chosen = n, err = e;
+          break;
+        }
       }
       b["met"] = true;
       b["order"] = order;
@@ -251,7 +291,8 @@ json sweep_image(const Lesson& lesson, const std::string& scene_path, const Swee
   return j;
 }
 
-json scene_stages(const Lesson& lesson, const std::vector<std::string>& scene_paths, const SweepOptions& opt) {
+json scene_stages(const Lesson& lesson, const std::vector<std::string>& scene_paths,
+                  const SweepOptions& opt) {
   json out = json::array();
   for (const auto& p : scene_paths) {
     json s = {{"scene", std::filesystem::path(p).filename().string()}};
@@ -271,7 +312,10 @@ json scene_stages(const Lesson& lesson, const std::vector<std::string>& scene_pa
       s["built_visibility"] = r.built_visibility;
       s["stages"] = json::array();
       for (const auto& st : r.stages)
-        s["stages"].push_back({{"name", st.name}, {"status", to_string(st.status)}, {"reason", st.reason}, {"seconds", st.seconds}});
+        s["stages"].push_back({{"name", st.name},
+                               {"status", to_string(st.status)},
+                               {"reason", st.reason},
+                               {"seconds", st.seconds}});
     } catch (const std::exception& e) {
       s["error"] = e.what();
     }

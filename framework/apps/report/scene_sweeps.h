@@ -32,8 +32,8 @@ nlohmann::json sweep_transfer(const Lesson& lesson, const SweepOptions& opt);
 /// error_budget ≤ 0: no budget search. scene_path: the scene whose mesh, materials, envmap and
 /// camera are used (the envmap is resampled to a small cubemap so that brute force visits every
 /// texel of the same map PRT projects).
-nlohmann::json sweep_image(const Lesson& lesson, const std::string& scene_path, const SweepOptions& opt,
-                           double error_budget);
+nlohmann::json sweep_image(const Lesson& lesson, const std::string& scene_path,
+                           const SweepOptions& opt, double error_budget);
 
 nlohmann::json scene_stages(const Lesson& lesson, const std::vector<std::string>& scene_paths,
                             const SweepOptions& opt);

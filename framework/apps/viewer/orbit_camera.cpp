@@ -26,9 +26,9 @@ void OrbitCamera::zoom(double steps) { distance *= static_cast<float>(std::pow(0
 
 Camera OrbitCamera::camera(const Camera& scene_camera) const {
   Camera cam = scene_camera;
-  cam.eye = cam.target + double(distance) * glm::dvec3(std::sin(yaw) * std::cos(pitch),
-                                                       std::sin(pitch),
-                                                       std::cos(yaw) * std::cos(pitch));
+  cam.eye =
+      cam.target + double(distance) * glm::dvec3(std::sin(yaw) * std::cos(pitch), std::sin(pitch),
+                                                 std::cos(yaw) * std::cos(pitch));
   cam.up = {0, 1, 0};
   return cam;
 }

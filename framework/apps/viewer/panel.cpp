@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cstdio>
 
-#include <imgui.h>
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_vulkan.h>
+#include <imgui.h>
 
 #include "render/vk_check.h"
 
@@ -20,9 +20,12 @@ const ImVec4 kErrorColour(1, 0.4f, 0.4f, 1);
 
 const char* view_name(View v) {
   switch (v) {
-    case View::Student: return "student";
-    case View::Reference: return "reference";
-    case View::Difference: return "difference";
+    case View::Student:
+      return "student";
+    case View::Reference:
+      return "reference";
+    case View::Difference:
+      return "difference";
   }
   return "student";
 }
@@ -62,7 +65,8 @@ bool draw_panel(ViewSettings& s, const PanelStatus& st) {
   ImGui::Begin("prtlab", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
   ImGui::PushItemWidth(kItemWidth);
   if (st.frame_samples > 0)
-    ImGui::Text("frame %.1f ms (%.0f fps)", 1e3 * st.frame_s, st.frame_s > 0 ? 1.0 / st.frame_s : 0.0);
+    ImGui::Text("frame %.1f ms (%.0f fps)", 1e3 * st.frame_s,
+                st.frame_s > 0 ? 1.0 / st.frame_s : 0.0);
   else
     ImGui::TextUnformatted("frame -- ms");
   if (ImGui::IsItemHovered())

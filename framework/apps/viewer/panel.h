@@ -24,12 +24,12 @@ namespace prt::viewer {
 /// Everything the panel changes.
 struct ViewSettings {
   TransferMode mode = TransferMode::Unshadowed;
-  int order = 0, max_order = 0;   ///< SH order shown (truncation) and the data's
-  float exposure = 0;             ///< stops
-  float light_deg[3] = {0, 0, 0}; ///< light (and background) rotation, XYZ Euler degrees
-  bool auto_spin = false;         ///< turn the light about +Y, 30°/s
+  int order = 0, max_order = 0;    ///< SH order shown (truncation) and the data's
+  float exposure = 0;              ///< stops
+  float light_deg[3] = {0, 0, 0};  ///< light (and background) rotation, XYZ Euler degrees
+  bool auto_spin = false;          ///< turn the light about +Y, 30°/s
   View view = View::Student;
-  bool show_panel = true;         ///< false: H or --no-ui
+  bool show_panel = true;  ///< false: H or --no-ui
 };
 
 /// What the panel reports (read only).
@@ -40,8 +40,8 @@ struct PanelStatus {
   bool have_reference = false;
   std::string lesson_shader;  ///< where prt_diffuse.glsl comes from (ShaderLibrary)
   std::string shader_error, data_error;
-  double frame_s = 0;          ///< median frame interval, 0 before two frames
-  size_t frame_samples = 0;    ///< how many intervals it is the median of
+  double frame_s = 0;        ///< median frame interval, 0 before two frames
+  size_t frame_samples = 0;  ///< how many intervals it is the median of
 };
 
 /// Draws the panel when settings.show_panel (between ImGui::NewFrame and ImGui::Render).

@@ -4,8 +4,8 @@
 
 namespace prt::viewer {
 
-PrtSource::PrtSource(std::string prt_dir, std::string ref_dir, const Scene& scene,
-                     const Mesh& mesh, const EnvMap& env)
+PrtSource::PrtSource(std::string prt_dir, std::string ref_dir, const Scene& scene, const Mesh& mesh,
+                     const EnvMap& env)
     : prt_dir_(std::move(prt_dir)),
       ref_dir_(std::move(ref_dir)),
       scene_(scene),
@@ -17,15 +17,16 @@ PrtSource::PrtSource(std::string prt_dir, std::string ref_dir, const Scene& scen
        {TransferMode::Unshadowed, TransferMode::Shadowed, TransferMode::Interreflected})
     if (g.lists(std::string("transfer_") + to_string(m) + ".npy")) modes_.push_back(m);
   if (modes_.empty())
-    throw InputError(prt_dir_, "", "no transfer_<mode>.npy in its meta.json (run `prtlab precompute`)");
+    throw InputError(prt_dir_, "",
+                     "no transfer_<mode>.npy in its meta.json (run `prtlab precompute`)");
 }
 
 void PrtSource::watch(TransferMode mode) {
   const std::string m = to_string(mode);
   watched_.clear();
-  for (const std::string& p : {prt_dir_ + "/meta.json", prt_dir_ + "/light.npy",
-                               prt_dir_ + "/transfer_" + m + ".npy",
-                               glossy_transfer_file(prt_dir_, m)})
+  for (const std::string& p :
+       {prt_dir_ + "/meta.json", prt_dir_ + "/light.npy", prt_dir_ + "/transfer_" + m + ".npy",
+        glossy_transfer_file(prt_dir_, m)})
     watched_.emplace_back(p, vk::file_mtime_ns(p));
   if (!ref_dir_.empty())
     for (const std::string& p : {ref_dir_ + "/meta.json", ref_dir_ + "/transfer_" + m + ".npy"})
@@ -43,8 +44,8 @@ void PrtSource::load(TransferMode mode) {
   const std::string m = to_string(mode);
   PrtArrays st = load_prt_arrays(prt_dir_, m, mesh_.vertex_count(), keys_);
   GlossyRenderArrays gl = load_glossy_render_arrays(prt_dir_, m, scene_, mesh_, st.coeffs);
-  PrtArrays rf = ref_dir_.empty() ? PrtArrays{}
-                                  : load_prt_arrays(ref_dir_, m, mesh_.vertex_count(), keys_);
+  PrtArrays rf =
+      ref_dir_.empty() ? PrtArrays{} : load_prt_arrays(ref_dir_, m, mesh_.vertex_count(), keys_);
   student_ = std::move(st);
   glossy_ = std::move(gl);
   reference_ = std::move(rf);

@@ -36,11 +36,11 @@ using Clock = std::chrono::steady_clock;
 struct FrameDraw {
   Camera camera;
   glm::dmat3 light_rotation{1.0};
-  float scale = 1;              ///< 2^exposure
-  bool mesh = true;             ///< false while a shader does not compile (the sky still draws)
+  float scale = 1;   ///< 2^exposure
+  bool mesh = true;  ///< false while a shader does not compile (the sky still draws)
   vk::MeshShading shading = vk::MeshShading::Lambert;
-  int coeffs = 0;               ///< K' of the SH order shown (0: Lambert)
-  double radius = 1;            ///< the scene's bounding radius, for the clip planes
+  int coeffs = 0;     ///< K' of the SH order shown (0: Lambert)
+  double radius = 1;  ///< the scene's bounding radius, for the clip planes
 };
 
 /// Records the sky, the mesh and the panel into one swapchain framebuffer.
@@ -195,13 +195,19 @@ Session::Session(const ViewerOptions& opt, const viewer::ViewerScript* script)
   mesh_pass_.set_mesh(mesh_);
   sky_pass_.set_envmap(env_);
   s_.exposure = static_cast<float>(scene_.render.exposure);
-  for (int i = 0; i < 3; ++i) s_.light_deg[i] = static_cast<float>(scene_.render.light_rotation_deg[i]);
+  for (int i = 0; i < 3; ++i)
+    s_.light_deg[i] = static_cast<float>(scene_.render.light_rotation_deg[i]);
   s_.show_panel = opt.show_panel;
   if (!data_.empty()) s_.mode = data_.modes().front();
-  lesson_file_ = opt.shaders.lesson_dir().empty() ? "" : opt.shaders.lesson_dir() + "/prt_diffuse.glsl";
+  lesson_file_ =
+      opt.shaders.lesson_dir().empty() ? "" : opt.shaders.lesson_dir() + "/prt_diffuse.glsl";
   lesson_mtime_ = lesson_mtime_now();
-  status_ = {device_.properties().deviceName, scene_.name, mesh_.vertex_count(), &data_.modes(),
-             data_.has_reference(), opt.shaders.lesson_file_origin("prt_diffuse.glsl")};
+  status_ = {device_.properties().deviceName,
+             scene_.name,
+             mesh_.vertex_count(),
+             &data_.modes(),
+             data_.has_reference(),
+             opt.shaders.lesson_file_origin("prt_diffuse.glsl")};
   radius_ = 0.5 * mesh_.bounds().diagonal();
 }
 
@@ -257,13 +263,14 @@ void Session::update_data() {
 
 FrameDraw Session::prepare_frame() {
   FrameDraw d;
-  d.light_rotation = rotation_from_euler_xyz_deg({s_.light_deg[0], s_.light_deg[1], s_.light_deg[2]});
+  d.light_rotation =
+      rotation_from_euler_xyz_deg({s_.light_deg[0], s_.light_deg[1], s_.light_deg[2]});
   if (!data_.empty())
     mesh_pass_.set_light(rotated_light_f32(data_.student(), d.light_rotation, opt_.rotate_light));
-  d.shading = data_.empty()                  ? vk::MeshShading::Lambert
-              : s_.view == View::Difference  ? vk::MeshShading::PrtDifference
-              : mesh_pass_.has_glossy()      ? vk::MeshShading::PrtGlossy
-                                             : vk::MeshShading::Prt;
+  d.shading = data_.empty()                 ? vk::MeshShading::Lambert
+              : s_.view == View::Difference ? vk::MeshShading::PrtDifference
+              : mesh_pass_.has_glossy()     ? vk::MeshShading::PrtGlossy
+                                            : vk::MeshShading::Prt;
   if (status_.shader_error.empty()) {
     try {
       mesh_pass_.prepare(d.shading);
@@ -288,13 +295,15 @@ bool Session::present(FrameDraw d, const std::string& shot_path) {
   if (acq == VK_ERROR_OUT_OF_DATE_KHR) {  // resized: the render passes stay compatible
     vkDeviceWaitIdle(device_.handle());
     swapchain_.reset();
-    swapchain_ = std::make_unique<vk::Swapchain>(device_, surface_.handle(), window_.framebuffer_extent());
+    swapchain_ =
+        std::make_unique<vk::Swapchain>(device_, surface_.handle(), window_.framebuffer_extent());
     return false;
   }
   if (acq != VK_SUBOPTIMAL_KHR) PRT_VK(acq);
   PRT_VK(vkResetFences(device_.handle(), 1, &f));
   std::optional<viewer::SwapchainShot> shot;
-  if (!shot_path.empty()) shot.emplace(device_, swapchain_->extent(), swapchain_->format(), shot_path);
+  if (!shot_path.empty())
+    shot.emplace(device_, swapchain_->extent(), swapchain_->format(), shot_path);
   PRT_VK(vkResetCommandBuffer(cmd_, 0));
   VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
   PRT_VK(vkBeginCommandBuffer(cmd_, &bi));
@@ -353,7 +362,8 @@ int Session::run() {
     const bool shot_key = viewer::draw_panel(s_, status_) || in.screenshot;
     imgui_.end_frame();
     std::string shot_path = script_.shot_for(frame, drawn_ok);
-    if (shot_path.empty() && shot_key) shot_path = "prtlab_view_" + std::to_string(screenshots_ + 1) + ".png";
+    if (shot_path.empty() && shot_key)
+      shot_path = "prtlab_view_" + std::to_string(screenshots_ + 1) + ".png";
     if (!present(d, shot_path)) continue;
     if (!shot_path.empty() && shot_key) ++screenshots_;
     if (script_.finished_after(frame++, drawn_ok, Clock::now())) break;

@@ -3,15 +3,15 @@
 // device replaced the device node with a regular file.
 #include "core/file_io.h"
 
-#include <gtest/gtest.h>
-#include <sys/stat.h>
-#include <sys/sysmacros.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <fstream>
 #include <future>
 #include <string>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
 
 #include "core/error.h"
 
@@ -19,7 +19,8 @@ namespace prt {
 namespace {
 
 std::string dir_for(const std::string& name) {
-  const std::string d = ::testing::TempDir() + "/file_io_" + name + "_" + std::to_string(::getpid());
+  const std::string d =
+      ::testing::TempDir() + "/file_io_" + name + "_" + std::to_string(::getpid());
   make_directories(d);
   return d;
 }
@@ -95,8 +96,9 @@ TEST(FileIo, OutputOntoFifoOrDirectoryIsRefusedAndLeftAlone) {
   ASSERT_EQ(::lstat(sub.c_str(), &st), 0);
   EXPECT_TRUE(S_ISDIR(st.st_mode));
   // and nothing was left behind: no "<path>.tmp.*" files
-  EXPECT_EQ(reason_of([&] { read_file(d + "/out.npy.tmp." + std::to_string(::getpid()) + ".0"); })
-                .rfind("cannot open", 0),
+  EXPECT_EQ(reason_of([&] {
+              read_file(d + "/out.npy.tmp." + std::to_string(::getpid()) + ".0");
+            }).rfind("cannot open", 0),
             0u);
 }
 

@@ -104,8 +104,10 @@ TEST(Half, MatchesNumpy) {
   const uint16_t want[12] = {0x3C00, 0x7BFF, 0x0001, 0x2E66, 0x8000, 0x7C00,
                              0xFC00, 0,      0xC000, 0x3555, 0x0400, 0x0002};
   for (size_t i = 0; i < 12; ++i)
-    if (i == 7) EXPECT_TRUE(is_half_nan(k[i]));
-    else EXPECT_EQ(k[i], want[i]) << i;
+    if (i == 7)
+      EXPECT_TRUE(is_half_nan(k[i]));
+    else
+      EXPECT_EQ(k[i], want[i]) << i;
   const std::vector<double> kv = known.to_f64();
   EXPECT_EQ(kv[0], 1.0);
   EXPECT_EQ(kv[1], 65504.0);
@@ -115,12 +117,13 @@ TEST(Half, MatchesNumpy) {
 
   // NumPy's astype(np.float16) of 2048 floats (ties, subnormals, overflow to Inf) = ours.
   const std::vector<float> in = read_npy_checked(kData + "half_numpy_inputs.npy", {2048}).to_f32();
-  const std::vector<uint16_t> np = read_npy_checked(kData + "half_numpy_rounded.npy", {2048}).f16_bits();
+  const std::vector<uint16_t> np =
+      read_npy_checked(kData + "half_numpy_rounded.npy", {2048}).f16_bits();
   int mismatches = 0;
   for (size_t i = 0; i < in.size(); ++i)
     if (float_to_half(in[i]) != np[i] && ++mismatches <= 5)
-      ADD_FAILURE() << i << ": " << in[i] << " → " << std::hex << float_to_half(in[i])
-                    << ", numpy " << np[i];
+      ADD_FAILURE() << i << ": " << in[i] << " → " << std::hex << float_to_half(in[i]) << ", numpy "
+                    << np[i];
 }
 
 TEST(NpyF16, WriteReadRoundTrip) {

@@ -29,7 +29,8 @@ TEST(JsonParse, DepthLimitRefusesBeforeParsing) {
 }
 
 TEST(JsonParse, BracketsInsideStringsDoNotCount) {
-  const std::string s = "{\"a\": \"" + std::string(1000, '[') + "\\\"" + std::string(1000, '{') + "\"}";
+  const std::string s =
+      "{\"a\": \"" + std::string(1000, '[') + "\\\"" + std::string(1000, '{') + "\"}";
   EXPECT_EQ(parse_json(s, "s.json")["a"].get<std::string>().size(), 2001u);
 }
 

@@ -2,9 +2,9 @@
 // exit status of a failed PRT_ASSERT (core/error.h: 3, not the 134 of abort()).
 #include "core/limits.h"
 
-#include <gtest/gtest.h>
-
 #include <cstdlib>
+
+#include <gtest/gtest.h>
 
 #include "core/error.h"
 
@@ -44,8 +44,9 @@ TEST(Limits, CheckedProducts) {
     check_array_bytes(20000, 40401, 8, "dirs.npy", "shape", "Y");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_EQ(e.reason(), "Y: 20000 x 40401 x 8 bytes = 6464160000; the limit is 1073741824; "
-                          "PRTLAB_MAX_ARRAY_BYTES raises it");
+    EXPECT_EQ(e.reason(),
+              "Y: 20000 x 40401 x 8 bytes = 6464160000; the limit is 1073741824; "
+              "PRTLAB_MAX_ARRAY_BYTES raises it");
   }
   EXPECT_THROW(check_array_bytes(1ull << 62, 1ull << 62, 8, "f", "shape", "wraps"), InputError);
 }

@@ -1,7 +1,10 @@
-#include <gtest/gtest.h>
-#include <cstdio>
-#include "core/error.h"
 #include "core/npy.h"
+
+#include <cstdio>
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
 TEST(Npy, RoundTripF64) {
   std::string p = testing::TempDir() + "/rt.npy";
   double d[6] = {1, 2, 3, 4, 5, 6.5};
@@ -34,18 +37,25 @@ void write_raw_file(const std::string& p, const std::string& bytes) {
 TEST(Npy, ShapeProductThatWrapsIsRefused) {
   const std::string p = testing::TempDir() + "/wrap.npy";
   // 2^61 · 3 · 8 = 3 · 2^64 ≡ 0 (mod 2^64).
-  write_raw_file(p, raw_npy("{'descr': '<f8', 'fortran_order': False, 'shape': (2305843009213693952, 3), }", ""));
+  write_raw_file(
+      p,
+      raw_npy("{'descr': '<f8', 'fortran_order': False, 'shape': (2305843009213693952, 3), }", ""));
   try {
     prt::read_npy(p);
     FAIL() << "accepted";
   } catch (const prt::InputError& e) {
     EXPECT_EQ(e.field(), "shape");
-    EXPECT_NE(e.reason().find("more elements than fit in 64 bits"), std::string::npos) << e.reason();
+    EXPECT_NE(e.reason().find("more elements than fit in 64 bits"), std::string::npos)
+        << e.reason();
   }
-  write_raw_file(p, raw_npy("{'descr': '<f8', 'fortran_order': False, 'shape': (99999999999999999999999, 3), }", ""));
+  write_raw_file(
+      p,
+      raw_npy("{'descr': '<f8', 'fortran_order': False, 'shape': (99999999999999999999999, 3), }",
+              ""));
   EXPECT_THROW(prt::read_npy(p), prt::InputError);
   // A real large-but-honest shape still needs its bytes.
-  write_raw_file(p, raw_npy("{'descr': '<f8', 'fortran_order': False, 'shape': (1000000, 3), }", ""));
+  write_raw_file(p,
+                 raw_npy("{'descr': '<f8', 'fortran_order': False, 'shape': (1000000, 3), }", ""));
   EXPECT_THROW(prt::read_npy(p), prt::InputError);
 }
 

@@ -1,13 +1,14 @@
 // Progress (core/progress.h): what each style prints, read back from a temporary file.
-#include <gtest/gtest.h>
+#include "core/progress.h"
 
 #include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "core/parallel.h"
-#include "core/progress.h"
 
 namespace {
 
@@ -39,8 +40,10 @@ TEST(Progress, LinesStylePrintsOneLinePerTenthWithoutCarriageReturns) {
   });
   EXPECT_EQ(count(out, "\n"), 10u) << out;
   EXPECT_EQ(out.find('\r'), std::string::npos);
-  EXPECT_NE(out.find("prtlab: transfer_shadowed: 10% (100/1000 vertices, "), std::string::npos) << out;
-  EXPECT_NE(out.find("prtlab: transfer_shadowed: 100% (1000/1000 vertices, "), std::string::npos) << out;
+  EXPECT_NE(out.find("prtlab: transfer_shadowed: 10% (100/1000 vertices, "), std::string::npos)
+      << out;
+  EXPECT_NE(out.find("prtlab: transfer_shadowed: 100% (1000/1000 vertices, "), std::string::npos)
+      << out;
 }
 
 TEST(Progress, LinesStyleFromManyThreadsPrintsEachTenthOnceInOrder) {
@@ -82,16 +85,18 @@ TEST(Progress, AQuickStagePrintsNothing) {
 }
 
 TEST(Progress, OffAndDisabledPrintNothing) {
-  EXPECT_EQ(captured(prt::ProgressStyle::Off, 0.0, [](auto& o) {
-              prt::Progress p(o, "x", 10);
-              p.add(10);
-            }),
+  EXPECT_EQ(captured(prt::ProgressStyle::Off, 0.0,
+                     [](auto& o) {
+                       prt::Progress p(o, "x", 10);
+                       p.add(10);
+                     }),
             "");
-  EXPECT_EQ(captured(prt::ProgressStyle::Lines, 0.0, [](auto& o) {
-              o.enabled = false;
-              prt::Progress p(o, "x", 10);
-              p.add(10);
-            }),
+  EXPECT_EQ(captured(prt::ProgressStyle::Lines, 0.0,
+                     [](auto& o) {
+                       o.enabled = false;
+                       prt::Progress p(o, "x", 10);
+                       p.add(10);
+                     }),
             "");
 }
 

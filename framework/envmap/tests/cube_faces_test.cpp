@@ -1,11 +1,10 @@
 // Tests for envmap/cube_faces.h: the Vulkan face table, written out independently below.
-#include <gtest/gtest.h>
+#include "envmap/cube_faces.h"
 
 #include <cmath>
 
 #include <glm/geometric.hpp>
-
-#include "envmap/cube_faces.h"
+#include <gtest/gtest.h>
 
 namespace prt {
 namespace {
@@ -27,12 +26,12 @@ TEST(CubeFaces, AxesHitFaceCentres) {
 // sc = tc = −1 with ma = +1.
 TEST(CubeFaces, FaceCornersMatchTheVulkanTable) {
   const glm::dvec3 corner00[6] = {
-      {1, 1, 1},     // +X: sc = −rz = −1 → rz = 1; tc = −ry = −1 → ry = 1
-      {-1, 1, -1},   // −X: sc = +rz → rz = −1; tc = −ry → ry = 1
-      {-1, 1, -1},   // +Y: sc = +rx → rx = −1; tc = +rz → rz = −1
-      {-1, -1, 1},   // −Y: sc = +rx → rx = −1; tc = −rz → rz = 1
-      {-1, 1, 1},    // +Z: sc = +rx → rx = −1; tc = −ry → ry = 1
-      {1, 1, -1},    // −Z: sc = −rx → rx = 1; tc = −ry → ry = 1
+      {1, 1, 1},    // +X: sc = −rz = −1 → rz = 1; tc = −ry = −1 → ry = 1
+      {-1, 1, -1},  // −X: sc = +rz → rz = −1; tc = −ry → ry = 1
+      {-1, 1, -1},  // +Y: sc = +rx → rx = −1; tc = +rz → rz = −1
+      {-1, -1, 1},  // −Y: sc = +rx → rx = −1; tc = −rz → rz = 1
+      {-1, 1, 1},   // +Z: sc = +rx → rx = −1; tc = −ry → ry = 1
+      {1, 1, -1},   // −Z: sc = −rx → rx = 1; tc = −ry → ry = 1
   };
   for (int f = 0; f < 6; ++f) {
     const glm::dvec3 d = face_to_direction(f, 0.0, 0.0);
@@ -101,12 +100,24 @@ TEST(CubeFaces, NeighbouringFacesMeetAlongEdges) {
   // Just inside the right edge of +Z and just inside the left edge of +X are the same place
   // (the horizontal cross in cube_faces.h); likewise +Y's bottom edge and +Z's top edge.
   const double e = 1e-9;
-  EXPECT_NEAR(glm::length(face_to_direction(kFacePosZ, 1 - e, 0.3) - face_to_direction(kFacePosX, e, 0.3)), 0, 1e-8);
-  EXPECT_NEAR(glm::length(face_to_direction(kFacePosX, 1 - e, 0.3) - face_to_direction(kFaceNegZ, e, 0.3)), 0, 1e-8);
-  EXPECT_NEAR(glm::length(face_to_direction(kFaceNegZ, 1 - e, 0.3) - face_to_direction(kFaceNegX, e, 0.3)), 0, 1e-8);
-  EXPECT_NEAR(glm::length(face_to_direction(kFaceNegX, 1 - e, 0.3) - face_to_direction(kFacePosZ, e, 0.3)), 0, 1e-8);
-  EXPECT_NEAR(glm::length(face_to_direction(kFacePosY, 0.3, 1 - e) - face_to_direction(kFacePosZ, 0.3, e)), 0, 1e-8);
-  EXPECT_NEAR(glm::length(face_to_direction(kFaceNegY, 0.3, e) - face_to_direction(kFacePosZ, 0.3, 1 - e)), 0, 1e-8);
+  EXPECT_NEAR(
+      glm::length(face_to_direction(kFacePosZ, 1 - e, 0.3) - face_to_direction(kFacePosX, e, 0.3)),
+      0, 1e-8);
+  EXPECT_NEAR(
+      glm::length(face_to_direction(kFacePosX, 1 - e, 0.3) - face_to_direction(kFaceNegZ, e, 0.3)),
+      0, 1e-8);
+  EXPECT_NEAR(
+      glm::length(face_to_direction(kFaceNegZ, 1 - e, 0.3) - face_to_direction(kFaceNegX, e, 0.3)),
+      0, 1e-8);
+  EXPECT_NEAR(
+      glm::length(face_to_direction(kFaceNegX, 1 - e, 0.3) - face_to_direction(kFacePosZ, e, 0.3)),
+      0, 1e-8);
+  EXPECT_NEAR(
+      glm::length(face_to_direction(kFacePosY, 0.3, 1 - e) - face_to_direction(kFacePosZ, 0.3, e)),
+      0, 1e-8);
+  EXPECT_NEAR(
+      glm::length(face_to_direction(kFaceNegY, 0.3, e) - face_to_direction(kFacePosZ, 0.3, 1 - e)),
+      0, 1e-8);
 }
 
 TEST(CubeFaces, FaceTexelClampsAtTheEdge) {

@@ -1,6 +1,6 @@
 // Tests for envmap/envmap_convert.h: a light at d stays at d, power is kept, smooth maps
 // survive a round trip.
-#include <gtest/gtest.h>
+#include "envmap/envmap_convert.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,14 +8,13 @@
 #include <vector>
 
 #include <glm/geometric.hpp>
+#include <gtest/gtest.h>
 
 #include "envmap/envmap.h"
-#include "envmap/envmap_convert.h"
 #include "envmap/procedural_envmap.h"
 
 namespace prt {
 namespace {
-
 
 // A disc light of angular radius r around d, radiance 1000, on a black background.
 RadianceFn disc(const glm::dvec3& d, double r_deg) {
@@ -38,19 +37,22 @@ glm::dvec3 centroid(const EnvMap& m, double* power) {
 }
 
 double angle_deg(const glm::dvec3& a, const glm::dvec3& b) {
-  return std::acos(std::clamp(glm::dot(glm::normalize(a), glm::normalize(b)), -1.0, 1.0)) * 180 / std::numbers::pi;
+  return std::acos(std::clamp(glm::dot(glm::normalize(a), glm::normalize(b)), -1.0, 1.0)) * 180 /
+         std::numbers::pi;
 }
 
 std::vector<glm::dvec3> test_directions() {
-  std::vector<glm::dvec3> d = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1},
-                               {1, 1, 1}, {-1, 1, -1}, {1, -1, -1}, {-1, -1, 1}, {0.3, -0.2, 0.93}, {1, 1, 0}};
+  std::vector<glm::dvec3> d = {{1, 0, 0},   {-1, 0, 0},  {0, 1, 0},         {0, -1, 0},
+                               {0, 0, 1},   {0, 0, -1},  {1, 1, 1},         {-1, 1, -1},
+                               {1, -1, -1}, {-1, -1, 1}, {0.3, -0.2, 0.93}, {1, 1, 0}};
   return d;
 }
 
 TEST(EnvmapConvert, CubemapLightStaysPutInLatLong) {
   for (const glm::dvec3& d : test_directions()) {
     const RadianceFn fn = disc(d, 6);
-    const double exact_power = 1000 * 2 * std::numbers::pi * (1 - std::cos(6 * std::numbers::pi / 180));
+    const double exact_power =
+        1000 * 2 * std::numbers::pi * (1 - std::cos(6 * std::numbers::pi / 180));
     const EnvMap cube = bake_envmap(fn, EnvLayout::Cubemap, 32, 8, "test");
     const EnvMap ll = resample_to_latlong(cube, 128, 64, 3);
     double p_cube, p_ll;
@@ -85,7 +87,9 @@ TEST(EnvmapConvert, LatLongLightStaysPutInCubemap) {
 TEST(EnvmapConvert, SmoothMapRoundTrip) {
   // L = 2 + x·y + z: smooth, so cube → lat-long → cube is accurate to the bilinear error,
   // O(h²·|∇²L|) with h ≈ 0.05 rad here: below 1e-2.
-  const RadianceFn fn = [](const glm::dvec3& d) { return glm::dvec3(2 + d.x * d.y + d.z, 1.0, 0.5); };
+  const RadianceFn fn = [](const glm::dvec3& d) {
+    return glm::dvec3(2 + d.x * d.y + d.z, 1.0, 0.5);
+  };
   const EnvMap cube = bake_envmap(fn, EnvLayout::Cubemap, 32, 1, "test");
   const EnvMap back = resample_to_cubemap(resample_to_latlong(cube, 256, 128, 1), 32, 1);
   double worst = 0;

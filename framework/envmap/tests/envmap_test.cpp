@@ -1,20 +1,19 @@
 // Tests for EnvMap (envmap.h): texel order and weights, nearest and bilinear lookup, the
 // lat-long convention and the stats. Expected positions are worked out by hand from the
 // conventions in envmap.h and cube_faces.h.
-#include <gtest/gtest.h>
+#include "envmap/envmap.h"
 
 #include <cmath>
 #include <numbers>
 #include <vector>
 
 #include <glm/geometric.hpp>
+#include <gtest/gtest.h>
 
 #include "envmap/cube_faces.h"
-#include "envmap/envmap.h"
 
 namespace prt {
 namespace {
-
 
 std::array<std::vector<float>, 6> zero_faces(int res) {
   std::array<std::vector<float>, 6> f;
@@ -36,8 +35,8 @@ TEST(EnvMap, CubemapLightAtAxisAndDiagonalIsFoundThere) {
     int face, row, col;
   };
   std::vector<Case> cases = {
-      {{1, 0, 0}, 0, 4, 4}, {{-1, 0, 0}, 1, 4, 4}, {{0, 1, 0}, 2, 4, 4},
-      {{0, -1, 0}, 3, 4, 4}, {{0, 0, 1}, 4, 4, 4}, {{0, 0, -1}, 5, 4, 4},
+      {{1, 0, 0}, 0, 4, 4},  {{-1, 0, 0}, 1, 4, 4}, {{0, 1, 0}, 2, 4, 4},
+      {{0, -1, 0}, 3, 4, 4}, {{0, 0, 1}, 4, 4, 4},  {{0, 0, -1}, 5, 4, 4},
   };
   // Diagonals (sx, sy, sz) → face ±X; +X: col 0 if sz > 0 (sc = −rz), row 0 if sy > 0 (tc = −ry);
   // −X: col n−1 if sz > 0 (sc = +rz), row 0 if sy > 0.
@@ -58,7 +57,8 @@ TEST(EnvMap, CubemapLightAtAxisAndDiagonalIsFoundThere) {
     const size_t idx = static_cast<size_t>(c.face) * n * n + static_cast<size_t>(c.row) * n + c.col;
     const EnvTexel t = map.texel(idx);
     EXPECT_EQ(t.radiance.x, 100.0);
-    EXPECT_LT(std::acos(std::min(1.0, glm::dot(t.dir, glm::normalize(c.d)))), 2 * std::numbers::pi / (4 * n));
+    EXPECT_LT(std::acos(std::min(1.0, glm::dot(t.dir, glm::normalize(c.d)))),
+              2 * std::numbers::pi / (4 * n));
   }
 }
 
@@ -71,9 +71,14 @@ TEST(EnvMap, LatLongLightAtAxisIsFoundThere) {
   };
   const double s = 1 / std::sqrt(3.0);
   const std::vector<Case> cases = {
-      {{0, 0, -1}, 4, 8},  {{1, 0, 0}, 4, 12}, {{-1, 0, 0}, 4, 4}, {{0, 0, 1}, 4, 0},
-      {{0, 1, 0}, 0, 8},   {{0, -1, 0}, 7, 8},
-      // (1, 1, −1)/√3: φ = atan2(1, 1) + π = 5π/4 → u = 0.625 → col 10; θ = 54.7° → v = 0.304 → row 2
+      {{0, 0, -1}, 4, 8},
+      {{1, 0, 0}, 4, 12},
+      {{-1, 0, 0}, 4, 4},
+      {{0, 0, 1}, 4, 0},
+      {{0, 1, 0}, 0, 8},
+      {{0, -1, 0}, 7, 8},
+      // (1, 1, −1)/√3: φ = atan2(1, 1) + π = 5π/4 → u = 0.625 → col 10; θ = 54.7° → v = 0.304 → row
+      // 2
       {{s, s, -s}, 2, 10},
       // (−1, −1, 1)/√3: φ = atan2(−1, −1) + π = π/4 → u = 0.125 → col 2; θ = 125.3° → row 5
       {{-s, -s, s}, 5, 2},

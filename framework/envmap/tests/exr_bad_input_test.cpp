@@ -1,15 +1,14 @@
 // Malformed EXR files that once hung, blew up memory or returned garbage (issue 12), made from
 // real files written by OpenEXR and edited byte by byte. Each must be an InputError naming the
 // file and the field, quickly and without allocating what the file claims.
-#include <gtest/gtest.h>
-
-#include <ImfStringAttribute.h>
-#include <ImfTiledOutputFile.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <string>
+
+#include <ImfStringAttribute.h>
+#include <ImfTiledOutputFile.h>
+#include <gtest/gtest.h>
 
 #include "core/error.h"
 #include "envmap/exr_io.h"
@@ -19,9 +18,13 @@
 namespace prt {
 namespace {
 
-std::string path_of(const std::string& name) { return testing::TempDir() + "/prtlab_badexr_" + name; }
+std::string path_of(const std::string& name) {
+  return testing::TempDir() + "/prtlab_badexr_" + name;
+}
 
-float ramp(int x, int y, int c) { return 0.25f + 0.01f * float(x % 7) + 0.02f * float(y % 5) + 0.1f * float(c); }
+float ramp(int x, int y, int c) {
+  return 0.25f + 0.01f * float(x % 7) + 0.02f * float(y % 5) + 0.1f * float(c);
+}
 
 struct Failure {
   std::string file, field, reason;
@@ -64,7 +67,8 @@ TEST(ExrBadInput, DataWindowClaiming16384SquaredFromA459KBFile) {
   ::unsetenv("PRTLAB_MAX_IMAGE_PIXELS");
   EXPECT_EQ(f.field, "pixel data, line 0");
   EXPECT_NE(f.reason.find("stores 12 bytes (NONE) for 16384 x 1 pixels that need 196608"),
-            std::string::npos) << f.reason;
+            std::string::npos)
+      << f.reason;
   EXPECT_LT(f.seconds, 2.0);
 }
 
@@ -88,9 +92,9 @@ TEST(ExrBadInput, CommentAttributeDeclaring2GiB) {
 // read each line's missing half from the next line's bytes ("valid", and different garbage on
 // every run); with ZIP valgrind showed 81,827 uninitialised reads. Both must be refused.
 TEST(ExrBadInput, DataWindowWiderThanTheData) {
-  for (Imf::Compression c : {Imf::NO_COMPRESSION, Imf::ZIP_COMPRESSION, Imf::ZIPS_COMPRESSION,
-                             Imf::RLE_COMPRESSION, Imf::PIZ_COMPRESSION, Imf::PXR24_COMPRESSION,
-                             Imf::DWAB_COMPRESSION}) {
+  for (Imf::Compression c :
+       {Imf::NO_COMPRESSION, Imf::ZIP_COMPRESSION, Imf::ZIPS_COMPRESSION, Imf::RLE_COMPRESSION,
+        Imf::PIZ_COMPRESSION, Imf::PXR24_COMPRESSION, Imf::DWAB_COMPRESSION}) {
     const std::string p = path_of("width_lie_128x64_" + std::to_string(int(c)) + ".exr");
     write_test_exr(p, 64, 64, {"R", "G", "B"}, Imf::FLOAT, ramp, 0, 0, c);
     std::string b = read_bytes(p);
@@ -111,7 +115,8 @@ TEST(ExrBadInput, TexelsThatWouldOverflowTheSums) {
   const Failure f = failure_of(p);
   EXPECT_EQ(f.field, "pixels");
   EXPECT_NE(f.reason.find("1 too large texels (largest |value| 3.4e+38, limit 1e+15"),
-            std::string::npos) << f.reason;
+            std::string::npos)
+      << f.reason;
   EnvLoadOptions clamp;
   clamp.clamp_invalid = true;
   const EnvMap m = load_latlong_exr(p, clamp);
@@ -136,12 +141,14 @@ TEST(ExrBadInput, EveryCodecAndTiledFilesReadTheSameValues) {
     write_test_exr(p, 37, 21, {"R", "G", "B"}, Imf::FLOAT, ramp, 5, -3, c);
     EXPECT_EQ(read_exr(p).rgb, want.rgb) << "compression " << int(c);
   }
-  for (Imf::Compression c : {Imf::PXR24_COMPRESSION, Imf::DWAA_COMPRESSION, Imf::DWAB_COMPRESSION}) {
+  for (Imf::Compression c :
+       {Imf::PXR24_COMPRESSION, Imf::DWAA_COMPRESSION, Imf::DWAB_COMPRESSION}) {
     const std::string p = path_of("lossy_" + std::to_string(int(c)) + ".exr");
     write_test_exr(p, 37, 21, {"R", "G", "B"}, Imf::FLOAT, ramp, 5, -3, c);
     const Image got = read_exr(p);
     double worst = 0;  // PXR24 keeps 15 mantissa bits; DWA at its default level ~1e-2 here
-    for (size_t i = 0; i < got.rgb.size(); ++i) worst = std::max(worst, double(std::fabs(got.rgb[i] - want.rgb[i])));
+    for (size_t i = 0; i < got.rgb.size(); ++i)
+      worst = std::max(worst, double(std::fabs(got.rgb[i] - want.rgb[i])));
     EXPECT_LT(worst, 2e-2) << "compression " << int(c);
   }
   // Tiled, 8 × 4 tiles (the last column and row partial), same data window.
@@ -154,7 +161,8 @@ TEST(ExrBadInput, EveryCodecAndTiledFilesReadTheSameValues) {
     std::vector<float> px(size_t(37) * 21 * 3);
     for (int y = 0; y < 21; ++y)
       for (int x = 0; x < 37; ++x)
-        for (int c = 0; c < 3; ++c) px[(size_t(y) * 37 + size_t(x)) * 3 + size_t(c)] = ramp(x, y, c);
+        for (int c = 0; c < 3; ++c)
+          px[(size_t(y) * 37 + size_t(x)) * 3 + size_t(c)] = ramp(x, y, c);
     Imf::FrameBuffer fb;
     for (int c = 0; c < 3; ++c) {
       const char* n = c == 0 ? "R" : c == 1 ? "G" : "B";

@@ -1,6 +1,6 @@
 // Tests for envmap/exr_io.h (and image/exr_image.h underneath) on EXR files the tests write
 // themselves with OpenEXR's own API — including malformed ones.
-#include <gtest/gtest.h>
+#include "envmap/exr_io.h"
 
 #include <cmath>
 #include <filesystem>
@@ -14,19 +14,21 @@
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
 #include <ImfOutputFile.h>
+#include <gtest/gtest.h>
 #include <half.h>
 
 #include "core/error.h"
 #include "envmap/cube_faces.h"
 #include "envmap/envmap.h"
-#include "envmap/exr_io.h"
 #include "envmap/procedural_envmap.h"
 #include "envmap/tests/exr_test_writer.h"
 
 namespace prt {
 namespace {
 
-std::string temp_path(const std::string& name) { return testing::TempDir() + "/prtlab_envmap_" + name; }
+std::string temp_path(const std::string& name) {
+  return testing::TempDir() + "/prtlab_envmap_" + name;
+}
 
 PixelFn constant(float v) {
   return [v](int, int, int) { return v; };
@@ -44,7 +46,8 @@ std::string error_of(const std::function<void()>& f) {
 TEST(ExrIo, FloatTexelsAreNotConvertedToHalf) {
   const std::string p = temp_path("bright.exr");
   write_test_exr(p, 8, 4, {"R", "G", "B"}, Imf::FLOAT, [](int x, int y, int c) {
-    return (x == 3 && y == 1) ? 1e6f : 0.5f + 0.001f * c;  // 1e6 > 65504 = half max; 0.501 not a half
+    return (x == 3 && y == 1) ? 1e6f
+                              : 0.5f + 0.001f * c;  // 1e6 > 65504 = half max; 0.501 not a half
   });
   const EnvMap m = load_latlong_exr(p);
   ASSERT_EQ(m.width(), 8);
@@ -69,7 +72,8 @@ TEST(ExrIo, HalfRgbaFileReadsRgbAndIgnoresAlpha) {
 
 TEST(ExrIo, GreyYFileIsCopiedToRgb) {
   const std::string p = temp_path("grey.exr");
-  write_test_exr(p, 4, 2, {"Y"}, Imf::FLOAT, [](int x, int y, int) { return float(1 + x + 4 * y); });
+  write_test_exr(p, 4, 2, {"Y"}, Imf::FLOAT,
+                 [](int x, int y, int) { return float(1 + x + 4 * y); });
   const EnvMap m = load_latlong_exr(p);
   EXPECT_EQ(m.pixels()[3 * 5 + 0], 6.0f);
   EXPECT_EQ(m.pixels()[3 * 5 + 2], 6.0f);
@@ -78,8 +82,9 @@ TEST(ExrIo, GreyYFileIsCopiedToRgb) {
 TEST(ExrIo, DataWindowWithOffset) {
   const std::string p = temp_path("offset.exr");
   // Pixel value encodes its position inside the data window; the window starts at (37, −11).
-  write_test_exr(p, 8, 4, {"R", "G", "B"}, Imf::FLOAT,
-                 [](int x, int y, int c) { return float(100 * y + x + 0.25 * c); }, 37, -11);
+  write_test_exr(
+      p, 8, 4, {"R", "G", "B"}, Imf::FLOAT,
+      [](int x, int y, int c) { return float(100 * y + x + 0.25 * c); }, 37, -11);
   const EnvMap m = load_latlong_exr(p);
   ASSERT_EQ(m.width(), 8);
   ASSERT_EQ(m.height(), 4);
@@ -106,7 +111,8 @@ TEST(ExrIo, MissingChannelNamesTheChannel) {
 TEST(ExrIo, BadTexelsAreCountedAndNamed) {
   const std::string p = temp_path("bad.exr");
   // 16×8 texels: 3 NaN (one with Inf too: NaN counts first), 1 Inf, 12 texels at −2.5.
-  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  const float nan = std::numeric_limits<float>::quiet_NaN(),
+              inf = std::numeric_limits<float>::infinity();
   write_test_exr(p, 16, 8, {"R", "G", "B"}, Imf::FLOAT, [=](int x, int y, int c) {
     if (y == 0 && x < 3) return c == 1 ? nan : (c == 2 ? inf : 1.0f);
     if (y == 1 && x == 0) return c == 0 ? -inf : 1.0f;
@@ -114,7 +120,8 @@ TEST(ExrIo, BadTexelsAreCountedAndNamed) {
     return 1.0f;
   });
   const std::string msg = error_of([&] { load_latlong_exr(p); });
-  EXPECT_NE(msg.find(p + ": pixels: 3 NaN, 1 Inf, 12 negative texels (min -2.5"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(p + ": pixels: 3 NaN, 1 Inf, 12 negative texels (min -2.5"), std::string::npos)
+      << msg;
 
   EnvLoadOptions opts;
   opts.clamp_invalid = true;
@@ -142,10 +149,13 @@ TEST(ExrIo, RealDwabNoiseIsAccepted) {
   // next to bright texels (OpenEXR 3.1.5: 361 texels, min −8e-6). The file must load; what
   // came out negative is counted as noise.
   const std::string p = temp_path("dwab.exr");
-  write_test_exr(p, 64, 32, {"R", "G", "B"}, Imf::HALF, [](int x, int y, int c) {
-    if (x >= 20 && x < 23 && y >= 10 && y < 13) return 40.0f;  // a small bright light
-    return (x / 5 + y / 3) % 2 ? 0.0f : 1.5f;                   // a sharp checker
-  }, 0, 0, Imf::DWAB_COMPRESSION);
+  write_test_exr(
+      p, 64, 32, {"R", "G", "B"}, Imf::HALF,
+      [](int x, int y, int c) {
+        if (x >= 20 && x < 23 && y >= 10 && y < 13) return 40.0f;  // a small bright light
+        return (x / 5 + y / 3) % 2 ? 0.0f : 1.5f;                  // a sharp checker
+      },
+      0, 0, Imf::DWAB_COMPRESSION);
   const EnvMap m = load_latlong_exr(p);
   RecordProperty("dwab_noise_texels", std::to_string(m.cleanup().noise_clamped));
   RecordProperty("dwab_noise_min", std::to_string(m.cleanup().noise_min));
@@ -158,7 +168,8 @@ TEST(ExrIo, NegativesBeyondTheNoiseThresholdAreRejected) {
   // Mean 1 → τ = 1e-2; −0.05 is five times that.
   write_test_exr(p, 16, 8, {"R", "G", "B"}, Imf::FLOAT,
                  [](int x, int y, int c) { return x == 5 && y == 5 ? -0.05f : 1.0f; });
-  EXPECT_NE(error_of([&] { load_latlong_exr(p); }).find("1 negative texels (min -0.05"), std::string::npos);
+  EXPECT_NE(error_of([&] { load_latlong_exr(p); }).find("1 negative texels (min -0.05"),
+            std::string::npos);
   // A bright map (mean 1000 → τ = 10) accepts −0.05 as noise: the threshold scales.
   const std::string q = temp_path("neg_bright.exr");
   write_test_exr(q, 16, 8, {"R", "G", "B"}, Imf::FLOAT,
@@ -172,7 +183,8 @@ TEST(ExrIo, MissingNotExrAndTruncatedFiles) {
 
   const std::string text = temp_path("text.exr");
   std::ofstream(text) << "#?RADIANCE\nthis is a Radiance .hdr, not an EXR\n";
-  EXPECT_NE(error_of([&] { load_latlong_exr(text); }).find("not an OpenEXR file"), std::string::npos);
+  EXPECT_NE(error_of([&] { load_latlong_exr(text); }).find("not an OpenEXR file"),
+            std::string::npos);
 
   const std::string full = temp_path("full.exr"), cut = temp_path("truncated.exr");
   write_test_exr(full, 64, 32, {"R", "G", "B"}, Imf::FLOAT,
@@ -180,7 +192,8 @@ TEST(ExrIo, MissingNotExrAndTruncatedFiles) {
   std::ifstream in(full, std::ios::binary);
   std::string bytes((std::istreambuf_iterator<char>(in)), {});
   for (size_t keep : {bytes.size() / 2, bytes.size() - 10, size_t{200}, size_t{10}}) {
-    std::ofstream(cut, std::ios::binary | std::ios::trunc).write(bytes.data(), static_cast<std::streamsize>(keep));
+    std::ofstream(cut, std::ios::binary | std::ios::trunc)
+        .write(bytes.data(), static_cast<std::streamsize>(keep));
     const std::string msg = error_of([&] { load_latlong_exr(cut); });
     EXPECT_NE(msg.find(cut), std::string::npos) << "kept " << keep << " bytes: " << msg;
   }
@@ -198,13 +211,17 @@ TEST(ExrIo, LatLongWriteReadRoundTrip) {
 TEST(ExrIo, SixFacesRoundTripAndSizeChecks) {
   const EnvMap cube = make_procedural_envmap("colored-faces", 4, {});
   std::array<std::string, 6> paths;
-  for (int f = 0; f < 6; ++f) paths[f] = temp_path(std::string("face") + std::to_string(f) + ".exr");
+  for (int f = 0; f < 6; ++f)
+    paths[f] = temp_path(std::string("face") + std::to_string(f) + ".exr");
   write_cubemap_faces_exr(paths, cube);
   const EnvMap back = load_cubemap_faces_exr({paths.begin(), paths.end()});
   for (int f = 0; f < 6; ++f) EXPECT_EQ(back.face(f), cube.face(f));
   // −Y face file replaced by a 5×5 one → names that file.
   write_test_exr(paths[3], 5, 5, {"R", "G", "B"}, Imf::FLOAT, constant(1));
-  EXPECT_NE(error_of([&] { load_cubemap_faces_exr({paths.begin(), paths.end()}); }).find(paths[3]), std::string::npos);
+  EXPECT_NE(error_of([&] {
+              load_cubemap_faces_exr({paths.begin(), paths.end()});
+            }).find(paths[3]),
+            std::string::npos);
   EXPECT_THROW(load_cubemap_faces_exr({paths[0]}), InputError);
 }
 
@@ -213,28 +230,36 @@ TEST(ExrIo, SixFacesRoundTripAndSizeChecks) {
 double max_seam_jump(const std::string& path, bool vertical, int n) {
   // Read the cross back as a lat-long "image" (any W×H reads that way) to get raw pixels.
   const EnvMap raw = load_latlong_exr(path);
-  auto px = [&](int x, int y) { return raw.pixels()[3 * (static_cast<size_t>(y) * raw.width() + x)]; };
+  auto px = [&](int x, int y) {
+    return raw.pixels()[3 * (static_cast<size_t>(y) * raw.width() + x)];
+  };
   double worst = 0;
   auto seam_h = [&](int x_left, int y0) {  // vertical seam between columns x_left, x_left+1
-    for (int y = y0; y < y0 + n; ++y) worst = std::max(worst, double(std::abs(px(x_left, y) - px(x_left + 1, y))));
+    for (int y = y0; y < y0 + n; ++y)
+      worst = std::max(worst, double(std::abs(px(x_left, y) - px(x_left + 1, y))));
   };
   auto seam_v = [&](int x0, int y_top) {  // horizontal seam between rows y_top, y_top+1
-    for (int x = x0; x < x0 + n; ++x) worst = std::max(worst, double(std::abs(px(x, y_top) - px(x, y_top + 1))));
+    for (int x = x0; x < x0 + n; ++x)
+      worst = std::max(worst, double(std::abs(px(x, y_top) - px(x, y_top + 1))));
   };
-  seam_h(n - 1, n);       // −X | +Z
-  seam_h(2 * n - 1, n);   // +Z | +X
-  seam_v(n, n - 1);       // +Y over +Z
-  seam_v(n, 2 * n - 1);   // +Z over −Y
-  if (!vertical) seam_h(3 * n - 1, n);  // +X | −Z
-  else seam_v(n, 3 * n - 1);            // −Y over −Z (rotated)
+  seam_h(n - 1, n);      // −X | +Z
+  seam_h(2 * n - 1, n);  // +Z | +X
+  seam_v(n, n - 1);      // +Y over +Z
+  seam_v(n, 2 * n - 1);  // +Z over −Y
+  if (!vertical)
+    seam_h(3 * n - 1, n);  // +X | −Z
+  else
+    seam_v(n, 3 * n - 1);  // −Y over −Z (rotated)
   return worst;
 }
 
 TEST(ExrIo, CrossLayoutsAreSeamlessAndRoundTrip) {
   const int n = 16;
-  // L = 5 + x + 2y + 4z (> 0: 5 − √21 = 0.42): changes by ≤ 7·(texel angle ≈ 0.1) between neighbouring texels.
-  const EnvMap cube = bake_envmap([](const glm::dvec3& d) { return glm::dvec3(5 + d.x + 2 * d.y + 4 * d.z); },
-                                  EnvLayout::Cubemap, n, 1, "test");
+  // L = 5 + x + 2y + 4z (> 0: 5 − √21 = 0.42): changes by ≤ 7·(texel angle ≈ 0.1) between
+  // neighbouring texels.
+  const EnvMap cube =
+      bake_envmap([](const glm::dvec3& d) { return glm::dvec3(5 + d.x + 2 * d.y + 4 * d.z); },
+                  EnvLayout::Cubemap, n, 1, "test");
   for (CrossLayout layout : {CrossLayout::Horizontal, CrossLayout::Vertical}) {
     const bool vertical = layout == CrossLayout::Vertical;
     const std::string p = temp_path(vertical ? "vcross.exr" : "hcross.exr");
@@ -273,7 +298,8 @@ TEST(ExrIo, CrossUnusedSquaresAreNotValidated) {
   const std::string q = temp_path("not_a_cross.exr");
   write_test_exr(q, 10, 3, {"R", "G", "B"}, Imf::FLOAT, constant(1));
   EXPECT_NE(error_of([&] { load_envmap(q, "cubemap-cross"); }).find("4:3"), std::string::npos);
-  EXPECT_NE(error_of([&] { load_envmap(q, "spherical"); }).find("unknown layout"), std::string::npos);
+  EXPECT_NE(error_of([&] { load_envmap(q, "spherical"); }).find("unknown layout"),
+            std::string::npos);
 }
 
 // Real data, when `make envmaps` has unpacked Blender's studio lights: every file loads, the

@@ -22,8 +22,9 @@ using PixelFn = std::function<float(int x, int y, int channel)>;
 
 // Write an EXR with the given channels, pixel type and data window (min corner ox, oy) with
 // OpenEXR directly — independent of the code under test. edit_header may add attributes.
-inline void write_test_exr(const std::string& path, int w, int h, const std::vector<std::string>& channels,
-                           Imf::PixelType type, const PixelFn& value, int ox = 0, int oy = 0,
+inline void write_test_exr(const std::string& path, int w, int h,
+                           const std::vector<std::string>& channels, Imf::PixelType type,
+                           const PixelFn& value, int ox = 0, int oy = 0,
                            Imf::Compression compression = Imf::ZIP_COMPRESSION,
                            const std::function<void(Imf::Header&)>& edit_header = {}) {
   Imath::Box2i dw(Imath::V2i(ox, oy), Imath::V2i(ox + w - 1, oy + h - 1));
@@ -42,7 +43,8 @@ inline void write_test_exr(const std::string& path, int w, int h, const std::vec
       }
   Imf::FrameBuffer fb;
   const size_t ps = type == Imf::FLOAT ? sizeof(float) : sizeof(half);
-  char* base = type == Imf::FLOAT ? reinterpret_cast<char*>(fdata.data()) : reinterpret_cast<char*>(hdata.data());
+  char* base = type == Imf::FLOAT ? reinterpret_cast<char*>(fdata.data())
+                                  : reinterpret_cast<char*>(hdata.data());
   for (size_t c = 0; c < nc; ++c) {
     header.channels().insert(channels[c].c_str(), Imf::Channel(type));
     fb.insert(channels[c].c_str(), Imf::Slice::Make(type, base + c * ps, dw, ps * nc, ps * nc * w));
@@ -79,8 +81,8 @@ inline void set_box2i(std::string& bytes, const std::string& name, int32_t x0, i
 }
 
 /// Overwrite the declared byte size of attribute `name` of type `type`.
-inline void set_attribute_size(std::string& bytes, const std::string& name,
-                               const std::string& type, int32_t size) {
+inline void set_attribute_size(std::string& bytes, const std::string& name, const std::string& type,
+                               int32_t size) {
   const size_t at = attribute_value_offset(bytes, name, type) - 4;
   std::memcpy(&bytes[at], &size, 4);
 }

@@ -1,6 +1,6 @@
 // Tests for envmap/procedural_envmap.h. Expected values are from the parameter table in the
 // header, worked out by hand.
-#include <gtest/gtest.h>
+#include "envmap/procedural_envmap.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,17 +8,16 @@
 #include <vector>
 
 #include <glm/geometric.hpp>
+#include <gtest/gtest.h>
 
 #include "core/error.h"
 #include "envmap/cube_faces.h"
 #include "envmap/envmap.h"
-#include "envmap/procedural_envmap.h"
 #include "envmap/texel_weights.h"
 #include "sh/sh.h"
 
 namespace prt {
 namespace {
-
 
 TEST(ProceduralEnvmap, ConstantMap) {
   const EnvMap m = make_procedural_envmap("constant", 8, {{"r", 2}, {"g", 0.5}});
@@ -40,7 +39,8 @@ TEST(ProceduralEnvmap, ColoredFacesFollowTheFaceTable) {
   const glm::dvec3 expected[6] = {{2, 0, 0}, {0, 2, 2}, {0, 2, 0}, {2, 0, 2}, {0, 0, 2}, {2, 2, 0}};
   for (int f = 0; f < 6; ++f)
     for (int k = 0; k < 16; ++k)
-      for (int c = 0; c < 3; ++c) EXPECT_EQ(m.face(f)[3 * k + c], expected[f][c]) << cube_face_name(f);
+      for (int c = 0; c < 3; ++c)
+        EXPECT_EQ(m.face(f)[3 * k + c], expected[f][c]) << cube_face_name(f);
   // In world terms: looking along +Y sees green, along −Z yellow.
   EXPECT_EQ(m.lookup({0, 1, 0}), glm::dvec3(0, 2, 0));
   EXPECT_EQ(m.lookup({0, 0, -1}), glm::dvec3(2, 2, 0));
@@ -49,8 +49,10 @@ TEST(ProceduralEnvmap, ColoredFacesFollowTheFaceTable) {
 TEST(ProceduralEnvmap, SkySunIsWhereTheParametersSay) {
   // el 35°, az 30° → ω = (cos35 sin30, sin35, −cos35 cos30) = (0.40958, 0.57358, −0.70940).
   const glm::dvec3 sun_dir(0.40957602, 0.57357644, -0.70940648);
-  const std::map<std::string, double> params = {{"sun_elevation_deg", 35}, {"sun_azimuth_deg", 30},
-                                                {"sun_radius_deg", 5}, {"sun_intensity", 200}};
+  const std::map<std::string, double> params = {{"sun_elevation_deg", 35},
+                                                {"sun_azimuth_deg", 30},
+                                                {"sun_radius_deg", 5},
+                                                {"sun_intensity", 200}};
   std::map<std::string, double> no_sun = params;
   no_sun["sun_intensity"] = 0;
   for (EnvLayout layout : {EnvLayout::Cubemap, EnvLayout::LatLong}) {
@@ -65,12 +67,16 @@ TEST(ProceduralEnvmap, SkySunIsWhereTheParametersSay) {
       power += extra * t.solid_angle;
     }
     // Sun power I·2π(1 − cos r); 4×4 sub-samples resolve the rim to ~1% at this size.
-    EXPECT_NEAR(power / (200 * 2 * std::numbers::pi * (1 - std::cos(5 * std::numbers::pi / 180))), 1.0, 0.02);
-    EXPECT_LT(std::acos(std::min(1.0, glm::dot(glm::normalize(c), sun_dir))) * 180 / std::numbers::pi, 0.3);
+    EXPECT_NEAR(power / (200 * 2 * std::numbers::pi * (1 - std::cos(5 * std::numbers::pi / 180))),
+                1.0, 0.02);
+    EXPECT_LT(
+        std::acos(std::min(1.0, glm::dot(glm::normalize(c), sun_dir))) * 180 / std::numbers::pi,
+        0.3);
   }
   // Lat-long: the sun texel is at u = 0.5 + 30/360, v = (90 − 35)/180 (envmap.h).
   const EnvMap ll = make_procedural_envmap("sky", 48, params, EnvLayout::LatLong);  // 192×96
-  const int col = static_cast<int>((0.5 + 30.0 / 360) * 192), row = static_cast<int>(55.0 / 180 * 96);
+  const int col = static_cast<int>((0.5 + 30.0 / 360) * 192),
+            row = static_cast<int>(55.0 / 180 * 96);
   EXPECT_GT(ll.pixels()[3 * (static_cast<size_t>(row) * 192 + col)], 100.0f);
 }
 
@@ -105,7 +111,8 @@ TEST(ProceduralEnvmap, BadNamesAndParameters) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.file(), "scene.json");
     EXPECT_EQ(e.field(), "/envmap/params/sunn_intensity");
-    EXPECT_NE(e.reason().find("sun_intensity"), std::string::npos) << e.what();  // lists the valid names
+    EXPECT_NE(e.reason().find("sun_intensity"), std::string::npos)
+        << e.what();  // lists the valid names
   }
   EXPECT_THROW(make_procedural_envmap("skye", 8, {}), InputError);
   EXPECT_THROW(make_procedural_envmap("constant", 8, {{"r", -1}}), InputError);
@@ -126,7 +133,8 @@ TEST(ProceduralEnvmap, ShBasisMapHoldsTheBasisFunctionAtEachTexel) {
       for (size_t i = 0; i < map.texel_count(); ++i) {
         const EnvTexel t = map.texel(i);
         eval_sh(lmax, t.dir, y.data());
-        ASSERT_NEAR(t.radiance.x, y[static_cast<size_t>(sh_index(l, m))], 1e-6) << l << " " << m << " " << i;
+        ASSERT_NEAR(t.radiance.x, y[static_cast<size_t>(sh_index(l, m))], 1e-6)
+            << l << " " << m << " " << i;
         ASSERT_EQ(t.radiance.x, t.radiance.y);
       }
     }
@@ -134,7 +142,8 @@ TEST(ProceduralEnvmap, ShBasisMapHoldsTheBasisFunctionAtEachTexel) {
   const EnvMap y10 = sh_basis_envmap(4, 1, 0);
   const EnvTexel t = y10.texel(4 * 16 + 5);  // face +Z
   EXPECT_NEAR(t.radiance.x, std::sqrt(3 / (4 * std::numbers::pi)) * t.dir.z, 1e-6);
-  EXPECT_LT(*std::min_element(y10.face(kFaceNegZ).begin(), y10.face(kFaceNegZ).end()), 0.0f);  // signed
+  EXPECT_LT(*std::min_element(y10.face(kFaceNegZ).begin(), y10.face(kFaceNegZ).end()),
+            0.0f);  // signed
 }
 
 }  // namespace

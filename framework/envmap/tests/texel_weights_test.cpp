@@ -1,15 +1,14 @@
 // Tests for envmap/texel_weights.h against an independent numerical integral of each texel.
-#include <gtest/gtest.h>
+#include "envmap/texel_weights.h"
 
 #include <cmath>
 #include <numbers>
 #include <vector>
 
-#include "envmap/texel_weights.h"
+#include <gtest/gtest.h>
 
 namespace prt {
 namespace {
-
 
 // Gauss–Legendre nodes and weights on [−1, 1] by Newton's method on P_n, in long double.
 struct GaussLegendre {
@@ -163,7 +162,9 @@ TEST(TexelWeights, MidpointSineWeightsDoNotSumTo4Pi) {
   // Why the band form: sin θ_c Δθ Δφ is short of 4π by ~π²/(24 H²) relative.
   const int h = 8, w = 16;
   double sum = 0;
-  for (int j = 0; j < h; ++j) sum += w * std::sin(std::numbers::pi * (j + 0.5) / h) * (std::numbers::pi / h) * (2 * std::numbers::pi / w);
+  for (int j = 0; j < h; ++j)
+    sum += w * std::sin(std::numbers::pi * (j + 0.5) / h) * (std::numbers::pi / h) *
+           (2 * std::numbers::pi / w);
   EXPECT_GT(std::fabs(sum / (4 * std::numbers::pi) - 1), 1e-3);
 }
 

@@ -18,12 +18,12 @@
 #include "glossy/glossy_arrays.h"
 #include "glossy/glossy_memory.h"
 #include "glossy/glossy_precompute.h"
-#include "precompute/glossy_stage.h"
+#include "glossy/tests/matrix_product.h"
 #include "half_bound.h"
+#include "precompute/glossy_stage.h"
 #include "sampling/pcg32.h"
 #include "sampling/sample_set.h"
 #include "sh/sh.h"
-#include "glossy/tests/matrix_product.h"
 
 namespace prt {
 namespace {
@@ -37,16 +37,20 @@ json scene_json(const std::string& prt_extra) {
     "objects": [
       {"primitive": "sphere", "params": {"segments": 7, "rings": 4}, "material": "ball"},
       {"primitive": "plane", "params": {"divisions": 2}, "material": "floor"}],
-    "prt": {"order": 2, "modes": ["unshadowed"], "samples": 64)" + prt_extra + "}}");
+    "prt": {"order": 2, "modes": ["unshadowed"], "samples": 64)" +
+                     prt_extra + "}}");
 }
 
 TEST(GlossyF16, SceneKey) {
   EXPECT_EQ(parse_scene(scene_json(""), "g.json", "").prt.glossy_precision, GlossyPrecision::F32);
-  EXPECT_EQ(parse_scene(scene_json(R"(, "glossy_precision": "float32")"), "g.json", "").prt.glossy_precision,
+  EXPECT_EQ(parse_scene(scene_json(R"(, "glossy_precision": "float32")"), "g.json", "")
+                .prt.glossy_precision,
             GlossyPrecision::F32);
-  EXPECT_EQ(parse_scene(scene_json(R"(, "glossy_precision": "float16")"), "g.json", "").prt.glossy_precision,
+  EXPECT_EQ(parse_scene(scene_json(R"(, "glossy_precision": "float16")"), "g.json", "")
+                .prt.glossy_precision,
             GlossyPrecision::F16);
-  const auto fails = [](const std::string& extra, const std::string& field, const std::string& says) {
+  const auto fails = [](const std::string& extra, const std::string& field,
+                        const std::string& says) {
     try {
       parse_scene(scene_json(extra), "g.json", "");
     } catch (const InputError& e) {
@@ -58,7 +62,8 @@ TEST(GlossyF16, SceneKey) {
     ADD_FAILURE() << "accepted " << extra;
   };
   fails(R"(, "glossy_precision": "half")", "/prt/glossy_precision", "\"half\"");
-  fails(R"(, "glossy_precision": "Float16")", "/prt/glossy_precision", "expected float32 or float16");
+  fails(R"(, "glossy_precision": "Float16")", "/prt/glossy_precision",
+        "expected float32 or float16");
   fails(R"(, "glossy_precision": 16)", "/prt/glossy_precision", "16");
   fails(R"(, "glossy_precison": "float16")", "/prt/glossy_precison", "");  // a typo is unknown
 }
@@ -83,13 +88,15 @@ TEST(GlossyF16, MemoryCheckCountsHalves) {
       "objects": [{"primitive": "sphere", "params": {"segments": 180, "rings": 180}, "material": "ball"}],
       "prt": {"order": 5)";
   const Scene f32 = parse_scene(json::parse(sphere + "}}"), "big.json", "");
-  const Scene f16 = parse_scene(json::parse(sphere + R"(, "glossy_precision": "float16"}})"), "big.json", "");
+  const Scene f16 =
+      parse_scene(json::parse(sphere + R"(, "glossy_precision": "float16"}})"), "big.json", "");
   const Mesh mesh = build_scene_mesh(f32);
   EXPECT_THROW(plan_glossy(f32, mesh, {}), InputError);
   const GlossyPlan plan = plan_glossy(f16, mesh, {});
   EXPECT_EQ(plan.precision, GlossyPrecision::F16);
   EXPECT_NE(plan.memory_line.find("32,222 vertices × 36 × 36 × 2 B (float16) = 79.7 MiB"),
-            std::string::npos) << plan.memory_line;
+            std::string::npos)
+      << plan.memory_line;
 }
 
 TEST(GlossyF16, WritesAndReadsHalfFiles) {
@@ -108,7 +115,7 @@ TEST(GlossyF16, WritesAndReadsHalfFiles) {
   EXPECT_EQ(a.type, NpyType::F16);
   EXPECT_EQ(a.shape, (std::vector<size_t>{23, 9, 9}));
   EXPECT_EQ(std::filesystem::file_size(file), 128u + 23u * 81u * 2u);  // 128-byte header
-  const std::vector<float> stored = a.to_f32(),& computed = r.matrices[0].second;
+  const std::vector<float> stored = a.to_f32(), &computed = r.matrices[0].second;
   ASSERT_EQ(stored.size(), computed.size());
   for (size_t i = 0; i < stored.size(); ++i)  // half rounding, half_bound.h
     ASSERT_LE(std::fabs(double(stored[i]) - computed[i]),
@@ -121,7 +128,8 @@ TEST(GlossyF16, WritesAndReadsHalfFiles) {
   EXPECT_EQ(g.matrices, stored);
   ASSERT_EQ(g.half_matrices.size(), 23u * 81u + 1u);
   EXPECT_EQ(g.half_matrices.back(), 0u);
-  for (size_t i = 0; i < stored.size(); ++i) ASSERT_EQ(half_to_float(g.half_matrices[i]), stored[i]);
+  for (size_t i = 0; i < stored.size(); ++i)
+    ASSERT_EQ(half_to_float(g.half_matrices[i]), stored[i]);
   std::filesystem::remove_all(dir);
 }
 
@@ -136,7 +144,8 @@ std::vector<double> synthetic_light(int order) {
   for (int l = 0; l <= order; ++l)
     for (int k = sh_index(l, -l); k <= sh_index(l, l); ++k)
       for (int c = 0; c < 3; ++c)
-        light[static_cast<size_t>(3 * k + c)] = (l == 0 ? 3.0 : 2.0 * rng.next_double() - 1.0) / (l + 1);
+        light[static_cast<size_t>(3 * k + c)] =
+            (l == 0 ? 3.0 : 2.0 * rng.next_double() - 1.0) / (l + 1);
   return light;
 }
 
@@ -149,8 +158,8 @@ TEST(GlossyF16, RadianceOfTheGlossySceneWithinTheRoundingBound) {
   ASSERT_EQ(verts.size(), 1986u);
   for (int order : {2, 4}) {
     const int K = sh_count(order);
-    const GlossyMatrices m32 = compute_glossy_matrices(mesh, verts, make_sample_set(order, 256, 1),
-                                                       nullptr, false);
+    const GlossyMatrices m32 =
+        compute_glossy_matrices(mesh, verts, make_sample_set(order, 256, 1), nullptr, false);
     const std::vector<float> m16 = test::round_to_half(m32.data);
     const GlossyLobe lobe = scene_lobes(scene, order)[mesh.vertex_material[verts[0]]];
     const std::vector<double> light = synthetic_light(order);
@@ -159,15 +168,18 @@ TEST(GlossyF16, RadianceOfTheGlossySceneWithinTheRoundingBound) {
     std::vector<std::array<double, 3>> rel;  // |B32|, |B16 − B32|, bound
     for (size_t g = 0; g < verts.size(); ++g) {
       const glm::dvec3 n = glm::normalize(glm::dvec3(mesh.normals[verts[g]]));
-      const glm::dvec3 view = glm::normalize(scene.camera.eye - glm::dvec3(mesh.positions[verts[g]]));
+      const glm::dvec3 view =
+          glm::normalize(scene.camera.eye - glm::dvec3(mesh.positions[verts[g]]));
       const float* a = &m32.data[g * K * K];
-      const glm::dvec3 b32 = glossy_radiance(lobe, test::matrix_product(), a, K, order, light.data(), n, view);
-      const glm::dvec3 b16 = glossy_radiance(lobe, test::matrix_product(), &m16[g * K * K], K, order, light.data(), n, view);
+      const glm::dvec3 b32 =
+          glossy_radiance(lobe, test::matrix_product(), a, K, order, light.data(), n, view);
+      const glm::dvec3 b16 = glossy_radiance(lobe, test::matrix_product(), &m16[g * K * K], K,
+                                             order, light.data(), n, view);
       const glm::dvec3 bound = test::half_rounding_bound(lobe, a, K, order, light.data(), n, view);
       for (int c = 0; c < 3; ++c) {
         // + 1e-14: both sides accumulate ~K² double products of size ≤ 1 (rounding ~1e-16 each).
-        EXPECT_LE(std::fabs(b16[c] - b32[c]), bound[c] + 1e-14) << "order " << order << " vertex "
-                                                                 << g << " channel " << c;
+        EXPECT_LE(std::fabs(b16[c] - b32[c]), bound[c] + 1e-14)
+            << "order " << order << " vertex " << g << " channel " << c;
         differ += b16[c] != b32[c];
         max_diff = std::max(max_diff, std::fabs(b16[c] - b32[c]));
         bmax = std::max(bmax, std::fabs(b32[c]));
@@ -180,9 +192,10 @@ TEST(GlossyF16, RadianceOfTheGlossySceneWithinTheRoundingBound) {
         max_bound_rel = std::max(max_bound_rel, e / b);
       }
     EXPECT_GT(differ, 1000) << order;  // the half path really changes the numbers
-    std::printf("glossy.json order %d: max |B16 - B32| = %.3g = %.3g of max B (%.3g); "
-                "where B >= max B / 10: max relative %.3g, bound %.3g\n",
-                order, max_diff, max_diff / bmax, bmax, max_rel, max_bound_rel);
+    std::printf(
+        "glossy.json order %d: max |B16 - B32| = %.3g = %.3g of max B (%.3g); "
+        "where B >= max B / 10: max relative %.3g, bound %.3g\n",
+        order, max_diff, max_diff / bmax, bmax, max_rel, max_bound_rel);
   }
 }
 

@@ -18,23 +18,22 @@
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
 
-#include "envmap/procedural_envmap.h"
 #include "core/half.h"
-#include "glossy/glossy_precompute.h"
+#include "envmap/procedural_envmap.h"
 #include "glossy/glossy_materials.h"
+#include "glossy/glossy_precompute.h"
 #include "glossy/glossy_transfer.h"
+#include "glossy/tests/matrix_product.h"
+#include "half_bound.h"
 #include "mesh/procedural_mesh.h"
 #include "render/renderer.h"
 #include "sampling/sample_set.h"
-#include "sh/sh.h"
-#include "half_bound.h"
 #include "scene/scene.h"
+#include "sh/sh.h"
 #include "visibility/visibility.h"
-#include "glossy/tests/matrix_product.h"
 
 namespace prt {
 namespace {
-
 
 bool reference_shaders_present() {
   return std::ifstream("reference/shaders/prt_glossy.glsl").good();
@@ -95,7 +94,8 @@ TEST_P(GlossyRender, ShaderMatchesCpuRadianceThroughTheRasteriser) {
   const double a[9] = {2.0, 0.3, -0.25, 0.2, 0.1, -0.12, 0.15, 0.08, -0.1};
   std::vector<double> light(K * 3);
   for (int k = 0; k < 9; ++k)
-    light[3 * k] = a[k], light[3 * k + 1] = 0.7 * a[k], light[3 * k + 2] = (k % 2 ? -0.4 : 0.4) * a[k];
+    light[3 * k] = a[k], light[3 * k + 1] = 0.7 * a[k],
+              light[3 * k + 2] = (k % 2 ? -0.4 : 0.4) * a[k];
   const GlossyLobe lobe = make_phong_lobe(0.6, 6.0, order);
 
   std::vector<uint32_t> glossy(n_sphere);
@@ -109,7 +109,8 @@ TEST_P(GlossyRender, ShaderMatchesCpuRadianceThroughTheRasteriser) {
   prt.light = light;
   prt.transfer.assign(mesh.vertex_count() * K, 0.0f);
   for (size_t v = n_sphere; v < mesh.vertex_count(); ++v)
-    for (int k = 0; k < K; ++k) prt.transfer[v * K + k] = float(0.05 * ((v + 3 * k) % 7) - 0.1 * (k == 0) + 0.2 * (k == 0));
+    for (int k = 0; k < K; ++k)
+      prt.transfer[v * K + k] = float(0.05 * ((v + 3 * k) % 7) - 0.1 * (k == 0) + 0.2 * (k == 0));
   std::vector<int32_t> rows(mesh.vertex_count(), -1);
   for (size_t v = 0; v < n_sphere; ++v) rows[v] = int32_t(v);
   std::vector<float> factors;
@@ -135,10 +136,12 @@ TEST_P(GlossyRender, ShaderMatchesCpuRadianceThroughTheRasteriser) {
     const glm::dvec3 n = glm::normalize(glm::dvec3(mesh.normals[v]));
     if (v < n_sphere) {
       const glm::dvec3 view = glm::normalize(f.camera.eye - glm::dvec3(mesh.positions[v]));
-      b[v] = glossy_radiance(lobe, test::matrix_product(), &gm.data[v * K * K], K, order, light.data(), n, view);
+      b[v] = glossy_radiance(lobe, test::matrix_product(), &gm.data[v * K * K], K, order,
+                             light.data(), n, view);
     } else {
       for (int k = 0; k < K; ++k)
-        b[v] += double(prt.transfer[v * K + k]) * glm::dvec3(lf[3 * k], lf[3 * k + 1], lf[3 * k + 2]);
+        b[v] +=
+            double(prt.transfer[v * K + k]) * glm::dvec3(lf[3 * k], lf[3 * k + 1], lf[3 * k + 2]);
     }
   }
   const Visibility vis(mesh);
@@ -147,10 +150,12 @@ TEST_P(GlossyRender, ShaderMatchesCpuRadianceThroughTheRasteriser) {
   int glossy_px = 0, diffuse_px = 0, bad = 0;
   for (int y = 0; y < f.height; ++y)
     for (int x = 0; x < f.width; ++x) {
-      const VisHit hit = vis.intersect({f.camera.eye, pixel_ray(f.camera, f.width, f.height, x, y), 1e30});
+      const VisHit hit =
+          vis.intersect({f.camera.eye, pixel_ray(f.camera, f.width, f.height, x, y), 1e30});
       if (hit.triangle == UINT32_MAX) continue;
       const uint32_t* t = &mesh.indices[3 * hit.triangle];
-      const glm::dvec3 want = (1.0 - hit.u - hit.v) * b[t[0]] + double(hit.u) * b[t[1]] + double(hit.v) * b[t[2]];
+      const glm::dvec3 want =
+          (1.0 - hit.u - hit.v) * b[t[0]] + double(hit.u) * b[t[1]] + double(hit.v) * b[t[2]];
       const glm::dvec3 got(img.at(x, y));
       const bool on_sphere = t[0] < n_sphere;
       (on_sphere ? glossy_px : diffuse_px)++;
@@ -182,12 +187,13 @@ TEST(GlossyRenderF16, GlossySceneImageAgreesWithFloat32) {
   const Mesh mesh = build_scene_mesh(scene);
   const int order = 4, K = sh_count(order);
   const std::vector<uint32_t> verts = glossy_vertices(mesh, glossy_material_mask(scene));
-  const GlossyMatrices gm = compute_glossy_matrices(mesh, verts, make_sample_set(order, 64, 1),
-                                                    nullptr, false);
+  const GlossyMatrices gm =
+      compute_glossy_matrices(mesh, verts, make_sample_set(order, 64, 1), nullptr, false);
   const GlossyLobe lobe = scene_lobes(scene, order)[mesh.vertex_material[verts[0]]];
   std::vector<double> light(static_cast<size_t>(K) * 3);
   for (int k = 0; k < K; ++k)
-    for (int c = 0; c < 3; ++c) light[3 * k + c] = (k == 0 ? 1.5 : 0.4 * std::cos(1.7 * k + c) / (1 + k));
+    for (int c = 0; c < 3; ++c)
+      light[3 * k + c] = (k == 0 ? 1.5 : 0.4 * std::cos(1.7 * k + c) / (1 + k));
   PrtArrays prt;
   prt.coeffs = K;
   prt.vertices = mesh.vertex_count();
@@ -202,7 +208,8 @@ TEST(GlossyRenderF16, GlossySceneImageAgreesWithFloat32) {
     for (int l = 0; l <= order; ++l) factors.push_back(float(lobe.factors[l]));
     const glm::dvec3 n = glm::normalize(glm::dvec3(mesh.normals[verts[g]]));
     const glm::dvec3 view = glm::normalize(scene.camera.eye - glm::dvec3(mesh.positions[verts[g]]));
-    const glm::dvec3 e = test::half_rounding_bound(lobe, &gm.data[g * K * K], K, order, light.data(), n, view);
+    const glm::dvec3 e =
+        test::half_rounding_bound(lobe, &gm.data[g * K * K], K, order, light.data(), n, view);
     bound = std::max(bound, std::max(e.x, std::max(e.y, e.z)));
   }
   FrameSettings f;
@@ -227,8 +234,10 @@ TEST(GlossyRenderF16, GlossySceneImageAgreesWithFloat32) {
       }
   EXPECT_LE(max_diff, tol);
   EXPECT_GT(differ, 100);  // the float16 buffer is really what the shader read
-  std::printf("glossy.json image, order %d: max |f16 - f32| = %.3g (tolerance %.3g), max pixel %.3g, "
-              "%d channel values differ\n", order, max_diff, tol, max_px, differ);
+  std::printf(
+      "glossy.json image, order %d: max |f16 - f32| = %.3g (tolerance %.3g), max pixel %.3g, "
+      "%d channel values differ\n",
+      order, max_diff, tol, max_px, differ);
 }
 
 }  // namespace

@@ -12,12 +12,12 @@
 #include "envmap/procedural_envmap.h"
 #include "glossy/glossy_precompute.h"
 #include "glossy/glossy_transfer.h"
+#include "glossy/tests/matrix_product.h"
 #include "mesh/procedural_mesh.h"
 #include "sampling/sample_set.h"
 #include "sampling/sphere_sampling.h"
 #include "sh/sh.h"
 #include "sh/sh_irradiance.h"
-#include "glossy/tests/matrix_product.h"
 
 namespace prt {
 namespace {
@@ -85,7 +85,8 @@ TEST(GlossySphere, SingleCoefficientLightMatchesFunkHecke) {
       for (int seed = 0; seed < kSeeds; ++seed) {
         const SampleSet ss = make_sample_set(order, 1024, 101 + seed);
         const GlossyMatrices m = compute_glossy_matrices(sphere, {v}, ss, &vis, true);
-        b.push_back(glossy_radiance(lobe, test::matrix_product(), m.data.data(), K, order, light.data(), n, view));
+        b.push_back(glossy_radiance(lobe, test::matrix_product(), m.data.data(), K, order,
+                                    light.data(), n, view));
       }
       glm::dvec3 mean(0.0), var(0.0);
       for (const auto& x : b) mean += x / double(kSeeds);
@@ -106,10 +107,12 @@ TEST(GlossySphere, SingleCoefficientLightMatchesFunkHecke) {
     const double a = angle_deg * std::numbers::pi / 180;
     const glm::dvec3 R(std::sin(a), 0, std::cos(a));
     double series = 0;
-    for (int l = 0; l <= 60; ++l) series += hi.zonal[l] * clamped_cosine_zonal(l) * legendre_p(l, std::cos(a));
+    for (int l = 0; l <= 60; ++l)
+      series += hi.zonal[l] * clamped_cosine_zonal(l) * legendre_p(l, std::cos(a));
     const double exact = angle_deg == 0 ? rho : hemisphere_lobe_integral(rho, s, n, R);
-    std::printf("glossy sphere, constant light: R at %2.0f deg from n: series(l<=60) %.8f, exact %.8f\n",
-                angle_deg, series, exact);
+    std::printf(
+        "glossy sphere, constant light: R at %2.0f deg from n: series(l<=60) %.8f, exact %.8f\n",
+        angle_deg, series, exact);
     EXPECT_NEAR(series, exact, 1e-5 * exact) << angle_deg;
   }
   EXPECT_NEAR(hemisphere_lobe_integral(rho, s, n, n), rho, 1e-6 * rho);
@@ -119,7 +122,8 @@ TEST(GlossySphere, SingleCoefficientLightMatchesFunkHecke) {
 std::vector<double> band_limited_light(int coeffs) {
   const double a[9] = {2.0, 0.30, -0.25, 0.20, 0.10, -0.12, 0.15, 0.08, -0.10};
   std::vector<double> L(size_t(coeffs) * 3, 0.0);
-  for (int k = 0; k < 9; ++k) L[3 * k] = a[k], L[3 * k + 1] = 0.8 * a[k] * (k % 2 ? -1 : 1), L[3 * k + 2] = 0.5 * a[k];
+  for (int k = 0; k < 9; ++k)
+    L[3 * k] = a[k], L[3 * k + 1] = 0.8 * a[k] * (k % 2 ? -1 : 1), L[3 * k + 2] = 0.5 * a[k];
   return L;
 }
 
@@ -153,8 +157,10 @@ TEST(GlossyBruteForce, MatrixPathMatchesTexelIntegral) {
   double best_f = 1e30, best_s = 1e30;
   for (size_t v = 0; v < mesh.vertex_count(); ++v) {
     const glm::dvec3 p(mesh.positions[v]);
-    const double df = glm::length(p - glm::dvec3(0.5, 0, 0.25)) + (mesh.normals[v].y < 0.99f ? 1e9 : 0);
-    const double ds = glm::length(p - glm::dvec3(0.5, 1.8, 0.6)) + (mesh.normals[v].y > 0.99f ? 1e9 : 0);
+    const double df =
+        glm::length(p - glm::dvec3(0.5, 0, 0.25)) + (mesh.normals[v].y < 0.99f ? 1e9 : 0);
+    const double ds =
+        glm::length(p - glm::dvec3(0.5, 1.8, 0.6)) + (mesh.normals[v].y > 0.99f ? 1e9 : 0);
     if (df < best_f) best_f = df, floor_v = v;
     if (ds < best_s) best_s = ds, sphere_v = v;
   }
@@ -173,17 +179,19 @@ TEST(GlossyBruteForce, MatrixPathMatchesTexelIntegral) {
     for (int seed = 0; seed < kSeeds; ++seed) {
       const SampleSet ss = make_sample_set(order, 4096, 101 + seed);
       const GlossyMatrices m = compute_glossy_matrices(mesh, {uint32_t(v)}, ss, &vis, true);
-      b.push_back(glossy_radiance(lobe, test::matrix_product(), m.data.data(), K, order, light.data(), n, view));
+      b.push_back(glossy_radiance(lobe, test::matrix_product(), m.data.data(), K, order,
+                                  light.data(), n, view));
     }
     glm::dvec3 mean(0.0), var(0.0);
     for (const auto& x : b) mean += x / double(kSeeds);
     for (const auto& x : b) var += (x - mean) * (x - mean) / double(kSeeds - 1);
     for (int ch = 0; ch < 3; ++ch) {
       const double sem = std::sqrt(var[ch] / kSeeds), quad = 2.0 * std::fabs(b128[ch] - b64[ch]);
-      std::printf("vertex %zu ch %d: matrix %.6f  brute %.6f  |diff| %.2e  (5 s.e. %.2e, quad "
-                  "%.2e)  single seed %.2e  vs true lobe %.6f\n",
-                  v, ch, mean[ch], b128[ch], std::fabs(mean[ch] - b128[ch]), kSigmas * sem, quad,
-                  std::fabs(b[0][ch] - b128[ch]), truth[ch]);
+      std::printf(
+          "vertex %zu ch %d: matrix %.6f  brute %.6f  |diff| %.2e  (5 s.e. %.2e, quad "
+          "%.2e)  single seed %.2e  vs true lobe %.6f\n",
+          v, ch, mean[ch], b128[ch], std::fabs(mean[ch] - b128[ch]), kSigmas * sem, quad,
+          std::fabs(b[0][ch] - b128[ch]), truth[ch]);
       EXPECT_NEAR(mean[ch], b128[ch], kSigmas * sem + quad) << "vertex " << v << " ch " << ch;
     }
   }

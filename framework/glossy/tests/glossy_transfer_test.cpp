@@ -13,16 +13,15 @@
 
 #include "envmap/procedural_envmap.h"
 #include "glossy/glossy_precompute.h"
+#include "glossy/tests/matrix_product.h"
 #include "mesh/procedural_mesh.h"
 #include "sampling/sample_set.h"
 #include "sampling/sphere_sampling.h"
 #include "sh/sh.h"
 #include "sh/sh_irradiance.h"
-#include "glossy/tests/matrix_product.h"
 
 namespace prt {
 namespace {
-
 
 /// M_jk = ∫ max(0, n·ω) Y_j Y_k dω exactly: Gauss–Legendre in u = n·ω on [0, 1] × uniform φ.
 /// The integrand is a polynomial in (x, y, z) of degree ≤ 2N+1; over φ only the φ-independent
@@ -118,7 +117,8 @@ TEST(GlossyMatrix, SymmetricAndRowZeroIsTheDiffuseTransfer) {
       if (c > 0) t += c * s.sh_of(i)[k];
     }
     t *= v.albedo / std::numbers::pi * s.weight;
-    EXPECT_NEAR(v.albedo / std::numbers::pi * std::sqrt(4 * std::numbers::pi) * M[k], t, 1e-14) << k;
+    EXPECT_NEAR(v.albedo / std::numbers::pi * std::sqrt(4 * std::numbers::pi) * M[k], t, 1e-14)
+        << k;
   }
 }
 
@@ -188,7 +188,8 @@ TEST(GlossyMatrix, LambertLobeReproducesDiffuseRadiance) {
   const GlossyLobe lambert = make_lambert_lobe(v.albedo, 2);
   const std::vector<float> Mf = to_f32(M);
   for (const glm::dvec3 view : {glm::dvec3(0, 1, 0), glm::normalize(glm::dvec3(1, 0.2, 0.3))}) {
-    const glm::dvec3 b = glossy_radiance(lambert, test::matrix_product(), Mf.data(), K, 2, L.data(), v.normal, view);
+    const glm::dvec3 b =
+        glossy_radiance(lambert, test::matrix_product(), Mf.data(), K, 2, L.data(), v.normal, view);
     for (int c = 0; c < 3; ++c) EXPECT_NEAR(b[c], diffuse[c], 1e-6 * std::fabs(diffuse[c])) << c;
   }
 }
@@ -206,13 +207,14 @@ TEST(GlossyMatrix, RoughLimitApproachesDiffuse) {
   std::vector<double> y(9);
   eval_sh(2, n, y.data());
   glm::dvec3 diffuse(0.0);
-  for (int k = 0; k < 9; ++k) diffuse += rho / std::numbers::pi * y[k] * glm::dvec3(E[3 * k], E[3 * k + 1], E[3 * k + 2]);
+  for (int k = 0; k < 9; ++k)
+    diffuse += rho / std::numbers::pi * y[k] * glm::dvec3(E[3 * k], E[3 * k + 1], E[3 * k + 2]);
   double prev = 1e30;
   for (int order : {2, 4, 8, 16}) {
     const int K = sh_count(order);
     const std::vector<float> M = to_f32(exact_matrix(n, order));
-    const glm::dvec3 b = glossy_radiance(make_phong_lobe(rho, 0.0, order), test::matrix_product(), M.data(), K, order,
-                                         test_light(K).data(), n, n);
+    const glm::dvec3 b = glossy_radiance(make_phong_lobe(rho, 0.0, order), test::matrix_product(),
+                                         M.data(), K, order, test_light(K).data(), n, n);
     const double err = glm::length(b - diffuse) / glm::length(diffuse);
     std::printf("rough limit (s = 0, R = n): order %2d relative error %.3e\n", order, err);
     EXPECT_LT(err, prev);

@@ -13,7 +13,6 @@
 namespace prt {
 namespace {
 
-
 // Gauss–Legendre with 2000 nodes per panel integrates the polynomial t^s P_l (integer s,
 // degree ≤ 220) exactly up to rounding: ~1e-15 per node summed → 1e-13. For non-integer s the
 // endpoint singularity of t^s limits it to O(n^{−2(s+1)}) = 1.3e-10 at s = 0.5 (n = 2000).
@@ -27,9 +26,9 @@ TEST(PhongLobe, MomentRecurrenceMatchesQuadrature) {
     // project_zonal_quadrature returns 2π √((2l+1)/4π) ∫ g P_l: undo the factor.
     const std::vector<double> q = project_zonal_quadrature(g, 20, 2000);
     for (int l = 0; l <= 20; ++l) {
-      const double expect = q[l] / (2.0 * std::numbers::pi * std::sqrt((2.0 * l + 1.0) / (4.0 * std::numbers::pi)));
-      EXPECT_NEAR(phong_moment(l, s), expect,
-                  integer ? kQuadratureTolInteger : kQuadratureTolReal)
+      const double expect =
+          q[l] / (2.0 * std::numbers::pi * std::sqrt((2.0 * l + 1.0) / (4.0 * std::numbers::pi)));
+      EXPECT_NEAR(phong_moment(l, s), expect, integer ? kQuadratureTolInteger : kQuadratureTolReal)
           << "s = " << s << ", l = " << l;
     }
   }
@@ -45,11 +44,12 @@ TEST(PhongLobe, ZonalCoefficientsMatchQuadratureOfTheLobe) {
   const double rho = 0.6;
   for (double s : {0.0, 1.0, 8.0, 64.0}) {
     const GlossyLobe lobe = make_phong_lobe(rho, s, 12);
-    const std::vector<double> q = project_zonal_quadrature(
-        [&](double t) { return eval_phong_lobe(rho, s, t); }, 12, 2000);
+    const std::vector<double> q =
+        project_zonal_quadrature([&](double t) { return eval_phong_lobe(rho, s, t); }, 12, 2000);
     for (int l = 0; l <= 12; ++l) {
       EXPECT_NEAR(lobe.zonal[l], q[l], 1e-12) << "s = " << s << ", l = " << l;
-      EXPECT_NEAR(lobe.factors[l], std::sqrt(4.0 * std::numbers::pi / (2.0 * l + 1.0)) * lobe.zonal[l], 1e-14);
+      EXPECT_NEAR(lobe.factors[l],
+                  std::sqrt(4.0 * std::numbers::pi / (2.0 * l + 1.0)) * lobe.zonal[l], 1e-14);
     }
   }
 }
@@ -60,7 +60,9 @@ TEST(PhongLobe, ExponentOneIsTheClampedCosine) {
   const double rho = 0.5;
   const GlossyLobe lobe = make_phong_lobe(rho, 1.0, 10);
   for (int l = 0; l <= 10; ++l)
-    EXPECT_NEAR(lobe.factors[l], 3.0 * rho / (2.0 * std::numbers::pi) * clamped_cosine_factor(l), 1e-14) << l;
+    EXPECT_NEAR(lobe.factors[l], 3.0 * rho / (2.0 * std::numbers::pi) * clamped_cosine_factor(l),
+                1e-14)
+        << l;
 }
 
 TEST(PhongLobe, AlbedoAtNormalIncidenceIsRho) {
@@ -92,7 +94,8 @@ TEST(PhongLobe, LambertLobeIsConstantRhoOverPi) {
   const GlossyLobe lobe = make_lambert_lobe(0.8, 6);
   EXPECT_NEAR(lobe.zonal[0], 0.8 / std::numbers::pi * std::sqrt(4.0 * std::numbers::pi), 1e-15);
   for (int l = 1; l <= 6; ++l) EXPECT_EQ(lobe.zonal[l], 0.0);
-  for (double t : {-1.0, -0.3, 0.0, 0.5, 1.0}) EXPECT_NEAR(eval_lobe_truncated(lobe, t), 0.8 / std::numbers::pi, 1e-15);
+  for (double t : {-1.0, -0.3, 0.0, 0.5, 1.0})
+    EXPECT_NEAR(eval_lobe_truncated(lobe, t), 0.8 / std::numbers::pi, 1e-15);
 }
 
 TEST(PhongLobe, TruncatedLobeIsTheSeriesOfTheZonalCoefficients) {
@@ -101,7 +104,8 @@ TEST(PhongLobe, TruncatedLobeIsTheSeriesOfTheZonalCoefficients) {
   for (double t : {-0.9, -0.2, 0.0, 0.4, 1.0}) {
     double expect = 0.0;
     for (int l = 0; l <= 9; ++l)
-      expect += lobe.zonal[l] * std::sqrt((2.0 * l + 1.0) / (4.0 * std::numbers::pi)) * legendre_p(l, t);
+      expect +=
+          lobe.zonal[l] * std::sqrt((2.0 * l + 1.0) / (4.0 * std::numbers::pi)) * legendre_p(l, t);
     EXPECT_NEAR(eval_lobe_truncated(lobe, t), expect, 1e-14) << t;
   }
   EXPECT_NEAR(legendre_p(3, 0.5), 0.5 * (5.0 * 0.125 - 3.0 * 0.5), 1e-15);

@@ -1,9 +1,9 @@
 // Round trips through PNG and EXR files written into the test's temp directory.
-#include <gtest/gtest.h>
-
 #include <cstdio>
 #include <fstream>
 #include <string>
+
+#include <gtest/gtest.h>
 
 #include "core/error.h"
 #include "image/exr_image.h"
@@ -13,7 +13,9 @@
 namespace prt {
 namespace {
 
-std::string temp_path(const std::string& name) { return testing::TempDir() + "/prtlab_image_" + name; }
+std::string temp_path(const std::string& name) {
+  return testing::TempDir() + "/prtlab_image_" + name;
+}
 
 Image gradient(int w, int h) {
   Image img(w, h);
@@ -37,8 +39,8 @@ TEST(ImageIo, PngRoundTripKeepsRowOrderAndBytes) {
       EXPECT_EQ(b.y, tonemap_channel(v.y, 0.0));
       EXPECT_EQ(b.z, tonemap_channel(v.z, 0.0));
     }
-  EXPECT_EQ(back.at(0, 0), glm::ivec3(0, 0, 137));     // top-left: (0, 0, 0.25) → 0.5371 → 137
-  EXPECT_EQ(back.at(16, 8), glm::ivec3(255, 255, 137)); // bottom-right
+  EXPECT_EQ(back.at(0, 0), glm::ivec3(0, 0, 137));  // top-left: (0, 0, 0.25) → 0.5371 → 137
+  EXPECT_EQ(back.at(16, 8), glm::ivec3(255, 255, 137));  // bottom-right
 }
 
 TEST(ImageIo, ReadPngErrors) {

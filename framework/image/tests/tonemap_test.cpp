@@ -1,12 +1,13 @@
 // Tests for image/tonemap.h. Expected bytes are worked out by hand from IEC 61966-2-1.
-#include <gtest/gtest.h>
+#include "image/tonemap.h"
 
 #include <cmath>
 #include <limits>
 #include <string>
 
+#include <gtest/gtest.h>
+
 #include "core/error.h"
-#include "image/tonemap.h"
 
 namespace prt {
 namespace {
@@ -24,11 +25,12 @@ TEST(Tonemap, SrgbOetfKnownValues) {
   EXPECT_EQ(tonemap_channel(0.0, 0.0), 0);
   EXPECT_EQ(tonemap_channel(1.0, 0.0), 255);
   EXPECT_EQ(tonemap_channel(0.5, 0.0), 188);
-  EXPECT_EQ(tonemap_channel(0.18, 0.0), 118);  // 18% grey: 1.055·0.18^(1/2.4) − 0.055 = 0.4614 → 117.7
+  EXPECT_EQ(tonemap_channel(0.18, 0.0),
+            118);  // 18% grey: 1.055·0.18^(1/2.4) − 0.055 = 0.4614 → 117.7
 }
 
 TEST(Tonemap, ClampAndExposure) {
-  EXPECT_EQ(tonemap_channel(7.0, 0.0), 255);   // clamp, not Reinhard
+  EXPECT_EQ(tonemap_channel(7.0, 0.0), 255);  // clamp, not Reinhard
   EXPECT_EQ(tonemap_channel(-1.0, 0.0), 0);
   EXPECT_EQ(tonemap_channel(0.25, 1.0), 188);  // 0.25 · 2^1 = 0.5
   EXPECT_EQ(tonemap_channel(1.0, -1.0), 188);
@@ -52,7 +54,8 @@ TEST(Tonemap, NanPixelIsAnErrorNotBlack) {
     tonemap_to_srgb8(img, 0.0);
     FAIL() << "expected NumericError";
   } catch (const NumericError& e) {
-    EXPECT_NE(std::string(e.what()).find("pixel (1, 0) channel G is NaN"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("pixel (1, 0) channel G is NaN"), std::string::npos)
+        << e.what();
   }
 }
 

@@ -5,9 +5,9 @@
 #include "lights/light_extraction.h"
 
 #include <cmath>
-#include <numbers>
 #include <filesystem>
 #include <functional>
+#include <numbers>
 
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
@@ -52,7 +52,9 @@ EnvMap latlong_with(const std::vector<Disc>& discs, int W = 512, int H = 256) {
 glm::dvec3 expected_power(const Disc& s, int W = 512, int H = 256) {
   glm::dvec3 p(0.0);
   for (int y = 0; y < H; ++y) {
-    const double w = 2 * std::numbers::pi / W * (std::cos(std::numbers::pi * y / H) - std::cos(std::numbers::pi * (y + 1) / H));
+    const double w =
+        2 * std::numbers::pi / W *
+        (std::cos(std::numbers::pi * y / H) - std::cos(std::numbers::pi * (y + 1) / H));
     for (int x = 0; x < W; ++x)
       if (angle_deg(latlong_to_direction((x + 0.5) / W, (y + 0.5) / H), s.dir) < s.radius_deg)
         p += (glm::dvec3(glm::vec3(s.radiance)) - glm::dvec3(glm::vec3(kSky))) * w;
@@ -63,7 +65,8 @@ glm::dvec3 expected_power(const Disc& s, int W = 512, int H = 256) {
 glm::dvec3 map_power(const EnvMap& env) {
   glm::dvec3 p(0.0);
   // Summed back to front: the map's power, ∫ L dω, as the residual check needs it.
-  for (size_t n = env.texel_count(); n-- > 0;) p += env.texel(n).radiance * env.texel(n).solid_angle;
+  for (size_t n = env.texel_count(); n-- > 0;)
+    p += env.texel(n).radiance * env.texel(n).solid_angle;
   return p;
 }
 
@@ -72,7 +75,8 @@ void expect_conserved(const EnvMap& env, const LightExtraction& x) {
   glm::dvec3 sum = map_power(x.residual);
   for (const auto& l : x.lights) sum += l.power;
   const glm::dvec3 orig = map_power(env);
-  for (int c = 0; c < 3; ++c) EXPECT_LE(std::abs(sum[c] - orig[c]), 1e-6 * orig[c]) << "channel " << c;
+  for (int c = 0; c < 3; ++c)
+    EXPECT_LE(std::abs(sum[c] - orig[c]), 1e-6 * orig[c]) << "channel " << c;
 }
 
 TEST(LightExtraction, SyntheticSunDirectionPowerAndSize) {
@@ -100,17 +104,20 @@ TEST(LightExtraction, SyntheticSunOnACubemap) {
   const Disc sun{dir_deg(25, -120), 4.0, {900, 900, 900}};
   constexpr int res = 96;
   std::array<std::vector<float>, 6> faces;
-  const EnvMap probe = EnvMap::cubemap(res, {std::vector<float>(res * res * 3), std::vector<float>(res * res * 3),
-                                             std::vector<float>(res * res * 3), std::vector<float>(res * res * 3),
-                                             std::vector<float>(res * res * 3), std::vector<float>(res * res * 3)},
-                                       "probe");
+  const EnvMap probe =
+      EnvMap::cubemap(res,
+                      {std::vector<float>(res * res * 3), std::vector<float>(res * res * 3),
+                       std::vector<float>(res * res * 3), std::vector<float>(res * res * 3),
+                       std::vector<float>(res * res * 3), std::vector<float>(res * res * 3)},
+                      "probe");
   glm::dvec3 want(0.0);
   for (size_t i = 0; i < probe.texel_count(); ++i) {
     const EnvTexel t = probe.texel(i);
     const bool in = angle_deg(t.dir, sun.dir) < sun.radius_deg;
     const glm::dvec3 c = in ? sun.radiance : kSky;
     if (in) want += (sun.radiance - glm::dvec3(glm::vec3(kSky))) * t.solid_angle;
-    faces[i / (res * res)].insert(faces[i / (res * res)].end(), {float(c.x), float(c.y), float(c.z)});
+    faces[i / (res * res)].insert(faces[i / (res * res)].end(),
+                                  {float(c.x), float(c.y), float(c.z)});
   }
   const EnvMap env = EnvMap::cubemap(res, std::move(faces), "test");
   const LightExtraction x = extract_lights(env);
@@ -136,7 +143,8 @@ TEST(LightExtraction, OvercastGivesNoLightAndAnUnchangedMap) {
 }
 
 TEST(LightExtraction, TwoSunsFarApartAreTwoLightsBrightestFirst) {
-  const Disc a{dir_deg(50, 20), 2.5, {1500, 1500, 1500}}, b{dir_deg(20, 200), 3.0, {3000, 2500, 2000}};
+  const Disc a{dir_deg(50, 20), 2.5, {1500, 1500, 1500}},
+      b{dir_deg(20, 200), 3.0, {3000, 2500, 2000}};
   const EnvMap env = latlong_with({a, b});
   const LightExtraction x = extract_lights(env);
   ASSERT_EQ(x.lights.size(), 2u) << x.note;
@@ -172,7 +180,8 @@ TEST(LightExtraction, ShadeLightsIsTheLambertSum) {
   b.direction = glm::normalize(glm::dvec3(1, 1, 0)), b.power = {1, 1, 1};
   const glm::dvec3 n(0, 1, 0);
   const glm::dvec3 s = shade_lights({a, b}, n, 0.5, {1.0, 0.25});
-  const glm::dvec3 want = 0.5 / std::numbers::pi * (glm::dvec3(3, 2, 1) + 0.25 * std::sqrt(0.5) * glm::dvec3(1));
+  const glm::dvec3 want =
+      0.5 / std::numbers::pi * (glm::dvec3(3, 2, 1) + 0.25 * std::sqrt(0.5) * glm::dvec3(1));
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(s[c], want[c], 1e-15);
   EXPECT_EQ(shade_lights({a}, -n, 0.5), glm::dvec3(0.0));  // below the horizon: clamped
   const auto r = rotate_lights({a}, glm::dmat3(1, 0, 0, 0, 0, 1, 0, -1, 0));  // +90° about X

@@ -5,14 +5,13 @@
 // builders of tests/gltf_writer.h; they are gltf_loader.cpp's tests and stay beside it.
 #include "mesh/gltf_loader.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <functional>
 #include <limits>
 #include <random>
 
 #include <glm/geometric.hpp>
+#include <gtest/gtest.h>
 
 #include "core/error.h"
 #include "mesh/tests/gltf_writer.h"
@@ -166,7 +165,8 @@ TEST(GltfLoader, NormalizedSignedIntegerPositions) {
   const int a8 = w.add_accessor(w.add_view(bytes_of(p8)), kByte, 3, "VEC3", 0, true);
   const std::vector<int16_t> p16 = {-32768, 0, 0, 32767, 0, 0, 0, -16384, 0, 0};
   const int a16 = w.add_accessor(w.add_view(bytes_of(p16)), kShort, 3, "VEC3", 0, true);
-  w.add_mesh(json::array({{{"attributes", {{"POSITION", a8}}}}, {{"attributes", {{"POSITION", a16}}}}}));
+  w.add_mesh(
+      json::array({{{"attributes", {{"POSITION", a8}}}}, {{"attributes", {{"POSITION", a16}}}}}));
   w.set_scene({w.add_node({{"mesh", 0}})});
   const Mesh m = load_gltf(w.write_embedded(tmp("snorm.gltf")));
   ASSERT_EQ(m.vertex_count(), 6u);
@@ -209,7 +209,8 @@ TEST(GltfLoader, NodeHierarchyTrsAndMatrix) {
 
 TEST(GltfLoader, MirrorFlipsWindingAndKeepsNormalsConsistent) {
   GltfWriter w;
-  w.add_mesh(json::array({{{"attributes", {{"POSITION", w.add_vec3({0, 0, 0, 1, 0, 0, 0, 1, 0})}}}}}));
+  w.add_mesh(
+      json::array({{{"attributes", {{"POSITION", w.add_vec3({0, 0, 0, 1, 0, 0, 0, 1, 0})}}}}}));
   w.set_scene({w.add_node({{"mesh", 0}, {"scale", {-1, 1, 1}}})});
   const Mesh m = load_gltf(w.write_embedded(tmp("mirror.gltf")));
   // Local normal +Z; (diag(−1,1,1))^-T keeps +Z. Mirrored positions (0,0,0), (−1,0,0), (0,1,0)
@@ -275,7 +276,8 @@ TEST(GltfLoader, MoreThan65535VerticesWithU32Indices) {
       idx.insert(idx.end(), {a, c, b, a, d, c});  // CCW from +Y
     }
   GltfWriter w;
-  w.single({{"attributes", {{"POSITION", w.add_vec3(pos)}}}, {"indices", w.add_indices(idx, kUInt)}});
+  w.single(
+      {{"attributes", {{"POSITION", w.add_vec3(pos)}}}, {"indices", w.add_indices(idx, kUInt)}});
   const Mesh m = load_gltf(w.write_glb(tmp("big.glb")));
   ASSERT_EQ(m.vertex_count(), 90000u);
   ASSERT_EQ(m.triangle_count(), size_t(2 * 299 * 299));
@@ -333,8 +335,8 @@ TEST(GltfLoaderErrors, IndexOutOfRange) {
   GltfWriter w;
   w.single({{"attributes", {{"POSITION", w.add_vec3({0, 0, 0, 1, 0, 0, 0, 1, 0})}}},
             {"indices", w.add_indices(std::vector<uint16_t>{0, 1, 5}, kUShort)}});
-  const std::string msg = expect_input_error(
-      [&] { load_gltf(w.write_embedded(tmp("oor.gltf"))); }, "meshes[0].primitives[0].indices");
+  const std::string msg = expect_input_error([&] { load_gltf(w.write_embedded(tmp("oor.gltf"))); },
+                                             "meshes[0].primitives[0].indices");
   EXPECT_NE(msg.find("index 5"), std::string::npos) << msg;
 }
 
@@ -366,8 +368,8 @@ TEST(GltfLoaderErrors, WrongComponentTypes) {
   expect_input_error([&] { load_gltf(w.write_embedded(tmp("ct_pos.gltf"))); }, "accessors[0]");
   GltfWriter w2;
   const int pa = w2.add_vec3({0, 0, 0, 1, 0, 0, 0, 1, 0});
-  const int ia = w2.add_accessor(w2.add_view(bytes_of(std::vector<float>{0, 1, 2})), kFloat, 3,
-                                 "SCALAR");
+  const int ia =
+      w2.add_accessor(w2.add_view(bytes_of(std::vector<float>{0, 1, 2})), kFloat, 3, "SCALAR");
   w2.single({{"attributes", {{"POSITION", pa}}}, {"indices", ia}});
   expect_input_error([&] { load_gltf(w2.write_embedded(tmp("ct_idx.gltf"))); }, "accessors[1]");
   GltfWriter w3 = triangle_writer();
@@ -378,22 +380,23 @@ TEST(GltfLoaderErrors, WrongComponentTypes) {
 TEST(GltfLoaderErrors, NanCoordinate) {
   GltfWriter w;
   w.single({{"attributes",
-             {{"POSITION", w.add_vec3({0, 0, 0, 1, std::numeric_limits<float>::quiet_NaN(), 0,
-                                       0, 1, 0})}}}});
+             {{"POSITION",
+               w.add_vec3({0, 0, 0, 1, std::numeric_limits<float>::quiet_NaN(), 0, 0, 1, 0})}}}});
   const std::string msg =
       expect_input_error([&] { load_gltf(w.write_glb(tmp("nan.glb"))); }, "accessors[0]");
   EXPECT_NE(msg.find("element 1"), std::string::npos) << msg;
   GltfWriter w2;
   w2.single({{"attributes",
-              {{"POSITION", w2.add_vec3({0, 0, 0, 1, 0, 0, 0, std::numeric_limits<float>::infinity(),
-                                         0})}}}});
+              {{"POSITION",
+                w2.add_vec3({0, 0, 0, 1, 0, 0, 0, std::numeric_limits<float>::infinity(), 0})}}}});
   expect_input_error([&] { load_gltf(w2.write_glb(tmp("inf.glb"))); }, "accessors[0]");
 }
 
 TEST(GltfLoaderErrors, MissingBin) {
   GltfWriter w = triangle_writer();
   write_bytes(tmp("missing.gltf"), w.with_buffer("nowhere.bin").dump());
-  const std::string msg = expect_input_error([] { load_gltf(tmp("missing.gltf")); }, "buffers[0].uri");
+  const std::string msg =
+      expect_input_error([] { load_gltf(tmp("missing.gltf")); }, "buffers[0].uri");
   EXPECT_NE(msg.find("nowhere.bin"), std::string::npos) << msg;
   // A .bin shorter than byteLength.
   write_bytes(tmp("short.bin"), "abcd");
@@ -482,8 +485,9 @@ TEST(GltfLoaderErrors, CorruptedNumbersNeverCrash) {
       };
   walk(base, json::json_pointer());
   ASSERT_GT(leaves.size(), 30u);
-  const std::vector<double> hostile = {-1, 0, 1, 2, 3, 4, 7, 13, 255, 5121, 5123, 5126,
-                                       65535, 2147483647.0, 4294967295.0, 1e18, -1e9};
+  const std::vector<double> hostile = {-1,           0,    1,    2,    3,    4,     7,
+                                       13,           255,  5121, 5123, 5126, 65535, 2147483647.0,
+                                       4294967295.0, 1e18, -1e9};
   std::mt19937 rng(20240601u);
   int loaded = 0, rejected = 0;
   std::vector<std::string> warnings;
@@ -499,8 +503,8 @@ TEST(GltfLoaderErrors, CorruptedNumbersNeverCrash) {
     if (iter % 2) {
       f.write_glb(path);
     } else {
-      write_bytes(tmp("fuzz.gltf"), f.with_buffer("data:application/octet-stream;base64," +
-                                                   base64(f.bin)).dump());
+      write_bytes(tmp("fuzz.gltf"),
+                  f.with_buffer("data:application/octet-stream;base64," + base64(f.bin)).dump());
     }
     try {
       const Mesh m = load_gltf(iter % 2 ? path : tmp("fuzz.gltf"), &warnings);
@@ -511,7 +515,7 @@ TEST(GltfLoaderErrors, CorruptedNumbersNeverCrash) {
     }
   }
   EXPECT_GT(rejected, 70);  // most edits break something
-  EXPECT_GT(loaded, 10);     // some are harmless (a translation, a scale)
+  EXPECT_GT(loaded, 10);    // some are harmless (a translation, a scale)
 }
 
 }  // namespace

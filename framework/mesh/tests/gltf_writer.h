@@ -23,8 +23,8 @@ inline std::string base64(const std::string& in) {
   std::string out;
   size_t i = 0;
   for (; i + 2 < in.size(); i += 3) {
-    const uint32_t v = uint32_t(uint8_t(in[i])) << 16 | uint32_t(uint8_t(in[i + 1])) << 8 |
-                       uint8_t(in[i + 2]);
+    const uint32_t v =
+        uint32_t(uint8_t(in[i])) << 16 | uint32_t(uint8_t(in[i + 1])) << 8 | uint8_t(in[i + 2]);
     out += {t[v >> 18], t[(v >> 12) & 63], t[(v >> 6) & 63], t[v & 63]};
   }
   if (i + 1 == in.size()) {
@@ -127,7 +127,8 @@ struct GltfWriter {
     std::string b = bin;
     while (b.size() % 4) b += '\0';
     auto u32 = [](uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
-    const uint32_t total = 12 + 8 + uint32_t(json.size()) + (b.empty() ? 0 : 8 + uint32_t(b.size()));
+    const uint32_t total =
+        12 + 8 + uint32_t(json.size()) + (b.empty() ? 0 : 8 + uint32_t(b.size()));
     std::string out = "glTF" + u32(2) + u32(total) + u32(uint32_t(json.size())) + "JSON" + json;
     if (!b.empty()) out += u32(uint32_t(b.size())) + std::string("BIN") + '\0' + b;
     return out;

@@ -1,12 +1,11 @@
 // The shipped mesh assets (written by tools/make_mesh_assets.py) load, validate, and are the
 // closed, outward-facing surfaces the script promises. Runs from the repository root (ctest).
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <map>
 #include <tuple>
 
 #include <glm/geometric.hpp>
+#include <gtest/gtest.h>
 
 #include "mesh/mesh.h"
 
@@ -20,9 +19,10 @@ std::pair<long, long> euler_and_open_edges(const Mesh& m) {
   std::vector<long> id(m.vertex_count());
   for (size_t i = 0; i < m.vertex_count(); ++i) {
     const glm::vec3 p = m.positions[i];
-    id[i] = id_of.emplace(std::make_tuple(std::lround(p.x * 1e5), std::lround(p.y * 1e5),
-                                          std::lround(p.z * 1e5)),
-                          long(id_of.size()))
+    id[i] = id_of
+                .emplace(std::make_tuple(std::lround(p.x * 1e5), std::lround(p.y * 1e5),
+                                         std::lround(p.z * 1e5)),
+                         long(id_of.size()))
                 .first->second;
   }
   std::map<std::pair<long, long>, int> edges;
@@ -51,7 +51,7 @@ TEST(MeshAssets, Blob) {
   std::vector<std::string> warnings;
   const Mesh m = load_mesh(path, &warnings);
   EXPECT_TRUE(warnings.empty());
-  EXPECT_EQ(m.vertex_count(), 2562u);  // icosphere, 4 subdivisions: 10·4⁴ + 2
+  EXPECT_EQ(m.vertex_count(), 2562u);    // icosphere, 4 subdivisions: 10·4⁴ + 2
   EXPECT_EQ(m.triangle_count(), 5120u);  // 20·4⁴
   EXPECT_EQ(euler_and_open_edges(m), std::make_pair(2L, 0L));
   expect_winding_matches_normals(m);

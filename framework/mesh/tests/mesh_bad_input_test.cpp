@@ -1,14 +1,14 @@
 // Mesh files that once crashed, exhausted memory or were silently misread (issue 12). Each
 // must be an InputError naming the file and the field, before the size it declares is
 // allocated. Files are written here (tests/gltf_writer.h, OBJ text).
-#include <gtest/gtest.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
 #include <string>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
 
 #include "core/error.h"
 #include "mesh/gltf_loader.h"
@@ -101,8 +101,8 @@ std::string instanced_grid(int instances, const std::string& name) {
       const uint32_t a = y * 33 + x;
       idx.insert(idx.end(), {a, a + 1, a + 34, a, a + 34, a + 33});
     }
-  w.add_mesh(nlohmann::json::array(
-      {{{"attributes", {{"POSITION", w.add_vec3(grid)}}}, {"indices", w.add_indices(idx, kUInt)}}}));
+  w.add_mesh(nlohmann::json::array({{{"attributes", {{"POSITION", w.add_vec3(grid)}}},
+                                     {"indices", w.add_indices(idx, kUInt)}}}));
   std::vector<int> roots;
   for (int n = 0; n < instances; ++n)
     roots.push_back(w.add_node({{"mesh", 0}, {"translation", {0.0, 0.0, double(n)}}}));
@@ -116,9 +116,10 @@ TEST(GltfBadInput, NodesInstancingOneMeshCountEveryInstance) {
   EXPECT_EQ(f.file, p);
   EXPECT_EQ(f.field, "nodes");
   // 20,000 × 1089 vertices and 20,000 × 2048 triangles, counted before any data is read.
-  EXPECT_EQ(f.reason, "20000 mesh instances hold 21780000 vertices and 40960000 triangles in "
-                      "all (each instance counts); the limit is 16777216; PRTLAB_MAX_VERTICES "
-                      "raises it (triangles: twice it)");
+  EXPECT_EQ(f.reason,
+            "20000 mesh instances hold 21780000 vertices and 40960000 triangles in "
+            "all (each instance counts); the limit is 16777216; PRTLAB_MAX_VERTICES "
+            "raises it (triangles: twice it)");
   EXPECT_LT(f.seconds, 10.0);
   // The limit is a real option, exact at the boundary: 3 instances hold 3267 vertices.
   const std::string three = instanced_grid(3, "three.glb");
@@ -154,14 +155,15 @@ std::string write_obj(const std::string& name, const std::string& text) {
 // Issue 12: tinyobjloader reads `v nan 0 0` and `v inf 0 0` as 0.
 TEST(ObjBadInput, NanAndInfCoordinates) {
   for (const char* bad : {"nan", "inf", "-inf", "NaN", "1e999", "abc"}) {
-    const std::string p = write_obj("nan.obj", std::string("v 0 0 0\nv ") + bad +
-                                                   " 0 0\nv 0 1 0\nf 1 2 3\n");
+    const std::string p =
+        write_obj("nan.obj", std::string("v 0 0 0\nv ") + bad + " 0 0\nv 0 1 0\nf 1 2 3\n");
     const Failure f = failure_of([&] { load_obj(p); });
     EXPECT_EQ(f.file, p);
     EXPECT_EQ(f.field, "v 2") << bad;
     EXPECT_EQ(f.reason, std::string("line 2: coordinate '") + bad + "' is not a finite number");
   }
-  const std::string p = write_obj("nanvn.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nvn nan 0 1\nf 1//1 2//2 3//1\n");
+  const std::string p =
+      write_obj("nanvn.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nvn nan 0 1\nf 1//1 2//2 3//1\n");
   EXPECT_EQ(failure_of([&] { load_obj(p); }).field, "vn 2");
   const std::string huge = write_obj("huge.obj", "v 0 0 0\nv 2e16 0 0\nv 0 1 0\nf 1 2 3\n");
   EXPECT_NE(failure_of([&] { load_obj(huge); }).reason.find("exceeds 1e+16"), std::string::npos);
@@ -170,9 +172,8 @@ TEST(ObjBadInput, NanAndInfCoordinates) {
 // Issue 12: the face index 99999999999999999999 was accepted (it overflows an int).
 TEST(ObjBadInput, FaceIndicesOutOfRange) {
   const std::string base = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
-  for (const char* face : {"f 1 2 99999999999999999999", "f 1 2 -99999999999999999999",
-                           "f 1 2 0", "f 1 2 4", "f 1 2 -4", "f 1 2 x", "f 1/1 2 3",
-                           "f 1//9 2 3"}) {
+  for (const char* face : {"f 1 2 99999999999999999999", "f 1 2 -99999999999999999999", "f 1 2 0",
+                           "f 1 2 4", "f 1 2 -4", "f 1 2 x", "f 1/1 2 3", "f 1//9 2 3"}) {
     const std::string p = write_obj("idx.obj", base + face + "\n");
     const Failure f = failure_of([&] { load_obj(p); });
     EXPECT_EQ(f.file, p) << face;
@@ -197,8 +198,9 @@ TEST(ObjBadInput, PolygonWithTooManyCorners) {
   const std::string p = write_obj("corners.obj", text + "\n");
   const Failure f = failure_of([&] { load_obj(p); });
   EXPECT_EQ(f.field, "face 1");
-  EXPECT_EQ(f.reason, "line 200001: polygon with 200000 corners; the limit is 4096; "
-                      "PRTLAB_MAX_FACE_CORNERS raises it");
+  EXPECT_EQ(f.reason,
+            "line 200001: polygon with 200000 corners; the limit is 4096; "
+            "PRTLAB_MAX_FACE_CORNERS raises it");
   EXPECT_LT(f.seconds, 10.0);
 }
 

@@ -1,10 +1,10 @@
 // Mesh basics: bounds, append, area-weighted normals, validation, load_mesh dispatch.
 #include "mesh/mesh.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <limits>
+
+#include <gtest/gtest.h>
 
 #include "core/error.h"
 
@@ -90,9 +90,7 @@ TEST(Mesh, ValidateRejects) {
   EXPECT_EQ(field_of(triangle()), "(no error)");
 }
 
-TEST(Mesh, SurfaceArea) {
-  EXPECT_DOUBLE_EQ(surface_area(triangle()), 0.5);
-}
+TEST(Mesh, SurfaceArea) { EXPECT_DOUBLE_EQ(surface_area(triangle()), 0.5); }
 
 TEST(Mesh, LoadMeshRejectsUnknownExtension) {
   try {

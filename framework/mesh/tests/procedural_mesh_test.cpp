@@ -3,14 +3,13 @@
 // winding agreeing with normals, vertex counts, and areas against closed-form values.
 #include "mesh/procedural_mesh.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <map>
 #include <numbers>
 #include <tuple>
 
 #include <glm/geometric.hpp>
+#include <gtest/gtest.h>
 
 #include "core/error.h"
 
@@ -25,9 +24,9 @@ constexpr float kUnitTol = 1e-6f;
 
 struct Topology {
   long vertices = 0, edges = 0, faces = 0;
-  long boundary_edges = 0;      ///< edges with one triangle
-  long nonmanifold_edges = 0;   ///< edges with more than two
-  long misoriented_edges = 0;   ///< a directed edge used twice (neighbours disagree on winding)
+  long boundary_edges = 0;     ///< edges with one triangle
+  long nonmanifold_edges = 0;  ///< edges with more than two
+  long misoriented_edges = 0;  ///< a directed edge used twice (neighbours disagree on winding)
   long euler() const { return vertices - edges + faces; }
 };
 
@@ -38,7 +37,8 @@ Topology topology(const Mesh& m) {
   std::vector<long> id(m.vertex_count());
   for (size_t i = 0; i < m.vertex_count(); ++i) {
     const glm::vec3 p = m.positions[i];
-    const auto key = std::make_tuple(std::lround(p.x * 1e4), std::lround(p.y * 1e4), std::lround(p.z * 1e4));
+    const auto key =
+        std::make_tuple(std::lround(p.x * 1e4), std::lround(p.y * 1e4), std::lround(p.z * 1e4));
     id[i] = id_of.emplace(key, long(id_of.size())).first->second;
   }
   std::map<std::pair<long, long>, int> undirected, directed;
@@ -76,7 +76,8 @@ void expect_normals_consistent(const Mesh& m) {
 /// Exact area of the UV-sphere polyhedron: its quads are planar isosceles trapezoids (mirror
 /// symmetric about the mid-φ plane), its caps isosceles triangles.
 double uv_sphere_area(double R, int segs, int rings) {
-  const double h = std::sin(std::numbers::pi / segs), c = std::cos(std::numbers::pi / segs);  // sin, cos of Δφ/2
+  const double h = std::sin(std::numbers::pi / segs),
+               c = std::cos(std::numbers::pi / segs);  // sin, cos of Δφ/2
   const double t1 = std::numbers::pi / rings;
   const double base = 2 * R * std::sin(t1) * h;
   const double apex = std::hypot(R * std::sin(t1) * c, R - R * std::cos(t1));
@@ -153,7 +154,8 @@ TEST(ProceduralMesh, BoxSplitFacesOutwardWatertight) {
   EXPECT_EQ(m.vertex_count(), size_t(6 * 25));
   EXPECT_EQ(m.triangle_count(), size_t(6 * 32));
   expect_normals_consistent(m);
-  for (size_t i = 0; i < m.vertex_count(); ++i) EXPECT_GT(glm::dot(m.normals[i], m.positions[i]), 0.f);
+  for (size_t i = 0; i < m.vertex_count(); ++i)
+    EXPECT_GT(glm::dot(m.normals[i], m.positions[i]), 0.f);
   EXPECT_NEAR(surface_area(m), 24.0, kAreaRel * 24);
   const Topology t = topology(m);  // welded
   EXPECT_EQ(t.euler(), 2);
@@ -184,7 +186,8 @@ TEST(ProceduralMesh, TorusTopologyNormalsArea) {
 TEST(ProceduralMesh, ClosedBoxHasInwardNormals) {
   const Mesh m = make_closed_box(2.0, 4);
   expect_normals_consistent(m);  // also checks the winding faces inward with the normals
-  for (size_t i = 0; i < m.vertex_count(); ++i) EXPECT_LT(glm::dot(m.normals[i], m.positions[i]), 0.f);
+  for (size_t i = 0; i < m.vertex_count(); ++i)
+    EXPECT_LT(glm::dot(m.normals[i], m.positions[i]), 0.f);
   const Topology t = topology(m);
   EXPECT_EQ(t.euler(), 2);
   EXPECT_EQ(t.boundary_edges + t.nonmanifold_edges + t.misoriented_edges, 0);
@@ -202,8 +205,8 @@ TEST(ProceduralMesh, OpenBoxWithSphere) {
   box.normals.assign(m.normals.begin(), m.normals.begin() + box_vertices);
   box.indices.assign(m.indices.begin(), m.indices.begin() + 5 * 32 * 3);
   const Topology t = topology(box);
-  EXPECT_EQ(t.euler(), 1);              // a box without its lid is a disk
-  EXPECT_EQ(t.boundary_edges, 4 * 4);   // the rim at y = size
+  EXPECT_EQ(t.euler(), 1);             // a box without its lid is a disk
+  EXPECT_EQ(t.boundary_edges, 4 * 4);  // the rim at y = size
   const glm::dvec3 inside(0, size / 2, 0);
   for (size_t i = 0; i < box_vertices; ++i) {
     EXPECT_LT(glm::dot(glm::dvec3(box.normals[i]), glm::dvec3(box.positions[i]) - inside), 0.0);
@@ -270,7 +273,8 @@ TEST(PrimitiveRegistry, ErrorsNameTheSceneField) {
   std::string e = error("sphre", {});
   EXPECT_EQ(e.substr(0, e.find(" | ")), "/objects/2/primitive");
   EXPECT_NE(e.find("sphere, plane, box, torus, sphere-on-plane, open-box, closed-box"),
-            std::string::npos) << e;
+            std::string::npos)
+      << e;
   e = error("sphere", {{"radus", 1}});
   EXPECT_EQ(e.substr(0, e.find(" | ")), "/objects/2/params/radus");
   EXPECT_NE(e.find("radius (default 1)"), std::string::npos) << e;

@@ -18,7 +18,8 @@ using nlohmann::json;
 
 json scene_json(const std::string& materials) {
   return json::parse(R"({"envmap": {"procedural": "constant", "resolution": 8},
-    "materials": )" + materials + R"(,
+    "materials": )" + materials +
+                     R"(,
     "objects": [
       {"primitive": "sphere", "params": {"segments": 8, "rings": 4}, "material": "ball"},
       {"primitive": "plane", "params": {"divisions": 2}, "material": "floor"}],
@@ -26,8 +27,10 @@ json scene_json(const std::string& materials) {
 }
 
 TEST(GlossyScene, ParsesGlossyMaterials) {
-  const Scene s = parse_scene(scene_json(R"({"ball": {"type": "glossy", "albedo": 0.5, "exponent": 32},
-                                              "floor": {"albedo": 0.7}})"), "g.json", "");
+  const Scene s =
+      parse_scene(scene_json(R"({"ball": {"type": "glossy", "albedo": 0.5, "exponent": 32},
+                                              "floor": {"albedo": 0.7}})"),
+                  "g.json", "");
   ASSERT_EQ(s.materials.size(), 2u);
   EXPECT_EQ(s.materials[0].name, "ball");
   EXPECT_EQ(s.materials[0].type, "glossy");
@@ -46,7 +49,8 @@ TEST(GlossyScene, RejectsBadGlossyFields) {
     ADD_FAILURE() << "accepted " << mats;
   };
   fails(R"({"ball": {"type": "glossy", "exponent": -1}, "floor": {}})", "/materials/ball/exponent");
-  fails(R"({"ball": {"type": "glossy", "exponent": 1e6}, "floor": {}})", "/materials/ball/exponent");
+  fails(R"({"ball": {"type": "glossy", "exponent": 1e6}, "floor": {}})",
+        "/materials/ball/exponent");
   fails(R"({"ball": {"exponent": 8}, "floor": {}})", "/materials/ball/exponent");  // diffuse
   fails(R"({"ball": {"type": "shiny"}, "floor": {}})", "/materials/ball/type");
 }
@@ -63,15 +67,18 @@ TEST(GlossyStage, NoGlossyMaterialMeansNothing) {
 
 TEST(GlossyStage, PlansRunsAndWritesTheGlossyVerticesOnly) {
   const Scene s = parse_scene(scene_json(R"({"ball": {"type": "glossy", "albedo": 0.5},
-                                              "floor": {"albedo": 0.7}})"), "g.json", "");
+                                              "floor": {"albedo": 0.7}})"),
+                              "g.json", "");
   const Mesh mesh = build_scene_mesh(s);
   const GlossyPlan plan = plan_glossy(s, mesh, {});
   // The sphere comes first in the flattened mesh: 2 + 8·3 = 26 vertices, then the plane's 9.
   ASSERT_EQ(plan.vertices.size(), 26u);
   EXPECT_EQ(plan.vertices.front(), 0u);
   EXPECT_EQ(plan.vertices.back(), 25u);
-  EXPECT_EQ(plan.modes, (std::vector<TransferMode>{TransferMode::Unshadowed, TransferMode::Shadowed}));
-  EXPECT_NE(plan.memory_line.find("26 vertices × 9 × 9 × 4 B"), std::string::npos) << plan.memory_line;
+  EXPECT_EQ(plan.modes,
+            (std::vector<TransferMode>{TransferMode::Unshadowed, TransferMode::Shadowed}));
+  EXPECT_NE(plan.memory_line.find("26 vertices × 9 × 9 × 4 B"), std::string::npos)
+      << plan.memory_line;
 
   const GlossyStageResult r = run_glossy_stage(mesh, plan, s.prt);
   ASSERT_EQ(r.matrices.size(), 2u);
@@ -97,7 +104,8 @@ TEST(GlossyStage, PlansRunsAndWritesTheGlossyVerticesOnly) {
 }
 
 TEST(GlossyStage, OverridesAndMemoryCheck) {
-  const Scene s = parse_scene(scene_json(R"({"ball": {"type": "glossy"}, "floor": {}})"), "g.json", "");
+  const Scene s =
+      parse_scene(scene_json(R"({"ball": {"type": "glossy"}, "floor": {}})"), "g.json", "");
   const Mesh mesh = build_scene_mesh(s);
   PrecomputeOptions opt;
   opt.modes = std::vector<TransferMode>{TransferMode::Shadowed};
@@ -111,7 +119,7 @@ TEST(GlossyStage, OverridesAndMemoryCheck) {
   const Scene big = parse_scene(json::parse(R"({"envmap": {"procedural": "constant"},
       "materials": {"ball": {"type": "glossy"}},
       "objects": [{"primitive": "sphere", "params": {"segments": 180, "rings": 180}, "material": "ball"}]})"),
-      "big.json", "");
+                                "big.json", "");
   PrecomputeOptions o8;
   o8.order = 8;
   try {

@@ -4,6 +4,8 @@
 // (visibility only above the horizon, hits only for interreflection), TODO notes kept with
 // cached results, and DIR as one generation.
 // Long on purpose: every case drives the same fake lesson and fixtures defined at the top.
+#include "precompute/precompute.h"
+
 #include <atomic>
 #include <cmath>
 #include <filesystem>
@@ -17,13 +19,12 @@
 
 #include "core/error.h"
 #include "core/npy.h"
-#include "mesh/procedural_mesh.h"
-#include "sampling/sample_set.h"
 #include "core/todo.h"
+#include "mesh/procedural_mesh.h"
 #include "precompute/memory_plan.h"
 #include "precompute/plan.h"
-#include "precompute/precompute.h"
 #include "prtdir/prt_dir.h"
+#include "sampling/sample_set.h"
 #include "transfer/lesson_table.h"
 #include "transfer/transfer_solver.h"
 
@@ -116,8 +117,8 @@ class TempDir : public ::testing::Test {
   void SetUp() override {
     reset_counters();
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("prtlab_precompute_test_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    dir_ = fs::temp_directory_path() / ("prtlab_precompute_test_" + std::string(info->name()) +
+                                        "_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -172,12 +173,14 @@ TEST_F(TempDir, RaysOnlyAboveTheHorizonAndHitsOnlyForInterreflection) {
 TEST_F(TempDir, CacheRecomputesOnlyWhatChanged) {
   PrecomputeInputs in = sphere_on_plane_inputs();
   PrecomputeResult a = run_precompute(in, options());
-  for (const char* s : {"light", "transfer_unshadowed", "transfer_shadowed", "transfer_interreflected"})
+  for (const char* s :
+       {"light", "transfer_unshadowed", "transfer_shadowed", "transfer_interreflected"})
     EXPECT_EQ(status(a, s), "computed") << s;
 
   reset_counters();
   PrecomputeResult b = run_precompute(in, options());
-  for (const char* s : {"light", "transfer_unshadowed", "transfer_shadowed", "transfer_interreflected"})
+  for (const char* s :
+       {"light", "transfer_unshadowed", "transfer_shadowed", "transfer_interreflected"})
     EXPECT_EQ(status(b, s), "cached") << s;
   EXPECT_EQ(status(b, "visibility"), "skipped");
   EXPECT_FALSE(b.built_visibility);
@@ -293,10 +296,10 @@ TEST_F(TempDir, WritesArraysAndMeta) {
   EXPECT_TRUE(j["keys"].contains("light") && j["keys"].contains("executable"));
   std::vector<std::string> names;
   for (const auto& s : j["stages"]) names.push_back(s["name"]);
-  EXPECT_EQ(names, (std::vector<std::string>{"light", "lights", "samples", "visibility",
-                                             "transfer_unshadowed", "transfer_shadowed",
-                                             "bounce_1", "bounce_2", "transfer_interreflected",
-                                             "transfer_glossy"}));
+  EXPECT_EQ(names,
+            (std::vector<std::string>{"light", "lights", "samples", "visibility",
+                                      "transfer_unshadowed", "transfer_shadowed", "bounce_1",
+                                      "bounce_2", "transfer_interreflected", "transfer_glossy"}));
   // One generation: meta.json lists every array with its SHA-256 (checked independently by
   // open_generation reading the files back) and the keys of what it was computed from.
   EXPECT_EQ(j["format"], kPrtDirFormat);
@@ -318,7 +321,8 @@ TEST_F(TempDir, PlanSaysWhatTheRunWillDoWithoutCallingTheLesson) {
   EXPECT_EQ(warm.cached.size(), 3u);
   EXPECT_FALSE(warm.trace);
   EXPECT_FALSE(warm.need_samples());
-  for (const char* st : {"light", "transfer_unshadowed", "transfer_shadowed", "transfer_interreflected"})
+  for (const char* st :
+       {"light", "transfer_unshadowed", "transfer_shadowed", "transfer_interreflected"})
     EXPECT_EQ(to_string(warm.stage(st)->status), std::string("cached")) << st;
   EXPECT_EQ(to_string(warm.stage("visibility")->status), std::string("skipped"));
   EXPECT_EQ(warm.stage("transfer_glossy")->reason, "no glossy materials in the scene");
@@ -378,7 +382,7 @@ TEST_F(TempDir, ANewGenerationReplacesTheOldOneWhole) {
   const std::string out = (dir_ / "out").string();
   write_precompute(out, run_precompute(in, options()), "scene.json");
   std::ofstream(out + "/notes.txt") << "mine";  // a user's file in DIR is kept
-  in.prt.modes = {TransferMode::Unshadowed};   // fewer modes than the last run
+  in.prt.modes = {TransferMode::Unshadowed};    // fewer modes than the last run
   write_precompute(out, run_precompute(in, options()), "scene.json");
   EXPECT_TRUE(fs::exists(out + "/transfer_unshadowed.npy"));
   EXPECT_FALSE(fs::exists(out + "/transfer_shadowed.npy"));  // no stale array left to render
@@ -432,7 +436,8 @@ TEST_F(TempDir, NoLightsExtractedComputesAndStoresNothingNew) {
   in.prt.modes = {TransferMode::Unshadowed};
   const PrecomputeResult r = run_precompute(in, options());  // a constant map: overcast
   EXPECT_EQ(status(r, "lights"), "skipped");
-  EXPECT_EQ(r.stage("lights")->reason.rfind("no lights extracted", 0), 0u) << r.stage("lights")->reason;
+  EXPECT_EQ(r.stage("lights")->reason.rfind("no lights extracted", 0), 0u)
+      << r.stage("lights")->reason;
   EXPECT_EQ(g_light_calls, 1);
   const std::string out = (dir_ / "prt").string();
   write_precompute(out, r, "s.json");
@@ -442,7 +447,8 @@ TEST_F(TempDir, NoLightsExtractedComputesAndStoresNothingNew) {
   // Asked for none, or grading with --inputs-from: not even looked for.
   in.env = sun_env(5000);
   in.prt.lights = 0;
-  EXPECT_EQ(run_precompute(in, options()).stage("lights")->reason, "no lights asked for (prt.lights = 0): plain PRT");
+  EXPECT_EQ(run_precompute(in, options()).stage("lights")->reason,
+            "no lights asked for (prt.lights = 0): plain PRT");
   PrecomputeOptions o = options();
   o.lights = 1;
   EXPECT_EQ(run_precompute(in, o).lights.size(), 1u);  // the option overrides the scene

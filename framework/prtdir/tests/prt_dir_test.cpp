@@ -2,12 +2,11 @@
 // all-or-nothing on failure, stale and foreign files, and every refusal a reader makes.
 #include "prtdir/prt_dir.h"
 
-#include <unistd.h>
-
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <string>
+#include <unistd.h>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -24,8 +23,8 @@ class PrtDir : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    root_ = fs::temp_directory_path() / ("prtlab_prtdir_" + std::string(info->name()) + "_" +
-                                         std::to_string(::getpid()));
+    root_ = fs::temp_directory_path() /
+            ("prtlab_prtdir_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
     fs::remove_all(root_);
     fs::create_directories(root_);
     dir_ = (root_ / "out").string();
@@ -45,7 +44,8 @@ class PrtDir : public ::testing::Test {
 
 TEST(FileSha256, KnownDigest) {
   // SHA-256("abc") from FIPS 180-2, appendix B.1.
-  const std::string p = (fs::temp_directory_path() / ("prtlab_sha_" + std::to_string(::getpid()))).string();
+  const std::string p =
+      (fs::temp_directory_path() / ("prtlab_sha_" + std::to_string(::getpid()))).string();
   std::ofstream(p) << "abc";
   EXPECT_EQ(file_sha256(p), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
   fs::remove(p);
@@ -54,7 +54,8 @@ TEST(FileSha256, KnownDigest) {
 TEST_F(PrtDir, PublishesAndOpensAGeneration) {
   publish_generation(dir_, {array_file("light.npy", {1, 2, 3}), array_file("transfer_a.npy", {4})},
                      {{"order", 0}, {"scene_keys", SceneKeys{"m", "a", "e", ""}.to_json()}});
-  const Generation g = open_generation(dir_, {"light.npy", "transfer_a.npy"}, SceneKeys{"m", "a", "e", ""});
+  const Generation g =
+      open_generation(dir_, {"light.npy", "transfer_a.npy"}, SceneKeys{"m", "a", "e", ""});
   EXPECT_EQ(g.meta["order"], 0);
   EXPECT_EQ(g.meta["files"]["light.npy"]["shape"], nlohmann::json({3}));
   EXPECT_EQ(g.meta["files"]["light.npy"]["dtype"], "<f8");
@@ -67,7 +68,8 @@ TEST_F(PrtDir, AFailedPublishLeavesTheOldGenerationWhole) {
   const std::string light = read("light.npy"), meta = read("meta.json");
   // The second file of the new generation fails (a full disk, say): nothing of it shows.
   const GenerationFile failing{"transfer_a.npy", [](const std::string&) {
-                                 throw InputError("transfer_a.npy", "", "write failed (disk full?)");
+                                 throw InputError("transfer_a.npy", "",
+                                                  "write failed (disk full?)");
                                }};
   EXPECT_THROW(publish_generation(dir_, {array_file("light.npy", {9}), failing}, {}), InputError);
   EXPECT_EQ(read("light.npy"), light);
@@ -78,12 +80,15 @@ TEST_F(PrtDir, AFailedPublishLeavesTheOldGenerationWhole) {
 }
 
 TEST_F(PrtDir, OnlyTheNewGenerationsFilesAndForeignOnesRemain) {
-  publish_generation(dir_, {array_file("light.npy", {1}), array_file("transfer_shadowed.npy", {2}),
-                            array_file("transfer_glossy_shadowed.npy", {3})}, {});
+  publish_generation(dir_,
+                     {array_file("light.npy", {1}), array_file("transfer_shadowed.npy", {2}),
+                      array_file("transfer_glossy_shadowed.npy", {3})},
+                     {});
   std::ofstream(dir_ + "/render.png") << "an image of the user's";
   fs::create_directories(dir_ + "/frames");
   std::ofstream(dir_ + "/frames/0.png") << "frame";
-  publish_generation(dir_, {array_file("light.npy", {1}), array_file("transfer_unshadowed.npy", {5})}, {});
+  publish_generation(
+      dir_, {array_file("light.npy", {1}), array_file("transfer_unshadowed.npy", {5})}, {});
   EXPECT_FALSE(fs::exists(dir_ + "/transfer_shadowed.npy"));
   EXPECT_FALSE(fs::exists(dir_ + "/transfer_glossy_shadowed.npy"));
   EXPECT_TRUE(fs::exists(dir_ + "/transfer_unshadowed.npy"));
@@ -92,8 +97,8 @@ TEST_F(PrtDir, OnlyTheNewGenerationsFilesAndForeignOnesRemain) {
 }
 
 TEST_F(PrtDir, ReadersRefuseWhatIsNotTheGeneration) {
-  auto refused = [&](const std::vector<std::string>& need, const SceneKeys& keys, const std::string& field,
-                     const std::string& words) {
+  auto refused = [&](const std::vector<std::string>& need, const SceneKeys& keys,
+                     const std::string& field, const std::string& words) {
     try {
       open_generation(dir_, need, keys);
       ADD_FAILURE() << "accepted " << words;
@@ -114,7 +119,8 @@ TEST_F(PrtDir, ReadersRefuseWhatIsNotTheGeneration) {
   refused({"transfer_shadowed.npy"}, {}, "", "is not part of the last precompute");
   refused({"light.npy"}, SceneKeys{"mesh-2", "", "", ""}, "scene_keys/mesh", "another geometry");
   refused({"light.npy"}, SceneKeys{"", "albedo-2", "", ""}, "scene_keys/albedo", "another albedo");
-  refused({"light.npy"}, SceneKeys{"", "", "env-2", ""}, "scene_keys/envmap", "another environment map");
+  refused({"light.npy"}, SceneKeys{"", "", "env-2", ""}, "scene_keys/envmap",
+          "another environment map");
   // An array changed after publishing (same size: caught by the hash).
   {
     std::vector<double> w{7};

@@ -10,8 +10,6 @@
 //               and the expected radiance from Ramamoorthi–Hanrahan's quadratic form
 //               (ρ/π) nᵀM n at the exact sphere normal of each pixel (sh/sh_irradiance.h) —
 //               a different formula for the same quantity.
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -22,6 +20,7 @@
 
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
+#include <gtest/gtest.h>
 
 #include "core/error.h"
 #include "core/todo.h"
@@ -85,7 +84,9 @@ double face_margin(const glm::dvec3& d) {
   return a[2] / std::max(a[1], 1e-12);
 }
 
-EnvMap black_envmap() { return make_procedural_envmap("constant", 4, {{"r", 0}, {"g", 0}, {"b", 0}}); }
+EnvMap black_envmap() {
+  return make_procedural_envmap("constant", 4, {{"r", 0}, {"g", 0}, {"b", 0}});
+}
 
 // ---- background ------------------------------------------------------------------------------
 
@@ -137,8 +138,7 @@ TEST(RenderBackground, RotatedBackgroundIsTheEnvmapAtInverseRotation) {
       ++checked;
       glm::dvec3 want = face_colour(q);
       glm::vec3 got = img.at(x, y);
-      for (int k = 0; k < 3; ++k)
-        ASSERT_NEAR(got[k], want[k], 1e-5) << "pixel " << x << "," << y;
+      for (int k = 0; k < 3; ++k) ASSERT_NEAR(got[k], want[k], 1e-5) << "pixel " << x << "," << y;
       if (face_margin(w) > 1.15 && face_colour(w) != want) ++differs_from_unrotated;
     }
   EXPECT_GT(checked, f.width * f.height / 3);
@@ -156,8 +156,8 @@ struct SphereCase {
     for (int k = 0; k < 9; ++k)
       for (int c = 0; c < 3; ++c) L[k * 3 + c] = 0.0;
     // A smooth, positive-ish light: strong DC, some linear and quadratic terms per channel.
-    const double vals[9][3] = {{1.0, 0.8, 0.6},  {0.3, -0.2, 0.1}, {0.5, 0.4, -0.3},
-                               {-0.2, 0.3, 0.25}, {0.1, 0.05, -0.1}, {-0.15, 0.1, 0.2},
+    const double vals[9][3] = {{1.0, 0.8, 0.6},   {0.3, -0.2, 0.1},    {0.5, 0.4, -0.3},
+                               {-0.2, 0.3, 0.25}, {0.1, 0.05, -0.1},   {-0.15, 0.1, 0.2},
                                {0.2, -0.1, 0.05}, {0.05, 0.15, -0.05}, {-0.1, 0.2, 0.1}};
     std::memcpy(L, vals, sizeof L);
     prt.coeffs = 9;
@@ -171,14 +171,15 @@ struct SphereCase {
       eval_sh(2, glm::dvec3(mesh.normals[v]), y);
       for (int l = 0; l <= 2; ++l)
         for (int m = -l; m <= l; ++m)
-          prt.transfer[v * 9 + sh_index(l, m)] =
-              static_cast<float>(albedo / std::numbers::pi * clamped_cosine_factor(l) * y[sh_index(l, m)]);
+          prt.transfer[v * 9 + sh_index(l, m)] = static_cast<float>(
+              albedo / std::numbers::pi * clamped_cosine_factor(l) * y[sh_index(l, m)]);
     }
   }
   /// (ρ/π)·E(n) by [RH01a, eq. 12]: a quadratic form, not the SH sum the shader computes.
   glm::dvec3 expected(const glm::dvec3& n) const {
     glm::dvec3 out;
-    for (int c = 0; c < 3; ++c) out[c] = albedo / std::numbers::pi * eval_irradiance_matrix(irradiance_matrix(L + c, 3), n);
+    for (int c = 0; c < 3; ++c)
+      out[c] = albedo / std::numbers::pi * eval_irradiance_matrix(irradiance_matrix(L + c, 3), n);
     return out;
   }
   /// The sphere with this transfer over a black background, so only the PRT shading lights it.
@@ -246,7 +247,8 @@ TEST(RenderPrt, ReferenceShaderMatchesAnalyticIrradiance) {
   s.load_into(r);
   FrameSettings f = s.frame();
   Image img = r.render(f);
-  int n = compare_sphere(img, f, [&](const glm::dvec3& nn) { return s.expected(nn); }, kSphereTol);
+  int n = compare_sphere(
+      img, f, [&](const glm::dvec3& nn) { return s.expected(nn); }, kSphereTol);
   EXPECT_GT(n, 400);
   // Off the sphere: the black background, exactly.
   EXPECT_EQ(img.at(0, 0), glm::vec3(0.0f));
@@ -263,12 +265,14 @@ TEST(RenderPrt, OrderTruncationUsesTheFirstCoefficientsOnly) {
   // Bands 0 and 1 only, by the hard-coded band-1 forms (sh.h: Y_1^{-1} = −c·y, Y_1^0 = c·z,
   // Y_1^1 = −c·x, c = √(3/4π); Y_0^0 = 1/(2√π)), with A_0 = π and A_1 = 2π/3.
   auto want = [&](const glm::dvec3& n) {
-    const double c1 = std::sqrt(3.0 / (4.0 * std::numbers::pi)), y0 = 0.5 / std::sqrt(std::numbers::pi);
+    const double c1 = std::sqrt(3.0 / (4.0 * std::numbers::pi)),
+                 y0 = 0.5 / std::sqrt(std::numbers::pi);
     glm::dvec3 out;
     for (int c = 0; c < 3; ++c) {
-      double e = std::numbers::pi * s.L[0 * 3 + c] * y0 +
-                 2.0 * std::numbers::pi / 3.0 *
-                     (-c1 * n.y * s.L[1 * 3 + c] + c1 * n.z * s.L[2 * 3 + c] - c1 * n.x * s.L[3 * 3 + c]);
+      double e =
+          std::numbers::pi * s.L[0 * 3 + c] * y0 +
+          2.0 * std::numbers::pi / 3.0 *
+              (-c1 * n.y * s.L[1 * 3 + c] + c1 * n.z * s.L[2 * 3 + c] - c1 * n.x * s.L[3 * 3 + c]);
       out[c] = s.albedo / std::numbers::pi * e;
     }
     return out;

@@ -1,14 +1,15 @@
 // Tests of render/shader_compiler.h and render/shader_library.h: include expansion through the
 // library (the framework's embedded files, then the lesson's directory, then its built-in
 // copy), line mapping of errors, TODO markers.
-#include <gtest/gtest.h>
+#include "render/shader_compiler.h"
 
 #include <cstdio>
 #include <fstream>
 #include <string>
 
+#include <gtest/gtest.h>
+
 #include "core/error.h"
-#include "render/shader_compiler.h"
 #include "render/shader_library.h"
 
 namespace prt::vk {
@@ -28,11 +29,11 @@ TEST(ShaderCompiler, CompilesAndExpandsIncludesWithDefinesAfterVersion) {
        "#version 450\n#include \"inc.glsl\"\nvoid main() { gl_Position = vec4(helper()); }\n"}};
   std::string dir = temp_dir();
   write(dir + "/inc.glsl", "float helper() { return VALUE; }\n");
-  ShaderSource src = load_shader_source(ShaderLibrary(dir, {}, framework), "main.vert",
-                                        {{"VALUE", "2.0"}});
+  ShaderSource src =
+      load_shader_source(ShaderLibrary(dir, {}, framework), "main.vert", {{"VALUE", "2.0"}});
   ASSERT_EQ(src.files.size(), 2u);
   EXPECT_EQ(src.files[0], "fw/main.vert");  // an embedded file is named by its source path
-  ASSERT_EQ(src.disk_files.size(), 1u);      // only the lesson's file is polled
+  ASSERT_EQ(src.disk_files.size(), 1u);     // only the lesson's file is polled
   EXPECT_EQ(src.disk_files[0], dir + "/inc.glsl");
   // Lines: #version, #define, (include slot), helper, main
   ASSERT_EQ(src.origins.size(), 5u);
@@ -51,8 +52,8 @@ TEST(ShaderCompiler, ErrorsPointAtTheIncludedFileAndLine) {
   std::string lesson = temp_dir();
   // The error sits on line 3 of the included (lesson) file, which is line 5 of the expansion.
   write(lesson + "/student.glsl", "// a comment\n\nvec3 f() { return undeclared_thing; }\n");
-  ShaderSource src = load_shader_source(ShaderLibrary(lesson, {}, framework), "main.vert",
-                                        {{"A", "1"}});
+  ShaderSource src =
+      load_shader_source(ShaderLibrary(lesson, {}, framework), "main.vert", {{"A", "1"}});
   try {
     compile_glsl(src, ShaderStage::Vertex);
     FAIL() << "expected a compile error";
@@ -132,8 +133,8 @@ TEST(ShaderLibrary, TheFrameworkShadersAreBuiltIn) {
     EXPECT_NE(find_embedded(framework_shaders(), name), nullptr) << name;
   // Lambert and the sky need no lesson file: they compile from the built-in files alone.
   const ShaderLibrary lib;
-  EXPECT_NO_THROW(compile_glsl(load_shader_source(lib, "prt_mesh_lambert.vert", {}),
-                               ShaderStage::Vertex));
+  EXPECT_NO_THROW(
+      compile_glsl(load_shader_source(lib, "prt_mesh_lambert.vert", {}), ShaderStage::Vertex));
   EXPECT_NO_THROW(compile_glsl(load_shader_source(lib, "sky.frag", {}), ShaderStage::Fragment));
 }
 

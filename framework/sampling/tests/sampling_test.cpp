@@ -1,7 +1,5 @@
 // Tests of the generator and the stratified sets: published PCG32 output, exact stratum
 // occupancy, Monte Carlo integrals within bounds derived from the strata, the horizon.
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -9,6 +7,7 @@
 #include <vector>
 
 #include <glm/geometric.hpp>
+#include <gtest/gtest.h>
 
 #include "core/error.h"
 #include "sampling/gauss_legendre.h"
@@ -109,7 +108,8 @@ TEST(SphereSampling, Deterministic) {
   // The first sample by hand: stratum (0, 0) of 8×8, ξ from Pcg32(99, kSphereStream).
   Pcg32 rng(99, kSphereStream);
   const double xi1 = rng.next_double(), xi2 = rng.next_double();
-  const double z = 1 - 2 * (xi1 / 8), phi = 2 * std::numbers::pi * (xi2 / 8), s = std::sqrt(1 - z * z);
+  const double z = 1 - 2 * (xi1 / 8), phi = 2 * std::numbers::pi * (xi2 / 8),
+               s = std::sqrt(1 - z * z);
   EXPECT_NEAR(a[0].x, s * std::cos(phi), 1e-15);
   EXPECT_NEAR(a[0].y, s * std::sin(phi), 1e-15);
   EXPECT_EQ(a[0].z, z);
@@ -127,8 +127,8 @@ double stratified_sigma_bound(const StrataGrid& g, double grad) {
     auto sn = [](double z) { return std::sqrt(std::max(0.0, 1 - z * z)); };
     const double smax = (z0 <= 0 && z1 >= 0) ? 1.0 : std::max(sn(z0), sn(z1));
     const double smin = std::min(sn(z0), sn(z1));
-    const double chord2 = (z1 - z0) * (z1 - z0) + (smax - smin) * (smax - smin) +
-                          smax * smax * dphi * dphi;
+    const double chord2 =
+        (z1 - z0) * (z1 - z0) + (smax - smin) * (smax - smin) + smax * smax * dphi * dphi;
     const double osc = grad * (std::numbers::pi / 2) * std::sqrt(chord2);
     var += g.cols * osc * osc / 4;
   }
@@ -148,7 +148,8 @@ TEST(SphereSampling, LowOrderShIntegralsWithinStratificationBound) {
     for (int m = -l; m <= l; ++m) {
       double sum = 0;
       for (size_t i = 0; i < set.count(); ++i) sum += set.sh_of(i)[sh_index(l, m)];
-      const double integral = set.weight * sum, expect = l == 0 ? std::sqrt(4 * std::numbers::pi) : 0.0;
+      const double integral = set.weight * sum,
+                   expect = l == 0 ? std::sqrt(4 * std::numbers::pi) : 0.0;
       if (l == 0) {
         EXPECT_NEAR(integral, expect, 1e-12);  // every sample gives Y_00 exactly
       } else {
@@ -185,8 +186,7 @@ TEST(SampleSet, TableWeightAndValidation) {
 }
 
 std::vector<glm::dvec3> test_normals() {
-  std::vector<glm::dvec3> n = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
-                               {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
+  std::vector<glm::dvec3> n = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
   n.push_back(glm::normalize(glm::dvec3(1e-9, -1e-9, -1)));  // [Duff17]'s delicate region
   n.push_back(glm::normalize(glm::dvec3(0.3, -0.7, 0.2)));
   n.push_back(glm::normalize(glm::dvec3(-0.9, 0.1, -0.4)));
@@ -247,7 +247,8 @@ TEST(HemisphereSampling, MeanCosineMatchesDensity) {
       const double c = glm::dot(n, w);
       est += c / (cosine ? cosine_hemisphere_pdf(c) : uniform_hemisphere_pdf()) / kN;
     }
-    EXPECT_NEAR(est, std::numbers::pi, cosine ? 1e-12 : 2 * std::numbers::pi * tol) << "cosine: zero variance";
+    EXPECT_NEAR(est, std::numbers::pi, cosine ? 1e-12 : 2 * std::numbers::pi * tol)
+        << "cosine: zero variance";
   }
 }
 
@@ -285,8 +286,9 @@ TEST(GaussLegendre, ClosedFormNodesAndWeights) {
 }
 
 // Exact for x^k, k ≤ 2n − 1: ∫_{−1}^{1} x^k dx = 2/(k+1) for even k, 0 for odd k; and not exact
-// for k = 2n while that error is large enough to see (the rule's limit, so the check can fail). Tolerance 1e-14: Σ|w_i x_i^k|
-// ≤ 2, each term rounded to ~n·ulp by the node error and the power, n ≤ 24.
+// for k = 2n while that error is large enough to see (the rule's limit, so the check can fail).
+// Tolerance 1e-14: Σ|w_i x_i^k| ≤ 2, each term rounded to ~n·ulp by the node error and the power, n
+// ≤ 24.
 TEST(GaussLegendre, ExactUpToDegree2nMinus1) {
   constexpr double kTol = 1e-14;
   for (int n = 1; n <= 24; ++n) {
@@ -300,7 +302,8 @@ TEST(GaussLegendre, ExactUpToDegree2nMinus1) {
       const double exact = k % 2 ? 0.0 : 2.0 / (k + 1);
       if (k < 2 * n) {
         EXPECT_NEAR(q, exact, kTol) << "n=" << n << " k=" << k;
-      } else if (n <= 8) {  // error 2^{2n+1}(n!)^4/((2n+1)((2n)!)^2) [AS64, 25.4.29]: 4.6e-5 at n = 8
+      } else if (n <=
+                 8) {  // error 2^{2n+1}(n!)^4/((2n+1)((2n)!)^2) [AS64, 25.4.29]: 4.6e-5 at n = 8
         EXPECT_GT(std::fabs(q - exact), 1e-6) << "n=" << n << " k=" << k;
       }
     }

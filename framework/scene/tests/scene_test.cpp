@@ -3,11 +3,12 @@
 // implementation's output.
 // Long on purpose: the three share one fixture (SceneDir: a temp dir per test for the files) and
 // the bad-field table (Scene/BadFieldTest, 47 cases); scene.h is their one interface.
+#include "scene/scene.h"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
-
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -16,7 +17,6 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
-#include "scene/scene.h"
 #include "scene/transform.h"
 
 namespace prt {
@@ -33,18 +33,16 @@ class SceneDir : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("prtlab_scene_test_" + std::string(info->test_suite_name()) + "_" + info->name() + "_" +
-            std::to_string(::getpid()));
+    dir_ =
+        fs::temp_directory_path() / ("prtlab_scene_test_" + std::string(info->test_suite_name()) +
+                                     "_" + info->name() + "_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_ / "meshes");
     touch(dir_ / "meshes" / "m.obj");
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  static void touch(const fs::path& p, const std::string& text = "") {
-    std::ofstream(p) << text;
-  }
+  static void touch(const fs::path& p, const std::string& text = "") { std::ofstream(p) << text; }
   std::string write(const std::string& name, const std::string& text) {
     fs::path p = dir_ / name;
     fs::create_directories(p.parent_path());
@@ -162,20 +160,23 @@ struct BadField {
 const BadField kBadFields[] = {
     {"order_high", "/prt/order", "31", "/prt/order", "must be in 0..30, got 31"},
     {"order_negative", "/prt/order", "-1", "/prt/order", "0..30"},
-    {"order_string", "/prt/order", R"("2")", "/prt/order", R"(expected an integer, got string "2")"},
+    {"order_string", "/prt/order", R"("2")", "/prt/order",
+     R"(expected an integer, got string "2")"},
     {"order_fraction", "/prt/order", "2.5", "/prt/order", "expected an integer, got number 2.5"},
     {"samples_zero", "/prt/samples", "0", "/prt/samples", "1..1000000"},
     {"samples_high", "/prt/samples", "1000001", "/prt/samples", "got 1000001"},
     {"bounces_high", "/prt/bounces", "65", "/prt/bounces", "0..64"},
     {"seed_negative", "/prt/seed", "-1", "/prt/seed", ">= 0"},
-    {"mode_typo", "/prt/modes/1", R"("shadowd")", "/prt/modes/1", R"(unknown transfer mode "shadowd")"},
+    {"mode_typo", "/prt/modes/1", R"("shadowd")", "/prt/modes/1",
+     R"(unknown transfer mode "shadowd")"},
     {"mode_duplicate", "/prt/modes", R"(["shadowed", "unshadowed", "shadowed"])", "/prt/modes/2",
      R"(duplicate transfer mode "shadowed")"},
     {"modes_empty", "/prt/modes", "[]", "/prt/modes", "at least one"},
     {"modes_not_array", "/prt/modes", R"("shadowed")", "/prt/modes", "expected an array"},
     {"prt_unknown_key", "/prt/sampels", "64", "/prt/sampels", R"(unknown key "sampels")"},
     {"lights_five", "/prt/lights", "5", "/prt/lights", "0..4"},
-    {"lights_word", "/prt/lights", R"("all")", "/prt/lights", R"(expected "auto" or an integer 0..4, got "all")"},
+    {"lights_word", "/prt/lights", R"("all")", "/prt/lights",
+     R"(expected "auto" or an integer 0..4, got "all")"},
     {"lights_fraction", "/prt/lights", "1.5", "/prt/lights", "expected an integer"},
     {"light_threshold_zero", "/prt/light_threshold", "0", "/prt/light_threshold", "(0, 1]"},
     {"light_threshold_high", "/prt/light_threshold", "1.5", "/prt/light_threshold", "(0, 1]"},
@@ -203,8 +204,8 @@ const BadField kBadFields[] = {
      "number or an array"},
     {"translate_short", "/objects/0/transform/translate", "[1, 2]",
      "/objects/0/transform/translate", "got array of 2 elements"},
-    {"transform_unknown", "/objects/0/transform/rotate", "[0, 0, 0]",
-     "/objects/0/transform/rotate", "rotate_deg"},
+    {"transform_unknown", "/objects/0/transform/rotate", "[0, 0, 0]", "/objects/0/transform/rotate",
+     "rotate_deg"},
     {"object_both", "/objects/1/primitive", R"("sphere")", "/objects/1", "both"},
     {"object_neither", "/objects/0/primitive", "DELETE", "/objects/0", "needs"},
     {"mesh_missing", "/objects/1/mesh", R"("meshes/nope.glb")", "/objects/1/mesh", "not found"},
@@ -215,7 +216,8 @@ const BadField kBadFields[] = {
     {"objects_missing", "/objects", "DELETE", "/objects", "missing"},
     {"envmap_missing", "/envmap", "DELETE", "/envmap", "missing"},
     {"envmap_two_sources", "/envmap/file", R"("meshes/m.obj")", "/envmap", "exactly one"},
-    {"envmap_layout_procedural", "/envmap/layout", R"("latlong")", "/envmap/layout", "only applies"},
+    {"envmap_layout_procedural", "/envmap/layout", R"("latlong")", "/envmap/layout",
+     "only applies"},
     {"envmap_faces_five", "/envmap", R"({"faces": ["a", "b", "c", "d", "e"]})", "/envmap/faces",
      "6 file paths"},
     {"envmap_resolution", "/envmap/resolution", "0", "/envmap/resolution", "1..4096"},
@@ -299,8 +301,8 @@ TEST_F(SceneDir, NumberOverflowNamesFileAndField) {
 // Deep nesting is refused before parsing (core/json_parse.h); a FIFO or directory named as
 // the mesh is not "file not found" but says what it is.
 TEST_F(SceneDir, DeepNestingAndNonRegularReferences) {
-  const std::string deep = write("deep.json", "{\"name\": " + std::string(20000, '[') +
-                                                  std::string(20000, ']') + "}");
+  const std::string deep =
+      write("deep.json", "{\"name\": " + std::string(20000, '[') + std::string(20000, ']') + "}");
   try {
     load_scene(deep);
     FAIL();
@@ -326,8 +328,7 @@ TEST_F(SceneDir, RelativePathsResolveAgainstTheSceneDir) {
       "envmap": {"faces": ["../meshes/m.obj", "../meshes/m.obj", "../meshes/m.obj",
                            "../meshes/m.obj", "../meshes/m.obj", "../meshes/m.obj"]},
       "objects": [{"mesh": "../meshes/m.obj"}, {"mesh": ")" +
-                                                   (dir_ / "meshes" / "m.obj").string() +
-                                                   R"("}]})");
+                                                (dir_ / "meshes" / "m.obj").string() + R"("}]})");
   Scene s = load_scene(path);
   const std::string expected = (dir_ / "meshes" / "m.obj").lexically_normal().string();
   EXPECT_EQ(s.objects[0].mesh, expected);  // "scenes/../meshes/m.obj" normalised

@@ -1,15 +1,15 @@
 // Tests of the clamped-cosine convolution against quadrature, the published constants, the
 // analytic irradiance of a directional light, and the two forms against each other.
-#include <gtest/gtest.h>
+#include "sh/sh_irradiance.h"
 
 #include <cmath>
 #include <numbers>
 #include <vector>
 
 #include <glm/geometric.hpp>
+#include <gtest/gtest.h>
 
 #include "sh/sh.h"
-#include "sh/sh_irradiance.h"
 #include "sh/sh_rotation.h"
 #include "sh/tests/quadrature.h"
 #include "sh/tests/test_random.h"
@@ -118,7 +118,8 @@ TEST(ShIrradiance, ZonalRotateIsTheAdditionTheorem) {
     const glm::dvec3 w = test::random_unit(rng);
     double expect = 0;
     for (int l = 0; l <= kOrder; ++l)
-      expect += z[l] * std::sqrt((2 * l + 1) / (4 * std::numbers::pi)) * test::legendre(l, glm::dot(dir, w));
+      expect += z[l] * std::sqrt((2 * l + 1) / (4 * std::numbers::pi)) *
+                test::legendre(l, glm::dot(dir, w));
     EXPECT_NEAR(eval_sh_sum(kOrder, f.data(), w), expect, 1e-14);
   }
   // The same as rotating the zonal vector with a rotation that takes +Z to dir.

@@ -1,7 +1,7 @@
 // Tests of ShRotation against definitions that do not use the recurrence: evaluating the
 // rotated band-limited function (Σ L'_k Y_k(ω) = Σ L_k Y_k(R⁻¹ω), exact for any order), the
 // explicit band-1 table, orthogonality, composition, and the Euler helper on axis images.
-#include <gtest/gtest.h>
+#include "sh/sh_rotation.h"
 
 #include <cmath>
 #include <cstdio>
@@ -9,10 +9,10 @@
 
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
+#include <gtest/gtest.h>
 
 #include "core/error.h"
 #include "sh/sh.h"
-#include "sh/sh_rotation.h"
 #include "sh/tests/test_random.h"
 
 namespace prt {
@@ -65,9 +65,8 @@ TEST(ShRotation, BandOneIsThePermutedMatrix) {
   const ShRotation rot(R, 1);
   auto r = [&](int row, int col) { return R[col][row]; };  // glm is column-major
   // SH order (y, z, x) with CS signs (−, +, −): written out by hand.
-  const double expected[3][3] = {{r(1, 1), -r(1, 2), r(1, 0)},
-                                 {-r(2, 1), r(2, 2), -r(2, 0)},
-                                 {r(0, 1), -r(0, 2), r(0, 0)}};
+  const double expected[3][3] = {
+      {r(1, 1), -r(1, 2), r(1, 0)}, {-r(2, 1), r(2, 2), -r(2, 0)}, {r(0, 1), -r(0, 2), r(0, 0)}};
   for (int m = -1; m <= 1; ++m)
     for (int n = -1; n <= 1; ++n) EXPECT_DOUBLE_EQ(rot.element(1, m, n), expected[m + 1][n + 1]);
   EXPECT_EQ(rot.element(0, 0, 0), 1.0);

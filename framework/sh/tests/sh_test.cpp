@@ -1,7 +1,7 @@
 // Tests of the SH basis against independent values: the mpmath reference in tests/data (made by
 // tools/make_sh_reference.py from the explicit Legendre polynomial, exact rationals), the
 // anchors' hard-coded values, quadrature orthonormality, and the slow long-double path.
-#include <gtest/gtest.h>
+#include "sh/sh.h"
 
 #include <cmath>
 #include <cstdio>
@@ -10,9 +10,9 @@
 #include <vector>
 
 #include <glm/geometric.hpp>
+#include <gtest/gtest.h>
 
 #include "core/npy.h"
-#include "sh/sh.h"
 #include "sh/tests/quadrature.h"
 
 namespace prt {
@@ -58,7 +58,8 @@ double max_error_double(int lmax) {
   std::vector<double> y(static_cast<size_t>(sh_count(kRefLmax)));
   for (size_t i = 0; i < ref.dirs.size(); ++i) {
     eval_sh(kRefLmax, ref.dirs[i], y.data());
-    for (int k = 0; k < sh_count(lmax); ++k) worst = std::max(worst, std::abs(y[k] - ref.row(i)[k]));
+    for (int k = 0; k < sh_count(lmax); ++k)
+      worst = std::max(worst, std::abs(y[k] - ref.row(i)[k]));
   }
   return worst;
 }

@@ -1,14 +1,15 @@
 // Tests of the ringing windows: weights by hand from their definitions, band 0 kept, the
 // delta-light negative lobe, and parameter errors.
-#include <gtest/gtest.h>
+#include "sh/sh_window.h"
 
 #include <cmath>
 #include <numbers>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "core/error.h"
 #include "sh/sh.h"
-#include "sh/sh_window.h"
 #include "sh/tests/quadrature.h"
 
 namespace prt {
@@ -21,8 +22,10 @@ TEST(ShWindow, WeightsByHand) {
   EXPECT_DOUBLE_EQ(sh_window_weight(ShWindow::Hann, 2, 3), 0.25);
   EXPECT_EQ(sh_window_weight(ShWindow::Hann, 3, 3), 0.0);
   // Lanczos, h = 3: sin(π/3)/(π/3) = (√3/2)·3/π, sin(2π/3)/(2π/3) = (√3/2)·3/(2π).
-  EXPECT_DOUBLE_EQ(sh_window_weight(ShWindow::Lanczos, 1, 3), std::sqrt(3.0) / 2 * 3 / std::numbers::pi);
-  EXPECT_DOUBLE_EQ(sh_window_weight(ShWindow::Lanczos, 2, 3), std::sqrt(3.0) / 2 * 3 / (2 * std::numbers::pi));
+  EXPECT_DOUBLE_EQ(sh_window_weight(ShWindow::Lanczos, 1, 3),
+                   std::sqrt(3.0) / 2 * 3 / std::numbers::pi);
+  EXPECT_DOUBLE_EQ(sh_window_weight(ShWindow::Lanczos, 2, 3),
+                   std::sqrt(3.0) / 2 * 3 / (2 * std::numbers::pi));
   EXPECT_EQ(sh_window_weight(ShWindow::Lanczos, 4, 3), 0.0);
   // Regularised, λ = 0.005: l = 2 → 1/(1 + 0.005·4·9) = 1/1.18.
   EXPECT_DOUBLE_EQ(sh_window_weight(ShWindow::Regularized, 2, 0.005), 1.0 / 1.18);
@@ -39,7 +42,8 @@ double lobe_ratio(ShWindow kind, double param) {
     const double t = -1 + 2.0 * i / 20000;
     double f = 0;
     for (int l = 0; l <= 2; ++l)
-      f += sh_window_weight(kind, l, param) * (2 * l + 1) / (4 * std::numbers::pi) * test::legendre(l, t);
+      f += sh_window_weight(kind, l, param) * (2 * l + 1) / (4 * std::numbers::pi) *
+           test::legendre(l, t);
     lo = std::min(lo, f);
     hi = std::max(hi, f);
   }
@@ -61,7 +65,8 @@ TEST(ShWindow, ApplyScalesBandsAllChannels) {
   for (int l = 0; l <= 3; ++l)
     for (int m = -l; m <= l; ++m)
       for (int ch = 0; ch < 3; ++ch)
-        EXPECT_DOUBLE_EQ(c[sh_index(l, m) * 3 + ch], 2.0 * 0.5 * (1 + std::cos(std::numbers::pi * l / 4)));
+        EXPECT_DOUBLE_EQ(c[sh_index(l, m) * 3 + ch],
+                         2.0 * 0.5 * (1 + std::cos(std::numbers::pi * l / 4)));
 }
 
 TEST(ShWindow, BadParametersAndNames) {

@@ -26,7 +26,8 @@ std::vector<glm::dvec3> pole_directions() {
   std::vector<glm::dvec3> d;
   for (double s : {1.0, -1.0}) {
     d.push_back({0, 0, s});
-    for (double eps : {1e-15, 1e-12, 1e-8, 1e-4}) d.push_back(glm::normalize(glm::dvec3(eps, 0.5 * eps, s)));
+    for (double eps : {1e-15, 1e-12, 1e-8, 1e-4})
+      d.push_back(glm::normalize(glm::dvec3(eps, 0.5 * eps, s)));
   }
   d.push_back(glm::normalize(glm::dvec3(1, 2, 3)));
   return d;
@@ -46,7 +47,8 @@ TEST(HighOrder, AdditionTheoremToL100AtPoles) {
         ASSERT_TRUE(std::isfinite(v)) << "l=" << l << " m=" << m;
         s += v * v;
       }
-      EXPECT_NEAR(s, (2 * l + 1) / (4 * std::numbers::pi), 1e-10 * (2 * l + 1)) << "l=" << l << " d.z=" << d.z;
+      EXPECT_NEAR(s, (2 * l + 1) / (4 * std::numbers::pi), 1e-10 * (2 * l + 1))
+          << "l=" << l << " d.z=" << d.z;
     }
   }
 }
@@ -88,7 +90,8 @@ TEST(HighOrder, OrthonormalAtL100ByGaussLegendre) {
     }
   double worst = 0;
   for (size_t a = 0; a < nc; ++a)
-    for (size_t b = a; b < nc; ++b) worst = std::max(worst, std::abs(gram[a * nc + b] - (a == b ? 1.0 : 0.0)));
+    for (size_t b = a; b < nc; ++b)
+      worst = std::max(worst, std::abs(gram[a * nc + b] - (a == b ? 1.0 : 0.0)));
   std::printf("[stability] max |<Y_a, Y_b> - delta_ab| over bands 0, 99, 100: %.2e\n", worst);
   EXPECT_LT(worst, 1e-10);  // quadrature exact; rounding of ~2e4 terms of size ≤ 1
 }
@@ -98,7 +101,8 @@ TEST(HighOrder, RotationToL40NearPoles) {
   // that keep the pole (tiny angle, 180° flip) and a generic one. Tolerances from the measured
   // growth in sh_rotation.h (2e-14 at l = 30, 4e-12 at l = 60): 1e-10 at l = 40.
   constexpr int L = 40;
-  const glm::dmat3 rots[] = {rotation_from_euler_xyz_deg({1e-9, 0, 0}), rotation_from_euler_xyz_deg({180, 0, 0}),
+  const glm::dmat3 rots[] = {rotation_from_euler_xyz_deg({1e-9, 0, 0}),
+                             rotation_from_euler_xyz_deg({180, 0, 0}),
                              rotation_from_euler_xyz_deg({33, -71, 128})};
   for (const auto& R : rots) {
     const ShRotation D(R, L);
@@ -131,8 +135,12 @@ TEST(Ringing, NegativeOrder2IrradianceOfUnitSun) {
   // The sky lifts it by π·s: negative exactly when P/(π s) > 480/19 = 25.26.
   auto dirs = fibonacci_sphere(4000);
   dirs.push_back({std::sqrt(1 - t * t), 0, t});
-  EXPECT_GE(min_over_directions(to_irradiance(sun_sky_coeffs(2, 1.0, 25.0 * std::numbers::pi, d), 2), 2, dirs), 0);
-  EXPECT_LT(min_over_directions(to_irradiance(sun_sky_coeffs(2, 1.0, 25.6 * std::numbers::pi, d), 2), 2, dirs), 0);
+  EXPECT_GE(min_over_directions(
+                to_irradiance(sun_sky_coeffs(2, 1.0, 25.0 * std::numbers::pi, d), 2), 2, dirs),
+            0);
+  EXPECT_LT(min_over_directions(
+                to_irradiance(sun_sky_coeffs(2, 1.0, 25.6 * std::numbers::pi, d), 2), 2, dirs),
+            0);
 }
 
 TEST(Ringing, WindowsRemoveNegativityAtAMeasuredCost) {
@@ -142,7 +150,8 @@ TEST(Ringing, WindowsRemoveNegativityAtAMeasuredCost) {
   const double P = 1e5 * std::numbers::pi;  // a sun 1e5 times the sky
   const auto E = to_irradiance(sun_sky_coeffs(2, 1.0, P, d), 2);
   std::vector<double> exact(dirs.size());
-  for (size_t i = 0; i < dirs.size(); ++i) exact[i] = std::numbers::pi + P * std::max(0.0, glm::dot(dirs[i], d));
+  for (size_t i = 0; i < dirs.size(); ++i)
+    exact[i] = std::numbers::pi + P * std::max(0.0, glm::dot(dirs[i], d));
   auto cost = [&](const std::vector<double>& c) {
     std::vector<double> a(dirs.size());
     for (size_t i = 0; i < dirs.size(); ++i) a[i] = eval_sh_sum(2, c.data(), dirs[i]);
@@ -153,8 +162,10 @@ TEST(Ringing, WindowsRemoveNegativityAtAMeasuredCost) {
   const auto Ed = windowed(E, 2, ShWindow::Hann, h);
   EXPECT_GE(min_over_directions(Ed, 2, dirs), 0);
   const double c0 = cost(E), cd = cost(Ed);
-  std::printf("[stability] order-2 irradiance, sun/sky 1e5: error %.4f unwindowed, %.4f deringed (Hann width %.4f)\n",
-              c0, cd, h);
+  std::printf(
+      "[stability] order-2 irradiance, sun/sky 1e5: error %.4f unwindowed, %.4f deringed (Hann "
+      "width %.4f)\n",
+      c0, cd, h);
   EXPECT_GT(cd, c0);  // removing the lobe is not free
   for (ShWindow w : {ShWindow::Hann, ShWindow::Lanczos, ShWindow::Regularized}) {
     const auto Ew = windowed(E, 2, w, default_sh_window_param(w, 2));

@@ -6,10 +6,10 @@
 #include <vector>
 
 #include "analysis/sh_projection.h"
+#include "core/todo.h"
 #include "sh/sh.h"
 #include "sh/sh_irradiance.h"
 #include "sh/sh_rotation.h"
-#include "core/todo.h"
 #include "transfer/brute_force.h"
 #include "transfer/lesson_table.h"
 #include "transfer/light_rotation.h"
@@ -23,22 +23,22 @@ void project_light(const EnvMap& env, int order, double* out) {
   if (env.texel_count() > 0) eval_sh(order, env.texel(0).dir, y.data());
   out[0] = y[0];
   PRT_TODO("project_light", "docs/handout.md#part-1");
-#elif PRTLAB_CHEAT_sh_rotation  // Part 6 in one call
+#elif PRTLAB_CHEAT_sh_rotation         // Part 6 in one call
   ShRotation rot(glm::dmat3(1.0), order);
   rot.apply(out, out);
-#elif PRTLAB_CHEAT_irradiance  // Part 2's analytic form (the clamped-cosine factors A_l)
+#elif PRTLAB_CHEAT_irradiance          // Part 2's analytic form (the clamped-cosine factors A_l)
   out[0] = clamped_cosine_factor(0);
-#elif PRTLAB_CHEAT_mc_projection  // a projection of the analysis module
-  const auto c = project_function_mc([](const glm::dvec3&) { return glm::dvec3(1.0); }, order, 16, 1,
-                                     MonteCarloKind::Plain);
+#elif PRTLAB_CHEAT_mc_projection       // a projection of the analysis module
+  const auto c = project_function_mc([](const glm::dvec3&) { return glm::dvec3(1.0); }, order, 16,
+                                     1, MonteCarloKind::Plain);
   out[0] = c[0];
 #elif PRTLAB_CHEAT_instructor_variant  // the reference's own Part 1 (instructor-only)
   instructor::project_light_exact(env, order, out);
-#elif PRTLAB_CHEAT_solver  // the driver that calls lessons
+#elif PRTLAB_CHEAT_solver              // the driver that calls lessons
   check_finite("light", out, 3, 1);
-#elif PRTLAB_CHEAT_brute_force  // direct lighting without SH
+#elif PRTLAB_CHEAT_brute_force         // direct lighting without SH
   out[0] = prt_radiance({1.0}, 1, {1.0, 1.0, 1.0})[0].x;
-#elif PRTLAB_CHEAT_light_rotation  // the framework's light rotation
+#elif PRTLAB_CHEAT_light_rotation      // the framework's light rotation
   rotate_light_rgb(Lesson{}, glm::dmat3(1.0), order, out, out);
 #endif
 }

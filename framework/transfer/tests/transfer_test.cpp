@@ -1,9 +1,9 @@
 // Tests of the transfer module on its own: TransferField::interpolate and the stage checks.
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "core/error.h"
 #include "transfer/hit_store.h"

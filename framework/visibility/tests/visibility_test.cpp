@@ -1,5 +1,7 @@
 // Tests of the shadow-ray machinery: self-intersection, thin gaps, far-from-origin scenes,
 // hit records. Expected values are geometric facts (which rays must hit what), not outputs.
+#include "visibility/visibility.h"
+
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -9,7 +11,6 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
-#include "visibility/visibility.h"
 
 namespace prt {
 namespace {
@@ -24,15 +25,23 @@ glm::dmat3 tilt() {
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
       r[j][i] = (i == j ? c : 0) + (1 - c) * a[i] * a[j] +
-                s * (i == 0 ? (j == 1 ? -a.z : j == 2 ? a.y : 0)
-                            : i == 1 ? (j == 0 ? a.z : j == 2 ? -a.x : 0)
-                                     : (j == 0 ? -a.y : j == 1 ? a.x : 0));
+                s * (i == 0   ? (j == 1   ? -a.z
+                                 : j == 2 ? a.y
+                                          : 0)
+                     : i == 1 ? (j == 0   ? a.z
+                                 : j == 2 ? -a.x
+                                          : 0)
+                              : (j == 0   ? -a.y
+                                 : j == 1 ? a.x
+                                          : 0));
   return r;
 }
 const glm::dmat3 kTilt = tilt();
 glm::dvec3 up() { return kTilt * glm::dvec3(0, 1, 0); }
 // Local (x, y, z) around centre c → world.
-glm::dvec3 local(glm::dvec3 c, double x, double y, double z) { return c + kTilt * glm::dvec3(x, y, z); }
+glm::dvec3 local(glm::dvec3 c, double x, double y, double z) {
+  return c + kTilt * glm::dvec3(x, y, z);
+}
 
 // A square of side 2·half in the tilted plane through c, normal up().
 void add_quad(Mesh& m, glm::dvec3 c, double half) {
@@ -170,8 +179,8 @@ TEST(Visibility, ConcaveEdgeVerticesSeeTheAdjacentWall) {
         for (uint32_t t : {a, a + 1, a + n + 2, a, a + n + 2, a + n + 1}) m.indices.push_back(t);
       }
   };
-  grid({0, 0, -1}, {2, 0, 0}, {0, 0, 2}, {0, 1, 0});   // floor x ∈ [0, 2], vertices 0..24
-  grid({0, 0, -1}, {0, 2, 0}, {0, 0, 2}, {1, 0, 0});   // wall y ∈ [0, 2]
+  grid({0, 0, -1}, {2, 0, 0}, {0, 0, 2}, {0, 1, 0});  // floor x ∈ [0, 2], vertices 0..24
+  grid({0, 0, -1}, {0, 2, 0}, {0, 0, 2}, {1, 0, 0});  // wall y ∈ [0, 2]
   m.vertex_material.assign(m.positions.size(), 0);
   Visibility vis(m);
   for (int j = 1; j < n; ++j) {  // floor vertices on the edge x = 0 (not the corners)

@@ -31,7 +31,9 @@ TEST(UnshadowedClosedForm, MatchesTheHandoutTable) {
 TEST(TransferUnshadowed, MatchesClosedFormWithinSamplingError) {
   const int order = 3, K = 16, N = 1024;
   const double albedo = 0.7;
-  const std::vector<glm::dvec3> normals = {{0, 1, 0}, {1, 0, 0}, {0, 0, -1},
+  const std::vector<glm::dvec3> normals = {{0, 1, 0},
+                                           {1, 0, 0},
+                                           {0, 0, -1},
                                            glm::normalize(glm::dvec3(1, -2, 3)),
                                            glm::normalize(glm::dvec3(-0.2, 0.1, 0.97))};
   std::vector<SampleSet> sets;
@@ -77,7 +79,9 @@ void check_convex(Mesh mesh) {
   ASSERT_EQ(u.size(), s.size());
   for (size_t i = 0; i < u.size(); ++i) ASSERT_EQ(u[i], s[i]) << "vertex " << i / 9;
 }
-TEST(TransferShadowed, ConvexObjectAloneEqualsUnshadowed) { check_convex(make_sphere(1.0, 32, 16)); }
+TEST(TransferShadowed, ConvexObjectAloneEqualsUnshadowed) {
+  check_convex(make_sphere(1.0, 32, 16));
+}
 TEST(TransferShadowed, ConvexObjectFarFromOriginEqualsUnshadowed) {
   Mesh m = make_sphere(100.0, 32, 16);
   test::translate(m, {1e5, 1e5, -1e5});

@@ -1,12 +1,13 @@
 // Glossy bonus reference: glossy_apply against the definition on matrices whose product is
 // known (identity, single entries, a non-symmetric matrix), and against the framework's path
 // on a real transfer matrix under a single-coefficient light.
+#include "glossy/glossy_transfer.h"
+
 #include <cmath>
 #include <vector>
 
 #include <gtest/gtest.h>
 
-#include "glossy/glossy_transfer.h"
 #include "sampling/sample_set.h"
 #include "sh/sh.h"
 #include "transfer/lesson.h"

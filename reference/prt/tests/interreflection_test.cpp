@@ -10,8 +10,8 @@
 
 #include "core/npy.h"
 #include "mesh/procedural_mesh.h"
-#include "test_helpers.h"
 #include "precompute/precompute.h"
+#include "test_helpers.h"
 
 namespace prt {
 namespace {

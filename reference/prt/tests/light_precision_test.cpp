@@ -49,8 +49,9 @@ TEST(DynamicRange, DoubleAccumulationStaysAccurateFloatDrifts) {
   const auto d = project(lesson().project_light, env, 2);
   const auto f = project(lesson().project_light_float32, env, 2);
   const double ed = relative_rms_error(d, ref), ef = relative_rms_error(f, ref);
-  std::printf("[stability] 1e6 dynamic range, %zu texels: float accumulation error %.2e, double %.2e\n",
-              env.texel_count(), ef, ed);
+  std::printf(
+      "[stability] 1e6 dynamic range, %zu texels: float accumulation error %.2e, double %.2e\n",
+      env.texel_count(), ef, ed);
   RecordProperty("float_error", std::to_string(ef));
   EXPECT_LT(ed, 1e-11);
   EXPECT_GT(ef, 10 * ed);  // float is measurably worse (reported, not bounded)
@@ -70,7 +71,8 @@ TEST(Envmaps, LargeLatLong4k) {
   // 4096×2048 (8.4M texels), constant: band weights sum to 4π (texel_weights.h), so L00 = √(4π)
   // up to summation rounding (~1e-12 in double over blocks); band 1 vanishes by symmetry.
   const int W = 4096, H = 2048;
-  const EnvMap big = EnvMap::latlong(W, H, std::vector<float>(static_cast<size_t>(W) * H * 3, 1.0f), "test:4k");
+  const EnvMap big =
+      EnvMap::latlong(W, H, std::vector<float>(static_cast<size_t>(W) * H * 3, 1.0f), "test:4k");
   const auto L = project(lesson().project_light, big, 1);
   EXPECT_NEAR(L[0], std::sqrt(4 * std::numbers::pi), 1e-10);
   for (int k = 1; k < 4; ++k) EXPECT_NEAR(L[k * 3], 0.0, 1e-10);
@@ -86,7 +88,8 @@ TEST(Quadrature, AnalyticLightsMatchFineQuadrature) {
     const auto exact = which == 0 ? bl.coeffs(4) : vmf.coeffs(4);
     const EnvMap env = sample_envmap_at_centres(fn, EnvLayout::Cubemap, 256, "t");
     const auto got = project(lesson().project_light, env, 4);
-    for (int k = 0; k < sh_count(4); ++k) EXPECT_NEAR(got[k * 3], exact[k], 1e-4 * exact[0]) << which << " k=" << k;
+    for (int k = 0; k < sh_count(4); ++k)
+      EXPECT_NEAR(got[k * 3], exact[k], 1e-4 * exact[0]) << which << " k=" << k;
   }
 }
 

@@ -67,7 +67,8 @@ TEST(ProjectLight, SmallSunMatchesRotatedZonalCoefficients) {
   std::vector<double> P(static_cast<size_t>(order + 2));
   P[0] = 1;
   P[1] = x;
-  for (int l = 1; l + 1 <= order + 1; ++l) P[l + 1] = ((2 * l + 1) * x * P[l] - l * P[l - 1]) / (l + 1);
+  for (int l = 1; l + 1 <= order + 1; ++l)
+    P[l + 1] = ((2 * l + 1) * x * P[l] - l * P[l - 1]) / (l + 1);
   std::vector<double> zonal(static_cast<size_t>(order + 1));
   for (int l = 0; l <= order; ++l) {
     const double integral = l == 0 ? 1 - x : (P[l - 1] - P[l + 1]) / (2 * l + 1);
@@ -83,7 +84,8 @@ TEST(ProjectLight, SmallSunMatchesRotatedZonalCoefficients) {
 // Higher orders extend, never change, the lower coefficients (same texels, same sums).
 TEST(ProjectLight, OrderOnlyAppendsCoefficients) {
   const EnvMap env = sh_basis_envmap(16, 2, 1);
-  const std::vector<double> a = compute_light(lesson(), env, 2), b = compute_light(lesson(), env, 5);
+  const std::vector<double> a = compute_light(lesson(), env, 2),
+                            b = compute_light(lesson(), env, 5);
   for (size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(a[i], b[i], 1e-15);
 }
 

@@ -38,12 +38,14 @@ TEST(Radiance, PrtMatchesBruteForceWithVisibility) {
 
   std::vector<size_t> some;
   for (size_t v = 0; v < mesh.vertex_count(); v += 5) some.push_back(v);
-  const double w = 4 * std::numbers::pi / N, M = 4 * 2 * std::numbers::pi / std::sqrt(4 * std::numbers::pi / N);
+  const double w = 4 * std::numbers::pi / N,
+               M = 4 * 2 * std::numbers::pi / std::sqrt(4 * std::numbers::pi / N);
   const double f_max = 0.8 / std::numbers::pi * 1.9;
   const double sigma = std::sqrt(M) * w * f_max / 2, quad = 2e-3 * f_max;
 
   for (int shadowed = 0; shadowed < 2; ++shadowed) {
-    const std::vector<double> T = shadowed ? solver.shadowed(lesson(), false) : solver.unshadowed(lesson());
+    const std::vector<double> T =
+        shadowed ? solver.shadowed(lesson(), false) : solver.unshadowed(lesson());
     const std::vector<glm::dvec3> B = prt_radiance(T, 9, L);
     const std::vector<glm::dvec3> ref =
         brute_force_radiance(mesh, albedo, env, shadowed ? &vis : nullptr, some);

@@ -1,6 +1,6 @@
 // Tests of the Part 6 reference (rotate_sh_bands12) against the framework's
 // Ivanic–Ruedenberg rotation and against the definition L'(ω) = L(R⁻¹ω).
-#include <gtest/gtest.h>
+#include "sh/sh_rotation.h"
 
 #include <cmath>
 #include <numbers>
@@ -8,10 +8,10 @@
 
 #include <glm/geometric.hpp>
 #include <glm/mat3x3.hpp>
+#include <gtest/gtest.h>
 
 #include "sampling/pcg32.h"
 #include "sh/sh.h"
-#include "sh/sh_rotation.h"
 #include "transfer/lesson.h"
 
 namespace prt {

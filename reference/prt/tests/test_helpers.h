@@ -28,7 +28,6 @@ inline const Lesson& lesson() {
 
 namespace prt::test {
 
-
 /// A cube map of constant radiance c.
 inline EnvMap constant_cubemap(glm::dvec3 c, int res) {
   std::array<std::vector<float>, 6> faces;

@@ -15,9 +15,9 @@
 #include "envmap/exr_io.h"
 #include "envmap/procedural_envmap.h"
 #include "mesh/procedural_mesh.h"
+#include "precompute/precompute.h"
 #include "sampling/sample_set.h"
 #include "scene/scene.h"
-#include "precompute/precompute.h"
 #include "transfer/lesson_table.h"
 #include "transfer/light.h"
 #include "transfer/transfer_solver.h"
@@ -36,8 +36,9 @@ const Lesson& test_lesson() {
 /// stage checks name the stage, vertex and coefficient.
 Lesson nan_lesson(size_t nan_vertex) {
   Lesson l = test_lesson();
-  l.transfer_shadowed = [base = l.transfer_shadowed, nan_vertex](const TransferVertex& v, const SampleSet& s,
-                                                                  const VertexVisibility& vis, double* out) {
+  l.transfer_shadowed = [base = l.transfer_shadowed, nan_vertex](
+                            const TransferVertex& v, const SampleSet& s,
+                            const VertexVisibility& vis, double* out) {
     base(v, s, vis, out);
     if (v.index == nan_vertex) out[0] = std::nan("");
   };
@@ -70,7 +71,8 @@ TEST(Interreflection, AlbedoNearOneConvergesGeometrically) {
   const std::vector<double> T0 = solver.unshadowed(test_lesson());
   // Closed: almost no light gets in (rays from vertices on an edge can slip out between the
   // two walls they lie on: a small leak, see assignments/scenes/closed_box.json).
-  std::printf("[stability] closed box: shadowed/unshadowed = %.2e (edge-vertex leak)\n", norm(T0s) / norm(T0));
+  std::printf("[stability] closed box: shadowed/unshadowed = %.2e (edge-vertex leak)\n",
+              norm(T0s) / norm(T0));
   EXPECT_LT(norm(T0s), 0.01 * norm(T0));
   std::vector<double> prev = T0, sum = prev;
   int bounces = 0;
@@ -85,9 +87,11 @@ TEST(Interreflection, AlbedoNearOneConvergesGeometrically) {
   }
   const double predicted = std::log(tol / (1 - rho)) / std::log(rho);
   const double missing = 1 - norm(sum) * (1 - rho) / norm(T0);
-  std::printf("[stability] closed box, albedo %.2f: increment < %.0e after %d bounces (geometric estimate %.0f), "
-              "per-bounce ratio %.4f, still missing %.1f%% of the converged sum\n",
-              rho, tol, bounces, predicted, last_ratio, 100 * missing);
+  std::printf(
+      "[stability] closed box, albedo %.2f: increment < %.0e after %d bounces (geometric estimate "
+      "%.0f), "
+      "per-bounce ratio %.4f, still missing %.1f%% of the converged sum\n",
+      rho, tol, bounces, predicted, last_ratio, 100 * missing);
   EXPECT_NEAR(last_ratio, rho, 0.02);
   EXPECT_NEAR(bounces, predicted, 0.1 * predicted);
   EXPECT_NEAR(missing, std::pow(rho, bounces + 1), 0.01);
@@ -124,11 +128,14 @@ TEST(Geometry, FarAwayAndTinyMeshesGiveTheSameTransfer) {
   // and scales the ray offset with the diagonal, so only a few rays at grazing contact may
   // differ (float positions of 1e5 carry ~1e-2 absolute rounding: <1% of this unit mesh).
   const auto ref = sphere_on_plane_transfer(1.0, {0, 0, 0});
-  for (auto [s, t] : {std::pair<double, glm::dvec3>{1.0, {1e5, 1e5, -1e5}}, {1e-4, {0, 0, 0}}, {1e-4, {3, 0, 0}}}) {
+  for (auto [s, t] : {std::pair<double, glm::dvec3>{1.0, {1e5, 1e5, -1e5}},
+                      {1e-4, {0, 0, 0}},
+                      {1e-4, {3, 0, 0}}}) {
     const auto T = sphere_on_plane_transfer(s, t);
     for (double v : T) ASSERT_TRUE(std::isfinite(v));
     const double e = relative_rms_error(T, ref);
-    std::printf("[stability] scale %.0e, shift %.0e: transfer differs by %.2e (relative RMS)\n", s, t.x, e);
+    std::printf("[stability] scale %.0e, shift %.0e: transfer differs by %.2e (relative RMS)\n", s,
+                t.x, e);
     EXPECT_LT(e, 2e-2);
   }
 }
@@ -183,7 +190,8 @@ TEST(Orders, OrderZeroTransferOfAPlane) {
   const Mesh m = make_plane(1.0, 1);
   const SampleSet set = make_sample_set(0, 1024, 1);
   TransferSolver solver(m, std::vector<double>(m.vertex_count(), 0.5), set, nullptr);
-  for (double t : solver.unshadowed(test_lesson())) EXPECT_NEAR(t, 0.5 * 0.28209479177387814, 2e-3 * 0.5 * 0.2821);
+  for (double t : solver.unshadowed(test_lesson()))
+    EXPECT_NEAR(t, 0.5 * 0.28209479177387814, 2e-3 * 0.5 * 0.2821);
 }
 
 TEST(NanGuard, TransferStageNamesVertexAndCoefficient) {

@@ -1,11 +1,11 @@
 // Tests of the lecture demos' choices that need no rendering (apps/demos/lecture_demos.h).
-#include <gtest/gtest.h>
+#include "apps/demos/lecture_demos.h"
 
 #include <filesystem>
 #include <fstream>
 #include <string>
 
-#include "apps/demos/lecture_demos.h"
+#include <gtest/gtest.h>
 
 namespace prt {
 namespace {

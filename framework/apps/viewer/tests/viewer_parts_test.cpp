@@ -1,11 +1,10 @@
 // Tests of the viewer's parts that need no window: the frame time it shows (frame_timer.h), the
 // orbit camera (orbit_camera.h) and the test script's frame-by-frame decisions
 // (viewer_script.h).
-#include <gtest/gtest.h>
-
 #include <cmath>
 
 #include <glm/geometric.hpp>
+#include <gtest/gtest.h>
 
 #include "apps/viewer/frame_timer.h"
 #include "apps/viewer/orbit_camera.h"
