@@ -348,6 +348,8 @@ def test_real_release_has_no_secret_paths(real):
     files = files_of(out)
     assert not [f for f in files if f.startswith(("reference/", "autograder/mutants/"))]
     assert "docs/instructor-guide.md" not in files
+    # its "add a part / a mutant / a hint" needs reference/ and autograder/mutants/
+    assert "CONTRIBUTING.md" not in files and (REPO / "CONTRIBUTING.md").exists()
     assert "autograder/src/prtgrade/shmath.py" not in files  # Part 1 and 6 in NumPy
     assert "autograder/tests/test_mutants.py" not in files
     assert "autograder/tests/test_similarity.py" not in files  # Part 1's solution as test data

@@ -24,6 +24,7 @@ is a tqdm bar on a terminal):
 
 What is left out of the commit: reference/ (the solution), autograder/mutants/, the shipped
 expected data of an older release (autograder/expected/, rebuilt), docs/instructor-guide.md,
+CONTRIBUTING.md (adding a part, mutant or hint needs what is left out),
 shared/, the grader's reference-dependent tests (TESTS_LEFT_OUT), the instructor-only module
 shmath.py (Parts 1 and 6 in NumPy: its hints' arrays ship as data) and every grader test that
 imports it at its top (a grader module that does is refused). What is added: autograder/expected/<case-key>/ with the inputs, the reference's
@@ -51,8 +52,10 @@ from . import cases as cases_mod
 from . import doccheck, tokencheck, workspace
 from .expected import SHIPPED_DIR, Expected
 
+# CONTRIBUTING.md is for the course's own developers: adding a part, a mutant or a hint needs
+# reference/ and autograder/mutants/, which a release does not have.
 EXCLUDE_PREFIXES = ("reference/", "autograder/mutants/", "autograder/expected/",
-                    "docs/instructor-guide.md", "shared/")
+                    "docs/instructor-guide.md", "CONTRIBUTING.md", "shared/")
 TESTS_LEFT_OUT = {"autograder/tests/test_mutants.py", "autograder/tests/test_hostile.py",
                   "autograder/tests/test_release.py", "autograder/tests/test_gradescope.py",
                   # its test data is Part 1's solution, verbatim and renamed (found by the
