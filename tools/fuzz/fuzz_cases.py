@@ -30,6 +30,7 @@ from typing import Callable
 import numpy as np
 
 import fuzz_files as ff
+from prtgrade.parts.common import list_arrays  # the DIR listing render checks
 
 Y00 = 0.5 / math.sqrt(math.pi)  # 1/(2√π), the constant real SH
 
@@ -297,22 +298,6 @@ def named_cases(work: Path) -> list[Case]:
     return cases
 
 
-def relist(d: Path, names: list[str]) -> None:
-    """Record the arrays `names` of the precompute DIR d in its meta.json as they are now (shape,
-    dtype, bytes, SHA-256: framework/prtdir/prt_dir.h), as if precompute had written them — so
-    that render gets past the generation's hash check to the check under test (magnitudes)."""
-    import hashlib
-    import json
-    meta = json.loads((d / "meta.json").read_text())
-    for n in names:
-        data = (d / n).read_bytes()
-        a = np.load(d / n)
-        meta["files"][n] = {**meta["files"].get(n, {}), "shape": list(a.shape),
-                            "dtype": a.dtype.str, "bytes": len(data),
-                            "sha256": hashlib.sha256(data).hexdigest()}
-    (d / "meta.json").write_text(json.dumps(meta, indent=1))
-
-
 def render_cases(work: Path, prt_dir: Path, scene: Path, shader_dir_nan: Path) -> list[Case]:
     """Reproducers that need `render` (the Release build): magnitudes the renderer's float
     sums cannot take, its own output check, --out onto a device. prt_dir: a precompute of
@@ -331,7 +316,7 @@ def render_cases(work: Path, prt_dir: Path, scene: Path, shader_dir_nan: Path) -
         shutil.copytree(prt_dir, d, dirs_exist_ok=True)
         np.save(d / "light.npy", lt)
         np.save(d / "transfer_unshadowed.npy", tt)
-        relist(d, ["light.npy", "transfer_unshadowed.npy"])  # past the DIR's hash check
+        list_arrays(d, ["light.npy", "transfer_unshadowed.npy"])  # past the DIR's hash check
         bad = d / ("light.npy" if "light" in tag else "transfer_unshadowed.npy")
         cases.append(Case(f"render/{tag}", ["render", str(scene), "--prt", str(d), "--mode", "unshadowed",
                                             "--out", out(tag), "--width", "32", "--height", "24"],

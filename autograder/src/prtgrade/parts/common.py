@@ -99,28 +99,41 @@ vec3 prt_glossy_apply(uint vertex, uint j, uint coeffs) { return vec3(0.0); }
 PRT_DIR_FORMAT = "prtlab-dir/2"  # framework/prtdir/prt_dir.h
 
 
+def list_arrays(d: Path, names, meta: dict | None = None) -> dict:
+    """Record the .npy files `names` of the DIR d in meta["files"] as they are on disk now, as
+    framework/prtdir/prt_dir.h lists what precompute wrote: shape, dtype, bytes and the SHA-256
+    of the whole file (render refuses an array whose listing does not match). meta: d's
+    meta.json when None. Writes d/meta.json and returns the new meta. Also used by the fuzz
+    corpus (tools/fuzz/fuzz_cases.py) to edit a real DIR's arrays past that check."""
+    if meta is None:
+        meta = json.loads((d / "meta.json").read_text())
+    files = meta.setdefault("files", {})
+    for name in names:
+        data = (d / name).read_bytes()
+        a = np.load(d / name)
+        files[name] = {**files.get(name, {}), "shape": list(a.shape), "dtype": a.dtype.str,
+                       "bytes": len(data), "sha256": hashlib.sha256(data).hexdigest()}
+    (d / "meta.json").write_text(json.dumps(meta, indent=1))
+    return meta
+
+
 def write_prt_dir(d: Path, arrays: dict[str, np.ndarray], keys_from: Path | None) -> None:
     """Write arrays as a precompute DIR that `prtlab render` accepts (prtdir/prt_dir.h): the
-    .npy files and a meta.json listing each with its shape, dtype and SHA-256 (the whole file,
-    as the framework hashes it), and the scene keys of keys_from (the meta.json of a real
-    precompute of the same scene: render compares them with the scene it is given, and an
-    array without a listed, matching generation is refused)."""
+    .npy files and a meta.json listing each (list_arrays), and the scene keys of keys_from (the
+    meta.json of a real precompute of the same scene: render compares them with the scene it
+    is given, and an array without a listed, matching generation is refused)."""
     d.mkdir(parents=True, exist_ok=True)
-    files = {}
     for name, a in arrays.items():
         np.save(d / name, a)
-        data = (d / name).read_bytes()
-        files[name] = {"shape": list(a.shape), "dtype": a.dtype.str,
-                       "sha256": hashlib.sha256(data).hexdigest(), "bytes": len(data)}
     keys = {}
     if keys_from is not None and Path(keys_from).is_file():
         try:
             keys = json.loads(Path(keys_from).read_text()).get("scene_keys", {})
         except (OSError, ValueError):
             keys = {}
-    meta = {"format": PRT_DIR_FORMAT, "files": files, "scene_keys": keys,
+    meta = {"format": PRT_DIR_FORMAT, "files": {}, "scene_keys": keys,
             "written_by": "prtgrade (parts/common.py): arrays for a picture, not a precompute"}
-    (d / "meta.json").write_text(json.dumps(meta, indent=1))
+    list_arrays(d, arrays, meta)
 
 
 def render_vertex_colours(binary, colours: np.ndarray, mode: str, work: Path, name: str,
