@@ -16,11 +16,12 @@ add_library(prtlab_render STATIC
   prt_arrays.cpp
   mesh_pass.cpp
   sky_pass.cpp
+  shadow_pass.cpp
   renderer.cpp
 )
 target_link_libraries(prtlab_render
-  PUBLIC prtlab_core prtlab_sh prtlab_envmap prtlab_image prtlab_mesh prtlab_scene prtlab_prtdir Vulkan::Vulkan
-  PRIVATE glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits)
+  PUBLIC prtlab_core prtlab_sh prtlab_envmap prtlab_image prtlab_mesh prtlab_scene prtlab_prtdir prtlab_lights Vulkan::Vulkan
+  PRIVATE prtlab_precompute glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits)
 # `VkFooCreateInfo ci{VK_STRUCTURE_TYPE_...}` (sType set, the rest zero) is the Vulkan idiom.
 target_compile_options(prtlab_render PRIVATE -Wno-missing-field-initializers)
 # The framework's GLSL, embedded (shader_library.h): this module's passes and what other modules
@@ -33,6 +34,12 @@ set_property(GLOBAL APPEND PROPERTY PRTLAB_FRAMEWORK_SHADERS
   ${CMAKE_CURRENT_SOURCE_DIR}/shaders/prt_mesh_difference.vert
   ${CMAKE_CURRENT_SOURCE_DIR}/shaders/prt_mesh_glossy.vert
   ${CMAKE_CURRENT_SOURCE_DIR}/shaders/prt_mesh.frag
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/prt_mesh_hybrid.vert
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/prt_mesh_lights.vert
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/prt_mesh_surface.glsl
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/prt_mesh_hybrid.frag
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/prt_shadow.glsl
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/shadow_depth.vert
   ${CMAKE_CURRENT_SOURCE_DIR}/shaders/sky.vert
   ${CMAKE_CURRENT_SOURCE_DIR}/shaders/sky.frag)
 get_property(framework_shaders GLOBAL PROPERTY PRTLAB_FRAMEWORK_SHADERS)
@@ -44,3 +51,8 @@ prtlab_add_test(test_render
   SOURCES tests/shader_compiler_test.cpp tests/render_test.cpp
   LIBS prtlab_render)
 target_compile_options(test_render PRIVATE -Wno-missing-field-initializers)
+
+# The hybrid's shadow maps against the CPU hybrid (analysis/hybrid_reference.h, ray-traced).
+prtlab_add_test(test_render_shadow
+  SOURCES tests/shadow_test.cpp
+  LIBS prtlab_render prtlab_analysis prtlab_lights)

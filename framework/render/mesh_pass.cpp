@@ -41,6 +41,10 @@ const char* entry_point(MeshShading shading) {
       return "prt_mesh_difference.vert";
     case MeshShading::PrtGlossy:
       return "prt_mesh_glossy.vert";
+    case MeshShading::Hybrid:
+      return "prt_mesh_hybrid.vert";
+    case MeshShading::Lights:
+      return "prt_mesh_lights.vert";
   }
   return "prt_mesh_prt.vert";
 }
@@ -90,6 +94,20 @@ MeshPass::MeshPass(const Device& device, const CommandPool& pool, VkRenderPass r
   write_storage_buffer(device_, set_.set, 3, glossy_matrices_.handle());
   write_storage_buffer(device_, set_.set, 4, glossy_rows_.handle());
   write_storage_buffer(device_, set_.set, 5, glossy_factors_.handle());
+}
+
+void MeshPass::attach_lights(VkDescriptorSetLayout lights_layout) {
+  lights_layout_ =
+      make_pipeline_layout(device_, {set_layout_.get(), lights_layout}, sizeof(MeshPushConstants));
+}
+
+void MeshPass::draw_positions(VkCommandBuffer cmd) const {
+  PRT_ASSERT(index_count_ > 0, "MeshPass::draw_positions before set_mesh");
+  VkBuffer vb = positions_.handle();
+  VkDeviceSize offset = 0;
+  vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &offset);
+  vkCmdBindIndexBuffer(cmd, indices_.handle(), 0, VK_INDEX_TYPE_UINT32);
+  vkCmdDrawIndexed(cmd, index_count_, 1, 0, 0, 0);
 }
 
 Buffer MeshPass::make_storage(const void* data, size_t bytes, const char* what,
@@ -229,16 +247,20 @@ MeshPass::Variant MeshPass::build(MeshShading shading) const {
   }
   defines.push_back({"PRT_LIGHT_COEFFS", std::to_string(std::max(coeffs_, 1))});
   const bool attrs = transfer_attributes_ > 0 &&
-                     (shading == MeshShading::Prt || shading == MeshShading::PrtGlossy);
+                     (shading == MeshShading::Prt || shading == MeshShading::PrtGlossy ||
+                      shading == MeshShading::Hybrid);
+  const bool lights = shading == MeshShading::Hybrid || shading == MeshShading::Lights;
+  PRT_ASSERT(!lights || lights_layout_, "Hybrid/Lights variant before attach_lights");
   if (attrs) defines.push_back({"PRT_TRANSFER_ATTRIBUTES", std::to_string(transfer_attributes_)});
   ShaderSource vs = load_shader_source(shaders_, entry_point(shading), defines);
-  ShaderSource fs = load_shader_source(shaders_, "prt_mesh.frag", defines);
-  if (shading != MeshShading::Lambert) warn_shader_todos(vs);
+  ShaderSource fs =
+      load_shader_source(shaders_, lights ? "prt_mesh_hybrid.frag" : "prt_mesh.frag", defines);
+  if (shading != MeshShading::Lambert && shading != MeshShading::Lights) warn_shader_todos(vs);
   ShaderModule vm = make_shader_module(device_, compile_glsl(vs, ShaderStage::Vertex));
   ShaderModule fm = make_shader_module(device_, compile_glsl(fs, ShaderStage::Fragment));
   GraphicsPipelineDesc d;
   d.render_pass = render_pass_;
-  d.layout = layout_.get();
+  d.layout = lights ? lights_layout_.get() : layout_.get();
   d.vertex = vm.get();
   d.fragment = fm.get();
   d.vertex_strides = {sizeof(glm::vec3), sizeof(glm::vec3)};
@@ -277,7 +299,10 @@ void MeshPass::prepare(MeshShading shading) {
 
 void MeshPass::draw(VkCommandBuffer cmd, MeshShading shading, const MeshDrawParams& p) {
   PRT_ASSERT(index_count_ > 0, "MeshPass::draw before set_mesh");
-  if (shading != MeshShading::Lambert) PRT_ASSERT(coeffs_ > 0, "PRT draw before set_transfer");
+  const bool lights = shading == MeshShading::Hybrid || shading == MeshShading::Lights;
+  if (shading != MeshShading::Lambert && shading != MeshShading::Lights)
+    PRT_ASSERT(coeffs_ > 0, "PRT draw before set_transfer");
+  if (lights) PRT_ASSERT(p.lights != VK_NULL_HANDLE, "Hybrid/Lights draw without the lights set");
   if (shading == MeshShading::PrtDifference)
     PRT_ASSERT(has_reference_, "difference view without a reference transfer");
   if (shading == MeshShading::PrtGlossy) PRT_ASSERT(has_glossy(), "glossy draw before set_glossy");
@@ -297,11 +322,13 @@ void MeshPass::draw(VkCommandBuffer cmd, MeshShading shading, const MeshDrawPara
   pc.eye[1] = p.eye.y;
   pc.eye[2] = p.eye.z;
 
+  VkPipelineLayout layout = lights ? lights_layout_.get() : layout_.get();
+  VkDescriptorSet sets[2] = {set_.set, p.lights};
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, v.pipeline.get());
-  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.get(), 0, 1, &set_.set, 0,
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 0, lights ? 2 : 1, sets, 0,
                           nullptr);
-  vkCmdPushConstants(cmd, layout_.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT,
-                     0, sizeof pc, &pc);
+  vkCmdPushConstants(cmd, layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                     sizeof pc, &pc);
   VkBuffer vbs[3] = {positions_.handle(), normals_.handle(), transfer_attr_.handle()};
   VkDeviceSize offsets[3] = {0, 0, 0};
   vkCmdBindVertexBuffers(cmd, 0, v.transfer_attributes > 0 ? 3 : 2, vbs, offsets);

@@ -26,6 +26,11 @@
 // vertices with framework/glossy/shaders/prt_glossy_shade.glsl and the rest as Prt.
 // set_glossy_f16 binds the matrices as binary16 instead (docs/glossy.md#float16): binding 3 is
 // then read as uint pairs with unpackHalf2x16 (define PRT_GLOSSY_F16).
+// The hybrid (docs/hybrid.md; after attach_lights): the Hybrid variant (prt_mesh_hybrid.vert)
+// shades PRT as Prt does and passes position, normal and albedo on; the Lights variant
+// (prt_mesh_lights.vert) passes only those; both end in prt_mesh_hybrid.frag, which adds the
+// shadow-mapped lights of set 1 (render/shadow_pass.h) per fragment. The other variants'
+// pipelines, layout and shaders are untouched by it: a frame without lights is the same bytes.
 #pragma once
 
 #include <cstdint>
@@ -42,7 +47,10 @@
 
 namespace prt::vk {
 
-enum class MeshShading { Prt, Lambert, PrtDifference, PrtGlossy };
+/// Hybrid: PRT (the light bound is the residual's) + the shadow-mapped lights of set 1
+/// (render/shadow_pass.h, prt_mesh_hybrid.vert/.frag); Lights: those lights alone.
+enum class MeshShading { Prt, Lambert, PrtDifference, PrtGlossy, Hybrid, Lights };
+inline constexpr int kMeshShadings = 6;
 
 struct MeshDrawParams {
   glm::mat4 view_proj{1.0f};
@@ -51,6 +59,7 @@ struct MeshDrawParams {
   glm::vec3 lambert_dir{0, 1, 0};  ///< Lambert variant: unit direction to the light
   float lambert_radiance = 1.0f;   ///< Lambert variant: B = max(0, n·l) · this
   glm::vec3 eye{0.0f};             ///< PrtGlossy: camera position (view direction per vertex)
+  VkDescriptorSet lights = VK_NULL_HANDLE;  ///< Hybrid, Lights: set 1 (ShadowPass::set())
 };
 
 class MeshPass {
@@ -75,6 +84,12 @@ class MeshPass {
   void set_glossy_f16(const std::vector<uint16_t>& half_matrices, const std::vector<int32_t>& rows,
                       const std::vector<float>& factors, int bands, const std::string& source);
   bool has_glossy() const { return glossy_bands_ > 0; }
+  /// Enables the Hybrid and Lights variants: their pipeline layout is set 0 (this pass's) +
+  /// set 1 = lights_layout (ShadowPass::set_layout()). Call once.
+  void attach_lights(VkDescriptorSetLayout lights_layout);
+  /// Bind the positions (vertex binding 0) and indices and draw the mesh: a depth-only pass's
+  /// draw with the caller's pipeline (render/shadow_pass.h).
+  void draw_positions(VkCommandBuffer cmd) const;
 
   int coeffs() const { return coeffs_; }
   size_t vertex_count() const { return vertices_; }
@@ -117,6 +132,7 @@ class MeshPass {
   ShaderLibrary shaders_;
   DescriptorSetLayout set_layout_;
   PipelineLayout layout_;
+  PipelineLayout lights_layout_;  ///< sets 0 + 1: the Hybrid and Lights variants (attach_lights)
   DescriptorSet set_;
   Buffer positions_, normals_, indices_, transfer_, transfer_ref_, light_;
   Buffer transfer_attr_;         ///< T [V, 4·transfer_attributes_] as a vertex buffer
@@ -128,7 +144,7 @@ class MeshPass {
   uint32_t index_count_ = 0;
   int coeffs_ = 0;
   bool has_reference_ = false;
-  Variant variants_[4];
+  Variant variants_[kMeshShadings];
 };
 
 /// InputError(source, "shape", …) if bytes > limit: the size, the limit, the device and the

@@ -5,6 +5,7 @@
 #include "core/error.h"
 #include "core/limits.h"
 #include "core/npy.h"
+#include "precompute/precompute.h"
 #include "sh/sh.h"
 #include "sh/sh_rotation.h"
 
@@ -70,6 +71,34 @@ PrtArrays load_prt_arrays(const std::string& dir, const std::string& mode, size_
   a.transfer = transfer.to_f32();
   validate_prt_arrays(a, expected_vertices);
   return a;
+}
+
+HybridArrays load_hybrid_arrays(const std::string& dir, int coeffs, const SceneKeys& keys) {
+  HybridArrays h;
+  const Generation listed = open_generation(dir, {}, keys);
+  if (!listed.lists("lights.npy")) {
+    h.note = "no lights extracted";
+    if (listed.meta.contains("stages"))
+      for (const auto& st : listed.meta["stages"])
+        if (st.value("name", "") == "lights" && st.contains("reason"))
+          h.note = st.value("status", "skipped") + ": " + st.value("reason", h.note);
+    return h;
+  }
+  const Generation g = open_generation(dir, {"lights.npy", "light_residual.npy"}, keys);
+  h.source = g.path("lights.npy");
+  const std::string res_file = g.path("light_residual.npy");
+  const NpyArray rows = read_npy_checked(h.source, {-1, kLightColumns});
+  const NpyArray res = read_npy_checked(res_file, {-1, 3});
+  const std::vector<double> r = rows.to_f64();
+  check_finite(r, kLightColumns, h.source);
+  h.lights = lights_from_array(r, h.source);
+  h.residual = res.to_f64();
+  check_finite(h.residual, 3, res_file);
+  if (static_cast<int>(res.shape[0]) != coeffs)
+    throw InputError(res_file, "shape",
+                     "has K = " + std::to_string(res.shape[0]) + " but light.npy has K = " +
+                         std::to_string(coeffs) + " (both must come from the same precompute run)");
+  return h;
 }
 
 std::vector<float> rotated_light_f32(const PrtArrays& a, const glm::dmat3& R,

@@ -18,6 +18,7 @@
 
 #include <glm/mat3x3.hpp>
 
+#include "lights/light_extraction.h"
 #include "prtdir/prt_dir.h"
 
 namespace prt {
@@ -35,6 +36,19 @@ struct PrtArrays {
 /// (the scene mesh).
 PrtArrays load_prt_arrays(const std::string& dir, const std::string& mode, size_t expected_vertices,
                           const SceneKeys& keys);
+
+/// The hybrid's arrays (docs/hybrid.md): DIR/lights.npy [k, 7] (precompute.h lights_array) and
+/// DIR/light_residual.npy [K, 3], verified as part of DIR's generation like the others.
+struct HybridArrays {
+  std::vector<ExtractedLight> lights;  ///< brightest first, unrotated
+  std::vector<double> residual;        ///< [K, 3]
+  std::string source;                  ///< DIR/lights.npy, for messages
+  std::string note;                    ///< meta.json's word when DIR has none
+};
+/// nullopt-like empty result (lights and residual empty, note = meta.json's stage note, e.g.
+/// "skipped: no lights extracted") when the generation lists no lights.npy; InputError for a
+/// bad shape, a residual whose K is not `coeffs`, or a non-finite value.
+HybridArrays load_hybrid_arrays(const std::string& dir, int coeffs, const SceneKeys& keys);
 
 /// Check an in-memory pair (tests build analytic ones): shapes, squares, finiteness.
 void validate_prt_arrays(const PrtArrays& a, size_t expected_vertices);

@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "render/camera.h"
 #include "render/mesh_pass.h"
+#include "render/shadow_pass.h"
 #include "render/sky_pass.h"
 #include "render/vk_check.h"
 #include "render/vk_pipeline.h"
@@ -47,12 +48,18 @@ struct HeadlessRenderer::Impl {
   vk::RenderPass render_pass;
   vk::MeshPass mesh_pass;
   vk::SkyPass sky_pass;
+  vk::ShadowPass shadow_pass;
   std::optional<Target> target;
   PrtArrays prt;
-  bool has_mesh = false, has_prt = false;
+  PrtArrays residual;  ///< the hybrid's residual SH as a PrtArrays (light only; set_lights)
+  std::vector<ExtractedLight> lights;
+  bool has_mesh = false, has_prt = false, has_lights = false;
   size_t mesh_vertices = 0;
   double scene_radius = 1.0;
-  std::optional<glm::dmat3> uploaded_rotation;
+  Bounds bounds;
+  /// What the light uniform holds: the rotation, and whether it is the residual's SH.
+  std::optional<std::pair<glm::dmat3, bool>> uploaded_light;
+  std::optional<std::pair<glm::dmat3, int>> uploaded_lights;  ///< the shadow pass's lights
   LightRotation rotate_light;
 
   explicit Impl(const RendererOptions& o)
@@ -61,7 +68,9 @@ struct HeadlessRenderer::Impl {
         render_pass(make_offscreen_render_pass(ctx.device)),
         mesh_pass(ctx.device, pool, render_pass.get(), o.shaders),
         sky_pass(ctx.device, pool, render_pass.get(), o.shaders),
+        shadow_pass(ctx.device, pool, o.shaders),
         rotate_light(o.rotate_light) {
+    mesh_pass.attach_lights(shadow_pass.set_layout());
     ctx.instance.check_validation("while setting up the renderer");
   }
 
@@ -108,9 +117,14 @@ struct HeadlessRenderer::Impl {
     return k;
   }
 
+  static bool uses_lights(const FrameSettings& f) {
+    return !f.background_only && (f.shading == Shading::Hybrid || f.shading == Shading::Lights);
+  }
+
   /// Record the frame into cmd; with_readback adds the copy into target->readback.
   void record(VkCommandBuffer cmd, const FrameSettings& f, bool with_readback) {
     const Target& t = *target;
+    if (uses_lights(f)) shadow_pass.record(cmd, mesh_pass);
     VkClearValue clears[2]{};
     clears[1].depthStencil = {1.0f, 0};
     VkRenderPassBeginInfo bi{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
@@ -133,12 +147,11 @@ struct HeadlessRenderer::Impl {
       vk::MeshDrawParams m;
       CameraClip clip = camera_clip_for(f.camera, scene_radius);
       m.view_proj = camera_projection(f.camera, t.width, t.height, clip) * camera_view(f.camera);
-      m.coeffs = f.shading == Shading::Prt ? coeffs_for(f) : 0;
+      m.coeffs = f.shading == Shading::Prt || f.shading == Shading::Hybrid ? coeffs_for(f) : 0;
       m.lambert_dir = glm::vec3(glm::normalize(f.lambert_dir));
       m.eye = glm::vec3(f.camera.eye);
-      const vk::MeshShading prt_shading =
-          mesh_pass.has_glossy() ? vk::MeshShading::PrtGlossy : vk::MeshShading::Prt;
-      mesh_pass.draw(cmd, f.shading == Shading::Prt ? prt_shading : vk::MeshShading::Lambert, m);
+      m.lights = shadow_pass.set();
+      mesh_pass.draw(cmd, mesh_shading(f), m);
     }
     vkCmdEndRenderPass(cmd);
     if (!with_readback) return;
@@ -157,18 +170,57 @@ struct HeadlessRenderer::Impl {
                          nullptr, 1, &b, 0, nullptr);
   }
 
+  vk::MeshShading mesh_shading(const FrameSettings& f) const {
+    switch (f.shading) {
+      case Shading::Prt:
+        return mesh_pass.has_glossy() ? vk::MeshShading::PrtGlossy : vk::MeshShading::Prt;
+      case Shading::Lambert:
+        return vk::MeshShading::Lambert;
+      case Shading::Hybrid:  // glossy vertices shade diffuse here (docs/hybrid.md)
+        return vk::MeshShading::Hybrid;
+      case Shading::Lights:
+        return vk::MeshShading::Lights;
+    }
+    return vk::MeshShading::Prt;
+  }
+
   void prepare(const FrameSettings& f) {
     if (!sky_pass.has_envmap()) throw std::logic_error("HeadlessRenderer: set_envmap first");
     if (!f.background_only) {
       if (!has_mesh) throw std::logic_error("HeadlessRenderer: set_mesh first");
-      if (f.shading == Shading::Prt) {
-        if (!has_prt) throw std::logic_error("HeadlessRenderer: set_prt first");
+      if (f.shading != Shading::Lambert && !has_prt)
+        throw std::logic_error("HeadlessRenderer: set_prt first");
+      if (uses_lights(f) && !has_lights)
+        throw std::logic_error("HeadlessRenderer: set_lights first");
+      if (f.shading == Shading::Prt || f.shading == Shading::Hybrid) {
         coeffs_for(f);
-        if (!uploaded_rotation || *uploaded_rotation != f.light_rotation) {
-          mesh_pass.set_light(rotated_light_f32(prt, f.light_rotation, rotate_light));
-          uploaded_rotation = f.light_rotation;
+        const bool res = f.shading == Shading::Hybrid;
+        const std::pair<glm::dmat3, bool> key{f.light_rotation, res};
+        if (!uploaded_light || *uploaded_light != key) {
+          mesh_pass.set_light(
+              rotated_light_f32(res ? residual : prt, f.light_rotation, rotate_light));
+          uploaded_light = key;
         }
       }
+      if (uses_lights(f)) {
+        const int n = static_cast<int>(lights.size());
+        const int k = f.lights < 0 ? n : f.lights;
+        if (k > n)
+          throw InputError("--lights", "",
+                           std::to_string(k) + " lights asked for but " + residual.light_file +
+                               " has " + std::to_string(n));
+        const std::pair<glm::dmat3, int> key{f.light_rotation, k};
+        if (!uploaded_lights || *uploaded_lights != key) {
+          std::vector<vk::ShadowLight> sl;
+          for (const ExtractedLight& l : rotate_lights(lights, f.light_rotation))
+            if (static_cast<int>(sl.size()) < k)
+              sl.push_back({l.direction, l.power, l.solid_angle});
+          vkDeviceWaitIdle(ctx.device.handle());
+          shadow_pass.set_lights(sl);
+          uploaded_lights = key;
+        }
+      }
+      mesh_pass.prepare(mesh_shading(f));
     }
     ensure_target(f.width, f.height);
   }
@@ -188,8 +240,10 @@ void HeadlessRenderer::set_mesh(const Mesh& mesh) {
   impl_->mesh_pass.set_mesh(mesh);
   impl_->has_mesh = true;
   impl_->has_prt = false;
+  impl_->has_lights = false;
   impl_->mesh_vertices = mesh.vertex_count();
   Bounds b = mesh.bounds();
+  impl_->bounds = b;
   impl_->scene_radius = std::max(0.5 * b.diagonal(), 1e-3);
 }
 
@@ -205,9 +259,43 @@ void HeadlessRenderer::set_prt(const PrtArrays& prt) {
   vkDeviceWaitIdle(impl_->ctx.device.handle());
   impl_->prt = prt;
   impl_->mesh_pass.set_transfer(prt.transfer, prt.coeffs, prt.transfer_file);
-  impl_->uploaded_rotation.reset();
+  impl_->uploaded_light.reset();
   impl_->has_prt = true;
+  impl_->has_lights = false;
 }
+
+void HeadlessRenderer::set_lights(const std::vector<ExtractedLight>& lights,
+                                  const std::vector<double>& residual_light,
+                                  const std::vector<double>& albedo, const std::string& source) {
+  Impl& m = *impl_;
+  if (!m.has_prt) throw std::logic_error("HeadlessRenderer: set_prt before set_lights");
+  if (lights.size() > static_cast<size_t>(vk::kMaxShadowLights))
+    throw InputError(source, "shape",
+                     std::to_string(lights.size()) + " lights; the renderer takes at most " +
+                         std::to_string(vk::kMaxShadowLights));
+  if (residual_light.size() != static_cast<size_t>(m.prt.coeffs) * 3)
+    throw InputError(source, "shape",
+                     "the residual light has " + std::to_string(residual_light.size() / 3) +
+                         " coefficients but " + m.prt.light_file + " has " +
+                         std::to_string(m.prt.coeffs) + "; re-run prtlab precompute");
+  if (albedo.size() != m.mesh_vertices)
+    throw InputError(source, "shape",
+                     std::to_string(albedo.size()) + " albedos for " +
+                         std::to_string(m.mesh_vertices) + " vertices");
+  vkDeviceWaitIdle(m.ctx.device.handle());
+  m.residual = PrtArrays{};
+  m.residual.light = residual_light;
+  m.residual.coeffs = m.prt.coeffs;
+  m.residual.light_file = source;
+  m.lights = lights;
+  m.shadow_pass.set_mesh(m.bounds.lo, m.bounds.hi,
+                         std::vector<float>(albedo.begin(), albedo.end()));
+  m.uploaded_light.reset();
+  m.uploaded_lights.reset();
+  m.has_lights = true;
+}
+
+bool HeadlessRenderer::has_lights() const { return impl_->has_lights; }
 
 void HeadlessRenderer::set_glossy(const std::vector<float>& matrices,
                                   const std::vector<int32_t>& rows,

@@ -8,6 +8,12 @@
 //   2. the mesh: per-vertex B = Σ_{k<K'} T_k L'_k with L' = the light rotated by R
 //      (RendererOptions::rotate_light: the lesson's, transfer/light_rotation.h, in the CLI),
 //      Gouraud-interpolated (mesh_pass.h).
+//   The hybrid (docs/hybrid.md; Shading::Hybrid / Lights after set_lights): first one depth pass
+//      per light into its shadow map (render/shadow_pass.h), then the mesh with
+//      B = Σ T_k R'_k (R' = the residual's SH, rotated like the light) Gouraud-interpolated,
+//      plus Σ_j (ρ/π) E_j V_j max(0, n·R ω_j) per fragment, V_j by PCF from map j.
+//      Shading::Prt never draws a shadow map: a frame without the hybrid is the same bytes as
+//      before it existed.
 // Output: linear radiance, RGB float, row 0 at the top (image/image.h). Exposure and the tone
 // map are the PNG writer's business (image/png_io.h); nothing is clamped here.
 // Determinism: the same inputs give the same bytes (no time-dependent state; lavapipe
@@ -24,6 +30,7 @@
 
 #include "envmap/envmap.h"
 #include "image/image.h"
+#include "lights/light_extraction.h"
 #include "mesh/mesh.h"
 #include "render/prt_arrays.h"
 #include "render/shader_library.h"
@@ -34,6 +41,8 @@ namespace prt {
 enum class Shading {
   Prt,      ///< PRT diffuse (the lesson's prt_shade_diffuse)
   Lambert,  ///< max(0, n·l) with a fixed light direction: the bench's baseline
+  Hybrid,   ///< PRT of the residual + the shadow-mapped lights (set_lights; docs/hybrid.md)
+  Lights,   ///< the shadow-mapped lights alone
 };
 
 struct FrameSettings {
@@ -44,6 +53,7 @@ struct FrameSettings {
   glm::dmat3 light_rotation{1.0};         ///< R: environment and light SH turned by R
   bool background_only = false;           ///< skip the mesh
   glm::dvec3 lambert_dir{0.0, 1.0, 0.0};  ///< Lambert: direction to the light (normalised here)
+  int lights = -1;  ///< Hybrid / Lights: the first this many of set_lights' lights (-1: all)
 };
 
 struct RendererOptions {
@@ -75,6 +85,17 @@ class HeadlessRenderer {
   /// The same with binary16 matrices (glossy_arrays.h half_matrices: padded to an even count).
   void set_glossy_f16(const std::vector<uint16_t>& half_matrices, const std::vector<int32_t>& rows,
                       const std::vector<float>& factors, int bands, const std::string& source);
+
+  /// The hybrid's inputs (docs/hybrid.md), after set_prt: the lights as extracted (unrotated,
+  /// lights.npy; at most 4, brightest first), the residual's SH [K, 3] with the transfer's K
+  /// (light_residual.npy, unrotated) and ρ per mesh vertex (the scene's vertex albedo: PRT has
+  /// it inside T, the lights need it). Shading::Hybrid and Lights need it; set_mesh and set_prt
+  /// drop it. The lights turn with FrameSettings::light_rotation R (directions R·ω_j), the
+  /// residual as the light does (RendererOptions::rotate_light). source: for errors.
+  void set_lights(const std::vector<ExtractedLight>& lights,
+                  const std::vector<double>& residual_light, const std::vector<double>& albedo,
+                  const std::string& source);
+  bool has_lights() const;
 
   /// Render one frame and read it back. Needs set_envmap; set_mesh and (for Shading::Prt)
   /// set_prt unless background_only. order > the data's order is an InputError.

@@ -63,6 +63,48 @@ RenderPass make_render_pass(const Device& device, VkFormat color_format, VkForma
   return RenderPass(device.handle(), rp);
 }
 
+RenderPass make_depth_render_pass(const Device& device, VkFormat depth_format) {
+  VkAttachmentDescription att{};
+  att.format = depth_format;
+  att.samples = VK_SAMPLE_COUNT_1_BIT;
+  att.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+  att.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+  att.stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+  att.stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+  att.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+  att.finalLayout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+  VkAttachmentReference depth_ref{0, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL};
+  VkSubpassDescription sub{};
+  sub.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
+  sub.pDepthStencilAttachment = &depth_ref;
+  VkSubpassDependency deps[2]{};
+  deps[0].srcSubpass = VK_SUBPASS_EXTERNAL;
+  deps[0].dstSubpass = 0;
+  deps[0].srcStageMask = VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT;
+  deps[0].srcAccessMask = VK_ACCESS_SHADER_READ_BIT;
+  deps[0].dstStageMask =
+      VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
+  deps[0].dstAccessMask =
+      VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
+  deps[1].srcSubpass = 0;
+  deps[1].dstSubpass = VK_SUBPASS_EXTERNAL;
+  deps[1].srcStageMask =
+      VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
+  deps[1].srcAccessMask = VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
+  deps[1].dstStageMask = VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT;
+  deps[1].dstAccessMask = VK_ACCESS_SHADER_READ_BIT;
+  VkRenderPassCreateInfo ci{VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO};
+  ci.attachmentCount = 1;
+  ci.pAttachments = &att;
+  ci.subpassCount = 1;
+  ci.pSubpasses = &sub;
+  ci.dependencyCount = 2;
+  ci.pDependencies = deps;
+  VkRenderPass rp = VK_NULL_HANDLE;
+  PRT_VK(vkCreateRenderPass(device.handle(), &ci, nullptr, &rp));
+  return RenderPass(device.handle(), rp);
+}
+
 Pipeline make_graphics_pipeline(const Device& device, const GraphicsPipelineDesc& d) {
   VkPipelineShaderStageCreateInfo stages[2]{};
   stages[0].sType = stages[1].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
@@ -115,8 +157,15 @@ Pipeline make_graphics_pipeline(const Device& device, const GraphicsPipelineDesc
   dyn.dynamicStateCount = 2;
   dyn.pDynamicStates = dyn_states;
 
+  if (!d.color_output) cb.attachmentCount = 0;
+  if (d.depth_bias_constant != 0.0f || d.depth_bias_slope != 0.0f) {
+    rs.depthBiasEnable = VK_TRUE;
+    rs.depthBiasConstantFactor = d.depth_bias_constant;
+    rs.depthBiasSlopeFactor = d.depth_bias_slope;
+  }
+
   VkGraphicsPipelineCreateInfo ci{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
-  ci.stageCount = 2;
+  ci.stageCount = d.fragment ? 2 : 1;
   ci.pStages = stages;
   ci.pVertexInputState = &vin;
   ci.pInputAssemblyState = &ia;
@@ -135,11 +184,19 @@ Pipeline make_graphics_pipeline(const Device& device, const GraphicsPipelineDesc
 
 PipelineLayout make_pipeline_layout(const Device& device, VkDescriptorSetLayout set_layout,
                                     uint32_t push_constant_bytes) {
+  std::vector<VkDescriptorSetLayout> layouts;
+  if (set_layout) layouts.push_back(set_layout);
+  return make_pipeline_layout(device, layouts, push_constant_bytes);
+}
+
+PipelineLayout make_pipeline_layout(const Device& device,
+                                    const std::vector<VkDescriptorSetLayout>& set_layouts,
+                                    uint32_t push_constant_bytes) {
   VkPushConstantRange range{VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                             push_constant_bytes};
   VkPipelineLayoutCreateInfo ci{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-  ci.setLayoutCount = set_layout ? 1 : 0;
-  ci.pSetLayouts = &set_layout;
+  ci.setLayoutCount = static_cast<uint32_t>(set_layouts.size());
+  ci.pSetLayouts = set_layouts.data();
   ci.pushConstantRangeCount = push_constant_bytes ? 1 : 0;
   ci.pPushConstantRanges = &range;
   VkPipelineLayout l = VK_NULL_HANDLE;

@@ -37,6 +37,12 @@ RenderPass make_render_pass(const Device& device, VkFormat color_format, VkForma
                             VkImageLayout color_final_layout, StageAccess wait_for,
                             StageAccess then = {});
 
+/// A depth-only render pass (the shadow maps, render/shadow_pass.h): depth attachment 0 (cleared
+/// to 1, stored, UNDEFINED → SHADER_READ_ONLY_OPTIMAL so the mesh pass samples it). Its
+/// dependencies: the clear and depth writes wait for the previous frame's fragment-shader reads;
+/// later fragment shaders wait for this pass's depth writes.
+RenderPass make_depth_render_pass(const Device& device, VkFormat depth_format);
+
 struct VertexAttribute {
   uint32_t location, binding;
   VkFormat format;
@@ -49,7 +55,10 @@ struct GraphicsPipelineDesc {
   VkShaderModule vertex = VK_NULL_HANDLE, fragment = VK_NULL_HANDLE;
   std::vector<uint32_t> vertex_strides;  ///< one per binding, per-vertex rate
   std::vector<VertexAttribute> attributes;
-  bool depth_test = true;  ///< test LESS and write; false: neither
+  bool depth_test = true;    ///< test LESS and write; false: neither
+  bool color_output = true;  ///< false: a depth-only pass (fragment may be null)
+  /// Rasterizer depth bias (0, 0: off): the shadow maps' slope-scaled bias against acne.
+  float depth_bias_constant = 0.0f, depth_bias_slope = 0.0f;
 };
 
 Pipeline make_graphics_pipeline(const Device& device, const GraphicsPipelineDesc& desc);
@@ -57,6 +66,10 @@ Pipeline make_graphics_pipeline(const Device& device, const GraphicsPipelineDesc
 /// A pipeline layout with one descriptor set layout (may be null) and one push-constant range
 /// visible to the vertex and fragment stages.
 PipelineLayout make_pipeline_layout(const Device& device, VkDescriptorSetLayout set_layout,
+                                    uint32_t push_constant_bytes);
+/// The same with sets 0, 1, … = set_layouts (the hybrid's mesh set + lights set).
+PipelineLayout make_pipeline_layout(const Device& device,
+                                    const std::vector<VkDescriptorSetLayout>& set_layouts,
                                     uint32_t push_constant_bytes);
 
 /// A descriptor set layout of `types[i]` at binding i, visible to vertex + fragment stages.

@@ -1,0 +1,227 @@
+// prtlab/render/shadow_pass.cpp — the hybrid's shadow maps (shadow_pass.h).
+#include "render/shadow_pass.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <numbers>
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+#include "core/error.h"
+#include "render/mesh_pass.h"
+#include "render/shader_compiler.h"
+#include "render/vk_check.h"
+
+namespace prt::vk {
+namespace {
+
+constexpr VkFormat kShadowFormat = VK_FORMAT_D32_SFLOAT;
+
+// 0 lights, 1–4 the maps, 5 albedo per vertex.
+const std::vector<VkDescriptorType> kBindings = {
+    VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,         VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+    VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
+    VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
+
+// The C++ mirror of PrtShadowLight / PrtLights in shaders/prt_shadow.glsl (std140).
+struct LightBlock {
+  float clip_from_world[16];
+  float direction[4];   // xyz towards the light, w = tan θ
+  float irradiance[4];  // rgb = E_j
+  float extent[4];      // x = map side, y = depth range, z = texel (world units)
+};
+struct LightsBlock {
+  LightBlock lights[kMaxShadowLights];
+  uint32_t count[4];
+};
+static_assert(sizeof(LightBlock) == 112 && sizeof(LightsBlock) == 464,
+              "must match prt_shadow.glsl");
+
+Buffer device_buffer(const Device& device, const CommandPool& pool, const void* data, size_t bytes,
+                     VkBufferUsageFlags usage) {
+  Buffer b(device, bytes, usage | VK_BUFFER_USAGE_TRANSFER_DST_BIT, false);
+  upload_buffer(device, pool, b, data, bytes);
+  return b;
+}
+
+Image depth_image(const Device& device, uint32_t size) {
+  return Image(device, size, size, kShadowFormat,
+               VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT,
+               VK_IMAGE_ASPECT_DEPTH_BIT);
+}
+
+}  // namespace
+
+double light_tan_half_angle(double solid_angle) {
+  if (!(solid_angle > 0)) return 0.0;
+  const double c = std::clamp(1.0 - solid_angle / (2.0 * std::numbers::pi), -1.0, 1.0);
+  return std::tan(std::acos(c));
+}
+
+ShadowFrame fit_shadow_frame(const glm::dvec3& direction, const glm::dvec3& lo,
+                             const glm::dvec3& hi, uint32_t size) {
+  const glm::dvec3 w = glm::normalize(direction);
+  const glm::dvec3 a = std::abs(w.y) < 0.9 ? glm::dvec3(0, 1, 0) : glm::dvec3(1, 0, 0);
+  const glm::dvec3 t = glm::normalize(glm::cross(a, w)), b = glm::cross(w, t);
+  glm::dvec3 mn(1e300), mx(-1e300);  // the box in (t, b, w) coordinates
+  for (int c = 0; c < 8; ++c) {
+    const glm::dvec3 p(c & 1 ? hi.x : lo.x, c & 2 ? hi.y : lo.y, c & 4 ? hi.z : lo.z);
+    const glm::dvec3 q(glm::dot(p, t), glm::dot(p, b), glm::dot(p, w));
+    mn = glm::min(mn, q);
+    mx = glm::max(mx, q);
+  }
+  const double side0 = std::max({mx.x - mn.x, mx.y - mn.y, 1e-6});
+  const double side = side0 * 1.04;  // 2% each side: the normal offset and kernels stay inside
+  const double cx = 0.5 * (mn.x + mx.x), cy = 0.5 * (mn.y + mx.y);
+  const double pad = 0.01 * std::max(mx.z - mn.z, 1e-6);
+  const double znear = mx.z + pad, range = (mx.z - mn.z) + 2 * pad;
+  glm::dmat4 m(0.0);  // glm: m[column][row]
+  for (int i = 0; i < 3; ++i) {
+    m[i][0] = 2.0 * t[i] / side;
+    m[i][1] = 2.0 * b[i] / side;
+    m[i][2] = -w[i] / range;  // depth 0 nearest the light
+  }
+  m[3][0] = -2.0 * cx / side;
+  m[3][1] = -2.0 * cy / side;
+  m[3][2] = znear / range;
+  m[3][3] = 1.0;
+  ShadowFrame f;
+  f.clip_from_world = glm::mat4(m);
+  f.side = static_cast<float>(side);
+  f.depth_range = static_cast<float>(range);
+  f.texel = static_cast<float>(side / size);
+  return f;
+}
+
+ShadowPass::ShadowPass(const Device& device, const CommandPool& pool, const ShaderLibrary& shaders)
+    : device_(device), pool_(pool) {
+  depth_pass_ = make_depth_render_pass(device_, kShadowFormat);
+  set_layout_ = make_set_layout(device_, kBindings);
+  set_ = make_descriptor_set(device_, set_layout_.get(), kBindings);
+  depth_layout_ = make_pipeline_layout(device_, std::vector<VkDescriptorSetLayout>{},
+                                       static_cast<uint32_t>(sizeof(float) * 16));
+  ShaderModule vm = make_shader_module(
+      device_,
+      compile_glsl(load_shader_source(shaders, "shadow_depth.vert", {}), ShaderStage::Vertex));
+  GraphicsPipelineDesc d;
+  d.render_pass = depth_pass_.get();
+  d.layout = depth_layout_.get();
+  d.vertex = vm.get();
+  d.vertex_strides = {sizeof(glm::vec3)};
+  d.attributes = {{0, 0, VK_FORMAT_R32G32B32_SFLOAT}};
+  d.color_output = false;
+  // Slope-scaled bias (shadow_pass.h: the acne guard at the source): 1.5 × the depth slope of
+  // each triangle plus a few units of D32's resolution.
+  d.depth_bias_constant = 4.0f;
+  d.depth_bias_slope = 1.5f;
+  depth_pipeline_ = make_graphics_pipeline(device_, d);
+
+  VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+  si.magFilter = si.minFilter = VK_FILTER_NEAREST;  // textureGather: the 2×2 texels themselves
+  si.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+  si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER;
+  si.borderColor = VK_BORDER_COLOR_FLOAT_OPAQUE_WHITE;  // depth 1 outside the map: lit
+  si.maxLod = 0.0f;
+  VkSampler s = VK_NULL_HANDLE;
+  PRT_VK(vkCreateSampler(device_.handle(), &si, nullptr, &s));
+  sampler_ = Sampler(device_.handle(), s);
+
+  // Every binding is always written: unused maps are a 1×1 placeholder in the sampled layout.
+  placeholder_ = depth_image(device_, 1);
+  pool_.submit_and_wait([&](VkCommandBuffer cmd) {
+    transition_image(cmd, placeholder_.handle(), VK_IMAGE_ASPECT_DEPTH_BIT, 1,
+                     VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+  });
+  for (uint32_t j = 0; j < kMaxShadowLights; ++j)
+    write_combined_image(device_, set_.set, 1 + j, placeholder_.view(), sampler_.get());
+  const float zero[4] = {0, 0, 0, 0};
+  albedo_ = device_buffer(device_, pool_, zero, sizeof zero, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+  write_storage_buffer(device_, set_.set, 5, albedo_.handle());
+  set_lights({});
+}
+
+void ShadowPass::set_mesh(const glm::dvec3& lo, const glm::dvec3& hi,
+                          const std::vector<float>& albedo) {
+  lo_ = lo;
+  hi_ = hi;
+  const std::vector<float> one = {0.0f};
+  const std::vector<float>& a = albedo.empty() ? one : albedo;
+  albedo_ = device_buffer(device_, pool_, a.data(), a.size() * sizeof(float),
+                          VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
+  write_storage_buffer(device_, set_.set, 5, albedo_.handle());
+}
+
+void ShadowPass::set_lights(const std::vector<ShadowLight>& lights) {
+  PRT_ASSERT(lights.size() <= static_cast<size_t>(kMaxShadowLights), "at most 4 shadow maps");
+  LightsBlock block{};
+  count_ = static_cast<int>(lights.size());
+  block.count[0] = static_cast<uint32_t>(count_);
+  for (int j = 0; j < count_; ++j) {
+    const ShadowLight& l = lights[j];
+    frames_[j] = fit_shadow_frame(l.direction, lo_, hi_);
+    LightBlock& b = block.lights[j];
+    std::memcpy(b.clip_from_world, glm::value_ptr(frames_[j].clip_from_world), 64);
+    const glm::dvec3 w = glm::normalize(l.direction);
+    b.direction[0] = static_cast<float>(w.x);
+    b.direction[1] = static_cast<float>(w.y);
+    b.direction[2] = static_cast<float>(w.z);
+    b.direction[3] = static_cast<float>(light_tan_half_angle(l.solid_angle));
+    for (int c = 0; c < 3; ++c) b.irradiance[c] = static_cast<float>(l.irradiance[c]);
+    b.extent[0] = frames_[j].side;
+    b.extent[1] = frames_[j].depth_range;
+    b.extent[2] = frames_[j].texel;
+    if (!maps_[j].handle()) {
+      maps_[j] = depth_image(device_, kShadowMapSize);
+      VkImageView view = maps_[j].view();
+      VkFramebufferCreateInfo fi{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
+      fi.renderPass = depth_pass_.get();
+      fi.attachmentCount = 1;
+      fi.pAttachments = &view;
+      fi.width = fi.height = kShadowMapSize;
+      fi.layers = 1;
+      VkFramebuffer fb = VK_NULL_HANDLE;
+      PRT_VK(vkCreateFramebuffer(device_.handle(), &fi, nullptr, &fb));
+      framebuffers_[j] = Framebuffer(device_.handle(), fb);
+      // Sampled before its first depth pass only if a frame skipped record(): never, but the
+      // layout must be valid when the descriptor is written.
+      pool_.submit_and_wait([&](VkCommandBuffer cmd) {
+        transition_image(cmd, maps_[j].handle(), VK_IMAGE_ASPECT_DEPTH_BIT, 1,
+                         VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+      });
+    }
+    write_combined_image(device_, set_.set, 1 + j, maps_[j].view(), sampler_.get());
+  }
+  for (int j = count_; j < kMaxShadowLights; ++j)
+    write_combined_image(device_, set_.set, 1 + j, placeholder_.view(), sampler_.get());
+  lights_ = device_buffer(device_, pool_, &block, sizeof block, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
+  write_uniform_buffer(device_, set_.set, 0, lights_.handle());
+}
+
+void ShadowPass::record(VkCommandBuffer cmd, const MeshPass& mesh) const {
+  for (int j = 0; j < count_; ++j) {
+    VkClearValue clear{};
+    clear.depthStencil = {1.0f, 0};
+    VkRenderPassBeginInfo bi{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
+    bi.renderPass = depth_pass_.get();
+    bi.framebuffer = framebuffers_[j].get();
+    bi.renderArea = {{0, 0}, {kShadowMapSize, kShadowMapSize}};
+    bi.clearValueCount = 1;
+    bi.pClearValues = &clear;
+    vkCmdBeginRenderPass(cmd, &bi, VK_SUBPASS_CONTENTS_INLINE);
+    VkViewport vp{0, 0, static_cast<float>(kShadowMapSize), static_cast<float>(kShadowMapSize),
+                  0, 1};
+    VkRect2D sc{{0, 0}, {kShadowMapSize, kShadowMapSize}};
+    vkCmdSetViewport(cmd, 0, 1, &vp);
+    vkCmdSetScissor(cmd, 0, 1, &sc);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, depth_pipeline_.get());
+    vkCmdPushConstants(cmd, depth_layout_.get(),
+                       VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, 64,
+                       glm::value_ptr(frames_[j].clip_from_world));
+    mesh.draw_positions(cmd);
+    vkCmdEndRenderPass(cmd);
+  }
+}
+
+}  // namespace prt::vk

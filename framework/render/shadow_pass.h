@@ -1,0 +1,114 @@
+// prtlab/render/shadow_pass.h — the hybrid's shadow maps (docs/hybrid.md): one depth-only map per
+// extracted light, sampled by the mesh pass's Hybrid and Lights variants with PCF.
+//
+// Each light j is a direction ω_j (unit, towards the light, already turned by the light
+// rotation), its irradiance at normal incidence E_j (RGB: lights.npy's power, ∫ (L − fill) dω)
+// and its solid angle Ω_j. The mesh pass shades, per fragment,
+//
+//     B = PRT(residual) + Σ_j (ρ/π) E_j V_j max(0, n·ω_j)           (lights/light_extraction.h)
+//
+// with ρ the vertex albedo interpolated, n the interpolated normal and V_j from map j — the same
+// sum as analysis/hybrid_reference.h's light_pixels, whose V_j are shadow rays over the disc.
+//
+// Map j: an orthographic projection along ω_j fitted to the mesh's bounding box (fit_shadow_frame:
+// the box's 8 corners in a basis (t, b, ω_j), a square of side s = the larger extent + 2% each
+// side, depth 0 at the side nearest the light, 1 at the farthest), kShadowMapSize² texels of
+// D32_SFLOAT, drawn every frame (a moving object would need it; the bench times it honestly).
+//
+// PCF kernel from the light's size (percentage-closer soft shadows, Fernando 2005): the cone's
+// half-angle θ = acos(1 − Ω/2π) (a cap of solid angle Ω), and a receiver at depth d_r behind an
+// occluder at d_b (world units along ω_j) sees a penumbra of half-width tan θ · (d_r − d_b).
+//   1. blocker search: kShadowSearchTaps gathers over a disc of radius tan θ · d_r (the largest
+//      penumbra any occluder in front could cast), clamped to [1, 32] texels; the mean depth
+//      of the texels in front of the receiver is d_b; none → V = 1.
+//   2. PCF: kShadowPcfTaps gathers (4 texels each) over a disc of radius tan θ · (d_r − d_b),
+//      at least one texel: V = the fraction of texels not in front of the receiver.
+// A 0.5° sun thus gives a crisp shadow (sub-texel kernel: the one-texel floor) and a 10° panel a
+// soft one. The fixed alternative, one kernel of tan θ × the scene's depth extent, costs one
+// loop less but blurs contact shadows as much as the farthest ones.
+// The trap: shadow acne. A receiver compared with its own depth texels shadows itself in a
+// moiré wherever the surface is tilted against the light (one texel spans a depth range of
+// texel · tan(angle of incidence)), and the wider the PCF kernel, the more of its own surface it
+// compares with. Three guards: the rasterizer's slope-scaled depth bias in the depth pass, the
+// receiver moved 1.5 texels along its normal before the lookup (normal offset), and a
+// comparison bias that grows with each tap's distance × the receiver's slope tan(n, ω_j)
+// (receiver-plane bias, capped at 8). Too much bias detaches shadows from their casters
+// ("peter-panning"): the test against ray-traced visibility (render/tests/shadow_test.cpp)
+// watches both.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+#include "render/shader_library.h"
+#include "render/vk_pipeline.h"
+
+namespace prt::vk {
+
+class MeshPass;
+
+inline constexpr int kMaxShadowLights = 4;  ///< lights/light_extraction.h's kMaxLights
+inline constexpr uint32_t kShadowMapSize = 2048;
+inline constexpr int kShadowSearchTaps = 8;  ///< blocker-search gathers (shaders/prt_shadow.glsl)
+inline constexpr int kShadowPcfTaps = 16;    ///< PCF gathers
+
+/// One light as the shading needs it (render/renderer.h converts ExtractedLight).
+struct ShadowLight {
+  glm::dvec3 direction{0, 1, 0};  ///< unit, towards the light, already rotated
+  glm::dvec3 irradiance{0.0};     ///< E_j RGB: irradiance at normal incidence (lights.npy power)
+  double solid_angle = 0;         ///< Ω_j, sr
+};
+
+/// tan θ of the cap of solid angle Ω: θ = acos(1 − Ω/2π); 0 for Ω ≤ 0 (a delta light).
+double light_tan_half_angle(double solid_angle);
+
+/// A light's orthographic shadow frame (see the header comment).
+struct ShadowFrame {
+  glm::mat4 clip_from_world{1.0f};  ///< world → (x, y ∈ [−1, 1], depth ∈ [0, 1], 1)
+  float side = 1;                   ///< world size of the square map
+  float depth_range = 1;            ///< world distance depth 0 → 1
+  float texel = 1;                  ///< side / size
+};
+ShadowFrame fit_shadow_frame(const glm::dvec3& direction, const glm::dvec3& lo,
+                             const glm::dvec3& hi, uint32_t size = kShadowMapSize);
+
+class ShadowPass {
+ public:
+  ShadowPass(const Device& device, const CommandPool& pool, const ShaderLibrary& shaders);
+
+  /// Set 1 of the mesh pass's Hybrid and Lights variants: 0 the lights (uniform), 1–4 the maps,
+  /// 5 the albedo per vertex (storage).
+  VkDescriptorSetLayout set_layout() const { return set_layout_.get(); }
+  VkDescriptorSet set() const { return set_.set; }
+
+  /// The mesh's bounding box (the maps' fit) and ρ per vertex.
+  void set_mesh(const glm::dvec3& lo, const glm::dvec3& hi, const std::vector<float>& albedo);
+  /// The lights of the next frames (≤ kMaxShadowLights, already rotated).
+  void set_lights(const std::vector<ShadowLight>& lights);
+  int light_count() const { return count_; }
+
+  /// Record each light's depth pass (outside any render pass, before the mesh is drawn).
+  void record(VkCommandBuffer cmd, const MeshPass& mesh) const;
+
+ private:
+  const Device& device_;
+  const CommandPool& pool_;
+  RenderPass depth_pass_;
+  DescriptorSetLayout set_layout_;
+  DescriptorSet set_;
+  PipelineLayout depth_layout_;
+  Pipeline depth_pipeline_;
+  Sampler sampler_;
+  Image placeholder_;
+  Image maps_[kMaxShadowLights];
+  Framebuffer framebuffers_[kMaxShadowLights];
+  Buffer lights_, albedo_;
+  ShadowFrame frames_[kMaxShadowLights];
+  glm::dvec3 lo_{-1.0}, hi_{1.0};
+  int count_ = 0;
+};
+
+}  // namespace prt::vk
