@@ -40,6 +40,26 @@ std::string transfer_mode_arg(const Args& args, const Scene& scene) {
                    "' (expected unshadowed, shadowed or interreflected)"};
 }
 
+Shading hybrid_shading_arg(const Args& args) {
+  const std::string m = args.get("--shading");
+  if (m.empty() || m == "prt") return Shading::Prt;
+  if (m == "hybrid") return Shading::Hybrid;
+  if (m == "lights") return Shading::Lights;
+  throw UsageError{"--shading: unknown shading '" + m + "' (expected prt, hybrid or lights)"};
+}
+
+void load_hybrid_into(HeadlessRenderer& renderer, const std::string& dir, const Scene& scene,
+                      const Mesh& mesh, const EnvMap& env, int coeffs) {
+  const HybridArrays h = load_hybrid_arrays(dir, coeffs, scene_keys(scene, mesh, env));
+  if (h.residual.empty())
+    throw InputError(dir + "/meta.json", "files",
+                     "--shading hybrid/lights needs DIR/lights.npy but precompute wrote none (" +
+                         h.note +
+                         "); set the scene's prt.lights (docs/hybrid.md) and re-run prtlab "
+                         "precompute");
+  renderer.set_lights(h.lights, h.residual, vertex_albedo(scene, mesh), h.source);
+}
+
 LightRotation lesson_light_rotation(const Lesson& lesson) {
   return [lesson](const glm::dmat3& R, int order, const double* in, double* out) {
     rotate_light_rgb(lesson, R, order, in, out);
@@ -79,7 +99,7 @@ Image envmap_panorama(const EnvMap& env, int width, int height, const glm::dmat3
 int run_render(const Context& ctx, const std::vector<std::string>& argv) {
   Args args(argv,
             {"--prt", "--out", "--width", "--height", "--mode", "--order", "--exposure",
-             "--light-rotation"},
+             "--light-rotation", "--shading", "--lights"},
             {"--background-only", "--latlong", "--validate"});
   args.expect_positional(1, "one scene file");
   const std::string out = args.get("--out");
@@ -101,6 +121,8 @@ int run_render(const Context& ctx, const std::vector<std::string>& argv) {
       args.get_int("--height", latlong ? (f.width + 1) / 2 : scene.camera.height, 1, 16384));
   f.order = static_cast<int>(args.get_int("--order", -1, 0, 100));
   f.background_only = background_only;
+  f.shading = hybrid_shading_arg(args);
+  f.lights = static_cast<int>(args.get_int("--lights", -1, 0, 4));
   const glm::dvec3 deg = args.get_vec3("--light-rotation", scene.render.light_rotation_deg);
   f.light_rotation = rotation_from_euler_xyz_deg(deg);
   const double exposure = args.get_double("--exposure", scene.render.exposure);
@@ -132,6 +154,8 @@ int run_render(const Context& ctx, const std::vector<std::string>& argv) {
       renderer.set_glossy_f16(g.half_matrices, g.row_of_vertex, g.factors, g.bands, g.source);
     else if (!g.empty())
       renderer.set_glossy(g.matrices, g.row_of_vertex, g.factors, g.bands, g.source);
+    if (f.shading != Shading::Prt)
+      load_hybrid_into(renderer, args.get("--prt"), scene, mesh, env, prt.coeffs);
   }
   const Image img = renderer.render(f);
   // Finite in, finite out: the inputs were checked at load (core/limits.h), so a NaN or Inf
@@ -159,7 +183,8 @@ int run_render(const Context& ctx, const std::vector<std::string>& argv) {
 Command command_render() {
   return {"render", "render a scene with its precomputed transfer (headless Vulkan)",
           "prtlab render SCENE --prt DIR --out IMAGE(.exr|.png) [--width W --height H --mode M "
-          "--order K --exposure E --light-rotation X,Y,Z --background-only --latlong --validate]",
+          "--order K --exposure E --light-rotation X,Y,Z --shading S --lights K --background-only "
+          "--latlong --validate]",
           "Reads DIR/light.npy and DIR/transfer_<mode>.npy (from `prtlab precompute`), renders\n"
           "the scene's mesh with the lesson's PRT shader (shaders/prt_diffuse.glsl; the env\n"
           "PRTLAB_SHADER_DIR overrides the directory) over the envmap background, and writes\n"
@@ -168,6 +193,10 @@ Command command_render() {
           "--width/--height   image size (default: the scene camera's)\n"
           "--mode M           unshadowed | shadowed | interreflected (default: the scene's first)\n"
           "--order K          use only SH bands 0..K ((K+1)^2 coefficients) of the data\n"
+          "--shading S        prt (default) | hybrid: PRT of DIR/light_residual.npy + the\n"
+          "                   lights of DIR/lights.npy with shadow maps | lights: those alone\n"
+          "                   (docs/hybrid.md; lights turn with --light-rotation)\n"
+          "--lights K         hybrid/lights: the first K lights only (default: all)\n"
           "--exposure E       stops, PNG only (default: the scene's render.exposure)\n"
           "--light-rotation X,Y,Z  degrees, R = Rz*Ry*Rx turns light and background\n"
           "                   (default: the scene's render.light_rotation_deg)\n"

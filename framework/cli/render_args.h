@@ -17,6 +17,14 @@ std::string transfer_mode_arg(const Args& args, const Scene& scene);
 /// light turned by the lesson's Part 6 (transfer/light_rotation.h), validation from --validate.
 RendererOptions renderer_options(const Lesson& lesson, bool validate);
 
+/// --shading prt | hybrid | lights (HybridMode's names; default prt) as the renderer's Shading.
+Shading hybrid_shading_arg(const Args& args);
+
+/// The hybrid's arrays of DIR (render/prt_arrays.h) into the renderer, with the scene's vertex
+/// albedo; InputError naming DIR/meta.json when DIR has no lights (precompute's note).
+void load_hybrid_into(HeadlessRenderer& renderer, const std::string& dir, const Scene& scene,
+                      const Mesh& mesh, const EnvMap& env, int coeffs);
+
 /// The lesson's light rotation as the renderer and the viewer take it (prt_arrays.h).
 LightRotation lesson_light_rotation(const Lesson& lesson);
 

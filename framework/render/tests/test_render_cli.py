@@ -138,3 +138,88 @@ def test_viewer_draws_float16_glossy_like_float32(tmp_path):
     below_panel = slice(h // 2 + h // 8, None)  # as in the other viewer tests
     assert a[below_panel].max() > 40, "the glossy sphere should be lit"
     assert np.abs(a[below_panel] - b[below_panel]).max() <= 2
+
+
+@pytest.fixture(scope="module")
+def sun_scene(tmp_path_factory):
+    """The sphere scene under the default scene's procedural sky with its 4° sun, with
+    "lights": 1 (docs/hybrid.md): precompute writes lights.npy and light_residual.npy; and with
+    "lights": 0: plain PRT, no such files. Returns (scene with lights, scene without, DIR with
+    lights, DIR without)."""
+    import json
+
+    d = tmp_path_factory.mktemp("sun")
+    scene = json.loads(SCENE.read_text())
+    scene["envmap"] = json.loads((REPO / "assignments" / "scenes" / "default.json").read_text())["envmap"]
+    scene["prt"]["lights"] = 0
+    plain = d / "sun_plain.json"
+    plain.write_text(json.dumps(scene))
+    scene["prt"]["lights"] = 1
+    lit = d / "sun_lights.json"
+    lit.write_text(json.dumps(scene))
+    for path, out in ((plain, d / "plain"), (lit, d / "lit")):
+        run(PRTLAB_REF, "precompute", path, "--out", out, "--modes", "unshadowed", "--no-cache",
+            check=0)
+    assert (d / "lit" / "lights.npy").exists() and not (d / "plain" / "lights.npy").exists()
+    return lit, plain, d / "lit", d / "plain"
+
+
+def test_prt_render_is_the_same_bytes_with_or_without_lights(sun_scene, tmp_path):
+    """A DIR with lights renders --shading prt (the default) exactly as one without: the
+    hybrid's pass is not drawn and changes nothing (cmp)."""
+    lit, plain, lit_dir, plain_dir = sun_scene
+    run(PRTLAB_REF, "render", plain, "--prt", plain_dir, "--out", tmp_path / "plain.exr",
+        "--width", 96, "--height", 64, "--validate", check=0)
+    run(PRTLAB_REF, "render", lit, "--prt", lit_dir, "--out", tmp_path / "lit.exr",
+        "--width", 96, "--height", 64, "--validate", check=0)
+    assert (tmp_path / "plain.exr").read_bytes() == (tmp_path / "lit.exr").read_bytes()
+
+
+def test_hybrid_and_lights_render_validation_clean(sun_scene, tmp_path):
+    lit, _, lit_dir, _ = sun_scene
+    imgs = {}
+    for shading in ("prt", "hybrid", "lights"):
+        out = tmp_path / f"{shading}.png"
+        run(PRTLAB_REF, "render", lit, "--prt", lit_dir, "--out", out, "--shading", shading,
+            "--width", 96, "--height", 64, "--light-rotation", "0,180,0", "--validate", check=0)
+        imgs[shading] = np.asarray(Image.open(out)).astype(int)
+    centre = (32, 48)
+    # The sun (lights.npy: z < 0, behind the sphere) turned by 180° about +Y to face the camera.
+    assert imgs["lights"][centre].max() > 20, "the sun lights the sphere's front"
+    assert np.abs(imgs["hybrid"] - imgs["prt"]).max() > 0, "the hybrid is another image"
+    # Lights only has no environment term: darker than the hybrid on the lit sphere.
+    assert imgs["lights"][centre].sum() <= imgs["hybrid"][centre].sum()
+
+
+def test_hybrid_without_lights_is_an_input_error(prt_dir, tmp_path):
+    p = run(PRTLAB_REF, "render", SCENE, "--prt", prt_dir, "--out", tmp_path / "x.png",
+            "--shading", "hybrid", check=2)
+    assert "lights.npy" in p.stderr and "no lights extracted" in p.stderr
+    p = run(PRTLAB_REF, "render", SCENE, "--prt", prt_dir, "--out", tmp_path / "x.png",
+            "--shading", "shadowmap", check=None)
+    assert p.returncode != 0 and "prt, hybrid or lights" in p.stderr
+
+
+def test_viewer_hybrid_frames_validation_clean(sun_scene, tmp_path):
+    """The viewer's toggle started from --shading: hybrid and lights-only frames draw under the
+    validation layer, and lights-only is another picture than PRT only (the sun turned to face
+    the camera by the scene's light rotation)."""
+    if shutil.which("xvfb-run") is None:
+        pytest.skip("xvfb-run not installed (apt install xvfb)")
+    import json
+
+    lit, _, lit_dir, _ = sun_scene
+    scene = json.loads(lit.read_text())
+    scene["render"] = {"light_rotation_deg": [0, 180, 0]}
+    turned = tmp_path / "turned.json"
+    turned.write_text(json.dumps(scene))
+    shots = {}
+    for shading in ("prt", "hybrid", "lights"):
+        shots[shading] = tmp_path / f"{shading}.png"
+        run(PRTLAB_REF, "view", turned, "--prt", lit_dir, "--shading", shading, "--frames", 3,
+            "--screenshot", shots[shading], "--validate", check=0, prefix=("xvfb-run", "-a"))
+    img = {k: np.asarray(Image.open(v)).astype(int) for k, v in shots.items()}
+    h, w = img["hybrid"].shape[:2]
+    below = (h // 2 + h // 8, w // 2)
+    assert img["hybrid"][below].max() > 40, "the sphere should be visible below the panel"
+    assert np.abs(img["lights"][h // 2:] - img["prt"][h // 2:]).max() > 20
