@@ -51,6 +51,7 @@ if(PRTLAB_WITH_RENDER)
   pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
   add_library(prtlab_app_viewer STATIC
     viewer/capture.cpp
+    viewer/hybrid_lights.cpp
     viewer/input.cpp
     viewer/panel.cpp
     viewer/prt_source.cpp

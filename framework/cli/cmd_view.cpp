@@ -13,8 +13,10 @@ namespace prt::cli {
 namespace {
 
 int run_view(const Context& ctx, const std::vector<std::string>& argv) {
-  Args args(argv, {"--prt", "--prt-ref", "--frames", "--screenshot", "--screenshot-after-reload"},
-            {"--validate", "--no-ui"});
+  Args args(
+      argv,
+      {"--prt", "--prt-ref", "--frames", "--screenshot", "--screenshot-after-reload", "--shading"},
+      {"--validate", "--no-ui"});
   args.expect_positional(1, "one scene file");
   ViewerOptions o;
   o.scene = args.positional()[0];
@@ -36,6 +38,9 @@ int run_view(const Context& ctx, const std::vector<std::string>& argv) {
   o.rotate_light = lesson_light_rotation(ctx.lesson);
   o.validate = args.has("--validate");
   o.show_panel = !args.has("--no-ui");
+  if (args.has("--shading") && !parse_hybrid_mode(args.get("--shading"), &o.shading))
+    throw UsageError{"--shading: unknown shading '" + args.get("--shading") +
+                     "' (expected prt, hybrid or lights)"};
   return run_viewer(o, script.frames > 0 ? &script : nullptr);
 }
 
@@ -44,11 +49,13 @@ int run_view(const Context& ctx, const std::vector<std::string>& argv) {
 Command command_view() {
   return {"view", "interactive viewer (GLFW window, ImGui panel, shader hot reload)",
           "prtlab view SCENE [--prt DIR] [--prt-ref DIR] [--no-ui] [--frames N --screenshot "
-          "FILE.png [--screenshot-after-reload FILE2.png]] [--validate]",
+          "FILE.png [--screenshot-after-reload FILE2.png]] [--shading S] [--validate]",
           "--prt DIR        precomputed results (light.npy, transfer_<mode>.npy); without it the\n"
           "                 mesh is Lambert-shaded\n"
           "--prt-ref DIR    reference results: switch student / reference / difference\n"
           "--no-ui          start with the panel hidden (H toggles it), e.g. for screenshots\n"
+          "--shading S      start as prt (default) | hybrid | lights when DIR has lights.npy\n"
+          "                 (docs/hybrid.md; L or the panel toggles)\n"
           "--frames N       draw N frames, then exit; --screenshot FILE.png saves the last one\n"
           "--screenshot-after-reload FILE2.png\n"
           "                 after that screenshot keep running until a shader reload compiles,\n"
@@ -56,7 +63,7 @@ Command command_view() {
           "                 60 s; a failed compile is printed and waited out). For tests: point\n"
           "                 $PRTLAB_SHADER_DIR at a copy of the shaders and save into it\n"
           "Mouse: left drag orbit, wheel zoom, right drag rotate the light. Keys: P screenshot,\n"
-          "R reload shaders and data, H hide/show the panel, Esc quit. The lesson's\n"
+          "R reload shaders and data, H hide/show the panel, L shading, Esc quit. The lesson's\n"
           "shaders/prt_diffuse.glsl reloads on save. The panel's frame time is the median\n"
           "interval of the last 60 frames (wall clock, not GPU time); the median is also\n"
           "printed on exit.",

@@ -24,15 +24,18 @@ FrameInput InputReader::read(GLFWwindow* window) {
   const bool p = glfwGetKey(window, GLFW_KEY_P) == GLFW_PRESS;
   const bool r = glfwGetKey(window, GLFW_KEY_R) == GLFW_PRESS;
   const bool h = glfwGetKey(window, GLFW_KEY_H) == GLFW_PRESS;
+  const bool l = glfwGetKey(window, GLFW_KEY_L) == GLFW_PRESS;
   if (!io.WantCaptureKeyboard) {
     in.quit = glfwGetKey(window, GLFW_KEY_ESCAPE) == GLFW_PRESS;
     in.screenshot = p && !p_down_;
     in.reload = r && !r_down_;
     in.toggle_panel = h && !h_down_;
+    in.cycle_shading = l && !l_down_;
   }
   p_down_ = p;
   r_down_ = r;
   h_down_ = h;
+  l_down_ = l;
   return in;
 }
 

@@ -6,7 +6,7 @@
 // ignored. Keys act once per press, not while held.
 //   left drag   orbit (orbit_camera.h)        wheel  zoom
 //   right drag  turn the light (X by vertical, Y by horizontal motion)
-//   P screenshot   R reload shaders and data   H hide/show the panel   Esc quit
+//   P screenshot   R reload shaders and data   H hide/show the panel   L shading   Esc quit
 #pragma once
 
 struct GLFWwindow;
@@ -20,6 +20,7 @@ struct FrameInput {
   bool screenshot = false;           ///< P pressed
   bool reload = false;               ///< R pressed
   bool toggle_panel = false;         ///< H pressed
+  bool cycle_shading = false;        ///< L pressed: PRT only → hybrid → lights only
   bool quit = false;                 ///< Esc
 };
 
@@ -29,7 +30,7 @@ class InputReader {
   FrameInput read(GLFWwindow* window);
 
  private:
-  bool p_down_ = false, r_down_ = false, h_down_ = false;  ///< held last frame (key edges)
+  bool p_down_ = false, r_down_ = false, h_down_ = false, l_down_ = false;  ///< held last frame
 };
 
 }  // namespace prt::viewer

@@ -80,6 +80,11 @@ bool draw_panel(ViewSettings& s, const PanelStatus& st) {
       ImGui::EndCombo();
     }
     ImGui::SliderInt("SH order", &s.order, 0, s.max_order);
+    if (st.have_lights && ImGui::BeginCombo("shading", to_string(s.hybrid))) {
+      for (HybridMode m : {HybridMode::PrtOnly, HybridMode::Hybrid, HybridMode::LightsOnly})
+        if (ImGui::Selectable(to_string(m), m == s.hybrid)) s.hybrid = m;
+      ImGui::EndCombo();
+    }
     if (st.have_reference && ImGui::BeginCombo("view", view_name(s.view))) {
       for (View v : {View::Student, View::Reference, View::Difference})
         if (ImGui::Selectable(view_name(v), v == s.view)) s.view = v;

@@ -12,6 +12,7 @@
 
 #include <vulkan/vulkan.h>
 
+#include "analysis/hybrid_reference.h"
 #include "apps/viewer/prt_source.h"
 #include "render/vk_context.h"
 #include "render/vk_resources.h"
@@ -29,7 +30,8 @@ struct ViewSettings {
   float light_deg[3] = {0, 0, 0};  ///< light (and background) rotation, XYZ Euler degrees
   bool auto_spin = false;          ///< turn the light about +Y, 30°/s
   View view = View::Student;
-  bool show_panel = true;  ///< false: H or --no-ui
+  HybridMode hybrid = HybridMode::PrtOnly;  ///< "shading" (key L), when the data has lights
+  bool show_panel = true;                   ///< false: H or --no-ui
 };
 
 /// What the panel reports (read only).
@@ -42,6 +44,7 @@ struct PanelStatus {
   std::string shader_error, data_error;
   double frame_s = 0;        ///< median frame interval, 0 before two frames
   size_t frame_samples = 0;  ///< how many intervals it is the median of
+  bool have_lights = false;  ///< --prt has lights.npy: the shading toggle is offered
 };
 
 /// Draws the panel when settings.show_panel (between ImGui::NewFrame and ImGui::Render).

@@ -11,6 +11,7 @@
 
 #include "apps/viewer/capture.h"
 #include "apps/viewer/frame_timer.h"
+#include "apps/viewer/hybrid_lights.h"
 #include "apps/viewer/input.h"
 #include "apps/viewer/orbit_camera.h"
 #include "apps/viewer/panel.h"
@@ -39,15 +40,17 @@ struct FrameDraw {
   float scale = 1;   ///< 2^exposure
   bool mesh = true;  ///< false while a shader does not compile (the sky still draws)
   vk::MeshShading shading = vk::MeshShading::Lambert;
-  int coeffs = 0;     ///< K' of the SH order shown (0: Lambert)
-  double radius = 1;  ///< the scene's bounding radius, for the clip planes
+  HybridMode hybrid = HybridMode::PrtOnly;  ///< the shading toggle (hybrid_lights.h)
+  int coeffs = 0;                           ///< K' of the SH order shown (0: Lambert)
+  double radius = 1;                        ///< the scene's bounding radius, for the clip planes
 };
 
 /// Records the sky, the mesh and the panel into one swapchain framebuffer.
 void record_frame(VkCommandBuffer cmd, const vk::Swapchain& swapchain, uint32_t index,
                   const FrameDraw& d, vk::SkyPass& sky_pass, vk::MeshPass& mesh_pass,
-                  const viewer::ImGuiLayer& imgui) {
+                  const viewer::HybridLights* hybrid, const viewer::ImGuiLayer& imgui) {
   const VkExtent2D ext = swapchain.extent();
+  if (hybrid && d.mesh) hybrid->record_shadows(cmd, d.hybrid, mesh_pass);
   VkClearValue clears[2]{};
   clears[1].depthStencil = {1.0f, 0};
   VkRenderPassBeginInfo rp{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
@@ -74,6 +77,7 @@ void record_frame(VkCommandBuffer cmd, const vk::Swapchain& swapchain, uint32_t 
     m.coeffs = d.coeffs;
     m.scale = d.scale;
     m.eye = glm::vec3(d.camera.eye);
+    if (hybrid) m.lights = hybrid->set();
     m.lambert_dir =
         glm::normalize(glm::vec3(glm::mat3(d.light_rotation) * glm::vec3(0.3f, 1.0f, 0.5f)));
     mesh_pass.draw(cmd, d.shading, m);
@@ -142,6 +146,7 @@ class Session {
   vk::MeshPass mesh_pass_;
   vk::SkyPass sky_pass_;
   viewer::ImGuiLayer imgui_;
+  std::unique_ptr<viewer::HybridLights> hybrid_;  ///< made at the first load of --prt data
   VkCommandBuffer cmd_;
   vk::Fence in_flight_;
   vk::Semaphore acquired_, rendered_;
@@ -198,6 +203,7 @@ Session::Session(const ViewerOptions& opt, const viewer::ViewerScript* script)
   for (int i = 0; i < 3; ++i)
     s_.light_deg[i] = static_cast<float>(scene_.render.light_rotation_deg[i]);
   s_.show_panel = opt.show_panel;
+  s_.hybrid = opt.shading;
   if (!data_.empty()) s_.mode = data_.modes().front();
   lesson_file_ =
       opt.shaders.lesson_dir().empty() ? "" : opt.shaders.lesson_dir() + "/prt_diffuse.glsl";
@@ -218,6 +224,8 @@ void Session::apply_input(const viewer::FrameInput& in, double dt) {
   s_.light_deg[0] += 0.5f * in.light_dy;
   if (in.quit) window_.close();
   if (in.toggle_panel) s_.show_panel = !s_.show_panel;
+  if (in.cycle_shading && status_.have_lights)  // L: prt → hybrid → lights → prt
+    s_.hybrid = static_cast<HybridMode>((static_cast<int>(s_.hybrid) + 1) % 3);
   if (in.reload) {  // R: the shaders and the --prt arrays (a new precompute run)
     lesson_mtime_ = -1;
     loaded_mode_.reset();
@@ -248,6 +256,12 @@ void Session::update_data() {
       s_.order = first_load_ ? s_.max_order : std::min(s_.order, s_.max_order);
       first_load_ = false;
       bound_view_.reset();
+      if (!hybrid_) {
+        hybrid_ = std::make_unique<viewer::HybridLights>(device_, pool_, opt_.shaders, mesh_pass_,
+                                                         opt_.prt_dir, scene_, mesh_, env_,
+                                                         data_.student().coeffs);
+        status_.have_lights = hybrid_->available();
+      }
     } catch (const InputError& e) {  // e.g. a precompute run with another mesh: keep the old data
       status_.data_error = e.what();
       std::fprintf(stderr, "prtlab view: %s\n", e.what());
@@ -265,12 +279,16 @@ FrameDraw Session::prepare_frame() {
   FrameDraw d;
   d.light_rotation =
       rotation_from_euler_xyz_deg({s_.light_deg[0], s_.light_deg[1], s_.light_deg[2]});
+  d.hybrid = status_.have_lights ? s_.hybrid : HybridMode::PrtOnly;
   if (!data_.empty())
-    mesh_pass_.set_light(rotated_light_f32(data_.student(), d.light_rotation, opt_.rotate_light));
+    mesh_pass_.set_light(
+        hybrid_ ? hybrid_->prepare(d.hybrid, d.light_rotation, data_.student(), opt_.rotate_light)
+                : rotated_light_f32(data_.student(), d.light_rotation, opt_.rotate_light));
   d.shading = data_.empty()                 ? vk::MeshShading::Lambert
               : s_.view == View::Difference ? vk::MeshShading::PrtDifference
               : mesh_pass_.has_glossy()     ? vk::MeshShading::PrtGlossy
                                             : vk::MeshShading::Prt;
+  d.shading = viewer::HybridLights::shading(d.hybrid, d.shading);
   if (status_.shader_error.empty()) {
     try {
       mesh_pass_.prepare(d.shading);
@@ -307,7 +325,7 @@ bool Session::present(FrameDraw d, const std::string& shot_path) {
   PRT_VK(vkResetCommandBuffer(cmd_, 0));
   VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
   PRT_VK(vkBeginCommandBuffer(cmd_, &bi));
-  record_frame(cmd_, *swapchain_, index, d, sky_pass_, mesh_pass_, imgui_);
+  record_frame(cmd_, *swapchain_, index, d, sky_pass_, mesh_pass_, hybrid_.get(), imgui_);
   if (shot) shot->record(cmd_, swapchain_->image(index));
   PRT_VK(vkEndCommandBuffer(cmd_));
   submit_and_present(device_, *swapchain_, cmd_, index, acquired_.get(), rendered_.get(), f);

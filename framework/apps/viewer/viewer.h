@@ -12,6 +12,8 @@
 //   panel       transfer mode, SH order truncation 0..N, exposure, light rotation X/Y/Z,
 //               student / reference / difference (with --prt-ref), the frame time
 //   P screenshot to prtlab_view_<n>.png   R reload shaders and --prt data   H hide the panel
+//   L / panel "shading"  PRT only / hybrid / lights only when --prt has lights (docs/hybrid.md;
+//               hybrid_lights.h): the lights turn with the environment
 //   Esc quit
 // Hot reload: the lesson's prt_diffuse.glsl (and prt_glossy.glsl when shown) are polled each
 // frame (mtime); a compile error is printed to stderr once, shown in the panel, and the mesh is
@@ -27,6 +29,7 @@
 
 #include <string>
 
+#include "analysis/hybrid_reference.h"
 #include "apps/viewer/viewer_script.h"
 #include "render/prt_arrays.h"
 #include "render/shader_library.h"
@@ -40,6 +43,7 @@ struct ViewerOptions {
   ShaderLibrary shaders;       ///< lesson_shader_library(lesson…) (render/shader_library.h)
   LightRotation rotate_light;  ///< the lesson's (transfer/light_rotation.h); empty: ShRotation
   bool show_panel = true;      ///< false: --no-ui (H shows it again)
+  HybridMode shading = HybridMode::PrtOnly;  ///< --shading: the start of the L toggle
   bool validate = false;
 };
 
