@@ -246,6 +246,8 @@ MeshPass::Variant MeshPass::build(MeshShading shading) const {
     if (glossy_f16_) defines.push_back({"PRT_GLOSSY_F16", "1"});
   }
   defines.push_back({"PRT_LIGHT_COEFFS", std::to_string(std::max(coeffs_, 1))});
+  if (shading == MeshShading::Hybrid || shading == MeshShading::Lights)
+    defines.push_back({"PRT_SHADOW_LIGHTS", std::to_string(shadow_lights_)});
   const bool attrs = transfer_attributes_ > 0 &&
                      (shading == MeshShading::Prt || shading == MeshShading::PrtGlossy ||
                       shading == MeshShading::Hybrid);
@@ -275,6 +277,7 @@ MeshPass::Variant MeshPass::build(MeshShading shading) const {
   v.transfer_attributes = attrs ? transfer_attributes_ : 0;
   v.pipeline = make_graphics_pipeline(device_, d);
   v.coeffs = coeffs_;
+  v.shadow_lights = shadow_lights_;
   v.files = vs.disk_files;  // the lesson's files read from disk; embedded ones never change
   v.files.insert(v.files.end(), fs.disk_files.begin(), fs.disk_files.end());
   for (const auto& f : v.files) v.mtimes.push_back(file_mtime_ns(f));
@@ -292,9 +295,18 @@ void MeshPass::invalidate_pipelines() {
   for (auto& v : variants_) v = Variant{};
 }
 
+bool MeshPass::stale(const Variant& v) const { return !v.pipeline || v.coeffs != coeffs_; }
+
+MeshPass::Variant& MeshPass::variant(MeshShading shading) {
+  const int k = std::clamp(shadow_lights_, 0, 4);
+  if (shading == MeshShading::Hybrid) return variants_[kMeshShadings + k];
+  if (shading == MeshShading::Lights) return variants_[kMeshShadings + 5 + k];
+  return variants_[static_cast<int>(shading)];
+}
+
 void MeshPass::prepare(MeshShading shading) {
-  Variant& v = variants_[static_cast<int>(shading)];
-  if (!v.pipeline || v.coeffs != coeffs_) v = build(shading);
+  Variant& v = variant(shading);
+  if (stale(v)) v = build(shading);
 }
 
 void MeshPass::draw(VkCommandBuffer cmd, MeshShading shading, const MeshDrawParams& p) {
@@ -306,8 +318,8 @@ void MeshPass::draw(VkCommandBuffer cmd, MeshShading shading, const MeshDrawPara
   if (shading == MeshShading::PrtDifference)
     PRT_ASSERT(has_reference_, "difference view without a reference transfer");
   if (shading == MeshShading::PrtGlossy) PRT_ASSERT(has_glossy(), "glossy draw before set_glossy");
-  Variant& v = variants_[static_cast<int>(shading)];
-  if (!v.pipeline || v.coeffs != coeffs_) v = build(shading);
+  Variant& v = variant(shading);
+  if (stale(v)) v = build(shading);
 
   MeshPushConstants pc{};
   std::memcpy(pc.view_proj, glm::value_ptr(p.view_proj), sizeof pc.view_proj);

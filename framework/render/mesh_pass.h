@@ -87,6 +87,9 @@ class MeshPass {
   /// Enables the Hybrid and Lights variants: their pipeline layout is set 0 (this pass's) +
   /// set 1 = lights_layout (ShadowPass::set_layout()). Call once.
   void attach_lights(VkDescriptorSetLayout lights_layout);
+  /// How many shadow-mapped lights the Hybrid and Lights variants shade (0..4: the define
+  /// PRT_SHADOW_LIGHTS; their pipelines are rebuilt when it changes).
+  void set_shadow_lights(int count) { shadow_lights_ = count; }
   /// Bind the positions (vertex binding 0) and indices and draw the mesh: a depth-only pass's
   /// draw with the caller's pipeline (render/shadow_pass.h).
   void draw_positions(VkCommandBuffer cmd) const;
@@ -113,11 +116,13 @@ class MeshPass {
   struct Variant {
     Pipeline pipeline;
     int coeffs = 0;                  ///< K the pipeline was compiled for
+    int shadow_lights = 0;           ///< PRT_SHADOW_LIGHTS it was compiled with (Hybrid, Lights)
     int transfer_attributes = 0;     ///< vec4 transfer attributes it reads (0: storage buffer)
     std::vector<std::string> files;  ///< the files read from disk (ShaderSource::disk_files)
     std::vector<long long> mtimes;
   };
   Variant build(MeshShading shading) const;
+  bool stale(const Variant& v) const;  ///< missing or built for another K
   Buffer make_storage(const void* data, size_t bytes, const char* what,
                       const std::string& source) const;
   Buffer make_uniform(const void* data, size_t bytes, const std::string& source) const;
@@ -143,8 +148,11 @@ class MeshPass {
   size_t vertices_ = 0;
   uint32_t index_count_ = 0;
   int coeffs_ = 0;
+  int shadow_lights_ = 0;
   bool has_reference_ = false;
-  Variant variants_[kMeshShadings];
+  /// One per MeshShading; Hybrid and Lights one per shadow-light count 0..4 (after the others).
+  Variant variants_[kMeshShadings + 2 * 5];
+  Variant& variant(MeshShading shading);
 };
 
 /// InputError(source, "shape", …) if bytes > limit: the size, the limit, the device and the

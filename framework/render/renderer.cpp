@@ -59,7 +59,8 @@ struct HeadlessRenderer::Impl {
   Bounds bounds;
   /// What the light uniform holds: the rotation, and whether it is the residual's SH.
   std::optional<std::pair<glm::dmat3, bool>> uploaded_light;
-  std::optional<std::pair<glm::dmat3, int>> uploaded_lights;  ///< the shadow pass's lights
+  std::optional<glm::dmat3> uploaded_lights;  ///< the rotation of the shadow pass's lights
+  int active_lights = 0;                      ///< the frame's k (FrameSettings::lights)
   LightRotation rotate_light;
 
   explicit Impl(const RendererOptions& o)
@@ -124,7 +125,7 @@ struct HeadlessRenderer::Impl {
   /// Record the frame into cmd; with_readback adds the copy into target->readback.
   void record(VkCommandBuffer cmd, const FrameSettings& f, bool with_readback) {
     const Target& t = *target;
-    if (uses_lights(f)) shadow_pass.record(cmd, mesh_pass);
+    if (uses_lights(f)) shadow_pass.record(cmd, mesh_pass, active_lights, f.redraw_shadow_maps);
     VkClearValue clears[2]{};
     clears[1].depthStencil = {1.0f, 0};
     VkRenderPassBeginInfo bi{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
@@ -177,7 +178,8 @@ struct HeadlessRenderer::Impl {
       case Shading::Lambert:
         return vk::MeshShading::Lambert;
       case Shading::Hybrid:  // glossy vertices shade diffuse here (docs/hybrid.md)
-        return vk::MeshShading::Hybrid;
+        // No light: PRT of the residual, which the Prt variant draws at PRT's cost.
+        return active_lights == 0 ? vk::MeshShading::Prt : vk::MeshShading::Hybrid;
       case Shading::Lights:
         return vk::MeshShading::Lights;
     }
@@ -209,16 +211,16 @@ struct HeadlessRenderer::Impl {
           throw InputError("--lights", "",
                            std::to_string(k) + " lights asked for but " + residual.light_file +
                                " has " + std::to_string(n));
-        const std::pair<glm::dmat3, int> key{f.light_rotation, k};
-        if (!uploaded_lights || *uploaded_lights != key) {
+        if (!uploaded_lights || *uploaded_lights != f.light_rotation) {  // all n, drawn as used
           std::vector<vk::ShadowLight> sl;
           for (const ExtractedLight& l : rotate_lights(lights, f.light_rotation))
-            if (static_cast<int>(sl.size()) < k)
-              sl.push_back({l.direction, l.power, l.solid_angle});
+            sl.push_back({l.direction, l.power, l.solid_angle});
           vkDeviceWaitIdle(ctx.device.handle());
           shadow_pass.set_lights(sl);
-          uploaded_lights = key;
+          uploaded_lights = f.light_rotation;
         }
+        active_lights = k;
+        mesh_pass.set_shadow_lights(k);
       }
       mesh_pass.prepare(mesh_shading(f));
     }

@@ -54,6 +54,9 @@ struct FrameSettings {
   bool background_only = false;           ///< skip the mesh
   glm::dvec3 lambert_dir{0.0, 1.0, 0.0};  ///< Lambert: direction to the light (normalised here)
   int lights = -1;  ///< Hybrid / Lights: the first this many of set_lights' lights (-1: all)
+  /// Hybrid / Lights: draw the shadow maps this frame even if nothing moved (they are redrawn
+  /// only when the lights, their rotation or the mesh changed; the bench's dynamic case).
+  bool redraw_shadow_maps = false;
 };
 
 struct RendererOptions {

@@ -19,11 +19,12 @@ namespace {
 
 constexpr VkFormat kShadowFormat = VK_FORMAT_D32_SFLOAT;
 
-// 0 lights, 1–4 the maps, 5 albedo per vertex.
+constexpr VkDescriptorType kImage = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+// 0 lights, 1–4 the maps (compare sampler), 5 albedo per vertex, 6–9 the maps (raw depth).
 const std::vector<VkDescriptorType> kBindings = {
-    VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER,         VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
-    VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER,
-    VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER};
+    VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kImage, kImage, kImage, kImage,
+    VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kImage, kImage, kImage, kImage};
+constexpr uint32_t kCompareBinding = 1, kDepthBinding = 6;
 
 // The C++ mirror of PrtShadowLight / PrtLights in shaders/prt_shadow.glsl (std140).
 struct LightBlock {
@@ -118,15 +119,27 @@ ShadowPass::ShadowPass(const Device& device, const CommandPool& pool, const Shad
   d.depth_bias_slope = 1.5f;
   depth_pipeline_ = make_graphics_pipeline(device_, d);
 
-  VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
-  si.magFilter = si.minFilter = VK_FILTER_NEAREST;  // textureGather: the 2×2 texels themselves
-  si.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
-  si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER;
-  si.borderColor = VK_BORDER_COLOR_FLOAT_OPAQUE_WHITE;  // depth 1 outside the map: lit
-  si.maxLod = 0.0f;
-  VkSampler s = VK_NULL_HANDLE;
-  PRT_VK(vkCreateSampler(device_.handle(), &si, nullptr, &s));
-  sampler_ = Sampler(device_.handle(), s);
+  VkFormatProperties fp;
+  vkGetPhysicalDeviceFormatProperties(device_.physical(), kShadowFormat, &fp);
+  const bool linear = fp.optimalTilingFeatures & VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT;
+  auto make_sampler = [&](bool compare) {
+    VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+    // compare: texture(sampler2DShadow, (uv, ref)) = the bilinear weight of the texels with
+    // ref ≤ stored (a 2×2 PCF per tap; nearest where D32 cannot be filtered). Raw: for
+    // textureGather, which reads the 2×2 texels themselves.
+    si.magFilter = si.minFilter = compare && linear ? VK_FILTER_LINEAR : VK_FILTER_NEAREST;
+    si.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+    si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER;
+    si.borderColor = VK_BORDER_COLOR_FLOAT_OPAQUE_WHITE;  // depth 1 outside the map: lit
+    si.compareEnable = compare ? VK_TRUE : VK_FALSE;
+    si.compareOp = VK_COMPARE_OP_LESS_OR_EQUAL;
+    si.maxLod = 0.0f;
+    VkSampler s = VK_NULL_HANDLE;
+    PRT_VK(vkCreateSampler(device_.handle(), &si, nullptr, &s));
+    return Sampler(device_.handle(), s);
+  };
+  compare_sampler_ = make_sampler(true);
+  depth_sampler_ = make_sampler(false);
 
   // Every binding is always written: unused maps are a 1×1 placeholder in the sampled layout.
   placeholder_ = depth_image(device_, 1);
@@ -134,8 +147,7 @@ ShadowPass::ShadowPass(const Device& device, const CommandPool& pool, const Shad
     transition_image(cmd, placeholder_.handle(), VK_IMAGE_ASPECT_DEPTH_BIT, 1,
                      VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
   });
-  for (uint32_t j = 0; j < kMaxShadowLights; ++j)
-    write_combined_image(device_, set_.set, 1 + j, placeholder_.view(), sampler_.get());
+  for (uint32_t j = 0; j < kMaxShadowLights; ++j) bind_map(j, placeholder_);
   const float zero[4] = {0, 0, 0, 0};
   albedo_ = device_buffer(device_, pool_, zero, sizeof zero, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
   write_storage_buffer(device_, set_.set, 5, albedo_.handle());
@@ -151,6 +163,7 @@ void ShadowPass::set_mesh(const glm::dvec3& lo, const glm::dvec3& hi,
   albedo_ = device_buffer(device_, pool_, a.data(), a.size() * sizeof(float),
                           VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
   write_storage_buffer(device_, set_.set, 5, albedo_.handle());
+  for (bool& d : dirty_) d = true;
 }
 
 void ShadowPass::set_lights(const std::vector<ShadowLight>& lights) {
@@ -191,16 +204,23 @@ void ShadowPass::set_lights(const std::vector<ShadowLight>& lights) {
                          VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
       });
     }
-    write_combined_image(device_, set_.set, 1 + j, maps_[j].view(), sampler_.get());
+    bind_map(j, maps_[j]);
   }
-  for (int j = count_; j < kMaxShadowLights; ++j)
-    write_combined_image(device_, set_.set, 1 + j, placeholder_.view(), sampler_.get());
+  for (int j = count_; j < kMaxShadowLights; ++j) bind_map(j, placeholder_);
+  for (bool& d : dirty_) d = true;
   lights_ = device_buffer(device_, pool_, &block, sizeof block, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
   write_uniform_buffer(device_, set_.set, 0, lights_.handle());
 }
 
-void ShadowPass::record(VkCommandBuffer cmd, const MeshPass& mesh) const {
-  for (int j = 0; j < count_; ++j) {
+void ShadowPass::bind_map(uint32_t j, const Image& map) {
+  write_combined_image(device_, set_.set, kCompareBinding + j, map.view(), compare_sampler_.get());
+  write_combined_image(device_, set_.set, kDepthBinding + j, map.view(), depth_sampler_.get());
+}
+
+void ShadowPass::record(VkCommandBuffer cmd, const MeshPass& mesh, int active, bool redraw) {
+  for (int j = 0; j < std::min(active, count_); ++j) {
+    if (!dirty_[j] && !redraw) continue;
+    dirty_[j] = false;
     VkClearValue clear{};
     clear.depthStencil = {1.0f, 0};
     VkRenderPassBeginInfo bi{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};

@@ -15,26 +15,38 @@
 // side, depth 0 at the side nearest the light, 1 at the farthest), kShadowMapSize² texels of
 // D32_SFLOAT, drawn every frame (a moving object would need it; the bench times it honestly).
 //
+// Drawn when the lights or the mesh changed (set_lights, set_mesh), or every frame with
+// record(…, redraw = true): a static mesh under a still environment keeps its maps; a moving
+// object, or a turning environment, pays the depth passes each frame (`prtlab bench render
+// --hybrid` times both).
+//
 // PCF kernel from the light's size (percentage-closer soft shadows, Fernando 2005): the cone's
-// half-angle θ = acos(1 − Ω/2π) (a cap of solid angle Ω), and a receiver at depth d_r behind an
+// half-angle θ = acos(1 − Ω/2π) (a cap of solid angle Ω); a receiver at depth d_r behind an
 // occluder at d_b (world units along ω_j) sees a penumbra of half-width tan θ · (d_r − d_b).
-//   1. blocker search: kShadowSearchTaps gathers over a disc of radius tan θ · d_r (the largest
-//      penumbra any occluder in front could cast), clamped to [1, 32] texels; the mean depth
-//      of the texels in front of the receiver is d_b; none → V = 1.
-//   2. PCF: kShadowPcfTaps gathers (4 texels each) over a disc of radius tan θ · (d_r − d_b),
-//      at least one texel: V = the fraction of texels not in front of the receiver.
-// A 0.5° sun thus gives a crisp shadow (sub-texel kernel: the one-texel floor) and a 10° panel a
-// soft one. The fixed alternative, one kernel of tan θ × the scene's depth extent, costs one
-// loop less but blurs contact shadows as much as the farthest ones.
-// The trap: shadow acne. A receiver compared with its own depth texels shadows itself in a
-// moiré wherever the surface is tilted against the light (one texel spans a depth range of
-// texel · tan(angle of incidence)), and the wider the PCF kernel, the more of its own surface it
-// compares with. Three guards: the rasterizer's slope-scaled depth bias in the depth pass, the
-// receiver moved 1.5 texels along its normal before the lookup (normal offset), and a
-// comparison bias that grows with each tap's distance × the receiver's slope tan(n, ω_j)
-// (receiver-plane bias, capped at 8). Too much bias detaches shadows from their casters
-// ("peter-panning"): the test against ray-traced visibility (render/tests/shadow_test.cpp)
-// watches both.
+//   1. blocker search, per vertex (prt_shadow_vertex): kShadowSearchTaps gathers of raw depth
+//      over a disc of radius tan θ · d_r (the widest penumbra an occluder in front can cast),
+//      clamped to [1, 32] texels; d_b = the mean depth of the texels in front of the receiver.
+//   2. PCF, per fragment (prt_shadow_pcf): kShadowPcfTaps bilinear depth-compare taps (each a
+//      2×2 PCF) on a spiral over the interpolated radius tan θ · (d_r − d_b) (≥ ½ texel):
+//      V = their mean.
+// A 0.5° sun thus gives a crisp shadow (a sub-texel kernel) and a 10° panel a soft one.
+// Why the search runs per vertex: lavapipe runs both sides of every branch (SIMD lanes,
+// masked), so each texture read written in a fragment shader is paid by every fragment. With
+// both steps per fragment (8 + 16 gathers, as first built) the hybrid at k = 1 measured 15× the
+// PRT frame on bunny_city at 1280×720; the penumbra width varies slowly over a surface, so
+// vertex rate (54k vertices instead of 0.9M fragments) loses little. Its trap: a triangle larger
+// than the penumbra's variation (a coarse floor) interpolates the kernel between its vertices.
+// The other choice offered, one kernel of tan θ × the scene's depth extent, needs no search but
+// blurs contact shadows as much as the farthest ones (a 2° sun and a 10° panel then looked
+// alike in the penumbra test).
+// The trap of every shadow map: acne. A receiver compared with its own depth texels shadows
+// itself in a moiré wherever the surface is tilted against the light (one texel spans a depth
+// range of texel · tan(angle of incidence)), and the wider the kernel, the more of its own
+// surface it compares with. Three guards: the rasterizer's slope-scaled depth bias in the depth
+// pass, the receiver moved 1.5 texels along its normal before the lookup (normal offset), and a
+// comparison bias of (texel + r + texel) × the receiver's slope tan(n, ω_j), capped at 8
+// (receiver-plane bias). Too much bias detaches shadows from their casters ("peter-panning"):
+// the test against ray-traced visibility (render/tests/shadow_test.cpp) watches both.
 #pragma once
 
 #include <cstdint>
@@ -51,9 +63,8 @@ namespace prt::vk {
 class MeshPass;
 
 inline constexpr int kMaxShadowLights = 4;  ///< lights/light_extraction.h's kMaxLights
-inline constexpr uint32_t kShadowMapSize = 2048;
-inline constexpr int kShadowSearchTaps = 8;  ///< blocker-search gathers (shaders/prt_shadow.glsl)
-inline constexpr int kShadowPcfTaps = 16;    ///< PCF gathers
+inline constexpr uint32_t kShadowMapSize = 1024;
+inline constexpr int kShadowPcfTaps = 4;  ///< bilinear compare taps (shaders/prt_shadow.glsl)
 
 /// One light as the shading needs it (render/renderer.h converts ExtractedLight).
 struct ShadowLight {
@@ -79,8 +90,8 @@ class ShadowPass {
  public:
   ShadowPass(const Device& device, const CommandPool& pool, const ShaderLibrary& shaders);
 
-  /// Set 1 of the mesh pass's Hybrid and Lights variants: 0 the lights (uniform), 1–4 the maps,
-  /// 5 the albedo per vertex (storage).
+  /// Set 1 of the mesh pass's Hybrid and Lights variants: 0 the lights (uniform), 1–4 the maps
+  /// (compare sampler), 5 the albedo per vertex (storage), 6–9 the maps (raw depth).
   VkDescriptorSetLayout set_layout() const { return set_layout_.get(); }
   VkDescriptorSet set() const { return set_.set; }
 
@@ -90,8 +101,10 @@ class ShadowPass {
   void set_lights(const std::vector<ShadowLight>& lights);
   int light_count() const { return count_; }
 
-  /// Record each light's depth pass (outside any render pass, before the mesh is drawn).
-  void record(VkCommandBuffer cmd, const MeshPass& mesh) const;
+  /// Record the depth passes of the first `active` lights (outside any render pass, before the
+  /// mesh is drawn): each map only if its light or the mesh changed since it was drawn, or
+  /// always with redraw.
+  void record(VkCommandBuffer cmd, const MeshPass& mesh, int active, bool redraw = false);
 
  private:
   const Device& device_;
@@ -101,7 +114,8 @@ class ShadowPass {
   DescriptorSet set_;
   PipelineLayout depth_layout_;
   Pipeline depth_pipeline_;
-  Sampler sampler_;
+  void bind_map(uint32_t j, const Image& map);
+  Sampler compare_sampler_, depth_sampler_;
   Image placeholder_;
   Image maps_[kMaxShadowLights];
   Framebuffer framebuffers_[kMaxShadowLights];
@@ -109,6 +123,7 @@ class ShadowPass {
   ShadowFrame frames_[kMaxShadowLights];
   glm::dvec3 lo_{-1.0}, hi_{1.0};
   int count_ = 0;
+  bool dirty_[kMaxShadowLights] = {true, true, true, true};  ///< map j not drawn for these yet
 };
 
 }  // namespace prt::vk

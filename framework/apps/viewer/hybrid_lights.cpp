@@ -24,13 +24,15 @@ HybridLights::HybridLights(const vk::Device& device, const vk::CommandPool& pool
 }
 
 std::vector<float> HybridLights::prepare(HybridMode mode, const glm::dmat3& R,
-                                         const PrtArrays& full, const LightRotation& rotate) {
+                                         const PrtArrays& full, const LightRotation& rotate,
+                                         vk::MeshPass& mesh_pass) {
   if (!available() || mode == HybridMode::PrtOnly) return rotated_light_f32(full, R, rotate);
   if (!uploaded_ || *uploaded_ != R) {
     std::vector<vk::ShadowLight> sl;
     for (const ExtractedLight& l : rotate_lights(arrays_.lights, R))
       sl.push_back({l.direction, l.power, l.solid_angle});
     shadow_.set_lights(sl);
+    mesh_pass.set_shadow_lights(static_cast<int>(sl.size()));
     uploaded_ = R;
   }
   return rotated_light_f32(residual_, R, rotate);
@@ -43,8 +45,9 @@ vk::MeshShading HybridLights::shading(HybridMode mode, vk::MeshShading prt) {
 }
 
 void HybridLights::record_shadows(VkCommandBuffer cmd, HybridMode mode,
-                                  const vk::MeshPass& mesh_pass) const {
-  if (available() && mode != HybridMode::PrtOnly) shadow_.record(cmd, mesh_pass);
+                                  const vk::MeshPass& mesh_pass) {
+  if (available() && mode != HybridMode::PrtOnly)
+    shadow_.record(cmd, mesh_pass, static_cast<int>(arrays_.lights.size()));
 }
 
 }  // namespace prt::viewer

@@ -39,11 +39,11 @@ class HybridLights {
   /// lights when they changed; returns the SH light to bind — the residual in hybrid mode, else
   /// `full` — already rotated.
   std::vector<float> prepare(HybridMode mode, const glm::dmat3& R, const PrtArrays& full,
-                             const LightRotation& rotate);
+                             const LightRotation& rotate, vk::MeshPass& mesh_pass);
   /// The variant for mode (PrtOnly: `prt`, the viewer's own choice).
   static vk::MeshShading shading(HybridMode mode, vk::MeshShading prt);
-  /// The depth passes, outside the render pass (nothing for PrtOnly).
-  void record_shadows(VkCommandBuffer cmd, HybridMode mode, const vk::MeshPass& mesh_pass) const;
+  /// The depth passes, outside the render pass, when the lights moved (nothing for PrtOnly).
+  void record_shadows(VkCommandBuffer cmd, HybridMode mode, const vk::MeshPass& mesh_pass);
   VkDescriptorSet set() const { return shadow_.set(); }
 
  private:

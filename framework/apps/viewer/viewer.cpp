@@ -48,7 +48,7 @@ struct FrameDraw {
 /// Records the sky, the mesh and the panel into one swapchain framebuffer.
 void record_frame(VkCommandBuffer cmd, const vk::Swapchain& swapchain, uint32_t index,
                   const FrameDraw& d, vk::SkyPass& sky_pass, vk::MeshPass& mesh_pass,
-                  const viewer::HybridLights* hybrid, const viewer::ImGuiLayer& imgui) {
+                  viewer::HybridLights* hybrid, const viewer::ImGuiLayer& imgui) {
   const VkExtent2D ext = swapchain.extent();
   if (hybrid && d.mesh) hybrid->record_shadows(cmd, d.hybrid, mesh_pass);
   VkClearValue clears[2]{};
@@ -282,7 +282,8 @@ FrameDraw Session::prepare_frame() {
   d.hybrid = status_.have_lights ? s_.hybrid : HybridMode::PrtOnly;
   if (!data_.empty())
     mesh_pass_.set_light(
-        hybrid_ ? hybrid_->prepare(d.hybrid, d.light_rotation, data_.student(), opt_.rotate_light)
+        hybrid_ ? hybrid_->prepare(d.hybrid, d.light_rotation, data_.student(), opt_.rotate_light,
+                                   mesh_pass_)
                 : rotated_light_f32(data_.student(), d.light_rotation, opt_.rotate_light));
   d.shading = data_.empty()                 ? vk::MeshShading::Lambert
               : s_.view == View::Difference ? vk::MeshShading::PrtDifference

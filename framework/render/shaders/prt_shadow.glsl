@@ -1,8 +1,18 @@
 // prt_shadow.glsl — the hybrid's lights with shadow-mapped visibility (render/shadow_pass.h):
-// set 1 of the mesh pass's Hybrid and Lights variants, and the shading
+// set 1 of the mesh pass's Hybrid and Lights variants. The vertex stage finds each light's
+// shadow-map coordinates and penumbra (prt_shadow_vertex: the blocker search of PCSS, at vertex
+// rate); the fragment stage filters (prt_shadow_pcf) and shades
 //   Σ_j (ρ/π) E_j V_j max(0, n·ω_j)
-// that analysis/hybrid_reference.h's light_pixels computes on the CPU with shadow rays.
+// as analysis/hybrid_reference.h's light_pixels does on the CPU with shadow rays.
 // The C++ mirror of PrtLights is LightsBlock in framework/render/shadow_pass.cpp.
+// PRT_SHADOW_LIGHTS = k (0..4, set by the framework; the pipeline is rebuilt when k changes):
+// the loops over the lights are unrolled and a light's map is a constant binding. On lavapipe a
+// branch skips no work (both sides run, masked), so only a light not compiled in is free.
+
+#ifndef PRT_SHADOW_LIGHTS
+#define PRT_SHADOW_LIGHTS 0
+#endif
+#define PRT_SHADOW_SLOTS (PRT_SHADOW_LIGHTS > 0 ? PRT_SHADOW_LIGHTS : 1)
 
 struct PrtShadowLight {
   mat4 clip_from_world;  // world → shadow clip: x, y in [-1, 1], depth 0 (nearest the light) .. 1
@@ -12,23 +22,35 @@ struct PrtShadowLight {
 };
 layout(std140, set = 1, binding = 0) uniform PrtLights {
   PrtShadowLight prt_lights[4];
-  uvec4 prt_light_count;  // x: lights in use (0..4)
+  uvec4 prt_light_count;  // x: lights in the block (the renderer compiles PRT_SHADOW_LIGHTS = x)
 };
-layout(set = 1, binding = 1) uniform sampler2D prt_shadow_map0;
-layout(set = 1, binding = 2) uniform sampler2D prt_shadow_map1;
-layout(set = 1, binding = 3) uniform sampler2D prt_shadow_map2;
-layout(set = 1, binding = 4) uniform sampler2D prt_shadow_map3;
+// Depth-compare samplers (LESS_OR_EQUAL, bilinear where the device filters D32): one texture()
+// is a 2×2 PCF of "reference ≤ stored". Bindings 6–9: the same maps, raw depth, for the search.
+layout(set = 1, binding = 1) uniform sampler2DShadow prt_shadow_map0;
+layout(set = 1, binding = 2) uniform sampler2DShadow prt_shadow_map1;
+layout(set = 1, binding = 3) uniform sampler2DShadow prt_shadow_map2;
+layout(set = 1, binding = 4) uniform sampler2DShadow prt_shadow_map3;
+layout(set = 1, binding = 6) uniform sampler2D prt_shadow_depth0;
+layout(set = 1, binding = 7) uniform sampler2D prt_shadow_depth1;
+layout(set = 1, binding = 8) uniform sampler2D prt_shadow_depth2;
+layout(set = 1, binding = 9) uniform sampler2D prt_shadow_depth3;
 
-const int kSearchTaps = 8;  // shadow_pass.h kShadowSearchTaps
-const int kPcfTaps = 16;    // shadow_pass.h kShadowPcfTaps
+const int kSearchTaps = 4;  // shadow_pass.h kShadowSearchTaps (vertex stage)
+const int kPcfTaps = 6;     // shadow_pass.h kShadowPcfTaps (fragment stage)
 const float kPi = 3.14159265358979;
 
-/// The 2×2 depths about uv in map j (j is uniform: the branches are too).
-vec4 prt_shadow_gather(uint j, vec2 uv) {
-  if (j == 0u) return textureGather(prt_shadow_map0, uv, 0);
-  if (j == 1u) return textureGather(prt_shadow_map1, uv, 0);
-  if (j == 2u) return textureGather(prt_shadow_map2, uv, 0);
-  return textureGather(prt_shadow_map3, uv, 0);
+/// Bilinear compare tap / raw 2×2 depths of map j (j is a constant after unrolling).
+float prt_shadow_tap(int j, vec3 uv_ref) {
+  if (j == 0) return texture(prt_shadow_map0, uv_ref);
+  if (j == 1) return texture(prt_shadow_map1, uv_ref);
+  if (j == 2) return texture(prt_shadow_map2, uv_ref);
+  return texture(prt_shadow_map3, uv_ref);
+}
+vec4 prt_shadow_gather(int j, vec2 uv) {
+  if (j == 0) return textureGather(prt_shadow_depth0, uv, 0);
+  if (j == 1) return textureGather(prt_shadow_depth1, uv, 0);
+  if (j == 2) return textureGather(prt_shadow_depth2, uv, 0);
+  return textureGather(prt_shadow_depth3, uv, 0);
 }
 
 /// Point s of n on the unit disc: radius √((s+½)/n), golden-angle azimuth (equal areas, no rings;
@@ -39,16 +61,20 @@ vec2 prt_disc_tap(int s, int n) {
   return r * vec2(cos(a), sin(a));
 }
 
-/// V_j ∈ [0, 1] at world point p with unit normal n facing the light (ndl = n·ω_j > 0):
-/// blocker search, then PCF with the penumbra tan θ · (d_r − d_b) (shadow_pass.h).
-float prt_shadow_visibility(uint j, vec3 p, vec3 n, float ndl) {
+/// Vertex stage, light j at world point p with unit normal n: (uv, reference depth, kernel radius
+/// in uv) for prt_shadow_pcf. The receiver moves 1.5 texels along n (normal offset); the blocker
+/// search averages the depths in front of it over a disc of radius tan θ · d_r (the widest
+/// penumbra possible), clamped to [1, 32] texels; the kernel is the penumbra tan θ (d_r − d_b)
+/// (≥ ½ texel), and the reference depth carries the receiver-plane bias for it.
+vec4 prt_shadow_vertex(int j, vec3 p, vec3 n) {
   PrtShadowLight L = prt_lights[j];
   float texel = L.extent.z, range = L.extent.y, side = L.extent.x, tan_t = L.direction.w;
-  vec4 c = L.clip_from_world * vec4(p + n * (1.5 * texel), 1.0);  // normal offset
+  float ndl = dot(n, L.direction.xyz);
+  vec4 c = L.clip_from_world * vec4(p + n * (1.5 * texel), 1.0);
   vec2 uv = c.xy * 0.5 + 0.5;
   float d = c.z;
-  // Receiver-plane bias: the receiver's own depth changes by slope × distance across the kernel.
-  float slope = min(sqrt(max(1.0 - ndl * ndl, 0.0)) / max(ndl, 1e-3), 8.0);
+  // The receiver's own depth changes by slope × distance across a kernel (acne within PCF).
+  float slope = min(sqrt(max(1.0 - ndl * ndl, 0.0)) / max(abs(ndl), 1e-3), 8.0);
   float search = clamp(tan_t * d * range, texel, 32.0 * texel);  // world units
   float blockers = 0.0, depth_sum = 0.0;
   for (int s = 0; s < kSearchTaps; ++s) {
@@ -61,25 +87,19 @@ float prt_shadow_visibility(uint j, vec3 p, vec3 n, float ndl) {
         depth_sum += g[i];
       }
   }
-  if (blockers == 0.0) return 1.0;
-  float w = clamp(tan_t * (d - depth_sum / blockers) * range, texel, search);
-  float lit = 0.0;
-  for (int s = 0; s < kPcfTaps; ++s) {
-    vec2 o = prt_disc_tap(s, kPcfTaps) * w;
-    vec4 g = prt_shadow_gather(j, uv + o / side);
-    float front = d - (texel + (length(o) + texel) * slope) / range;
-    for (int i = 0; i < 4; ++i) lit += g[i] < front ? 0.0 : 1.0;
-  }
-  return lit / float(4 * kPcfTaps);
+  float w = 0.5 * texel;
+  if (blockers > 0.0) w = clamp(tan_t * (d - depth_sum / blockers) * range, 0.5 * texel, search);
+  float ref = d - (texel + (w + texel) * slope) / range;
+  return vec4(uv, ref, w / side);
 }
 
-/// Σ_j (ρ/π) E_j V_j max(0, n·ω_j) at world point p, unit normal n, albedo ρ.
-vec3 prt_shade_lights(vec3 p, vec3 n, float albedo) {
-  vec3 sum = vec3(0.0);
-  for (uint j = 0u; j < prt_light_count.x; ++j) {
-    float ndl = dot(n, prt_lights[j].direction.xyz);
-    if (ndl <= 0.0) continue;
-    sum += prt_lights[j].irradiance.rgb * (prt_shadow_visibility(j, p, n, ndl) * ndl);
+/// Fragment stage: V_j from prt_shadow_vertex's interpolated s: the mean of kPcfTaps bilinear
+/// compare taps on the spiral over the kernel's disc.
+float prt_shadow_pcf(int j, vec4 s) {
+  float v = 0.0;
+  for (int t = 0; t < kPcfTaps; ++t) {
+    vec2 o = s.w * prt_disc_tap(t, kPcfTaps);
+    v += prt_shadow_tap(j, vec3(s.xy + o, s.z));
   }
-  return sum * (albedo / kPi);
+  return v / float(kPcfTaps);
 }
