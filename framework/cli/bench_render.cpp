@@ -16,16 +16,56 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <vector>
 
+#include <glm/geometric.hpp>
+
 #include "cli/render_args.h"
+#include "core/error.h"
 #include "envmap/procedural_envmap.h"
+#include "lights/light_extraction.h"
 #include "mesh/procedural_mesh.h"
 #include "render/renderer.h"
+#include "render/shadow_pass.h"
 #include "scene/scene.h"
 #include "sh/sh.h"
 
 namespace prt::cli {
+namespace {
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n == 0 ? 0.0 : n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+/// Synthetic transfer [V, K] that looks like one: 0.25 · Y_k(n).
+PrtArrays synthetic_prt(const Mesh& mesh, int order) {
+  const int K = sh_count(order);
+  PrtArrays prt;
+  prt.coeffs = K;
+  prt.vertices = mesh.vertex_count();
+  prt.transfer.resize(prt.vertices * static_cast<size_t>(K));
+  prt.light.assign(static_cast<size_t>(K) * 3, 0.0);
+  prt.light[0] = prt.light[1] = prt.light[2] = 1.0;
+  prt.transfer_file = "bench render (synthetic transfer)";
+  prt.light_file = "bench light";
+  std::vector<double> y(static_cast<size_t>(K));
+  for (size_t v = 0; v < prt.vertices; ++v) {
+    eval_sh(order, glm::dvec3(mesh.normals[v]), y.data());
+    for (int k = 0; k < K; ++k) prt.transfer[v * K + k] = static_cast<float>(0.25 * y[k]);
+  }
+  return prt;
+}
+
+nlohmann::json load_averages() {
+  double l[3] = {0, 0, 0};
+  if (getloadavg(l, 3) != 3) return nullptr;
+  return {l[0], l[1], l[2]};
+}
+
+}  // namespace
 
 nlohmann::json bench_render(const Lesson& lesson, const std::string& scene_path, int order,
                             int width, int height, int frames, size_t vertices) {
@@ -90,11 +130,6 @@ nlohmann::json bench_render(const Lesson& lesson, const std::string& scene_path,
     lambert_ms.push_back(l);
     ratios.push_back(p / l);
   }
-  auto median = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    const size_t n = v.size();
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-  };
   const double best_prt = *std::min_element(prt_ms.begin(), prt_ms.end());
   const double best_lambert = *std::min_element(lambert_ms.begin(), lambert_ms.end());
   nlohmann::json j;
@@ -118,6 +153,111 @@ nlohmann::json bench_render(const Lesson& lesson, const std::string& scene_path,
   j["prt_fps"] = 1000.0 / j["prt_ms"].get<double>();
   j["transfer_bytes"] = prt.transfer.size() * sizeof(float);
   j["target_ratio"] = 1.1;
+  return j;
+}
+
+}  // namespace prt::cli
+
+namespace prt::cli {
+
+nlohmann::json bench_render_hybrid(const Lesson& lesson, const std::string& scene_path, int order,
+                                   int width, int height, int frames, int max_lights) {
+  const nlohmann::json load_start = load_averages();
+  Mesh mesh;
+  Camera cam;
+  EnvMap env = make_procedural_envmap("sky", 32, {});
+  std::vector<double> albedo;
+  std::string scene_name;
+  std::vector<ExtractedLight> lights;
+  const std::string path = scene_path.empty() ? "assignments/scenes/bunny_city.json" : scene_path;
+  try {
+    const Scene scene = load_scene(path);
+    mesh = build_scene_mesh(scene);
+    env = build_scene_envmap(scene);
+    albedo = vertex_albedo(scene, mesh);
+    cam = scene.camera;
+    LightExtractionOptions o;
+    o.count = max_lights;
+    lights = extract_lights(env, o).lights;
+    scene_name = path;
+  } catch (const InputError& e) {
+    if (!scene_path.empty()) throw;
+    // No `make models` / `make envmaps`: a ball on a floor, as the hybrid tests use.
+    mesh = make_sphere_on_plane(1.0, 6.0, 128, 64, 32);
+    albedo.assign(mesh.vertex_count(), 0.7);
+    cam.eye = {0, 3.2, 6};
+    cam.target = {0, 0.5, 0};
+    cam.fov_deg = 40;
+    scene_name = "synthetic: ball on a floor (" + std::string(e.what()) + ")";
+  }
+  // Pad with synthetic 0.5° suns (the cost of a light does not depend on its power).
+  const glm::dvec3 dirs[4] = {
+      {0.45, 0.75, 0.5}, {-0.6, 0.6, 0.3}, {0.2, 0.8, -0.6}, {-0.3, 0.5, -0.7}};
+  for (int j = static_cast<int>(lights.size()); j < max_lights; ++j) {
+    ExtractedLight l;
+    l.direction = glm::normalize(dirs[j]);
+    l.power = glm::dvec3(1.0);
+    l.angular_radius = 0.5 * std::acos(-1.0) / 180.0;
+    l.solid_angle = 2.0 * std::acos(-1.0) * (1.0 - std::cos(l.angular_radius));
+    lights.push_back(l);
+  }
+  lights.resize(static_cast<size_t>(max_lights));
+  const PrtArrays prt = synthetic_prt(mesh, order);
+
+  HeadlessRenderer r(renderer_options(lesson, false));
+  r.set_envmap(env);
+  r.set_mesh(mesh);
+  r.set_prt(prt);
+  r.set_lights(lights, prt.light, albedo, "bench lights");
+  FrameSettings f;
+  f.camera = cam;
+  f.width = width;
+  f.height = height;
+  // Variants: 0 = PRT alone, 1 + k = the hybrid with k lights (maps kept: nothing moves),
+  // 2 + max_lights = the hybrid with 1 light and its map redrawn every frame.
+  const int nv = max_lights + 3, k1 = std::min(1, max_lights);
+  auto time_one = [&](int v, bool warm_up) {
+    f.shading = v == 0 ? Shading::Prt : Shading::Hybrid;
+    f.lights = v == nv - 1 ? k1 : v - 1;
+    f.redraw_shadow_maps = v == nv - 1;
+    return r.time_frames(f, 1, warm_up);
+  };
+  const int rounds = 3 * std::max(frames, 1);
+  std::vector<std::vector<double>> ms(static_cast<size_t>(nv));
+  std::vector<double> ratios, dynamic_ratios;
+  for (int v = 0; v < nv; ++v) time_one(v, true);
+  for (int round = 0; round < rounds; ++round) {  // each round all variants, order rotated
+    std::vector<double> t(static_cast<size_t>(nv));
+    for (int i = 0; i < nv; ++i) {
+      const int v = (i + round) % nv;
+      t[v] = time_one(v, false);
+      ms[v].push_back(t[v]);
+    }
+    ratios.push_back(t[1 + k1] / t[0]);
+    dynamic_ratios.push_back(t[nv - 1] / t[0]);
+  }
+  nlohmann::json j;
+  j["bench"] = "render --hybrid";
+  j["device"] = r.device_name();
+  j["scene"] = scene_name;
+  j["vertices"] = mesh.vertex_count();
+  j["triangles"] = mesh.triangle_count();
+  j["width"] = width;
+  j["height"] = height;
+  j["order"] = order;
+  j["shadow_map"] = {vk::kShadowMapSize, vk::kShadowMapSize};
+  j["rounds"] = rounds;
+  j["prt_ms"] = median(ms[0]);
+  nlohmann::json per_k = nlohmann::json::array();
+  for (int k = 0; k <= max_lights; ++k) per_k.push_back(median(ms[1 + k]));
+  j["hybrid_ms"] = per_k;  // index k; shadow maps drawn once (nothing moves)
+  j["hybrid_k1_redrawn_ms"] = median(ms[nv - 1]);  // the map drawn every frame
+  j["ratio_k1"] = median(ratios);
+  j["ratio_k1_redrawn"] = median(dynamic_ratios);
+  j["target_ratio_k1"] = 1.5;
+  j["met"] = median(ratios) <= 1.5;
+  j["load_average_start"] = load_start;
+  j["load_average_end"] = load_averages();
   return j;
 }
 

@@ -18,4 +18,18 @@ namespace prt::cli {
 nlohmann::json bench_render(const Lesson& lesson, const std::string& scene_path, int order,
                             int width, int height, int frames, size_t vertices = 100000);
 
+/// The hybrid's frame time (docs/hybrid.md): PRT alone (order `order`, shadowed-transfer-shaped
+/// synthetic T) vs the hybrid with k = 0…max_lights shadow-mapped lights, same mesh, same
+/// process, width×height. Scene: scene_path (its mesh, camera and envmap: the lights are
+/// extract_lights(count = max_lights) of it, padded with synthetic suns where it has fewer); ""
+/// = bunny_city when `make models`/`make envmaps` supplied it, else a ball on a floor under
+/// synthetic suns ("scene" in the JSON says which). Each round times one frame of every variant
+/// — PRT, the hybrid at k = 0…max_lights with its maps kept (nothing moves), and k = 1 with its
+/// map redrawn every frame (a turning environment) — in an order rotated each round, so a
+/// background load slows them alike. ratio_k1 = median per-round hybrid k=1 / PRT (target
+/// ≤ 1.5), ratio_k1_redrawn the same with the map redrawn; *_ms medians; load averages at
+/// start and end.
+nlohmann::json bench_render_hybrid(const Lesson& lesson, const std::string& scene_path, int order,
+                                   int width, int height, int frames, int max_lights);
+
 }  // namespace prt::cli

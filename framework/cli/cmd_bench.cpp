@@ -290,8 +290,8 @@ std::vector<size_t> parse_sizes(const std::string& opt, const std::string& text)
 int run_bench(const Context& ctx, const std::vector<std::string>& argv) {
   Args args(argv,
             {"--scene", "--samples", "--order", "--sizes", "--orders", "--bounces", "--rounds",
-             "--memory-budget", "--vertices", "--frames"},
-            {"--json"});
+             "--memory-budget", "--vertices", "--frames", "--lights"},
+            {"--json", "--hybrid"});
   args.expect_positional(1, "one of: transfer, project, scale, render");
   const std::string what = args.positional()[0];
   nlohmann::json j;
@@ -318,6 +318,11 @@ int run_bench(const Context& ctx, const std::vector<std::string>& argv) {
                        "' is not a size (e.g. 4G)"};
     j = bench_scale(ctx.lesson, o);
 #ifdef PRTLAB_WITH_RENDER
+  } else if (what == "render" && args.has("--hybrid")) {
+    j = bench_render_hybrid(ctx.lesson, args.get("--scene"),
+                            static_cast<int>(args.get_int("--order", 2, 0, 10)), 1280, 720,
+                            static_cast<int>(args.get_int("--frames", 10, 1, 1000)),
+                            static_cast<int>(args.get_int("--lights", 4, 1, 4)));
   } else if (what == "render") {
     const size_t vertices =
         args.has("--vertices") ? parse_sizes("--vertices", args.get("--vertices")).at(0) : 100000;
@@ -350,6 +355,9 @@ Command command_bench() {
       "          RSS, load average; --rounds (3) alternating rounds below 500k vertices\n"
       "render    PRT vs Lambert frame time on lavapipe (1280x720), a UV sphere of --vertices\n"
       "          (100k; 1M for the scale figures) or --scene's mesh; --order (2), --frames (10)\n"
+      "render --hybrid  PRT alone vs the hybrid with k = 0..--lights (4) shadow maps, 1280x720,\n"
+      "          on --scene (default bunny_city if `make models envmaps` ran, else a ball on a\n"
+      "          floor); ratio_k1 = hybrid k=1 / PRT, target <= 1.5 (docs/hybrid.md)\n"
       "--json    one JSON object on one line (default: indented)",
       run_bench};
 }
