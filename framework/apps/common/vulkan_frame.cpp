@@ -31,12 +31,16 @@ struct VulkanPrtView::Impl {
   explicit Impl(const Lesson& lesson) : renderer(options(lesson)) {}
 
   static FrameSettings frame(const Camera& cam, int width, int height, int order,
-                             const glm::dmat3& R) {
+                             const glm::dmat3& R, HybridMode mode = HybridMode::PrtOnly,
+                             int lights = -1) {
     FrameSettings f;
     f.camera = cam;
     f.width = width;
     f.height = height;
-    f.shading = Shading::Prt;
+    f.shading = mode == HybridMode::Hybrid       ? Shading::Hybrid
+                : mode == HybridMode::LightsOnly ? Shading::Lights
+                                                 : Shading::Prt;
+    f.lights = lights;
     f.order = order;
     f.light_rotation = R;
     return f;
@@ -72,11 +76,23 @@ void VulkanPrtView::set_prt(const std::vector<double>& transfer, int coeffs,
   }
 }
 
+void VulkanPrtView::set_lights(const std::vector<ExtractedLight>& lights,
+                               const std::vector<double>& residual,
+                               const std::vector<double>& albedo) {
+  if (!impl_) return;
+  try {
+    impl_->renderer.set_lights(lights, residual, albedo,
+                               "lights (in memory, apps/common/vulkan_frame.h)");
+  } catch (const std::exception& e) {
+    fail(e.what());
+  }
+}
+
 std::optional<Image> VulkanPrtView::render(const Camera& cam, int width, int height, int order,
-                                           const glm::dmat3& R) {
+                                           const glm::dmat3& R, HybridMode mode, int lights) {
   if (!impl_) return std::nullopt;
   try {
-    return impl_->renderer.render(Impl::frame(cam, width, height, order, R));
+    return impl_->renderer.render(Impl::frame(cam, width, height, order, R, mode, lights));
   } catch (const std::exception& e) {
     fail(e.what());
     return std::nullopt;
@@ -84,10 +100,10 @@ std::optional<Image> VulkanPrtView::render(const Camera& cam, int width, int hei
 }
 
 std::optional<double> VulkanPrtView::frame_ms(const Camera& cam, int width, int height, int order,
-                                              int reps) {
+                                              int reps, HybridMode mode, int lights) {
   if (!impl_) return std::nullopt;
   try {
-    const FrameSettings f = Impl::frame(cam, width, height, order, glm::dmat3(1.0));
+    const FrameSettings f = Impl::frame(cam, width, height, order, glm::dmat3(1.0), mode, lights);
     impl_->renderer.time_frames(f, 1,
                                 true);  // warm-up: builds this order's pipeline state, fills caches
     std::vector<double> t;
@@ -115,10 +131,13 @@ struct VulkanPrtView::Impl {};
 VulkanPrtView::VulkanPrtView(const Mesh&, const EnvMap&, const Lesson&)
     : reason_("built without the renderer (PRTLAB_WITH_RENDER=OFF)") {}
 void VulkanPrtView::set_prt(const std::vector<double>&, int, const std::vector<double>&) {}
-std::optional<Image> VulkanPrtView::render(const Camera&, int, int, int, const glm::dmat3&) {
+void VulkanPrtView::set_lights(const std::vector<ExtractedLight>&, const std::vector<double>&,
+                               const std::vector<double>&) {}
+std::optional<Image> VulkanPrtView::render(const Camera&, int, int, int, const glm::dmat3&,
+                                           HybridMode, int) {
   return std::nullopt;
 }
-std::optional<double> VulkanPrtView::frame_ms(const Camera&, int, int, int, int) {
+std::optional<double> VulkanPrtView::frame_ms(const Camera&, int, int, int, int, HybridMode, int) {
   return std::nullopt;
 }
 void VulkanPrtView::fail(const std::string& what) { reason_ = what; }

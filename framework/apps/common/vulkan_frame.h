@@ -25,6 +25,7 @@
 #include <glm/mat3x3.hpp>
 #include <nlohmann/json.hpp>
 
+#include "analysis/hybrid_reference.h"
 #include "envmap/envmap.h"
 #include "image/image.h"
 #include "mesh/mesh.h"
@@ -78,13 +79,21 @@ class VulkanPrtView {
   /// light (coeffs × 3). Checked against the mesh (validate_prt_arrays); a failure, like every
   /// failure here, ends availability (reason() names it).
   void set_prt(const std::vector<double>& transfer, int coeffs, const std::vector<double>& light);
+  /// The hybrid's inputs after set_prt (HeadlessRenderer::set_lights: unrotated lights, the
+  /// residual's SH coeffs × 3, ρ per vertex); a failure ends availability.
+  void set_lights(const std::vector<ExtractedLight>& lights, const std::vector<double>& residual,
+                  const std::vector<double>& albedo);
   /// One frame with the data of the last set_prt: order N' (K' = (N'+1)² coefficients, −1 =
-  /// all), light and background turned by R. Empty when not available (or this frame failed).
+  /// all), light and background turned by R; mode Hybrid / LightsOnly (after set_lights) with
+  /// the first `lights` lights (−1: all) as shadow maps. Empty when not available (or this
+  /// frame failed).
   std::optional<Image> render(const Camera& cam, int width, int height, int order,
-                              const glm::dmat3& R = glm::dmat3(1.0));
+                              const glm::dmat3& R = glm::dmat3(1.0),
+                              HybridMode mode = HybridMode::PrtOnly, int lights = -1);
   /// The frame time of render() without readback, in ms: the median of `reps` (≥ 1) frames
   /// after one warm-up, as vulkan_frame_times measures it. Empty when not available.
-  std::optional<double> frame_ms(const Camera& cam, int width, int height, int order, int reps);
+  std::optional<double> frame_ms(const Camera& cam, int width, int height, int order, int reps,
+                                 HybridMode mode = HybridMode::PrtOnly, int lights = -1);
 
  private:
   struct Impl;

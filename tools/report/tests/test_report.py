@@ -174,6 +174,13 @@ def test_hybrid_section(report):
     assert err[("prt", 0, 2)] >= 2.5 * err[("hybrid", 1, 2)]
     assert err[("hybrid", 1, 2)] < err[("prt", 0, 8)]
     assert d["targets"]["hybrid_k1_order2_vs_prt_order2"]["met"] is True
+    ft = d["frame_time"]  # the renderer's shadow maps (docs/hybrid.md): measured, or why not
+    if ft["available"]:
+        assert ft["width"] == 1280 and ft["height"] == 720 and ft["prt_ms"] > 0
+        assert ft["hybrid_ms"][-1] > ft["hybrid_ms"][0], ft  # k lights cost more than none
+        assert d["targets"]["frame_time_k1_vs_prt_1280x720"]["met"] in (True, False)
+    else:
+        assert ft["reason"]
 
 
 def test_a_failed_section_fails_its_checks_instead_of_skipping():
