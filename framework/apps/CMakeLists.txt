@@ -6,6 +6,7 @@
 # What the demos and the report share: the machine and repository they run on, and headless
 # Vulkan frames of in-memory PRT data (a CPU fallback where the build has no renderer).
 add_library(prtlab_app_common STATIC
+  common/hybrid_truth.cpp
   common/machine_info.cpp
   common/vulkan_frame.cpp
 )
@@ -19,11 +20,18 @@ endif()
 # `prtlab demo`: the lecture's figures (docs/lecture-demos.md).
 add_library(prtlab_app_demos STATIC
   demos/lecture_demos.cpp
+  demos/hybrid_demos.cpp
 )
 target_link_libraries(prtlab_app_demos PUBLIC prtlab_app_common)
 prtlab_add_test(test_app_demos
   SOURCES demos/tests/lecture_demos_test.cpp
   LIBS prtlab_app_demos)
+# The hybrid demos run end to end (synthetic sun scene, reference lesson): a lesson is needed.
+if(EXISTS ${PROJECT_SOURCE_DIR}/reference/CMakeLists.txt)  # defined later: by path
+  prtlab_add_test(test_app_hybrid_demos
+    SOURCES demos/tests/hybrid_demos_test.cpp
+    LIBS prtlab_app_demos prtlab_lesson_reference)
+endif()
 
 # `prtlab report`: the sweeps of docs/report.md.
 add_library(prtlab_app_report STATIC

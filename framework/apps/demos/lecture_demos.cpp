@@ -18,6 +18,7 @@
 #include "analysis/pixel_reference.h"
 #include "analysis/sh_projection.h"
 #include "apps/common/vulkan_frame.h"
+#include "apps/demos/hybrid_demos.h"
 #include "core/error.h"
 #include "core/file_io.h"
 #include "envmap/envmap_convert.h"
@@ -465,6 +466,8 @@ const std::vector<DemoInfo>& lecture_demos() {
       {"shadowing", "unshadowed vs shadowed vs interreflected"},
       {"brute-vs-prt", "per-pixel brute force vs PRT: time and error"},
       {"light-rotation", "light rotation: 8 frames (+ GIF)"},
+      {"hybrid-shadow", "one shadow from the brightest light: PRT / hybrid / truth"},
+      {"shadow-map-cost", "shadow maps cost linearly in #lights: frame time and error vs k"},
   };
   return d;
 }
@@ -494,6 +497,8 @@ DemoResult run_lecture_demo(const std::string& name, const std::string& out, con
   if (name == "shadowing") return demo_shadowing(out, root, lesson);
   if (name == "brute-vs-prt") return demo_brute_vs_prt(out, root, lesson);
   if (name == "light-rotation") return demo_light_rotation(out, root, lesson);
+  if (name == "hybrid-shadow") return demo_hybrid_shadow(out, root, lesson);
+  if (name == "shadow-map-cost") return demo_shadow_map_cost(out, root, lesson);
   std::string names;
   for (const auto& d : lecture_demos()) names += std::string(names.empty() ? "" : ", ") + d.name;
   throw InputError("", "demo", "unknown demo \"" + name + "\" (" + names + ", all)");

@@ -8,6 +8,7 @@
 //   shadowing       unshadowed vs shadowed vs interreflected PRT (default scene)
 //   brute-vs-prt    per-pixel brute force vs PRT: images, |difference|, times and error
 //   light-rotation  8 frames of the environment turned about +Y (SH rotation), + frames.gif
+//   hybrid-shadow, shadow-map-cost  the hybrid's two figures (apps/demos/hybrid_demos.h)
 // Scene renders (shadowing, light-rotation, brute-vs-prt's Vulkan image) are `prtlab render`'s
 // headless Vulkan frames (apps/common/vulkan_frame.h VulkanPrtView: same camera, light, transfer)
 // when the build has the renderer (PRTLAB_WITH_RENDER) and a device opens; otherwise (the ASan

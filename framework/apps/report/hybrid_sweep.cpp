@@ -13,6 +13,7 @@
 #include "analysis/error_metrics.h"
 #include "analysis/hybrid_reference.h"
 #include "analysis/pixel_reference.h"
+#include "apps/common/hybrid_truth.h"
 #include "apps/common/vulkan_frame.h"
 #include "core/error.h"
 #include "core/parallel.h"
@@ -27,41 +28,6 @@
 
 namespace prt {
 namespace {
-
-/// The brute force over the texels where env and residual differ: Σ (ρ/π)(L − L_res) ΔΩ V (n·ω)⁺.
-std::vector<glm::dvec3> changed_texels_pixels(const std::vector<PixelSurface>& px,
-                                              const EnvMap& env, const EnvMap& residual,
-                                              const Visibility& vis) {
-  std::vector<EnvTexel> delta;
-  for (size_t i = 0; i < env.texel_count(); ++i) {
-    EnvTexel a = env.texel(i);
-    const EnvTexel b = residual.texel(i);
-    if (a.radiance == b.radiance) continue;
-    a.radiance -= b.radiance;
-    delta.push_back(a);
-  }
-  std::vector<glm::dvec3> out(px.size(), glm::dvec3(0.0));
-  parallel_for(px.size(), 16, [&](size_t b, size_t e, int) {
-    std::vector<VisRay> rays;
-    std::vector<const EnvTexel*> lit;
-    std::vector<uint8_t> occ;
-    for (size_t i = b; i < e; ++i) {
-      if (!px[i].hit) continue;
-      const glm::dvec3 o = vis.offset_origin(px[i].position, px[i].normal);
-      rays.clear(), lit.clear();
-      for (const EnvTexel& t : delta)
-        if (glm::dot(t.dir, px[i].normal) > 0) rays.push_back({o, t.dir, 1e30}), lit.push_back(&t);
-      occ.assign(rays.size(), 0);
-      vis.occluded_stream(rays.data(), rays.size(), occ.data());
-      glm::dvec3 s(0.0);
-      for (size_t r = 0; r < rays.size(); ++r)
-        if (!occ[r])
-          s += lit[r]->radiance * lit[r]->solid_angle * glm::dot(lit[r]->dir, px[i].normal);
-      out[i] = s * (px[i].albedo / std::numbers::pi);
-    }
-  });
-  return out;
-}
 
 double median_of(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -146,11 +112,7 @@ nlohmann::json sweep_hybrid(const Lesson& lesson, const std::string& scene_path,
   Stopwatch st;
   LightExtractionOptions all;
   all.count = kMaxLights;
-  const LightExtraction split = extract_lights(in.env, all);
-  std::vector<glm::dvec3> truth =
-      brute_force_pixels(px, resample_to_cubemap(split.residual, 32, 4), vis);
-  const auto suns = changed_texels_pixels(px, in.env, split.residual, vis);
-  for (size_t i = 0; i < truth.size(); ++i) truth[i] += suns[i];
+  const std::vector<glm::dvec3> truth = hybrid_truth_pixels(px, in.env, vis);
   j["truth_seconds"] = st.seconds();
   // ---- precompute: the transfer once at order 8, the lights for each k ------------------------
   Stopwatch stt;

@@ -17,7 +17,8 @@ import numpy as np
 import pytest
 
 REPO = Path(__file__).resolve().parents[3]
-NAMES = ["sh-basis", "envmap-orders", "irradiance", "filtering", "shadowing", "brute-vs-prt", "light-rotation"]
+NAMES = ["sh-basis", "envmap-orders", "irradiance", "filtering", "shadowing", "brute-vs-prt", "light-rotation",
+         "hybrid-shadow", "shadow-map-cost"]
 SCENE = REPO / "assignments" / "scenes" / "default.json"
 NO_DEVICE = "no-such-vulkan-device"  # PRTLAB_VK_DEVICE that matches nothing: the CPU fallback
 
