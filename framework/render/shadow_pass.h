@@ -64,7 +64,9 @@ class MeshPass;
 
 inline constexpr int kMaxShadowLights = 4;  ///< lights/light_extraction.h's kMaxLights
 inline constexpr uint32_t kShadowMapSize = 1024;
-inline constexpr int kShadowPcfTaps = 4;  ///< bilinear compare taps (shaders/prt_shadow.glsl)
+inline constexpr int kShadowSearchTaps =
+    3;                                    ///< blocker-search gathers per vertex (prt_shadow.glsl)
+inline constexpr int kShadowPcfTaps = 6;  ///< bilinear compare taps per fragment
 
 /// One light as the shading needs it (render/renderer.h converts ExtractedLight).
 struct ShadowLight {

@@ -35,7 +35,7 @@ layout(set = 1, binding = 7) uniform sampler2D prt_shadow_depth1;
 layout(set = 1, binding = 8) uniform sampler2D prt_shadow_depth2;
 layout(set = 1, binding = 9) uniform sampler2D prt_shadow_depth3;
 
-const int kSearchTaps = 4;  // shadow_pass.h kShadowSearchTaps (vertex stage)
+const int kSearchTaps = 3;  // shadow_pass.h kShadowSearchTaps (vertex stage)
 const int kPcfTaps = 6;     // shadow_pass.h kShadowPcfTaps (fragment stage)
 const float kPi = 3.14159265358979;
 
