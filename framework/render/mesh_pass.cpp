@@ -143,10 +143,11 @@ void MeshPass::set_mesh(const Mesh& mesh) {
     upload_buffer(device_, pool_, b, data, bytes);
     return b;
   };
-  positions_ = upload(mesh.positions.data(), vertices_ * sizeof(glm::vec3),
-                      VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
-  normals_ =
-      upload(mesh.normals.data(), vertices_ * sizeof(glm::vec3), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+  // Storage too: the hybrid's coordinate pass reads them (render/shadow_pass.h).
+  const VkBufferUsageFlags vs =
+      VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+  positions_ = upload(mesh.positions.data(), vertices_ * sizeof(glm::vec3), vs);
+  normals_ = upload(mesh.normals.data(), vertices_ * sizeof(glm::vec3), vs);
   indices_ = upload(mesh.indices.data(), mesh.indices.size() * sizeof(uint32_t),
                     VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
   coeffs_ = 0;
@@ -248,12 +249,19 @@ MeshPass::Variant MeshPass::build(MeshShading shading) const {
   defines.push_back({"PRT_LIGHT_COEFFS", std::to_string(std::max(coeffs_, 1))});
   if (shading == MeshShading::Hybrid || shading == MeshShading::Lights)
     defines.push_back({"PRT_SHADOW_LIGHTS", std::to_string(shadow_lights_)});
-  const bool attrs = transfer_attributes_ > 0 &&
-                     (shading == MeshShading::Prt || shading == MeshShading::PrtGlossy ||
-                      shading == MeshShading::Hybrid);
   const bool lights = shading == MeshShading::Hybrid || shading == MeshShading::Lights;
   PRT_ASSERT(!lights || lights_layout_, "Hybrid/Lights variant before attach_lights");
+  const int shadow_attrs = lights ? shadow_lights_ : 0;  // one vec4 per light
+  bool attrs = transfer_attributes_ > 0 &&
+               (shading == MeshShading::Prt || shading == MeshShading::PrtGlossy ||
+                shading == MeshShading::Hybrid);
+  // The transfer attributes and the shadow ones must fit together (else T from storage).
+  if (attrs && 2u + static_cast<uint32_t>(transfer_attributes_ + shadow_attrs) >
+                   device_.limits().maxVertexInputAttributes)
+    attrs = false;
   if (attrs) defines.push_back({"PRT_TRANSFER_ATTRIBUTES", std::to_string(transfer_attributes_)});
+  const int shadow_location = 2 + (attrs ? transfer_attributes_ : 0);
+  if (lights) defines.push_back({"PRT_SHADOW_LOCATION", std::to_string(shadow_location)});
   ShaderSource vs = load_shader_source(shaders_, entry_point(shading), defines);
   ShaderSource fs =
       load_shader_source(shaders_, lights ? "prt_mesh_hybrid.frag" : "prt_mesh.frag", defines);
@@ -272,12 +280,22 @@ MeshPass::Variant MeshPass::build(MeshShading shading) const {
     for (int i = 0; i < transfer_attributes_; ++i)
       d.attributes.push_back({2u + i, 2u, VK_FORMAT_R32G32B32A32_SFLOAT, 16u * i});
   }
+  int shadow_binding = -1;
+  if (shadow_attrs > 0) {  // ShadowPass::coords(): vec4 [V][4], slot j at 16 j
+    shadow_binding = static_cast<int>(d.vertex_strides.size());
+    d.vertex_strides.push_back(64u);
+    for (int j = 0; j < shadow_attrs; ++j)
+      d.attributes.push_back({static_cast<uint32_t>(shadow_location + j),
+                              static_cast<uint32_t>(shadow_binding), VK_FORMAT_R32G32B32A32_SFLOAT,
+                              16u * j});
+  }
   d.depth_test = true;
   Variant v;
   v.transfer_attributes = attrs ? transfer_attributes_ : 0;
   v.pipeline = make_graphics_pipeline(device_, d);
   v.coeffs = coeffs_;
   v.shadow_lights = shadow_lights_;
+  v.shadow_binding = shadow_binding;
   v.files = vs.disk_files;  // the lesson's files read from disk; embedded ones never change
   v.files.insert(v.files.end(), fs.disk_files.begin(), fs.disk_files.end());
   for (const auto& f : v.files) v.mtimes.push_back(file_mtime_ns(f));
@@ -344,6 +362,11 @@ void MeshPass::draw(VkCommandBuffer cmd, MeshShading shading, const MeshDrawPara
   VkBuffer vbs[3] = {positions_.handle(), normals_.handle(), transfer_attr_.handle()};
   VkDeviceSize offsets[3] = {0, 0, 0};
   vkCmdBindVertexBuffers(cmd, 0, v.transfer_attributes > 0 ? 3 : 2, vbs, offsets);
+  if (v.shadow_binding >= 0) {
+    PRT_ASSERT(p.shadow_coords != VK_NULL_HANDLE, "Hybrid/Lights draw without shadow coordinates");
+    vkCmdBindVertexBuffers(cmd, static_cast<uint32_t>(v.shadow_binding), 1, &p.shadow_coords,
+                           offsets);
+  }
   vkCmdBindIndexBuffer(cmd, indices_.handle(), 0, VK_INDEX_TYPE_UINT32);
   vkCmdDrawIndexed(cmd, index_count_, 1, 0, 0, 0);
 }

@@ -60,6 +60,7 @@ struct MeshDrawParams {
   float lambert_radiance = 1.0f;   ///< Lambert variant: B = max(0, n·l) · this
   glm::vec3 eye{0.0f};             ///< PrtGlossy: camera position (view direction per vertex)
   VkDescriptorSet lights = VK_NULL_HANDLE;  ///< Hybrid, Lights: set 1 (ShadowPass::set())
+  VkBuffer shadow_coords = VK_NULL_HANDLE;  ///< Hybrid, Lights: ShadowPass::coords()
 };
 
 class MeshPass {
@@ -95,6 +96,9 @@ class MeshPass {
   void draw_positions(VkCommandBuffer cmd) const;
 
   int coeffs() const { return coeffs_; }
+  /// The vertex buffers, also usable as storage buffers (float x, y, z per vertex).
+  VkBuffer positions_buffer() const { return positions_.handle(); }
+  VkBuffer normals_buffer() const { return normals_.handle(); }
   size_t vertex_count() const { return vertices_; }
   bool has_reference() const { return has_reference_; }
 
@@ -117,6 +121,7 @@ class MeshPass {
     Pipeline pipeline;
     int coeffs = 0;                  ///< K the pipeline was compiled for
     int shadow_lights = 0;           ///< PRT_SHADOW_LIGHTS it was compiled with (Hybrid, Lights)
+    int shadow_binding = -1;         ///< vertex binding of the shadow coordinates (-1: none)
     int transfer_attributes = 0;     ///< vec4 transfer attributes it reads (0: storage buffer)
     std::vector<std::string> files;  ///< the files read from disk (ShaderSource::disk_files)
     std::vector<long long> mtimes;

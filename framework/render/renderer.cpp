@@ -152,6 +152,7 @@ struct HeadlessRenderer::Impl {
       m.lambert_dir = glm::vec3(glm::normalize(f.lambert_dir));
       m.eye = glm::vec3(f.camera.eye);
       m.lights = shadow_pass.set();
+      m.shadow_coords = shadow_pass.coords();
       mesh_pass.draw(cmd, mesh_shading(f), m);
     }
     vkCmdEndRenderPass(cmd);
@@ -290,8 +291,8 @@ void HeadlessRenderer::set_lights(const std::vector<ExtractedLight>& lights,
   m.residual.coeffs = m.prt.coeffs;
   m.residual.light_file = source;
   m.lights = lights;
-  m.shadow_pass.set_mesh(m.bounds.lo, m.bounds.hi,
-                         std::vector<float>(albedo.begin(), albedo.end()));
+  m.shadow_pass.set_mesh(m.bounds.lo, m.bounds.hi, std::vector<float>(albedo.begin(), albedo.end()),
+                         m.mesh_pass);
   m.uploaded_light.reset();
   m.uploaded_lights.reset();
   m.has_lights = true;

@@ -125,7 +125,9 @@ std::vector<uint32_t> compile_glsl(const ShaderSource& src, ShaderStage stage) {
   });
   glslang_input_t input{};
   input.language = GLSLANG_SOURCE_GLSL;
-  input.stage = stage == ShaderStage::Vertex ? GLSLANG_STAGE_VERTEX : GLSLANG_STAGE_FRAGMENT;
+  input.stage = stage == ShaderStage::Vertex    ? GLSLANG_STAGE_VERTEX
+                : stage == ShaderStage::Compute ? GLSLANG_STAGE_COMPUTE
+                                                : GLSLANG_STAGE_FRAGMENT;
   input.client = GLSLANG_CLIENT_VULKAN;
   input.client_version = GLSLANG_TARGET_VULKAN_1_2;
   input.target_language = GLSLANG_TARGET_SPV;

@@ -27,7 +27,7 @@
 
 namespace prt::vk {
 
-enum class ShaderStage { Vertex, Fragment };
+enum class ShaderStage { Vertex, Fragment, Compute };
 
 struct ShaderSource {
   struct Origin {

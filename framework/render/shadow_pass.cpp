@@ -25,6 +25,16 @@ const std::vector<VkDescriptorType> kBindings = {
     VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kImage, kImage, kImage, kImage,
     VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kImage, kImage, kImage, kImage};
 constexpr uint32_t kCompareBinding = 1, kDepthBinding = 6;
+// The compute pass's set: the same bindings, then 10 positions, 11 normals, 12 the coordinates.
+std::vector<VkDescriptorType> compute_bindings() {
+  std::vector<VkDescriptorType> b = kBindings;
+  for (int i = 0; i < 3; ++i) b.push_back(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+  return b;
+}
+constexpr uint32_t kCoordsWorkgroup = 64;  // shadow_coords.comp local_size_x
+struct CoordsPush {
+  uint32_t vertices, light;
+};
 
 // The C++ mirror of PrtShadowLight / PrtLights in shaders/prt_shadow.glsl (std140).
 struct LightBlock {
@@ -119,6 +129,15 @@ ShadowPass::ShadowPass(const Device& device, const CommandPool& pool, const Shad
   d.depth_bias_slope = 1.5f;
   depth_pipeline_ = make_graphics_pipeline(device_, d);
 
+  compute_set_layout_ = make_set_layout(device_, compute_bindings(), VK_SHADER_STAGE_COMPUTE_BIT);
+  compute_set_ = make_descriptor_set(device_, compute_set_layout_.get(), compute_bindings());
+  compute_layout_ = make_pipeline_layout(device_, {compute_set_layout_.get()}, sizeof(CoordsPush),
+                                         VK_SHADER_STAGE_COMPUTE_BIT);
+  ShaderModule cm = make_shader_module(
+      device_,
+      compile_glsl(load_shader_source(shaders, "shadow_coords.comp", {}), ShaderStage::Compute));
+  compute_pipeline_ = make_compute_pipeline(device_, compute_layout_.get(), cm.get());
+
   VkFormatProperties fp;
   vkGetPhysicalDeviceFormatProperties(device_.physical(), kShadowFormat, &fp);
   const bool linear = fp.optimalTilingFeatures & VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT;
@@ -148,21 +167,36 @@ ShadowPass::ShadowPass(const Device& device, const CommandPool& pool, const Shad
                      VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
   });
   for (uint32_t j = 0; j < kMaxShadowLights; ++j) bind_map(j, placeholder_);
-  const float zero[4] = {0, 0, 0, 0};
+  const float zero[16] = {};
   albedo_ = device_buffer(device_, pool_, zero, sizeof zero, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
-  write_storage_buffer(device_, set_.set, 5, albedo_.handle());
+  write_storage(5, albedo_.handle());
+  coords_ = device_buffer(device_, pool_, zero, sizeof zero,
+                          VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+  for (uint32_t b = 10; b <= 12; ++b)
+    write_storage_buffer(device_, compute_set_.set, b, coords_.handle());
   set_lights({});
 }
 
+void ShadowPass::write_storage(uint32_t binding, VkBuffer buffer) {
+  write_storage_buffer(device_, set_.set, binding, buffer);
+  write_storage_buffer(device_, compute_set_.set, binding, buffer);
+}
+
 void ShadowPass::set_mesh(const glm::dvec3& lo, const glm::dvec3& hi,
-                          const std::vector<float>& albedo) {
+                          const std::vector<float>& albedo, const MeshPass& mesh) {
   lo_ = lo;
   hi_ = hi;
-  const std::vector<float> one = {0.0f};
-  const std::vector<float>& a = albedo.empty() ? one : albedo;
-  albedo_ = device_buffer(device_, pool_, a.data(), a.size() * sizeof(float),
+  vertices_ = mesh.vertex_count();
+  PRT_ASSERT(albedo.size() == vertices_ && vertices_ > 0, "one albedo per mesh vertex");
+  albedo_ = device_buffer(device_, pool_, albedo.data(), albedo.size() * sizeof(float),
                           VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
-  write_storage_buffer(device_, set_.set, 5, albedo_.handle());
+  write_storage(5, albedo_.handle());
+  const VkDeviceSize bytes = static_cast<VkDeviceSize>(vertices_) * kMaxShadowLights * 16;
+  coords_ = Buffer(device_, bytes,
+                   VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, false);
+  write_storage_buffer(device_, compute_set_.set, 10, mesh.positions_buffer());
+  write_storage_buffer(device_, compute_set_.set, 11, mesh.normals_buffer());
+  write_storage_buffer(device_, compute_set_.set, 12, coords_.handle());
   for (bool& d : dirty_) d = true;
 }
 
@@ -210,14 +244,18 @@ void ShadowPass::set_lights(const std::vector<ShadowLight>& lights) {
   for (bool& d : dirty_) d = true;
   lights_ = device_buffer(device_, pool_, &block, sizeof block, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
   write_uniform_buffer(device_, set_.set, 0, lights_.handle());
+  write_uniform_buffer(device_, compute_set_.set, 0, lights_.handle());
 }
 
 void ShadowPass::bind_map(uint32_t j, const Image& map) {
-  write_combined_image(device_, set_.set, kCompareBinding + j, map.view(), compare_sampler_.get());
-  write_combined_image(device_, set_.set, kDepthBinding + j, map.view(), depth_sampler_.get());
+  for (VkDescriptorSet set : {set_.set, compute_set_.set}) {
+    write_combined_image(device_, set, kCompareBinding + j, map.view(), compare_sampler_.get());
+    write_combined_image(device_, set, kDepthBinding + j, map.view(), depth_sampler_.get());
+  }
 }
 
 void ShadowPass::record(VkCommandBuffer cmd, const MeshPass& mesh, int active, bool redraw) {
+  bool any = false;
   for (int j = 0; j < std::min(active, count_); ++j) {
     if (!dirty_[j] && !redraw) continue;
     dirty_[j] = false;
@@ -241,7 +279,31 @@ void ShadowPass::record(VkCommandBuffer cmd, const MeshPass& mesh, int active, b
                        glm::value_ptr(frames_[j].clip_from_world));
     mesh.draw_positions(cmd);
     vkCmdEndRenderPass(cmd);
+    if (!any) {  // the previous frame's attribute reads before this frame's coordinate writes
+      VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+      mb.srcAccessMask = VK_ACCESS_VERTEX_ATTRIBUTE_READ_BIT;
+      mb.dstAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
+      vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_VERTEX_INPUT_BIT,
+                           VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1, &mb, 0, nullptr, 0, nullptr);
+    }
+    any = true;
+    // Light j's coordinates per vertex from its map (the render pass's dependency orders the
+    // depth writes before these compute reads).
+    const CoordsPush push{static_cast<uint32_t>(vertices_), static_cast<uint32_t>(j)};
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, compute_pipeline_.get());
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, compute_layout_.get(), 0, 1,
+                            &compute_set_.set, 0, nullptr);
+    vkCmdPushConstants(cmd, compute_layout_.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push,
+                       &push);
+    vkCmdDispatch(cmd, static_cast<uint32_t>((vertices_ + kCoordsWorkgroup - 1) / kCoordsWorkgroup),
+                  1, 1);
   }
+  if (!any) return;
+  VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+  mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
+  mb.dstAccessMask = VK_ACCESS_VERTEX_ATTRIBUTE_READ_BIT;
+  vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                       VK_PIPELINE_STAGE_VERTEX_INPUT_BIT, 0, 1, &mb, 0, nullptr, 0, nullptr);
 }
 
 }  // namespace prt::vk

@@ -23,9 +23,11 @@
 // PCF kernel from the light's size (percentage-closer soft shadows, Fernando 2005): the cone's
 // half-angle θ = acos(1 − Ω/2π) (a cap of solid angle Ω); a receiver at depth d_r behind an
 // occluder at d_b (world units along ω_j) sees a penumbra of half-width tan θ · (d_r − d_b).
-//   1. blocker search, per vertex (prt_shadow_vertex): kShadowSearchTaps gathers of raw depth
-//      over a disc of radius tan θ · d_r (the widest penumbra an occluder in front can cast),
-//      clamped to [1, 32] texels; d_b = the mean depth of the texels in front of the receiver.
+//   1. blocker search, per vertex (prt_shadow_vertex in shadow_coords.comp, a compute pass run
+//      after the map is drawn; the mesh pass reads its result as vertex attributes):
+//      kShadowSearchTaps gathers of raw depth over a disc of radius tan θ · d_r (the widest
+//      penumbra an occluder in front can cast), clamped to [1, 32] texels; d_b = the mean depth
+//      of the texels in front of the receiver.
 //   2. PCF, per fragment (prt_shadow_pcf): kShadowPcfTaps bilinear depth-compare taps (each a
 //      2×2 PCF) on a spiral over the interpolated radius tan θ · (d_r − d_b) (≥ ½ texel):
 //      V = their mean.
@@ -34,8 +36,10 @@
 // masked), so each texture read written in a fragment shader is paid by every fragment. With
 // both steps per fragment (8 + 16 gathers, as first built) the hybrid at k = 1 measured 15× the
 // PRT frame on bunny_city at 1280×720; the penumbra width varies slowly over a surface, so
-// vertex rate (54k vertices instead of 0.9M fragments) loses little. Its trap: a triangle larger
-// than the penumbra's variation (a coarse floor) interpolates the kernel between its vertices.
+// vertex rate (54k vertices instead of 0.9M fragments) loses little, and computing it once per
+// map (a compute pass, not every frame's vertex shader) took another ~0.1× off. Its trap: a
+// triangle larger than the penumbra's variation (a coarse floor) interpolates the kernel
+// between its vertices.
 // The other choice offered, one kernel of tan θ × the scene's depth extent, needs no search but
 // blurs contact shadows as much as the farthest ones (a 2° sun and a 10° panel then looked
 // alike in the penumbra test).
@@ -64,9 +68,10 @@ class MeshPass;
 
 inline constexpr int kMaxShadowLights = 4;  ///< lights/light_extraction.h's kMaxLights
 inline constexpr uint32_t kShadowMapSize = 1024;
-inline constexpr int kShadowSearchTaps =
-    3;                                    ///< blocker-search gathers per vertex (prt_shadow.glsl)
-inline constexpr int kShadowPcfTaps = 6;  ///< bilinear compare taps per fragment
+/// Blocker-search gathers per vertex (shadow_coords.comp) and compare taps per fragment
+/// (prt_mesh_hybrid.frag); shaders/prt_shadow.glsl has the same numbers.
+inline constexpr int kShadowSearchTaps = 8;
+inline constexpr int kShadowPcfTaps = 6;
 
 /// One light as the shading needs it (render/renderer.h converts ExtractedLight).
 struct ShadowLight {
@@ -97,16 +102,21 @@ class ShadowPass {
   VkDescriptorSetLayout set_layout() const { return set_layout_.get(); }
   VkDescriptorSet set() const { return set_.set; }
 
-  /// The mesh's bounding box (the maps' fit) and ρ per vertex.
-  void set_mesh(const glm::dvec3& lo, const glm::dvec3& hi, const std::vector<float>& albedo);
+  /// The mesh's bounding box (the maps' fit), ρ per vertex, and the mesh pass whose positions
+  /// and normals the coordinate pass reads (set after its set_mesh).
+  void set_mesh(const glm::dvec3& lo, const glm::dvec3& hi, const std::vector<float>& albedo,
+                const MeshPass& mesh);
   /// The lights of the next frames (≤ kMaxShadowLights, already rotated).
   void set_lights(const std::vector<ShadowLight>& lights);
   int light_count() const { return count_; }
 
   /// Record the depth passes of the first `active` lights (outside any render pass, before the
-  /// mesh is drawn): each map only if its light or the mesh changed since it was drawn, or
-  /// always with redraw.
+  /// mesh is drawn), each followed by its coordinate pass: each map only if its light or the
+  /// mesh changed since it was drawn, or always with redraw.
   void record(VkCommandBuffer cmd, const MeshPass& mesh, int active, bool redraw = false);
+  /// Per vertex and light slot j < 4: (u, v, reference depth, kernel radius in u) as vec4
+  /// [V][4] — the mesh pass's shadow attributes (stride 64 bytes, slot j at offset 16 j).
+  VkBuffer coords() const { return coords_.handle(); }
 
  private:
   const Device& device_;
@@ -117,11 +127,17 @@ class ShadowPass {
   PipelineLayout depth_layout_;
   Pipeline depth_pipeline_;
   void bind_map(uint32_t j, const Image& map);
+  void write_storage(uint32_t binding, VkBuffer buffer);  ///< into both sets
   Sampler compare_sampler_, depth_sampler_;
   Image placeholder_;
   Image maps_[kMaxShadowLights];
   Framebuffer framebuffers_[kMaxShadowLights];
-  Buffer lights_, albedo_;
+  Buffer lights_, albedo_, coords_;
+  DescriptorSetLayout compute_set_layout_;  ///< set 0 of shadow_coords.comp
+  DescriptorSet compute_set_;
+  PipelineLayout compute_layout_;
+  Pipeline compute_pipeline_;
+  size_t vertices_ = 0;
   ShadowFrame frames_[kMaxShadowLights];
   glm::dvec3 lo_{-1.0}, hi_{1.0};
   int count_ = 0;

@@ -80,7 +80,8 @@ RenderPass make_depth_render_pass(const Device& device, VkFormat depth_format) {
   VkSubpassDependency deps[2]{};
   deps[0].srcSubpass = VK_SUBPASS_EXTERNAL;
   deps[0].dstSubpass = 0;
-  deps[0].srcStageMask = VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT;
+  deps[0].srcStageMask =
+      VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;
   deps[0].srcAccessMask = VK_ACCESS_SHADER_READ_BIT;
   deps[0].dstStageMask =
       VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
@@ -91,7 +92,8 @@ RenderPass make_depth_render_pass(const Device& device, VkFormat depth_format) {
   deps[1].srcStageMask =
       VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
   deps[1].srcAccessMask = VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
-  deps[1].dstStageMask = VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT;
+  deps[1].dstStageMask =
+      VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT | VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;
   deps[1].dstAccessMask = VK_ACCESS_SHADER_READ_BIT;
   VkRenderPassCreateInfo ci{VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO};
   ci.attachmentCount = 1;
@@ -182,6 +184,19 @@ Pipeline make_graphics_pipeline(const Device& device, const GraphicsPipelineDesc
   return Pipeline(device.handle(), p);
 }
 
+Pipeline make_compute_pipeline(const Device& device, VkPipelineLayout layout,
+                               VkShaderModule compute) {
+  VkComputePipelineCreateInfo ci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+  ci.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+  ci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+  ci.stage.module = compute;
+  ci.stage.pName = "main";
+  ci.layout = layout;
+  VkPipeline p = VK_NULL_HANDLE;
+  PRT_VK(vkCreateComputePipelines(device.handle(), VK_NULL_HANDLE, 1, &ci, nullptr, &p));
+  return Pipeline(device.handle(), p);
+}
+
 PipelineLayout make_pipeline_layout(const Device& device, VkDescriptorSetLayout set_layout,
                                     uint32_t push_constant_bytes) {
   std::vector<VkDescriptorSetLayout> layouts;
@@ -191,9 +206,8 @@ PipelineLayout make_pipeline_layout(const Device& device, VkDescriptorSetLayout 
 
 PipelineLayout make_pipeline_layout(const Device& device,
                                     const std::vector<VkDescriptorSetLayout>& set_layouts,
-                                    uint32_t push_constant_bytes) {
-  VkPushConstantRange range{VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
-                            push_constant_bytes};
+                                    uint32_t push_constant_bytes, VkShaderStageFlags stages) {
+  VkPushConstantRange range{stages, 0, push_constant_bytes};
   VkPipelineLayoutCreateInfo ci{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
   ci.setLayoutCount = static_cast<uint32_t>(set_layouts.size());
   ci.pSetLayouts = set_layouts.data();
@@ -205,10 +219,10 @@ PipelineLayout make_pipeline_layout(const Device& device,
 }
 
 DescriptorSetLayout make_set_layout(const Device& device,
-                                    const std::vector<VkDescriptorType>& types) {
+                                    const std::vector<VkDescriptorType>& types,
+                                    VkShaderStageFlags stages) {
   std::vector<VkDescriptorSetLayoutBinding> b(types.size());
-  for (uint32_t i = 0; i < types.size(); ++i)
-    b[i] = {i, types[i], 1, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, nullptr};
+  for (uint32_t i = 0; i < types.size(); ++i) b[i] = {i, types[i], 1, stages, nullptr};
   VkDescriptorSetLayoutCreateInfo ci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
   ci.bindingCount = static_cast<uint32_t>(b.size());
   ci.pBindings = b.data();

@@ -39,8 +39,8 @@ RenderPass make_render_pass(const Device& device, VkFormat color_format, VkForma
 
 /// A depth-only render pass (the shadow maps, render/shadow_pass.h): depth attachment 0 (cleared
 /// to 1, stored, UNDEFINED → SHADER_READ_ONLY_OPTIMAL so the mesh pass samples it). Its
-/// dependencies: the clear and depth writes wait for the previous frame's fragment-shader reads;
-/// later fragment shaders wait for this pass's depth writes.
+/// dependencies: the clear and depth writes wait for the previous frame's fragment- and
+/// compute-shader reads; later fragment and compute shaders wait for this pass's depth writes.
 RenderPass make_depth_render_pass(const Device& device, VkFormat depth_format);
 
 struct VertexAttribute {
@@ -62,19 +62,28 @@ struct GraphicsPipelineDesc {
 };
 
 Pipeline make_graphics_pipeline(const Device& device, const GraphicsPipelineDesc& desc);
+/// A compute pipeline of one shader (entry point main).
+Pipeline make_compute_pipeline(const Device& device, VkPipelineLayout layout,
+                               VkShaderModule compute);
 
 /// A pipeline layout with one descriptor set layout (may be null) and one push-constant range
 /// visible to the vertex and fragment stages.
 PipelineLayout make_pipeline_layout(const Device& device, VkDescriptorSetLayout set_layout,
                                     uint32_t push_constant_bytes);
-/// The same with sets 0, 1, … = set_layouts (the hybrid's mesh set + lights set).
+/// The same with sets 0, 1, … = set_layouts (the hybrid's mesh set + lights set), the push
+/// constants visible to `stages`.
 PipelineLayout make_pipeline_layout(const Device& device,
                                     const std::vector<VkDescriptorSetLayout>& set_layouts,
-                                    uint32_t push_constant_bytes);
+                                    uint32_t push_constant_bytes,
+                                    VkShaderStageFlags stages = VK_SHADER_STAGE_VERTEX_BIT |
+                                                                VK_SHADER_STAGE_FRAGMENT_BIT);
 
-/// A descriptor set layout of `types[i]` at binding i, visible to vertex + fragment stages.
+/// A descriptor set layout of `types[i]` at binding i, visible to vertex + fragment stages (or
+/// `stages`).
 DescriptorSetLayout make_set_layout(const Device& device,
-                                    const std::vector<VkDescriptorType>& types);
+                                    const std::vector<VkDescriptorType>& types,
+                                    VkShaderStageFlags stages = VK_SHADER_STAGE_VERTEX_BIT |
+                                                                VK_SHADER_STAGE_FRAGMENT_BIT);
 
 /// A pool holding exactly one set of the given layout's types, and that set allocated.
 struct DescriptorSet {

@@ -20,7 +20,7 @@ HybridLights::HybridLights(const vk::Device& device, const vk::CommandPool& pool
   residual_.light_file = arrays_.source;
   const std::vector<double> albedo = vertex_albedo(scene, mesh);
   const Bounds b = mesh.bounds();
-  shadow_.set_mesh(b.lo, b.hi, std::vector<float>(albedo.begin(), albedo.end()));
+  shadow_.set_mesh(b.lo, b.hi, std::vector<float>(albedo.begin(), albedo.end()), mesh_pass);
 }
 
 std::vector<float> HybridLights::prepare(HybridMode mode, const glm::dmat3& R,

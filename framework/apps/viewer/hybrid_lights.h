@@ -45,6 +45,7 @@ class HybridLights {
   /// The depth passes, outside the render pass, when the lights moved (nothing for PrtOnly).
   void record_shadows(VkCommandBuffer cmd, HybridMode mode, const vk::MeshPass& mesh_pass);
   VkDescriptorSet set() const { return shadow_.set(); }
+  VkBuffer coords() const { return shadow_.coords(); }
 
  private:
   vk::ShadowPass shadow_;
