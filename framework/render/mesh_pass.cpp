@@ -41,6 +41,10 @@ const char* entry_point(MeshShading shading) {
       return "prt_mesh_difference.vert";
     case MeshShading::PrtGlossy:
       return "prt_mesh_glossy.vert";
+    case MeshShading::Hybrid:
+      return "prt_mesh_hybrid.vert";
+    case MeshShading::Lights:
+      return "prt_mesh_lights.vert";
   }
   return "prt_mesh_prt.vert";
 }
@@ -92,6 +96,20 @@ MeshPass::MeshPass(const Device& device, const CommandPool& pool, VkRenderPass r
   write_storage_buffer(device_, set_.set, 5, glossy_factors_.handle());
 }
 
+void MeshPass::attach_lights(VkDescriptorSetLayout lights_layout) {
+  lights_layout_ =
+      make_pipeline_layout(device_, {set_layout_.get(), lights_layout}, sizeof(MeshPushConstants));
+}
+
+void MeshPass::draw_positions(VkCommandBuffer cmd) const {
+  PRT_ASSERT(index_count_ > 0, "MeshPass::draw_positions before set_mesh");
+  VkBuffer vb = positions_.handle();
+  VkDeviceSize offset = 0;
+  vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &offset);
+  vkCmdBindIndexBuffer(cmd, indices_.handle(), 0, VK_INDEX_TYPE_UINT32);
+  vkCmdDrawIndexed(cmd, index_count_, 1, 0, 0, 0);
+}
+
 Buffer MeshPass::make_storage(const void* data, size_t bytes, const char* what,
                               const std::string& source) const {
   check_storage_buffer_size(bytes, device_.limits().maxStorageBufferRange,
@@ -125,10 +143,11 @@ void MeshPass::set_mesh(const Mesh& mesh) {
     upload_buffer(device_, pool_, b, data, bytes);
     return b;
   };
-  positions_ = upload(mesh.positions.data(), vertices_ * sizeof(glm::vec3),
-                      VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
-  normals_ =
-      upload(mesh.normals.data(), vertices_ * sizeof(glm::vec3), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+  // Storage too: the hybrid's coordinate pass reads them (render/shadow_pass.h).
+  const VkBufferUsageFlags vs =
+      VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+  positions_ = upload(mesh.positions.data(), vertices_ * sizeof(glm::vec3), vs);
+  normals_ = upload(mesh.normals.data(), vertices_ * sizeof(glm::vec3), vs);
   indices_ = upload(mesh.indices.data(), mesh.indices.size() * sizeof(uint32_t),
                     VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
   coeffs_ = 0;
@@ -228,17 +247,30 @@ MeshPass::Variant MeshPass::build(MeshShading shading) const {
     if (glossy_f16_) defines.push_back({"PRT_GLOSSY_F16", "1"});
   }
   defines.push_back({"PRT_LIGHT_COEFFS", std::to_string(std::max(coeffs_, 1))});
-  const bool attrs = transfer_attributes_ > 0 &&
-                     (shading == MeshShading::Prt || shading == MeshShading::PrtGlossy);
+  if (shading == MeshShading::Hybrid || shading == MeshShading::Lights)
+    defines.push_back({"PRT_SHADOW_LIGHTS", std::to_string(shadow_lights_)});
+  const bool lights = shading == MeshShading::Hybrid || shading == MeshShading::Lights;
+  PRT_ASSERT(!lights || lights_layout_, "Hybrid/Lights variant before attach_lights");
+  const int shadow_attrs = lights ? shadow_lights_ : 0;  // one vec4 per light
+  bool attrs = transfer_attributes_ > 0 &&
+               (shading == MeshShading::Prt || shading == MeshShading::PrtGlossy ||
+                shading == MeshShading::Hybrid);
+  // The transfer attributes and the shadow ones must fit together (else T from storage).
+  if (attrs && 2u + static_cast<uint32_t>(transfer_attributes_ + shadow_attrs) >
+                   device_.limits().maxVertexInputAttributes)
+    attrs = false;
   if (attrs) defines.push_back({"PRT_TRANSFER_ATTRIBUTES", std::to_string(transfer_attributes_)});
+  const int shadow_location = 2 + (attrs ? transfer_attributes_ : 0);
+  if (lights) defines.push_back({"PRT_SHADOW_LOCATION", std::to_string(shadow_location)});
   ShaderSource vs = load_shader_source(shaders_, entry_point(shading), defines);
-  ShaderSource fs = load_shader_source(shaders_, "prt_mesh.frag", defines);
-  if (shading != MeshShading::Lambert) warn_shader_todos(vs);
+  ShaderSource fs =
+      load_shader_source(shaders_, lights ? "prt_mesh_hybrid.frag" : "prt_mesh.frag", defines);
+  if (shading != MeshShading::Lambert && shading != MeshShading::Lights) warn_shader_todos(vs);
   ShaderModule vm = make_shader_module(device_, compile_glsl(vs, ShaderStage::Vertex));
   ShaderModule fm = make_shader_module(device_, compile_glsl(fs, ShaderStage::Fragment));
   GraphicsPipelineDesc d;
   d.render_pass = render_pass_;
-  d.layout = layout_.get();
+  d.layout = lights ? lights_layout_.get() : layout_.get();
   d.vertex = vm.get();
   d.fragment = fm.get();
   d.vertex_strides = {sizeof(glm::vec3), sizeof(glm::vec3)};
@@ -248,11 +280,22 @@ MeshPass::Variant MeshPass::build(MeshShading shading) const {
     for (int i = 0; i < transfer_attributes_; ++i)
       d.attributes.push_back({2u + i, 2u, VK_FORMAT_R32G32B32A32_SFLOAT, 16u * i});
   }
+  int shadow_binding = -1;
+  if (shadow_attrs > 0) {  // ShadowPass::coords(): vec4 [V][4], slot j at 16 j
+    shadow_binding = static_cast<int>(d.vertex_strides.size());
+    d.vertex_strides.push_back(64u);
+    for (int j = 0; j < shadow_attrs; ++j)
+      d.attributes.push_back({static_cast<uint32_t>(shadow_location + j),
+                              static_cast<uint32_t>(shadow_binding), VK_FORMAT_R32G32B32A32_SFLOAT,
+                              16u * j});
+  }
   d.depth_test = true;
   Variant v;
   v.transfer_attributes = attrs ? transfer_attributes_ : 0;
   v.pipeline = make_graphics_pipeline(device_, d);
   v.coeffs = coeffs_;
+  v.shadow_lights = shadow_lights_;
+  v.shadow_binding = shadow_binding;
   v.files = vs.disk_files;  // the lesson's files read from disk; embedded ones never change
   v.files.insert(v.files.end(), fs.disk_files.begin(), fs.disk_files.end());
   for (const auto& f : v.files) v.mtimes.push_back(file_mtime_ns(f));
@@ -270,19 +313,31 @@ void MeshPass::invalidate_pipelines() {
   for (auto& v : variants_) v = Variant{};
 }
 
+bool MeshPass::stale(const Variant& v) const { return !v.pipeline || v.coeffs != coeffs_; }
+
+MeshPass::Variant& MeshPass::variant(MeshShading shading) {
+  const int k = std::clamp(shadow_lights_, 0, 4);
+  if (shading == MeshShading::Hybrid) return variants_[kMeshShadings + k];
+  if (shading == MeshShading::Lights) return variants_[kMeshShadings + 5 + k];
+  return variants_[static_cast<int>(shading)];
+}
+
 void MeshPass::prepare(MeshShading shading) {
-  Variant& v = variants_[static_cast<int>(shading)];
-  if (!v.pipeline || v.coeffs != coeffs_) v = build(shading);
+  Variant& v = variant(shading);
+  if (stale(v)) v = build(shading);
 }
 
 void MeshPass::draw(VkCommandBuffer cmd, MeshShading shading, const MeshDrawParams& p) {
   PRT_ASSERT(index_count_ > 0, "MeshPass::draw before set_mesh");
-  if (shading != MeshShading::Lambert) PRT_ASSERT(coeffs_ > 0, "PRT draw before set_transfer");
+  const bool lights = shading == MeshShading::Hybrid || shading == MeshShading::Lights;
+  if (shading != MeshShading::Lambert && shading != MeshShading::Lights)
+    PRT_ASSERT(coeffs_ > 0, "PRT draw before set_transfer");
+  if (lights) PRT_ASSERT(p.lights != VK_NULL_HANDLE, "Hybrid/Lights draw without the lights set");
   if (shading == MeshShading::PrtDifference)
     PRT_ASSERT(has_reference_, "difference view without a reference transfer");
   if (shading == MeshShading::PrtGlossy) PRT_ASSERT(has_glossy(), "glossy draw before set_glossy");
-  Variant& v = variants_[static_cast<int>(shading)];
-  if (!v.pipeline || v.coeffs != coeffs_) v = build(shading);
+  Variant& v = variant(shading);
+  if (stale(v)) v = build(shading);
 
   MeshPushConstants pc{};
   std::memcpy(pc.view_proj, glm::value_ptr(p.view_proj), sizeof pc.view_proj);
@@ -297,14 +352,21 @@ void MeshPass::draw(VkCommandBuffer cmd, MeshShading shading, const MeshDrawPara
   pc.eye[1] = p.eye.y;
   pc.eye[2] = p.eye.z;
 
+  VkPipelineLayout layout = lights ? lights_layout_.get() : layout_.get();
+  VkDescriptorSet sets[2] = {set_.set, p.lights};
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, v.pipeline.get());
-  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_.get(), 0, 1, &set_.set, 0,
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 0, lights ? 2 : 1, sets, 0,
                           nullptr);
-  vkCmdPushConstants(cmd, layout_.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT,
-                     0, sizeof pc, &pc);
+  vkCmdPushConstants(cmd, layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                     sizeof pc, &pc);
   VkBuffer vbs[3] = {positions_.handle(), normals_.handle(), transfer_attr_.handle()};
   VkDeviceSize offsets[3] = {0, 0, 0};
   vkCmdBindVertexBuffers(cmd, 0, v.transfer_attributes > 0 ? 3 : 2, vbs, offsets);
+  if (v.shadow_binding >= 0) {
+    PRT_ASSERT(p.shadow_coords != VK_NULL_HANDLE, "Hybrid/Lights draw without shadow coordinates");
+    vkCmdBindVertexBuffers(cmd, static_cast<uint32_t>(v.shadow_binding), 1, &p.shadow_coords,
+                           offsets);
+  }
   vkCmdBindIndexBuffer(cmd, indices_.handle(), 0, VK_INDEX_TYPE_UINT32);
   vkCmdDrawIndexed(cmd, index_count_, 1, 0, 0, 0);
 }
