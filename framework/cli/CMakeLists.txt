@@ -3,6 +3,7 @@ add_library(prtlab_cli STATIC
   args.cpp
   commands.cpp
   cmd_info.cpp
+  info_text.cpp
   cmd_project.cpp
   cmd_precompute.cpp
   cmd_bench.cpp

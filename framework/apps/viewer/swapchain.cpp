@@ -87,4 +87,28 @@ Swapchain::~Swapchain() {
   if (swapchain_) vkDestroySwapchainKHR(device_.handle(), swapchain_, nullptr);
 }
 
+bool submit_and_present(const Device& device, const vk::Swapchain& swapchain, VkCommandBuffer cmd,
+                        uint32_t index, VkSemaphore acquired, VkSemaphore rendered, VkFence fence) {
+  VkPipelineStageFlags wait_stage = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
+  VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+  si.waitSemaphoreCount = 1;
+  si.pWaitSemaphores = &acquired;
+  si.pWaitDstStageMask = &wait_stage;
+  si.commandBufferCount = 1;
+  si.pCommandBuffers = &cmd;
+  si.signalSemaphoreCount = 1;
+  si.pSignalSemaphores = &rendered;
+  PRT_VK(vkQueueSubmit(device.queue(), 1, &si, fence));
+  VkSwapchainKHR sw = swapchain.handle();
+  VkPresentInfoKHR pi{VK_STRUCTURE_TYPE_PRESENT_INFO_KHR};
+  pi.waitSemaphoreCount = 1;
+  pi.pWaitSemaphores = &rendered;
+  pi.swapchainCount = 1;
+  pi.pSwapchains = &sw;
+  pi.pImageIndices = &index;
+  const VkResult pres = vkQueuePresentKHR(device.queue(), &pi);
+  if (pres != VK_SUBOPTIMAL_KHR && pres != VK_ERROR_OUT_OF_DATE_KHR) PRT_VK(pres);
+  return pres != VK_ERROR_OUT_OF_DATE_KHR;
+}
+
 }  // namespace prt::vk

@@ -44,4 +44,9 @@ class Swapchain {
   std::vector<Framebuffer> framebuffers_;
 };
 
+/// Submits cmd after `acquired`, signalling `rendered` and `fence`, and presents image index of
+/// swapchain. Returns false when the swapchain is out of date (recreate it).
+bool submit_and_present(const Device& device, const Swapchain& swapchain, VkCommandBuffer cmd,
+                        uint32_t index, VkSemaphore acquired, VkSemaphore rendered, VkFence fence);
+
 }  // namespace prt::vk

@@ -86,33 +86,6 @@ void record_frame(VkCommandBuffer cmd, const vk::Swapchain& swapchain, uint32_t 
   vkCmdEndRenderPass(cmd);
 }
 
-/// Submits cmd after `acquired`, signalling `rendered` and `fence`, and presents image index.
-/// Returns false when the swapchain is out of date (recreate it).
-bool submit_and_present(const vk::Device& device, const vk::Swapchain& swapchain,
-                        VkCommandBuffer cmd, uint32_t index, VkSemaphore acquired,
-                        VkSemaphore rendered, VkFence fence) {
-  VkPipelineStageFlags wait_stage = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
-  VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
-  si.waitSemaphoreCount = 1;
-  si.pWaitSemaphores = &acquired;
-  si.pWaitDstStageMask = &wait_stage;
-  si.commandBufferCount = 1;
-  si.pCommandBuffers = &cmd;
-  si.signalSemaphoreCount = 1;
-  si.pSignalSemaphores = &rendered;
-  PRT_VK(vkQueueSubmit(device.queue(), 1, &si, fence));
-  VkSwapchainKHR sw = swapchain.handle();
-  VkPresentInfoKHR pi{VK_STRUCTURE_TYPE_PRESENT_INFO_KHR};
-  pi.waitSemaphoreCount = 1;
-  pi.pWaitSemaphores = &rendered;
-  pi.swapchainCount = 1;
-  pi.pSwapchains = &sw;
-  pi.pImageIndices = &index;
-  const VkResult pres = vkQueuePresentKHR(device.queue(), &pi);
-  if (pres != VK_SUBOPTIMAL_KHR && pres != VK_ERROR_OUT_OF_DATE_KHR) PRT_VK(pres);
-  return pres != VK_ERROR_OUT_OF_DATE_KHR;
-}
-
 /// One run of the viewer: the window, the device and passes, and the state the frames change.
 class Session {
  public:
@@ -329,7 +302,7 @@ bool Session::present(FrameDraw d, const std::string& shot_path) {
   record_frame(cmd_, *swapchain_, index, d, sky_pass_, mesh_pass_, hybrid_.get(), imgui_);
   if (shot) shot->record(cmd_, swapchain_->image(index));
   PRT_VK(vkEndCommandBuffer(cmd_));
-  submit_and_present(device_, *swapchain_, cmd_, index, acquired_.get(), rendered_.get(), f);
+  vk::submit_and_present(device_, *swapchain_, cmd_, index, acquired_.get(), rendered_.get(), f);
   if (shot) {
     PRT_VK(vkWaitForFences(device_.handle(), 1, &f, VK_TRUE, UINT64_MAX));
     shot->write();
