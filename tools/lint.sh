@@ -30,7 +30,20 @@ else
 fi
 echo "prtlab lint: clang-tidy on ${#files[@]} files"
 log=$(mktemp)
-printf '%s\n' "${files[@]}" | xargs -P "$(nproc)" -n 4 "$CLANG_TIDY" -p build --quiet 2>/dev/null >"$log"
+# Tests size their arrays with small literal products (std::vector<double> v(K * 3)), which
+# bugprone-implicit-widening-of-multiplication-result flags by the dozen; the check is for the
+# library's w*h*4 and V*K sizes, so tests are checked without it.
+lib=() tests=()
+for f in "${files[@]}"; do
+  case "$f" in */tests/*) tests+=("$f") ;; *) lib+=("$f") ;; esac
+done
+{
+  ((${#lib[@]})) && printf '%s\n' "${lib[@]}" |
+    xargs -P "$(nproc)" -n 4 "$CLANG_TIDY" -p build --quiet 2>/dev/null
+  ((${#tests[@]})) && printf '%s\n' "${tests[@]}" |
+    xargs -P "$(nproc)" -n 4 "$CLANG_TIDY" -p build --quiet \
+      --checks=-bugprone-implicit-widening-of-multiplication-result 2>/dev/null
+} >"$log"
 if grep -q ': warning: \|: error: ' "$log"; then
   grep -A3 ': warning: \|: error: ' "$log"
   echo "prtlab lint: clang-tidy: $(grep -c ': warning: \|: error: ' "$log") findings"

@@ -220,7 +220,7 @@ EnvMap bench_envmap(bool cubemap, int res) {
       faces[f].resize(size_t(res) * res * 3);
       for (size_t i = 0; i < faces[f].size(); ++i)
         faces[f][i] =
-            float(radiance(double(i % (3 * res)) / res, double(f) + i / (3.0 * res * res)));
+            float(radiance(double(i % (3 * size_t(res))) / res, double(f) + i / (3.0 * res * res)));
     }
     return EnvMap::cubemap(res, std::move(faces), "procedural:bench");
   }

@@ -76,8 +76,9 @@ glm::dvec3 glossy_shade(const GlossyLobe& lobe, int order, const double* transfe
   for (int l = 0; l <= order; ++l) {
     glm::dvec3 band(0.0);
     for (int k = sh_index(l, -l); k <= sh_index(l, l); ++k)
-      band += y[static_cast<size_t>(k)] *
-              glm::dvec3(transferred[3 * k], transferred[3 * k + 1], transferred[3 * k + 2]);
+      band += y[static_cast<size_t>(k)] * glm::dvec3(transferred[3 * size_t(k)],
+                                                     transferred[3 * size_t(k) + 1],
+                                                     transferred[3 * size_t(k) + 2]);
     b += lobe.factors[static_cast<size_t>(l)] * band;  // Funk–Hecke: (G ∗ L')_lm = Ĝ_l L'_lm
   }
   return b;

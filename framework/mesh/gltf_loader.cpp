@@ -243,7 +243,7 @@ glm::dmat4 GltfReader::local_matrix(int n) const {
   if (!node.matrix.empty()) {
     glm::dmat4 m;
     for (int c = 0; c < 4; ++c)
-      for (int r = 0; r < 4; ++r) m[c][r] = node.matrix[size_t(4 * c + r)];  // column-major
+      for (int r = 0; r < 4; ++r) m[c][r] = node.matrix[4 * size_t(c) + size_t(r)];  // column-major
     return m;
   }
   glm::dmat4 t(1.0), r(1.0), s(1.0);

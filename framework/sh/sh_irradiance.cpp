@@ -46,7 +46,7 @@ IrradianceMatrixConstants irradiance_matrix_constants() {
 }
 
 glm::dmat4 irradiance_matrix(const double* L, int stride) {
-  auto at = [&](int l, int m) { return L[sh_index(l, m) * stride]; };
+  auto at = [&](int l, int m) { return L[std::ptrdiff_t{sh_index(l, m)} * stride]; };
   // [RH01a]'s basis has no Condon–Shortley phase: negate our m = ±1 coefficients.
   const double L00 = at(0, 0), L1m1 = -at(1, -1), L10 = at(1, 0), L11 = -at(1, 1);
   const double L2m2 = at(2, -2), L2m1 = -at(2, -1), L20 = at(2, 0), L21 = -at(2, 1);

@@ -139,7 +139,7 @@ void ShRotation::apply_strided(const double* in, double* out, int channels) cons
       for (int c = 0; c < channels; ++c) {
         double sum = 0;
         for (int j = 0; j < n2; ++j) sum += d[i * n2 + j] * in[(k0 + j) * channels + c];
-        tmp[static_cast<size_t>(i * channels + c)] = sum;
+        tmp[size_t(i) * size_t(channels) + size_t(c)] = sum;
       }
     }
     // Written after the band is complete, so in == out works.

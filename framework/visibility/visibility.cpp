@@ -62,9 +62,12 @@ PRT_SAME_FIELD(EmbreeRayHit, RTCRayHit, prim_id, hit.primID);
 PRT_SAME_FIELD(EmbreeRayHit, RTCRayHit, geom_id, hit.geomID);
 PRT_SAME_FIELD(EmbreeRayHit, RTCRayHit, inst_id, hit.instID);
 #undef PRT_SAME_FIELD
-static_assert(sizeof(EmbreeRay) == sizeof(RTCRay) && alignof(EmbreeRay) == alignof(RTCRay));
-static_assert(sizeof(EmbreeRayHit) == sizeof(RTCRayHit) &&
-              alignof(EmbreeRayHit) == alignof(RTCRayHit));
+// Two asserts each: clang-tidy's misc-redundant-expression sees `a == b && c == d` whose sides
+// evaluate to the same constants as one expression repeated.
+static_assert(sizeof(EmbreeRay) == sizeof(RTCRay));
+static_assert(alignof(EmbreeRay) == alignof(RTCRay));
+static_assert(sizeof(EmbreeRayHit) == sizeof(RTCRayHit));
+static_assert(alignof(EmbreeRayHit) == alignof(RTCRayHit));
 static_assert(RTC_INVALID_GEOMETRY_ID == UINT32_MAX);
 
 RTCIntersectContext incoherent_context() {

@@ -144,8 +144,8 @@ json sweep_irradiance(const Lesson& lesson, const std::vector<NamedEnvMap>& maps
                              {"min_irradiance", e.min_irradiance}});
     // Order-2 ringing on this map: luminance coefficients, min over a dense set, deringed.
     std::vector<double> lum(9);
-    for (int k = 0; k < 9; ++k)
-      lum[static_cast<size_t>(k)] = luminance({light[k * 3], light[k * 3 + 1], light[k * 3 + 2]});
+    for (size_t k = 0; k < 9; ++k)
+      lum[k] = luminance({light[k * 3], light[k * 3 + 1], light[k * 3 + 2]});
     const auto dirs = fibonacci_sphere(2000);
     const auto E2 = to_irradiance(lum, 2);
     const double h = dering_hann_width(E2, 2, dirs);

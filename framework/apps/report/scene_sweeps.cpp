@@ -172,7 +172,8 @@ json sweep_image(const Lesson& lesson, const std::string& scene_path, const Swee
     const auto T = solver.shadowed(lesson, false);
     const double t_pre = sw.seconds();
     Stopwatch swf;
-    const auto Lk = std::vector<double>(light.begin(), light.begin() + 3 * sh_count(N));
+    const auto Lk =
+        std::vector<double>(light.begin(), light.begin() + 3 * std::ptrdiff_t{sh_count(N)});
     const auto B = prt_radiance(T, sh_count(N), Lk);
     const double t_frame = swf.seconds();
     Stopwatch swp;

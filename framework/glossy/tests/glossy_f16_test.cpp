@@ -144,8 +144,7 @@ std::vector<double> synthetic_light(int order) {
   for (int l = 0; l <= order; ++l)
     for (int k = sh_index(l, -l); k <= sh_index(l, l); ++k)
       for (int c = 0; c < 3; ++c)
-        light[static_cast<size_t>(3 * k + c)] =
-            (l == 0 ? 3.0 : 2.0 * rng.next_double() - 1.0) / (l + 1);
+        light[3 * size_t(k) + size_t(c)] = (l == 0 ? 3.0 : 2.0 * rng.next_double() - 1.0) / (l + 1);
   return light;
 }
 

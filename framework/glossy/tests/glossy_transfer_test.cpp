@@ -85,7 +85,7 @@ struct SeedStats {
 template <class F>
 SeedStats over_seeds(int seeds, F radiance_for_seed) {
   std::vector<glm::dvec3> b;
-  for (int s = 0; s < seeds; ++s) b.push_back(radiance_for_seed(uint64_t(101 + s)));
+  for (int s = 0; s < seeds; ++s) b.push_back(radiance_for_seed(uint64_t{101} + uint64_t(s)));
   SeedStats st;
   for (const auto& x : b) st.mean += x / double(seeds);
   glm::dvec3 var(0.0);

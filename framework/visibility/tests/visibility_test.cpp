@@ -184,7 +184,7 @@ TEST(Visibility, ConcaveEdgeVerticesSeeTheAdjacentWall) {
   m.vertex_material.assign(m.positions.size(), 0);
   Visibility vis(m);
   for (int j = 1; j < n; ++j) {  // floor vertices on the edge x = 0 (not the corners)
-    const size_t v = static_cast<size_t>(j * (n + 1));
+    const size_t v = size_t(j) * size_t(n + 1);
     ASSERT_EQ(m.positions[v].x, 0.0f);
     const glm::dvec3 o = vis.vertex_origin(v);
     EXPECT_GT(o.x, 0.0);  // moved into the floor's fan, off the wall
