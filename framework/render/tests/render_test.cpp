@@ -10,6 +10,7 @@
 //               and the expected radiance from Ramamoorthi–Hanrahan's quadratic form
 //               (ρ/π) nᵀM n at the exact sphere normal of each pixel (sh/sh_irradiance.h) —
 //               a different formula for the same quantity.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -79,9 +80,10 @@ glm::dvec3 face_colour(const glm::dvec3& d) {
 /// Largest |component| over the second largest: > 1.15 keeps a ray ≥ ~4° from any face edge,
 /// where bilinear filtering of the constant-coloured faces gives the face colour exactly.
 double face_margin(const glm::dvec3& d) {
-  double a[3] = {std::abs(d.x), std::abs(d.y), std::abs(d.z)};
-  std::sort(a, a + 3);
-  return a[2] / std::max(a[1], 1e-12);
+  // max and middle without std::sort of a double[3] (clang-analyzer misreads that as garbage)
+  const double x = std::abs(d.x), y = std::abs(d.y), z = std::abs(d.z);
+  const double hi = std::max({x, y, z}), mid = x + y + z - hi - std::min({x, y, z});
+  return hi / std::max(mid, 1e-12);
 }
 
 EnvMap black_envmap() {
