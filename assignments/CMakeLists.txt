@@ -11,6 +11,7 @@ prtlab_add_lesson(prtlab_lesson_student
     prt/interreflection.cpp
     prt/sh_rotation.cpp
     prt/glossy_transfer.cpp
+    prt/light_extraction.cpp
 )
 prtlab_add_cli(prtlab prtlab_lesson_student "student")
 

@@ -10,6 +10,7 @@ prtlab_add_lesson(prtlab_lesson_reference
     prt/interreflection.cpp
     prt/sh_rotation.cpp
     prt/glossy_transfer.cpp
+    prt/light_extraction.cpp
     # BEGIN SOLUTION
     # Instructor-only Part 1 variants for the report (transfer/lesson_table.h).
     instructor/light_precision.cpp
@@ -32,5 +33,6 @@ prtlab_add_test(test_reference
     prt/tests/light_precision_test.cpp
     prt/tests/transfer_stability_test.cpp
     prt/tests/hybrid_test.cpp
+    prt/tests/light_extraction_test.cpp
   LIBS prtlab_lesson_reference prtlab::framework)
 # END SOLUTION

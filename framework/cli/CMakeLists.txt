@@ -13,6 +13,7 @@ add_library(prtlab_cli STATIC
   cmd_report.cpp
   cmd_demo.cpp
   cmd_glossy_apply.cpp
+  cmd_extract_lights.cpp
 )
 target_link_libraries(prtlab_cli PUBLIC prtlab::framework prtlab_app_demos prtlab_app_report
                       nlohmann_json::nlohmann_json)

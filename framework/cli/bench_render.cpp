@@ -178,7 +178,7 @@ nlohmann::json bench_render_hybrid(const Lesson& lesson, const std::string& scen
     cam = scene.camera;
     LightExtractionOptions o;
     o.count = max_lights;
-    lights = extract_lights(env, o).lights;
+    lights = extract_lights(lesson, env, o).lights;
     scene_name = path;
   } catch (const InputError& e) {
     if (!scene_path.empty()) throw;

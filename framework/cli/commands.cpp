@@ -12,6 +12,7 @@ Command command_rotate_light();
 Command command_report();
 Command command_demo();
 Command command_glossy_apply();
+Command command_extract_lights();
 #ifdef PRTLAB_WITH_RENDER
 Command command_render();
 Command command_view();
@@ -19,11 +20,11 @@ Command command_view();
 
 const std::vector<Command>& all_commands() {
   static const std::vector<Command> table = {
-      command_info(),   command_project(), command_precompute(),
-      command_bench(),  command_sh_eval(), command_rotate_light(),
-      command_report(), command_demo(),    command_glossy_apply(),
+      command_info(),         command_project(),        command_precompute(), command_bench(),
+      command_sh_eval(),      command_rotate_light(),   command_report(),     command_demo(),
+      command_glossy_apply(), command_extract_lights(),
 #ifdef PRTLAB_WITH_RENDER
-      command_render(), command_view(),
+      command_render(),       command_view(),
 #endif
   };
   return table;

@@ -1,4 +1,5 @@
-// prtlab/lights/light_extraction.cpp — the method of light_extraction.h.
+// prtlab/lights/light_extraction.cpp — the method of light_extraction.h: the lesson's Part 7 run
+// once per light, its results checked, and the choice of which lights to keep.
 #include "lights/light_extraction.h"
 
 #include <algorithm>
@@ -6,24 +7,14 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
-#include <numeric>
 
 #include <glm/geometric.hpp>
 
 #include "core/error.h"
+#include "lights/cone_texels.h"
 
 namespace prt {
 namespace {
-
-constexpr double kGrowth = 1.25;    // cone radius step
-constexpr double kRingOuter = 1.5;  // the fill ring is (θ, 1.5θ]
-constexpr double kPlateau =
-    0.02;  // widening by kGrowth changes the excess by < 2%: the light ended
-
-/// Angle between unit vectors, stable at 0 (acos loses half the digits there).
-double angle_between(const glm::dvec3& a, const glm::dvec3& b) {
-  return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b));
-}
 
 std::string percent(double f) {
   char buf[32];
@@ -31,31 +22,23 @@ std::string percent(double f) {
   return buf;
 }
 
-/// Every texel's direction and solid angle, and the radiance as one flat float array in texel
-/// order (envmap.h: a cubemap's faces one after the other), which the residual is built from.
-struct TexelTable {
-  std::vector<glm::dvec3> dir;
-  std::vector<double> w;
-  std::vector<float> rgb;
-};
+std::string vec_text(const glm::dvec3& v) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "(%.9g, %.9g, %.9g)", v.x, v.y, v.z);
+  return buf;
+}
 
-TexelTable texel_table(const EnvMap& env) {
-  TexelTable t;
-  const size_t n = env.texel_count();
-  t.dir.resize(n);
-  t.w.resize(n);
-  for (size_t i = 0; i < n; ++i) {
-    const EnvTexel x = env.texel(i);
-    t.dir[i] = x.dir;
-    t.w[i] = x.solid_angle;
-  }
+/// The radiance as one flat float array in texel order (envmap.h: a cubemap's faces one after
+/// the other): what Part 7's residual is.
+std::vector<float> texel_rgb(const EnvMap& env) {
+  std::vector<float> rgb;
   if (env.layout() == EnvLayout::LatLong) {
-    t.rgb = env.pixels();
+    rgb = env.pixels();
   } else {
-    for (int f = 0; f < 6; ++f) t.rgb.insert(t.rgb.end(), env.face(f).begin(), env.face(f).end());
+    for (int f = 0; f < 6; ++f) rgb.insert(rgb.end(), env.face(f).begin(), env.face(f).end());
   }
-  PRT_ASSERT(t.rgb.size() == 3 * n, "texel storage matches texel_count");
-  return t;
+  PRT_ASSERT(rgb.size() == 3 * env.texel_count(), "texel storage matches texel_count");
+  return rgb;
 }
 
 EnvMap residual_map(const EnvMap& env, const std::vector<float>& rgb) {
@@ -78,81 +61,92 @@ glm::dvec3 rgb_at(const std::vector<float>& rgb, size_t i) {
   return {rgb[3 * i], rgb[3 * i + 1], rgb[3 * i + 2]};
 }
 
-/// The texels near a peak sorted by angle, with prefix sums: cone and ring sums in O(log n).
-class ConeSums {
- public:
-  ConeSums(const TexelTable& t, const std::vector<float>& rgb, const glm::dvec3& peak,
-           double max_angle) {
-    const double c = std::cos(max_angle);
-    for (size_t i = 0; i < t.dir.size(); ++i)
-      if (glm::dot(t.dir[i], peak) >= c) idx_.push_back(i);
-    std::vector<double> ang(t.dir.size());
-    for (size_t i : idx_) ang[i] = angle_between(t.dir[i], peak);
-    std::sort(idx_.begin(), idx_.end(), [&](size_t a, size_t b) { return ang[a] < ang[b]; });
-    angle_.resize(idx_.size());
-    w_.assign(idx_.size() + 1, 0.0);
-    y_.assign(idx_.size() + 1, 0.0);
-    s_.assign(idx_.size() + 1, glm::dvec3(0.0));
-    for (size_t k = 0; k < idx_.size(); ++k) {
-      const size_t i = idx_[k];
-      const glm::dvec3 L = rgb_at(rgb, i);
-      angle_[k] = ang[i];
-      w_[k + 1] = w_[k] + t.w[i];
-      y_[k + 1] = y_[k] + t.w[i] * rgb_luminance(L);
-      s_[k + 1] = s_[k] + t.w[i] * L;
-    }
-  }
-  /// How many of the sorted texels lie within angle θ.
-  size_t upto(double theta) const {
-    return static_cast<size_t>(std::upper_bound(angle_.begin(), angle_.end(), theta) -
-                               angle_.begin());
-  }
-  /// The ring (θ, 1.5θ]'s mean RGB; false if the ring holds no texel.
-  bool ring_mean(double theta, glm::dvec3* fill) const {
-    const size_t a = upto(theta), b = upto(kRingOuter * theta);
-    if (w_[b] - w_[a] <= 0) return false;
-    *fill = (s_[b] - s_[a]) / (w_[b] - w_[a]);
-    return true;
-  }
-  /// X(θ) = Σ_{cone θ} (Y − Y_fill) ΔΩ with the fill of ring_mean(θ).
-  bool excess(double theta, double* x) const {
-    glm::dvec3 fill(0.0);
-    if (!ring_mean(theta, &fill)) return false;
-    const size_t a = upto(theta);
-    *x = y_[a] - rgb_luminance(fill) * w_[a];
-    return true;
-  }
-  const std::vector<size_t>& indices() const { return idx_; }
-
- private:
-  std::vector<size_t> idx_;
-  std::vector<double> angle_, w_, y_;
-  std::vector<glm::dvec3> s_;
-};
-
 struct Examined {
   glm::dvec3 peak;
   double radius;
 };
 
+/// One call of the lesson's Part 7 on the map so far (rgb): what it found, checked, and in
+/// *residual the map with it cut out. NumericError("lights", "extract_light: …") when the lesson
+/// returned NaN/Inf, a peak outside the map, a cone past the cap or a direction not unit.
+FoundLight run_part(const Lesson& lesson, const EnvMap& env, const std::vector<float>& rgb,
+                    const std::vector<uint8_t>& skip, double max_radius,
+                    std::vector<float>* residual) {
+  const EnvMap so_far = residual_map(env, rgb);
+  *residual = rgb;
+  FoundLight f;
+  lesson.extract_light(so_far, LightSearch{skip.data(), max_radius}, residual->data(), &f);
+  if (f.peak == FoundLight::kNoTexel) return f;
+  const std::string where = "extract_light: ";
+  if (f.peak >= env.texel_count())
+    throw NumericError("lights", where + "peak texel " + std::to_string(f.peak) +
+                                     " is outside the map (" + std::to_string(env.texel_count()) +
+                                     " texels)");
+  if (!(f.cone_radius >= 0 && f.cone_radius <= max_radius * (1 + 1e-9)))
+    throw NumericError("lights",
+                       where + "cone radius " + std::to_string(f.cone_radius) +
+                           " rad is outside [0, max_radius = " + std::to_string(max_radius) + "]");
+  for (size_t i = 0; i < residual->size(); ++i)
+    if (!std::isfinite((*residual)[i]))
+      throw NumericError("lights", where + "residual texel " + std::to_string(i / 3) +
+                                       ", channel " + std::to_string(i % 3) + " is NaN or Inf");
+  if (f.cone_radius == 0) return f;  // not compact: power, direction and size are not read
+  const bool finite = std::isfinite(f.power.x + f.power.y + f.power.z) &&
+                      std::isfinite(f.direction.x + f.direction.y + f.direction.z) &&
+                      std::isfinite(f.angular_radius);
+  if (!finite)
+    throw NumericError("lights", where + "a NaN or Inf in the light: power " + vec_text(f.power) +
+                                     ", direction " + vec_text(f.direction) + ", angular radius " +
+                                     std::to_string(f.angular_radius));
+  if (std::abs(glm::length(f.direction) - 1) > 1e-6)
+    throw NumericError("lights",
+                       where + "direction " + vec_text(f.direction) + " is not unit length");
+  if (!(f.angular_radius >= 0 && f.angular_radius < std::numbers::pi))
+    throw NumericError("lights", where + "angular radius " + std::to_string(f.angular_radius) +
+                                     " rad is outside [0, pi)");
+  return f;
+}
+
+ExtractedLight complete(const EnvMap& env, const FoundLight& f, double map_energy) {
+  ExtractedLight L;
+  L.direction = glm::normalize(f.direction);
+  L.power = f.power;
+  L.angular_radius = f.angular_radius;
+  L.solid_angle = 2 * std::numbers::pi * (1 - std::cos(f.angular_radius));
+  L.cone_radius = f.cone_radius;
+  L.peak_texel = f.peak;
+  const glm::dvec3 axis = env.texel(f.peak).dir;
+  for (size_t i = 0, n = env.texel_count(); i < n; ++i) {
+    const EnvTexel t = env.texel(i);
+    if (angle_between(t.dir, axis) <= f.cone_radius) L.cone_solid_angle += t.solid_angle;
+  }
+  L.energy_fraction = map_energy > 0 ? rgb_luminance(L.power) / map_energy : 0;
+  return L;
+}
+
 }  // namespace
 
-double rgb_luminance(const glm::dvec3& c) { return 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z; }
-
-LightExtraction extract_lights(const EnvMap& env, const LightExtractionOptions& opt) {
+LightExtraction extract_lights(const Lesson& lesson, const EnvMap& env,
+                               const LightExtractionOptions& opt) {
+  require_part(lesson, lesson.extract_light, "extract_light");
   PRT_ASSERT(opt.count >= -1 && opt.count <= kMaxLights, "light count in [-1, kMaxLights]");
   PRT_ASSERT(opt.threshold > 0 && opt.threshold <= 1, "threshold in (0, 1]");
   PRT_ASSERT(opt.max_radius_deg > 0 && opt.max_radius_deg <= 45, "max_radius_deg in (0, 45]");
-  const TexelTable t = texel_table(env);
-  const size_t n = t.w.size();
-  std::vector<float> rgb = t.rgb;  // the residual, edited in place
+  const size_t n = env.texel_count();
+  std::vector<glm::dvec3> dir(n);
   LightExtraction out;
-  for (size_t i = 0; i < n; ++i) out.map_energy += t.w[i] * rgb_luminance(rgb_at(rgb, i));
+  for (size_t i = 0; i < n; ++i) {
+    const EnvTexel t = env.texel(i);
+    dir[i] = t.dir;
+    out.map_energy += t.solid_angle * rgb_luminance(t.radiance);
+  }
+  std::vector<float> rgb = texel_rgb(env), candidate;  // the map so far; a light cut out of it
   const double mean = out.map_energy / (4 * std::numbers::pi);
   const bool automatic = opt.count < 0;
   const int want = automatic ? kMaxLights : opt.count;
   const double max_radius = opt.max_radius_deg * std::numbers::pi / 180;
   std::vector<Examined> examined;
+  std::vector<uint8_t> skip(n, 0);
   std::string why;
   if (want == 0) why = "0 lights asked for";
   if (!(out.map_energy > 0)) why = "the map holds no light";
@@ -162,79 +156,45 @@ LightExtraction extract_lights(const EnvMap& env, const LightExtractionOptions& 
       why = "looked at " + std::to_string(kMaxExamined) + " peaks";
       break;
     }
-    // 1. the brightest texel outside every examined cone
-    size_t peak = n;
-    double peak_y = -1;
-    for (size_t i = 0; i < n; ++i) {
-      const double y = rgb_luminance(rgb_at(rgb, i));
-      if (y <= peak_y) continue;
-      bool inside = false;
-      for (const Examined& e : examined)
-        inside = inside || angle_between(t.dir[i], e.peak) <= e.radius;
-      if (!inside) peak = i, peak_y = y;
+    // 1-3. the lesson: the brightest texel outside every examined cone, its cone, the light
+    const FoundLight f = run_part(lesson, env, rgb, skip, max_radius, &candidate);
+    if (f.peak == FoundLight::kNoTexel) {
+      why = "the lesson's extract_light found no peak (not implemented yet?)";
+      break;
     }
-    if (peak == n || peak_y < kPeakOverMean * mean) {
+    const glm::dvec3 p = dir[f.peak];
+    if (rgb_luminance(rgb_at(rgb, f.peak)) < kPeakOverMean * mean) {
       why = "no texel left brighter than " + std::to_string(static_cast<int>(kPeakOverMean)) +
             "x the map's mean luminance";
       break;
     }
-    const glm::dvec3 p = t.dir[peak];
-    // 2. grow the cone until the excess stops changing
-    const ConeSums sums(t, rgb, p, kRingOuter * max_radius * kGrowth);
-    double theta = 2 * std::sqrt(t.w[peak]), found = 0;
-    for (; theta <= max_radius; theta *= kGrowth) {
-      double x0, x1;
-      if (!sums.excess(theta, &x0) || !sums.excess(theta * kGrowth, &x1)) continue;
-      if (x0 > 0 && std::abs(x1 - x0) <= kPlateau * x0) {
-        found = theta;
-        break;
-      }
-    }
-    if (found == 0) {  // not compact: leave it to PRT, look elsewhere
-      examined.push_back({p, max_radius});
+    const double looked = f.cone_radius > 0 ? f.cone_radius : max_radius;
+    const auto examine = [&](double radius) {
+      examined.push_back({p, radius});
+      for (size_t i = 0; i < n; ++i)
+        if (!skip[i] && angle_between(dir[i], p) <= radius) skip[i] = 1;
+      skip[f.peak] = 1;  // a cone narrower than the peak texel still moves the search on
+    };
+    if (f.cone_radius == 0) {  // not compact: leave it to PRT, look elsewhere
+      ExtractedLight c;
+      c.direction = p;
+      c.peak_texel = f.peak;
+      out.examined.push_back(c);
+      examine(looked);
       continue;
     }
-    // 3. the light, measured against the float fill that the residual will hold
-    glm::dvec3 fill(0.0);
-    sums.ring_mean(found, &fill);
-    const glm::vec3 fill_f(glm::max(fill, glm::dvec3(0.0)));
-    const glm::dvec3 fd(fill_f);
-    const size_t cone = sums.upto(found);
-    ExtractedLight L;
-    glm::dvec3 centroid(0.0);
-    for (size_t k = 0; k < cone; ++k) {
-      const size_t i = sums.indices()[k];
-      const glm::dvec3 c = rgb_at(rgb, i);
-      L.power += (c - fd) * t.w[i];
-      L.cone_solid_angle += t.w[i];
-      centroid += std::max(0.0, rgb_luminance(c - fd)) * t.w[i] * t.dir[i];
-    }
-    L.direction = glm::length(centroid) > 0 ? glm::normalize(centroid) : p;
-    double m2 = 0, mw = 0;
-    for (size_t k = 0; k < cone; ++k) {
-      const size_t i = sums.indices()[k];
-      const double e = std::max(0.0, rgb_luminance(rgb_at(rgb, i) - fd)) * t.w[i];
-      const double a = angle_between(t.dir[i], L.direction);
-      m2 += e * a * a;
-      mw += e;
-    }
-    L.angular_radius = mw > 0 ? std::sqrt(2 * m2 / mw) : found;
-    L.solid_angle = 2 * std::numbers::pi * (1 - std::cos(L.angular_radius));
-    L.cone_radius = found;
-    L.energy_fraction = rgb_luminance(L.power) / out.map_energy;
+    const ExtractedLight L = complete(env, f, out.map_energy);
     // 4. accept, or remember and look at the next peak
     const bool ok = automatic ? L.energy_fraction >= opt.threshold : rgb_luminance(L.power) > 0;
     if (!ok) {
       if (automatic && why.empty())
         out.note = "next light candidate carries " + percent(L.energy_fraction) + " < threshold " +
                    percent(opt.threshold);
-      examined.push_back({p, found});
+      out.examined.push_back(L);
+      examine(looked);
       continue;
     }
-    for (size_t k = 0; k < cone; ++k) {
-      const size_t i = sums.indices()[k];
-      rgb[3 * i] = fill_f.x, rgb[3 * i + 1] = fill_f.y, rgb[3 * i + 2] = fill_f.z;
-    }
+    rgb.swap(candidate);
     out.lights.push_back(L);
   }
   std::stable_sort(out.lights.begin(), out.lights.end(),

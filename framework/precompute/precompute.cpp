@@ -171,17 +171,17 @@ PrecomputeResult run_plan(const PrecomputeInputs& in, const PrecomputeOptions& o
     LightExtractionOptions lo;
     lo.count = prt.lights;
     lo.threshold = prt.light_threshold;
-    LightExtraction x = extract_lights(in.env, lo);
+    const TodoWatch watch;  // Part 7 (extract_light) and Part 1 (the residual) are the lesson's
+    LightExtraction x = extract_lights(lesson, in.env, lo);
     res.lights_note = x.note;
     if (x.lights.empty()) {
       *r = {"lights", StageStatus::Skipped, "no lights extracted: " + x.note, 0.0, false};
     } else {
-      const TodoWatch watch;
       res.light_residual = compute_light(lesson, x.residual, prt.order);
       r->reason = x.note + "; residual projected by the lesson";
-      watch.mark(r, watch.new_messages());
       res.lights = std::move(x.lights);
     }
+    watch.mark(r, watch.new_messages());
     r->seconds = since(t0);
   }
 

@@ -10,7 +10,8 @@ target_link_libraries(prtlab_lesson_types PUBLIC prtlab_core prtlab_envmap_texel
 add_library(prtlab_lesson_api INTERFACE)
 add_library(prtlab::lesson_api ALIAS prtlab_lesson_api)
 target_link_libraries(prtlab_lesson_api INTERFACE
-  prtlab_core prtlab_sh_basis prtlab_envmap_texels prtlab_lesson_types glm::glm)
+  prtlab_core prtlab_sh_basis prtlab_envmap_texels prtlab_lights_lesson prtlab_lesson_types
+  glm::glm)
 
 add_library(prtlab_transfer STATIC
   light.cpp

@@ -8,8 +8,9 @@
 // — and calls the parts through a Lesson value (transfer/lesson_table.h) passed to it.
 //
 // What a lesson may call (the lesson API, CMake target prtlab::lesson_api): the SH basis
-// (sh/sh.h), the envmap's texels (envmap/envmap.h), the types of this file, PRT_TODO
-// (core/todo.h), glm, the C++ standard library. Nothing that computes a part links: every
+// (sh/sh.h), the envmap's texels (envmap/envmap.h), the cone helper of Part 7
+// (lights/cone_texels.h: ConeTexels, angle_between, rgb_luminance), the types of this file,
+// PRT_TODO (core/todo.h), glm, the C++ standard library. Nothing that computes a part links: every
 // lesson library is also linked alone against the lesson API (target lesson-check-<name>), and
 // a call to, say, the framework's SH rotation fails the build with a message naming it.
 //
@@ -38,6 +39,7 @@
 #include <glm/vec3.hpp>
 
 #include "envmap/envmap.h"
+#include "lights/cone_texels.h"
 
 namespace prt {
 
@@ -115,6 +117,38 @@ class TransferField {
   int coeffs_;
 };
 
+// ---- Part 7 (bonus): the brightest compact light, cut out of the environment -------------------
+// The hybrid of docs/hybrid.md shadow-maps the brightest compact lights and leaves the rest to
+// PRT. Per light, the lesson finds it and splits it off the map (docs/handout.md#part-7):
+//   peak   the brightest texel (rgb_luminance) not marked in LightSearch::skip
+//   cone   θ_0 = 2√ΔΩ_peak, θ_{n+1} = kConeGrowth·θ_n while θ_n ≤ max_radius; the fill F(θ) is the
+//          ring's mean (ConeTexels::fill), the excess X(θ) = Σ_{cone θ} (Y(L) − Y(F(θ))) ΔΩ; the
+//          light's cone is the first θ with X(θ) > 0 and |X(kConeGrowth·θ) − X(θ)| ≤ kPlateau·X(θ)
+//   power  E_c = Σ_cone (L_c − F_c) ΔΩ, F rounded to float (the value the residual stores)
+//   cut    the cone's texels → F: Σ_texels L_res ΔΩ + E = Σ_texels L ΔΩ (energy conserved)
+// The framework (lights/light_extraction.h) calls it once per light on the map so far, decides
+// which lights to keep (count, threshold) and where to look next (skip).
+
+inline constexpr double kConeGrowth = 1.25;  ///< the cone's radius grows by this factor a step
+inline constexpr double kPlateau = 0.02;     ///< the excess changed by less: the light has ended
+
+/// Where Part 7 looks for a light.
+struct LightSearch {
+  const uint8_t* skip = nullptr;  ///< texel_count() entries; != 0: inside a cone already examined
+  double max_radius = 0;          ///< rad, in (0, π/4]: the largest cone that is still compact
+};
+
+/// What Part 7 found. The caller passes it as constructed here; left so (peak = kNoTexel) means
+/// no peak was searched: what a stub returns, and the framework extracts nothing.
+struct FoundLight {
+  static constexpr size_t kNoTexel = SIZE_MAX;
+  size_t peak = kNoTexel;     ///< the peak texel's index (EnvMap::texel)
+  double cone_radius = 0;     ///< rad: the light's cone; 0 = no plateau up to max_radius
+  glm::dvec3 power{0.0};      ///< E_c per RGB channel (radiance · sr); cone_radius > 0 only
+  glm::dvec3 direction{0.0};  ///< unit: the centroid Σ e_t ω_t of the excess e_t (see the part)
+  double angular_radius = 0;  ///< rad: √(2 Σ e_t β_t² / Σ e_t), β_t = angle(ω_t, direction)
+};
+
 }  // namespace prt
 
 // ---- The parts: what a lesson library defines ------------------------------------------------
@@ -142,6 +176,14 @@ void transfer_bounce(const TransferVertex& v, const SampleSet& samples, const Ve
 /// rotation R (the environment turns by R: L'(ω) = L(R⁻¹ω)). in/out have 9 entries; out[0]
 /// must equal in[0].
 void rotate_sh_bands12(const glm::dmat3& R, const double* in, double* out);
+
+/// Part 7 (bonus). Find the brightest compact light of env (the map so far: the lights already
+/// extracted are cut out of it) and cut it out. residual: env.texel_count() × 3 floats in texel
+/// order (EnvMap::texel(i) is residual[3i..3i+2]), on entry env's radiance; on return the light's
+/// cone holds its fill and every other texel is unchanged. Not compact (no plateau): light->peak
+/// set, cone_radius 0, residual unchanged. See the Part 7 block above and docs/handout.md#part-7.
+void extract_light(const EnvMap& env, const LightSearch& search, float* residual,
+                   FoundLight* light);
 
 /// Glossy bonus (docs/glossy.md#student-bonus): the transferred incident radiance of a glossy
 /// vertex, out[j*3 + c] = Σ_k M[j*coeffs + k] · light_rgb[k*3 + c] for j, k < coeffs (M: the

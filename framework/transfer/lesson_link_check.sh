@@ -13,7 +13,8 @@ if [ -n "$missing" ]; then
   printf '\nprtlab: the %s lesson calls functions that are not part of the lesson API:\n' "$lesson"
   printf '%s\n' "$missing" | sed 's/^/    /'
   printf '%s\n' "A lesson may call the SH basis (sh/sh.h), the envmap's texels (envmap/envmap.h)," \
-    "the types of transfer/lesson.h, PRT_TODO, glm and the C++ standard library — nothing that" \
+    "Part 7's cone helper (lights/cone_texels.h), the types of transfer/lesson.h, PRT_TODO, glm" \
+    "and the C++ standard library — nothing that" \
     "computes a part for you (docs/handout.md#the-lesson-api)."
 fi
 exit "$status"

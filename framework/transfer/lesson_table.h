@@ -43,6 +43,9 @@ struct Lesson {
   std::function<void(const glm::dmat3& R, const double* in, double* out)> rotate_sh_bands12;
   std::function<void(const float* M, int coeffs, const double* light_rgb, double* out)>
       glossy_apply;
+  std::function<void(const EnvMap& env, const LightSearch& search, float* residual,
+                     FoundLight* light)>
+      extract_light;
 
   /// Instructor-only variants of Part 1 for the report's accumulation study (docs/report.md):
   /// the same texel sum accumulated in float32, and in long double with Kahan compensation.

@@ -615,7 +615,7 @@ def test_todo_doc_anchors_exist_in_the_handout():
     handout = (REPO / "docs/handout.md").read_text(encoding="utf-8")
     parts = re.split(r'<a id="(part-\d+)"></a>', handout)
     sections = dict(zip(parts[1::2], parts[2::2]))
-    assert sorted(sections) == [f"part-{n}" for n in range(1, 7)]
+    assert sorted(sections) == [f"part-{n}" for n in range(1, 8)]
     seen = 0
     for rel in (REPO / "assignments/ALLOWLIST").read_text().splitlines():
         text = (REPO / rel).read_text(encoding="utf-8")

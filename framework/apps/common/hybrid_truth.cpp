@@ -45,11 +45,12 @@ std::vector<glm::dvec3> changed_texels_pixels(const std::vector<PixelSurface>& p
   return out;
 }
 
-std::vector<glm::dvec3> hybrid_truth_pixels(const std::vector<PixelSurface>& px, const EnvMap& env,
+std::vector<glm::dvec3> hybrid_truth_pixels(const Lesson& lesson,
+                                            const std::vector<PixelSurface>& px, const EnvMap& env,
                                             const Visibility& vis) {
   LightExtractionOptions all;
   all.count = kMaxLights;
-  const LightExtraction split = extract_lights(env, all);
+  const LightExtraction split = extract_lights(lesson, env, all);
   std::vector<glm::dvec3> truth =
       brute_force_pixels(px, resample_to_cubemap(split.residual, 32, 4), vis);
   const auto suns = changed_texels_pixels(px, env, split.residual, vis);

@@ -15,6 +15,7 @@
 
 #include "analysis/pixel_reference.h"
 #include "envmap/envmap.h"
+#include "transfer/lesson_table.h"
 #include "visibility/visibility.h"
 
 namespace prt {
@@ -24,8 +25,11 @@ std::vector<glm::dvec3> changed_texels_pixels(const std::vector<PixelSurface>& p
                                               const EnvMap& env, const EnvMap& residual,
                                               const Visibility& vis);
 
-/// The truth above, per pixel (0 where nothing was hit).
-std::vector<glm::dvec3> hybrid_truth_pixels(const std::vector<PixelSurface>& px, const EnvMap& env,
+/// The truth above, per pixel (0 where nothing was hit). The split is the lesson's (Part 7,
+/// lights/light_extraction.h); the sum is exact whatever it cut out, the residual's share and
+/// the changed texels' add up to env.
+std::vector<glm::dvec3> hybrid_truth_pixels(const Lesson& lesson,
+                                            const std::vector<PixelSurface>& px, const EnvMap& env,
                                             const Visibility& vis);
 
 }  // namespace prt

@@ -65,7 +65,7 @@ HybridScene load_hybrid_scene(const std::string& root, const Lesson& lesson, int
   const SampleSet set = make_sample_set(kOrder, 256, 1);
   s.T = TransferSolver(s.in.mesh, s.in.albedo, set, s.vis.get()).shadowed(lesson, false);
   s.full = compute_light(lesson, s.in.env, kOrder);
-  s.truth = hybrid_truth_pixels(s.px, s.in.env, *s.vis);
+  s.truth = hybrid_truth_pixels(lesson, s.px, s.in.env, *s.vis);
   return s;
 }
 
@@ -81,11 +81,11 @@ struct KLights {
   int found = 0;
 };
 KLights lights_for(const HybridScene& s, const Lesson& lesson, int k) {
-  LightExtraction x = extract_lights(s.in.env);
+  LightExtraction x = extract_lights(lesson, s.in.env);
   if (static_cast<int>(x.lights.size()) > k) {
     LightExtractionOptions o;
     o.count = k;
-    x = extract_lights(s.in.env, o);
+    x = extract_lights(lesson, s.in.env, o);
   }
   KLights r{x.lights, compute_light(lesson, x.residual, kOrder), static_cast<int>(x.lights.size())};
   const glm::dvec3 dirs[4] = {

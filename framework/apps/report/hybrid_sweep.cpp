@@ -46,7 +46,7 @@ nlohmann::json hybrid_frame_times(const Lesson& lesson, const Mesh& mesh, const 
   const bool have_load = getloadavg(load, 3) == 3;
   LightExtractionOptions all;
   all.count = kMaxLights;
-  const LightExtraction x = extract_lights(env, all);
+  const LightExtraction x = extract_lights(lesson, env, all);
   VulkanPrtView view(mesh, env, lesson);
   view.set_prt(transfer, coeffs, light);
   // Timing only: the k lights of one extraction and its residual (the cost of a light does not
@@ -112,7 +112,7 @@ nlohmann::json sweep_hybrid(const Lesson& lesson, const std::string& scene_path,
   Stopwatch st;
   LightExtractionOptions all;
   all.count = kMaxLights;
-  const std::vector<glm::dvec3> truth = hybrid_truth_pixels(px, in.env, vis);
+  const std::vector<glm::dvec3> truth = hybrid_truth_pixels(lesson, px, in.env, vis);
   j["truth_seconds"] = st.seconds();
   // ---- precompute: the transfer once at order 8, the lights for each k ------------------------
   Stopwatch stt;
@@ -139,7 +139,7 @@ nlohmann::json sweep_hybrid(const Lesson& lesson, const std::string& scene_path,
     LightExtractionOptions o;
     o.count = k;
     Stopwatch se;
-    const LightExtraction x = extract_lights(in.env, o);
+    const LightExtraction x = extract_lights(lesson, in.env, o);
     const double extract_s = se.seconds();
     Stopwatch sr;
     const std::vector<double> R = compute_light(lesson, x.residual, top);

@@ -78,9 +78,31 @@ void reset_counters() {
   g_nan_vertex = -1;
 }
 
+/// Part 7 for this file's maps only: the texels brighter than 1 (sun_env's sun on a sky of
+/// 0.5, by construction) are the light, cut back to the sky's 0.5; none → a texel of the sky
+/// reported as not compact, which the framework's peak test then stops at.
+void fake_extract_light(const EnvMap& env, const LightSearch& s, float* residual, FoundLight* f) {
+  glm::dvec3 sum_dir(0.0);
+  for (size_t i = 0; i < env.texel_count(); ++i) {
+    const EnvTexel t = env.texel(i);
+    if (s.skip[i] || t.radiance.x <= 1.0) continue;
+    f->peak = i;
+    f->power += (t.radiance - glm::dvec3(0.5)) * t.solid_angle;
+    sum_dir += t.solid_angle * t.dir;
+    for (int c = 0; c < 3; ++c) residual[3 * i + c] = 0.5f;
+  }
+  if (f->peak == FoundLight::kNoTexel) {
+    f->peak = 0;
+    return;
+  }
+  f->cone_radius = 0.2, f->angular_radius = 0.1;
+  f->direction = glm::normalize(sum_dir);
+}
+
 Lesson fake_lesson() {
   Lesson l;
   l.name = "fake";
+  l.extract_light = fake_extract_light;
   l.project_light = fake_project;
   l.transfer_unshadowed = fake_unshadowed;
   l.transfer_shadowed = fake_shadowed;

@@ -3,7 +3,8 @@
 //
 // Scene: a ball on a floor under one synthetic sun — a 5° disc of radiance 1000 on a constant sky
 // (0.5, 0.6, 0.8), a 24² cubemap, as reference/prt/tests/hybrid_test.cpp — split by
-// extract_lights into one light and the residual. The transfer is any per-vertex T (here the
+// extract_lights, with a stand-in for the lesson's Part 7 (sun_sky_lesson), into one light and
+// the residual. The transfer is any per-vertex T (here the
 // unshadowed zonal form (ρ/π) A_l Y_lm(n)): both sides are given the same T and the residual's SH
 // (projected here by a texel sum), so what differs is only the lights' visibility: PCF over a
 // shadow map on the GPU, 16 shadow rays over the light's disc on the CPU.
@@ -18,6 +19,7 @@
 //   PCSS estimate tan θ (d_r − d_b), with bias): relative RMS ≤ 2%, issue 14's bound for the
 //   hybrid against the truth, which a shadow map must meet to be worth having. The lights' part
 //   alone gets ≤ 5% (it is the whole of the difference, on a ~3× smaller norm).
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -61,6 +63,34 @@ EnvMap sun_sky(double radius_deg, int res) {
   return bake_envmap(fn, EnvLayout::Cubemap, res, 4, "test:sun-sky");
 }
 
+/// Part 7 for sun_sky only, by construction (a stand-in for a lesson: this framework test has
+/// none): the texels brighter than the sky are the sun, cut back to the sky; direction kSunDir,
+/// angular radius the disc's.
+Lesson sun_sky_lesson(double radius_deg) {
+  Lesson l;
+  l.name = "sun-sky";
+  l.extract_light = [radius_deg](const EnvMap& env, const LightSearch& s, float* res,
+                                 FoundLight* f) {
+    const glm::vec3 sky(0.5f, 0.6f, 0.8f);
+    for (size_t i = 0, n = env.texel_count(); i < n; ++i) {
+      if (s.skip[i]) continue;
+      const EnvTexel x = env.texel(i);
+      if (x.radiance.x <= 1.0) continue;
+      f->peak = i;
+      f->power += (x.radiance - glm::dvec3(sky)) * x.solid_angle;
+      for (int c = 0; c < 3; ++c) res[3 * i + c] = sky[c];
+    }
+    if (f->peak == FoundLight::kNoTexel) {
+      f->peak = 0;  // the sky: the framework's peak test stops there
+      return;
+    }
+    f->cone_radius = std::min(s.max_radius, 1.5 * radius_deg * std::numbers::pi / 180);
+    f->direction = kSunDir;
+    f->angular_radius = radius_deg * std::numbers::pi / 180;
+  };
+  return l;
+}
+
 /// L_k = Σ_texels L(ω) Y_k(ω) ΔΩ, [K, 3].
 std::vector<double> project(const EnvMap& env) {
   std::vector<double> l(kCoeffs * 3, 0.0);
@@ -86,7 +116,7 @@ struct SunScene {
 
   explicit SunScene(double radius_deg = 5, int res = 24) {
     const EnvMap full = sun_sky(radius_deg, res);
-    split = extract_lights(full);
+    split = extract_lights(sun_sky_lesson(radius_deg), full);
     residual = project(split.residual);
     prt.light = project(full);
     prt.coeffs = kCoeffs;

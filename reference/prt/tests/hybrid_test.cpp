@@ -52,7 +52,7 @@ TEST(Hybrid, SyntheticSunMatchesBruteForceAtOrder2) {
   const std::vector<PixelSurface> px = trace_camera(mesh, albedo, vis, camera(), 64, 48);
   const std::vector<glm::dvec3> truth = brute_force_pixels(px, env, vis);
 
-  const LightExtraction x = extract_lights(env);
+  const LightExtraction x = extract_lights(lesson(), env);
   ASSERT_EQ(x.lights.size(), 1u) << x.note;
   EXPECT_GT(x.lights[0].energy_fraction, 0.6);
   const SampleSet samples = make_sample_set(2, 1024, 1);
@@ -86,7 +86,7 @@ TEST(Hybrid, ConvexObjectShadowedEqualsUnshadowed) {
   Camera cam = camera();
   cam.target = {0, 0, 0};
   const std::vector<PixelSurface> px = trace_camera(mesh, albedo, vis, cam, 48, 48);
-  const LightExtraction x = extract_lights(env);
+  const LightExtraction x = extract_lights(lesson(), env);
   ASSERT_EQ(x.lights.size(), 1u);
   const std::vector<double> R = compute_light(lesson(), x.residual, 2);
   const SampleSet samples = make_sample_set(2, 1024, 1);
