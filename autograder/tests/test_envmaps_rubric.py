@@ -50,7 +50,7 @@ def _has_hidden_cases() -> bool:
 
 def test_rubric_points_and_hidden_cases_are_seeded():
     total = _rubric_total()
-    assert total == 130  # 4 core parts × 25 + 3 bonus parts × 10 (interreflection, rotation, glossy)
+    assert total == 140  # 4 core parts × 25 + 4 bonus parts × 10 (interreflection, rotation, glossy, lights)
     pub = cases.build_rubric()
     assert abs(sum(c.points for c in pub.cases) - total) < 1e-9
     assert not any(c.hidden for c in pub.cases)
@@ -68,4 +68,4 @@ def test_rubric_points_and_hidden_cases_are_seeded():
     # every public case has a part with a tolerance or thresholds
     for c in pub.cases:
         s = pub.parts[c.part].settings
-        assert "rtol" in s or "flip_mean_max" in s
+        assert "rtol" in s or "flip_mean_max" in s or "power_rtol" in s

@@ -173,11 +173,11 @@ def test_disabled_part_disappears(tmp_path):
                   'title = "Part 6 (bonus): SH rotation of the light"\nenabled = false')
     r = cases.build_rubric(path=rubric_file(tmp_path, text), hidden=True)
     assert "rotation" not in r.parts and not any(c.part == "rotation" for c in r.cases)
-    assert r.bonus_total == 20
+    assert r.bonus_total == 30
     with pytest.raises(RubricError, match='"rotation" is disabled'):
         cases.build_rubric(path=rubric_file(tmp_path, text), parts=["rotation"])
-    with pytest.raises(RubricError, match='"lights" is unknown'):
-        cases.build_rubric(parts=["lights"])
+    with pytest.raises(RubricError, match='"shadows" is unknown'):
+        cases.build_rubric(parts=["shadows"])
     # a disabled core part must be made up for: the totals check still applies
     errs = errors_of(tmp_path, edited('title = "Part 5: diffuse PRT shader"',
                                       'title = "Part 5: diffuse PRT shader"\nenabled = false'))
@@ -213,13 +213,13 @@ def _run(rubric: cases.Rubric, passing: set[str]) -> RunResult:
 def test_score_line_reads_core_and_bonus():
     r = cases.build_rubric()
     run = _run(r, {"light", "unshadowed", "shadowed"})
-    assert run.score_line() == "core 75/100, bonus 0/30"
-    assert _run(r, {"light", "glossy"}).score_line() == "core 25/100, bonus 10/30"
+    assert run.score_line() == "core 75/100, bonus 0/40"
+    assert _run(r, {"light", "glossy"}).score_line() == "core 25/100, bonus 10/40"
     doc = _run(r, set(cases.PART_ORDER)).to_gradescope()
     # Gradescope's total is the core total; bonus tests are extra credit (max_score 0)
-    assert doc["max_score"] == 100 and doc["score"] == 130
+    assert doc["max_score"] == 100 and doc["score"] == 140
     assert sum(Decimal(str(t["max_score"])) for t in doc["tests"]) == 100
-    assert sum(Decimal(str(t["score"])) for t in doc["tests"]) == 130
+    assert sum(Decimal(str(t["score"])) for t in doc["tests"]) == 140
 
 
 def test_zero_point_part_does_not_pass_untouched_stubs(tmp_path):
@@ -237,7 +237,7 @@ def test_cli_check_rubric_and_bad_rubric_exit_2(tmp_path, capsys):
     good = rubric_file(tmp_path, PACKAGED.read_text())
     assert main(["check-rubric", str(good)]) == 0
     out = capsys.readouterr().out
-    assert "core 100, bonus 30" in out and "light" in out
+    assert "core 100, bonus 40" in out and "light" in out
     bad = tmp_path / "bad.toml"
     bad.write_text(edited('scene = "open-box"', 'scene = "open_box"'))
     assert main(["check-rubric", str(bad)]) == 2

@@ -125,6 +125,10 @@ def hidden_cases(part: str, count: int, seed: int) -> list[Case]:
             p = {"kind": "product", "seed": light_seed, "order": order,
                  "count": int(rng.integers(3, 9))}
             name = f"hidden: random matrices #{i + 1}, order {order}"
+        elif part == "lights":  # sun discs on a constant sky (parts/lights.py)
+            p = {"envmap": envmaps.random_suns(rng), "lights": "auto"}
+            n = len(p["envmap"]["suns"])
+            name = f"hidden: {n} random sun{'s' if n > 1 else ''} #{i + 1}"
         elif part in ("unshadowed", "shadowed", "interreflected"):
             scene = ["sphere", "torus", "sphere-on-plane", "open-box"][int(rng.integers(0, 4))]
             if part == "unshadowed":

@@ -7,6 +7,12 @@ Specs are plain dicts (they appear in rubric.toml and in cache keys):
   {"kind": "constant", "rgb": [r, g, b]}
   {"kind": "sh_basis", "k": K, "rgb": [r, g, b]}     1 + 0.9 Y_k(ω)/max|Y_k|, per channel × rgb
   {"kind": "lobes", "seed": S, "count": n}            a sky gradient + n random coloured lobes
+  {"kind": "suns", "rgb": sky, "suns": [{"elevation": e, "azimuth": a, "radius": r,
+   "rgb": [r, g, b], "limb": k}, ...]}                 a constant sky with sun discs (degrees): a
+                                                      texel centre at angle α < r from a sun's
+                                                      centre has sky + (rgb − sky)(1 − k(α/r)²)
+                                                      (limb darkening, k default 0.5: the centre
+                                                      texel is the brightest, as in a real sun)
   optional "rotate_deg": [x, y, z] (L'(ω) = L(R⁻¹ω)), "width", "height"
 """
 from __future__ import annotations
@@ -54,7 +60,32 @@ def radiance(spec: dict, dirs: np.ndarray) -> np.ndarray:
         for a, s, c in zip(axes, sharp, colour):
             out = out + c[None, :] * np.exp(s * (d @ a - 1.0))[:, None]
         return out
+    if kind == "suns":
+        out = np.tile(rgb, (d.shape[0], 1))
+        for sun in spec.get("suns", []):
+            inside, alpha = sun_mask(sun, d), sun_angle(sun, d)
+            falloff = 1 - float(sun.get("limb", 0.5)) * (alpha[inside] / np.radians(sun["radius"])) ** 2
+            out[inside] = rgb + (np.asarray(sun["rgb"], dtype=np.float64) - rgb) * falloff[:, None]
+        return out
     raise ValueError(f"unknown envmap kind {kind!r}")
+
+
+def sun_direction(sun: dict) -> np.ndarray:
+    """The unit direction of a sun spec: elevation up from the horizon, azimuth from −Z towards
+    +X (docs/scenes.md), in degrees."""
+    e, a = np.radians(float(sun["elevation"])), np.radians(float(sun["azimuth"]))
+    return np.array([np.cos(e) * np.sin(a), np.sin(e), -np.cos(e) * np.cos(a)])
+
+
+def sun_angle(sun: dict, dirs: np.ndarray) -> np.ndarray:
+    """[N] the angle (rad) of each direction (unrotated frame) from the sun's centre."""
+    c = sun_direction(sun)
+    return np.arctan2(np.linalg.norm(np.cross(dirs, c), axis=1), dirs @ c)
+
+
+def sun_mask(sun: dict, dirs: np.ndarray) -> np.ndarray:
+    """[N] bool: the directions (unrotated frame) strictly inside the sun's disc."""
+    return sun_angle(sun, dirs) < np.radians(float(sun["radius"]))
 
 
 def image(spec: dict) -> np.ndarray:
@@ -98,6 +129,47 @@ def random_rotation_deg(rng: np.random.Generator) -> list[float]:
     return [float(round(v, 3)) for v in rng.uniform([-180, -90, -180], [180, 90, 180])]
 
 
+def random_suns(rng: np.random.Generator, width: int = 256, height: int = 128) -> dict:
+    """A "suns" spec: one or two small discs (≥ 60° apart, 15–75° up) on a constant sky, each
+    carrying 0.3–1.5× the sky's energy (well above the 5 % threshold). Each disc lies within
+    0.9·θ_0 of its brightest texel (θ_0 = 2√ΔΩ of that texel, the first cone of Part 7), drawn
+    again until it does: the first cone then holds the whole disc and its ring only sky, so a
+    correct extraction is exact on it whatever the plateau rule does with a disc's rim (the
+    public cases and the fixed hidden one exercise the growth; parts/lights.py checks the
+    reference against the exact answer on every case)."""
+    sky = rng.uniform(0.2, 1.2, 3)
+    luma = np.array([0.2126, 0.7152, 0.0722])
+    sky_energy = 4 * np.pi * float(sky @ luma)
+    dirs, sa = shbasis.latlong_texels(width, height)
+    suns: list[dict] = []
+    for _ in range(int(rng.integers(1, 3))):
+        for _try in range(200):
+            sun = {"elevation": float(round(rng.uniform(15, 75), 2)),
+                   "azimuth": float(round(rng.uniform(-180, 180), 2)),
+                   "radius": float(round(rng.uniform(1.0, 3.0), 2)), "rgb": [2.0, 2.0, 2.0]}
+            c = sun_direction(sun)
+            if any(np.degrees(np.arccos(np.clip(c @ sun_direction(o), -1, 1))) < 60 for o in suns):
+                continue
+            inside = sun_mask(sun, dirs)
+            if inside.sum() < 4:
+                continue
+            ang = sun_angle(sun, dirs)
+            peak = np.flatnonzero(inside)[np.argmin(ang[inside])]  # limb darkening: the centre
+            spread = np.arccos(np.clip(dirs[inside] @ dirs[peak], -1, 1)).max()
+            if spread <= 0.9 * 2 * np.sqrt(sa[peak]):
+                break
+        else:
+            break
+        omega = float(sa[inside].sum())
+        hue = rng.uniform(0.6, 1.0, 3)
+        hue /= float(hue @ luma)
+        excess = float(rng.uniform(0.3, 1.5)) * sky_energy / (0.8 * omega)  # 0.8: the limb's mean
+        sun["rgb"] = [float(round(v, 4)) for v in sky + hue * excess]
+        suns.append(sun)
+    return {"kind": "suns", "rgb": [float(round(v, 4)) for v in sky], "suns": suns,
+            "width": width, "height": height}
+
+
 def spec_label(spec: dict) -> str:
     kind = spec["kind"]
     if kind == "constant":
@@ -106,6 +178,9 @@ def spec_label(spec: dict) -> str:
         k = int(spec["k"])
         l = shbasis.band_of(k)
         s = f"1 + SH basis Y_{l},{k - l * (l + 1)}"
+    elif kind == "suns":
+        n = len(spec.get("suns", []))
+        s = f"{n} sun disc{'s' if n != 1 else ''} on a constant sky" if n else "overcast sky"
     else:
         s = f"{spec.get('count', 3)} random lobes (seed {spec['seed']})"
     if spec.get("rotate_deg"):

@@ -167,12 +167,12 @@ class RunResult:
 
     @property
     def max_score(self) -> float:
-        """Every test's points, bonus included (130). results.json's max_score is core_max:
+        """Every test's points, bonus included (140). results.json's max_score is core_max:
         the total set on Gradescope, with the bonus on top."""
         return round(self.core_max + self.bonus_max, 6)
 
     def score_line(self) -> str:
-        """ "core 75/100, bonus 0/30" (+ ", late −10 → 65" when a penalty applies)."""
+        """ "core 75/100, bonus 0/40" (+ ", late −10 → 65" when a penalty applies)."""
         line = f"core {fmt_points(self.core)}/{fmt_points(self.core_max)}"
         if self.bonus_max:
             line += f", bonus {fmt_points(self.bonus)}/{fmt_points(self.bonus_max)}"

@@ -18,7 +18,8 @@ from typing import Any, Callable
 from . import scenes
 from .shbasis import sh_count
 
-PART_ORDER = ("light", "unshadowed", "shadowed", "interreflected", "shader", "rotation", "glossy")
+PART_ORDER = ("light", "unshadowed", "shadowed", "interreflected", "shader", "rotation", "glossy",
+              "lights")
 DEFAULT_TOTAL = 100.0
 MAX_ORDER, MAX_SAMPLES, MAX_BOUNCES = 30, 1_000_000, 64  # the scene parser's limits
 
@@ -26,14 +27,19 @@ FLIP_KEYS = ("flip_mean_max", "flip_p99_max", "psnr_min")
 # Tolerances each part's module reads (parts/*.py index them directly, so all are required).
 PART_SETTINGS = {"light": ("rtol",), "unshadowed": ("rtol",), "shadowed": ("rtol",),
                  "interreflected": ("rtol",), "shader": FLIP_KEYS, "rotation": ("rtol",),
-                 "glossy": ("rtol",) + FLIP_KEYS}
+                 "glossy": ("rtol",) + FLIP_KEYS,
+                 "lights": ("power_rtol", "energy_rtol", "direction_tol_deg")}
 PART_COMMON = ("title", "points", "bonus", "enabled", "hidden_cases")
 # Parts that cases.hidden_cases() can draw random cases for.
-RANDOM_HIDDEN = ("light", "unshadowed", "shadowed", "interreflected", "rotation", "glossy")
+RANDOM_HIDDEN = ("light", "unshadowed", "shadowed", "interreflected", "rotation", "glossy",
+                 "lights")
 
 SHADER_MODES = ("unshadowed", "shadowed")
 ENVMAP_KEYS = {"constant": ({"rgb"}, set()), "sh_basis": ({"k"}, {"rgb"}),
-               "lobes": ({"seed"}, {"count"})}
+               "lobes": ({"seed"}, {"count"}), "suns": ({"rgb"}, {"suns"})}
+ENVMAP_FIELDS = {"rgb", "k", "seed", "count", "suns"}  # the keys some kinds use and others not
+MAX_SUN_RADIUS_DEG = 30.0
+LIGHTS_SETTINGS = ("auto", 0, 1, 2, 3, 4)  # a lights case's "lights": precompute's --lights
 ENVMAP_COMMON = {"kind", "rotate_deg", "width", "height"}
 
 
@@ -134,7 +140,7 @@ class _Checker:
 
 
 def _check_envmap(c: _Checker, v, key: str) -> None:
-    if not c.table(v, key, required=("kind",), optional=ENVMAP_COMMON | {"rgb", "k", "seed", "count"}):
+    if not c.table(v, key, required=("kind",), optional=ENVMAP_COMMON | ENVMAP_FIELDS):
         return
     kind = v.get("kind")
     if kind not in ENVMAP_KEYS:
@@ -144,7 +150,7 @@ def _check_envmap(c: _Checker, v, key: str) -> None:
         return
     req, opt = ENVMAP_KEYS[kind]
     for k in v:
-        if k not in ENVMAP_COMMON | req | opt and k in {"rgb", "k", "seed", "count"}:
+        if k not in ENVMAP_COMMON | req | opt and k in ENVMAP_FIELDS:
             c.fail(f"{key}.{k}", f'not used by envmap kind "{kind}" (its keys: '
                                  f'{", ".join(sorted(ENVMAP_COMMON | req | opt))})')
     for k in req:
@@ -163,6 +169,25 @@ def _check_envmap(c: _Checker, v, key: str) -> None:
     for k in ("width", "height"):
         if k in v:
             c.integer(v[k], f"{key}.{k}", 2, 4096)
+    if "suns" in v:
+        _check_suns(c, v["suns"], f"{key}.suns")
+
+
+def _check_suns(c: _Checker, v, key: str) -> None:
+    if not isinstance(v, list):
+        c.fail(key, f"expected an array of sun tables, got {_describe(v)}")
+        return
+    for i, sun in enumerate(v):
+        k = f"{key}[{i}]"
+        if not c.table(sun, k, required=("elevation", "azimuth", "radius", "rgb"),
+                       optional=("limb",)):
+            continue
+        if "limb" in sun:
+            c.number(sun["limb"], f"{k}.limb", 0.0, 0.9)
+        c.number(sun["elevation"], f"{k}.elevation", -90.0, 90.0)
+        c.number(sun["azimuth"], f"{k}.azimuth", -360.0, 360.0)
+        c.number(sun["radius"], f"{k}.radius", 0.0, MAX_SUN_RADIUS_DEG, lo_open=True)
+        c.vec3(sun["rgb"], f"{k}.rgb", lo=0.0)
 
 
 def _check_scene(c: _Checker, v, key: str) -> None:
@@ -187,6 +212,11 @@ def _mode(c, v, key):
         c.fail(key, f'unknown mode "{v}" {_choices(v, SHADER_MODES)}')
 
 
+def _lights_setting(c, v, key):
+    if not ((isinstance(v, str) or _is_int(v)) and v in LIGHTS_SETTINGS):
+        c.fail(key, f'expected "auto" or an integer 0..4, got {_describe(v)}')
+
+
 # A checker's result (some say whether the value passed) is not used here: object, not None.
 FIELD: dict[str, Callable[[_Checker, Any, str], object]] = {
     "envmap": _check_envmap, "scene": _check_scene, "order": _order, "samples": _samples,
@@ -197,6 +227,7 @@ FIELD: dict[str, Callable[[_Checker, Any, str], object]] = {
     "apply_order": _order,
     "hidden": lambda c, v, k: c.boolean(v, k),
     "name": lambda c, v, k: c.string(v, k),
+    "lights": lambda c, v, k: _lights_setting(c, v, k),
 }
 _TRANSFER = (("name", "scene", "order", "samples"), ("seed", "envmap", "hidden"))
 _RENDER = (("name", "scene", "mode", "order", "samples", "envmap"), ("seed", "hidden"))
@@ -208,6 +239,7 @@ CASE_KEYS = {  # part → (required, optional)
     "rotation": (("name", "envmap", "order", "rotate_deg"), ("hidden",)),
     "glossy:product": (("name", "kind", "seed", "order", "count"), ("apply_order", "hidden")),
     "glossy:render": (_RENDER[0] + ("kind",), _RENDER[1]),
+    "lights": (("name", "envmap"), ("lights", "hidden")),
 }
 
 
@@ -299,9 +331,11 @@ def check(doc: dict, file: str = "rubric.toml") -> list[str]:
             if abs(pts * 100 - round(pts * 100)) > 1e-6:
                 c.fail(f"{key}.points", f"must be a multiple of 0.01 (cases are split in "
                                         f"hundredths), got {pts!r}")
-        for s in ("rtol", "flip_mean_max", "flip_p99_max"):
+        for s in ("rtol", "flip_mean_max", "flip_p99_max", "power_rtol", "energy_rtol"):
             if s in p:
                 c.number(p[s], f"{key}.{s}", 0.0, 1.0, lo_open=True)
+        if "direction_tol_deg" in p:
+            c.number(p["direction_tol_deg"], f"{key}.direction_tol_deg", 0.0, 10.0, lo_open=True)
         if "psnr_min" in p:
             c.number(p["psnr_min"], f"{key}.psnr_min", 0.0, 200.0)
         n_random = p.get("hidden_cases", 0)

@@ -9,7 +9,8 @@ from pathlib import Path
 
 from . import sandbox
 
-STEP_TIMEOUT_S = {"project": 60, "precompute": 180, "render": 180, "rotate-light": 30}
+STEP_TIMEOUT_S = {"project": 60, "precompute": 180, "render": 180, "rotate-light": 30,
+                  "extract-lights": 60}
 
 
 class GraderError(Exception):

@@ -3,7 +3,7 @@
   expected(case, ref, dir)        run the reference on those inputs into dir (trusted)
   grade(case, part, student, exp_dir, work_dir) -> (passed, message, details)
 """
-from . import glossy, light, rotation, shader, transfer
+from . import glossy, light, lights, rotation, shader, transfer
 
 MODULES = {
     "light": light,
@@ -13,4 +13,5 @@ MODULES = {
     "shader": shader,
     "rotation": rotation,
     "glossy": glossy,
+    "lights": lights,
 }
