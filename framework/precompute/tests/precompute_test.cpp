@@ -83,12 +83,13 @@ void reset_counters() {
 /// reported as not compact, which the framework's peak test then stops at.
 void fake_extract_light(const EnvMap& env, const LightSearch& s, float* residual, FoundLight* f) {
   glm::dvec3 sum_dir(0.0);
-  for (size_t i = 0; i < env.texel_count(); ++i) {
-    const EnvTexel t = env.texel(i);
-    if (s.skip[i] || t.radiance.x <= 1.0) continue;
+  for (size_t i = 0, n = env.texel_count(); i < n; ++i) {
+    if (s.skip[i]) continue;
+    const EnvTexel x = env.texel(i);
+    if (x.radiance.x <= 1.0) continue;
     f->peak = i;
-    f->power += (t.radiance - glm::dvec3(0.5)) * t.solid_angle;
-    sum_dir += t.solid_angle * t.dir;
+    f->power += (x.radiance - glm::dvec3(0.5)) * x.solid_angle;
+    sum_dir += x.solid_angle * x.dir;
     for (int c = 0; c < 3; ++c) residual[3 * i + c] = 0.5f;
   }
   if (f->peak == FoundLight::kNoTexel) {
