@@ -47,10 +47,12 @@ void extract_light(const EnvMap& env, const LightSearch& search, float* residual
   // HINT: 3. measure against the float fill: the residual stores F as float, so the power must
   // HINT: be Σ (L − F) ΔΩ with that rounded F, or energy is off by the rounding.
   // HINT: 4. cut: every cone texel of the residual becomes F; nothing else changes.
-  // HINT-CODE: ConeTexels near(env, env.texel(peak).dir, kFillRingOuter * kConeGrowth *
-  // search.max_radius); HINT-CODE: const glm::vec3 fill_f(glm::max(fill, glm::dvec3(0.0))); const
-  // glm::dvec3 F(fill_f); HINT-CODE: light->power += (t.radiance - F) * t.solid_angle; residual[3 *
-  // near.index(k) + c] = fill_f[c];
+  // HINT-CODE: const double reach = kFillRingOuter * kConeGrowth * search.max_radius;
+  // HINT-CODE: const ConeTexels near(env, env.texel(peak).dir, reach);
+  // HINT-CODE: const glm::vec3 fill_f(glm::max(fill, glm::dvec3(0.0)));
+  // HINT-CODE: const glm::dvec3 F(fill_f);  // the fill as the residual stores it
+  // HINT-CODE: light->power += (t.radiance - F) * t.solid_angle;
+  // HINT-CODE: residual[3 * near.index(k) + c] = fill_f[c];
   const size_t n = env.texel_count();
   size_t peak = FoundLight::kNoTexel;
   double peak_y = -1;
@@ -62,7 +64,8 @@ void extract_light(const EnvMap& env, const LightSearch& search, float* residual
   if (peak == FoundLight::kNoTexel) return;
   light->peak = peak;
   const EnvTexel p = env.texel(peak);
-  const ConeTexels near(env, p.dir, kFillRingOuter * kConeGrowth * search.max_radius);
+  const double reach = kFillRingOuter * kConeGrowth * search.max_radius;
+  const ConeTexels near(env, p.dir, reach);  // fill(θ) needs the ring of kConeGrowth·θ
 
   // X(θ) against the ring's fill; false where the ring is empty.
   const auto excess = [&](double theta, double* x) {
