@@ -81,7 +81,7 @@ prtlab_add_test(test_transfer
 # message naming the call; the control lesson, which only uses the API, must link
 # (tests/test_lesson_api.py builds them).
 foreach(cheat control sh_rotation irradiance mc_projection instructor_variant solver
-        brute_force light_rotation)
+        brute_force light_rotation light_driver)
   add_library(lesson_cheat_${cheat} STATIC EXCLUDE_FROM_ALL tests/cheat_lesson.cpp)
   target_compile_definitions(lesson_cheat_${cheat} PRIVATE PRTLAB_CHEAT_${cheat}=1)
   target_link_libraries(lesson_cheat_${cheat} PUBLIC prtlab::lesson_api)

@@ -7,6 +7,7 @@
 
 #include "analysis/sh_projection.h"
 #include "core/todo.h"
+#include "lights/light_extraction.h"
 #include "sh/sh.h"
 #include "sh/sh_irradiance.h"
 #include "sh/sh_rotation.h"
@@ -40,6 +41,8 @@ void project_light(const EnvMap& env, int order, double* out) {
   out[0] = prt_radiance({1.0}, 1, {1.0, 1.0, 1.0})[0].x;
 #elif PRTLAB_CHEAT_light_rotation      // the framework's light rotation
   rotate_light_rgb(Lesson{}, glm::dmat3(1.0), order, out, out);
+#elif PRTLAB_CHEAT_light_driver        // the hybrid's extraction driver (lights/)
+  out[0] = extract_lights(Lesson{}, env).map_energy;
 #endif
 }
 void transfer_unshadowed(const TransferVertex&, const SampleSet&, double*) {}

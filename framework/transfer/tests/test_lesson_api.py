@@ -26,6 +26,7 @@ CHEATS = {
     "solver": "prt::check_finite",                         # the precompute machinery
     "brute_force": "prt::prt_radiance",                    # the slow reference path
     "light_rotation": "prt::rotate_light_rgb",             # the framework's light rotation
+    "light_driver": "prt::extract_lights",                 # the hybrid's extraction driver
 }
 
 
