@@ -667,10 +667,11 @@ def test_untouched_stubs_run_end_to_end(tmp_path: Path):
     assert len(warned) == len(set(warned)), "each TODO site warns once"
     for function, site, doc in warned:
         assert sites.get(site) == (function, doc), f"warning for {site} matches no PRT_TODO"
-    # precompute runs Parts 1-4 (the light and the three transfer modes), nothing else.
-    precompute_parts = {f"docs/handout.md#part-{n}" for n in (1, 2, 3, 4)}
+    # precompute runs Parts 1-4 (the light and the three transfer modes) and, the hybrid's lights
+    # being "auto" unless a scene says otherwise, Part 7 (no light found: plain PRT); nothing else.
+    precompute_parts = {f"docs/handout.md#part-{n}" for n in (1, 2, 3, 4, 7)}
     expected = {s for s, (_, doc) in sites.items() if doc in precompute_parts}
-    assert expected, "the stubs have TODOs for Parts 1-4"
+    assert expected, "the stubs have TODOs for Parts 1-4 and 7"
     assert {site for _, site, _ in warned} == expected
 
     meta = json.loads((out / "meta.json").read_text())

@@ -95,11 +95,12 @@ Lesson sun_sky_lesson(double radius_deg) {
 std::vector<double> project(const EnvMap& env) {
   std::vector<double> l(kCoeffs * 3, 0.0);
   double y[kCoeffs];
-  for (size_t i = 0; i < env.texel_count(); ++i) {
-    const EnvTexel t = env.texel(i);
-    eval_sh(kOrder, t.dir, y);
+  for (size_t i = 0, n = env.texel_count(); i < n; ++i) {
+    const EnvTexel x = env.texel(i);
+    eval_sh(kOrder, x.dir, y);
+    const glm::dvec3 weighted = x.radiance * x.solid_angle;  // L ΔΩ
     for (int k = 0; k < kCoeffs; ++k)
-      for (int c = 0; c < 3; ++c) l[k * 3 + c] += t.radiance[c] * y[k] * t.solid_angle;
+      for (int c = 0; c < 3; ++c) l[3 * k + c] += weighted[c] * y[k];
   }
   return l;
 }
