@@ -48,9 +48,22 @@ PY=${PYTHON:-python3}
 stamp=.venv/.prtlab-stamp
 want_stamp=$(cat tools/requirements.txt autograder/pyproject.toml 2>/dev/null | sha256sum | cut -c1-16)
 if [ ! -x .venv/bin/python ] || [ "$(cat "$stamp" 2>/dev/null)" != "$want_stamp" ]; then
-  echo "prtlab: setting up the Python environment in .venv"
+  n=$(grep -c '^[A-Za-z]' tools/requirements.txt || true)
+  echo "prtlab: setting up the Python environment in .venv (first time only: $n packages of"
+  echo "  tools/requirements.txt, about 1-4 min; pip names each one as it goes)"
   [ -x .venv/bin/python ] || "$PY" -m venv .venv
-  .venv/bin/python -m pip install -q --disable-pip-version-check -r tools/requirements.txt
+  # Not -q: pip's "Collecting NAME" line per package is the progress of a step that takes
+  # minutes on a slow machine (230 s of silence after the line above, a fresh release at load 5).
+  # pip's errors go to stderr unfiltered; its exit status is what counts, not grep's.
+  set +e
+  .venv/bin/python -m pip install --disable-pip-version-check --progress-bar off \
+    -r tools/requirements.txt | grep --line-buffered -E '^(Collecting|Installing|Successfully)'
+  pip_status=${PIPESTATUS[0]}
+  set -e
+  if [ "$pip_status" != 0 ]; then
+    echo "prtlab: pip install -r tools/requirements.txt failed (exit $pip_status); see above" >&2
+    exit 1
+  fi
   if [ -f autograder/pyproject.toml ]; then
     .venv/bin/python -m pip install -q --disable-pip-version-check --no-deps -e autograder
   fi
