@@ -126,8 +126,9 @@ def hidden_cases(part: str, count: int, seed: int) -> list[Case]:
                  "count": int(rng.integers(3, 9))}
             name = f"hidden: random matrices #{i + 1}, order {order}"
         elif part == "lights":  # sun discs on a constant sky (parts/lights.py)
-            p = {"envmap": envmaps.random_suns(rng), "lights": "auto"}
-            n = len(p["envmap"]["suns"])
+            suns: dict = envmaps.random_suns(rng)
+            p = {"envmap": suns, "lights": "auto"}
+            n = len(suns["suns"])
             name = f"hidden: {n} random sun{'s' if n > 1 else ''} #{i + 1}"
         elif part in ("unshadowed", "shadowed", "interreflected"):
             scene = ["sphere", "torus", "sphere-on-plane", "open-box"][int(rng.integers(0, 4))]

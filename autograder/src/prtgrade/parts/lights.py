@@ -251,7 +251,8 @@ def grade(case, part, student, exp_dir: Path, work: Path):
                     energy_rtol=float(st["energy_rtol"]),
                     direction_tol_deg=float(st["direction_tol_deg"]))
     ok = all(c["ok"] for c in checks)
-    metrics = {"lights": int(got[0].shape[0]), "expected lights": expected_count(case, t)}
+    metrics: dict[str, float] = {"lights": int(got[0].shape[0]),
+                                 "expected lights": expected_count(case, t)}
     for name in ("direction", "power", "energy"):
         vals = [c["value"] for c in checks if c["name"] == name]
         if vals:
@@ -262,7 +263,7 @@ def grade(case, part, student, exp_dir: Path, work: Path):
     hs = [] if ok else _hints(t, got, checks)
     lines += [f"Hint: {h.text}" for h in hs]
     lines.append(f"(the framework's note: {note})")
-    d = {"metrics": metrics}
+    d: dict[str, object] = {"metrics": metrics}
     if hs:
         d["hints"] = [h.text for h in hs]
     return ok, "\n".join(lines), d
