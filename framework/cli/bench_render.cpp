@@ -86,20 +86,7 @@ nlohmann::json bench_render(const Lesson& lesson, const std::string& scene_path,
     mesh = build_scene_mesh(scene);
     cam = scene.camera;
   }
-  const int K = sh_count(order);
-  PrtArrays prt;
-  prt.coeffs = K;
-  prt.vertices = mesh.vertex_count();
-  prt.transfer.resize(prt.vertices * static_cast<size_t>(K));
-  prt.light.assign(static_cast<size_t>(K) * 3, 0.0);
-  prt.light[0] = prt.light[1] = prt.light[2] = 1.0;
-  prt.transfer_file = "bench render (synthetic transfer)";
-  prt.light_file = "bench light";
-  std::vector<double> y(static_cast<size_t>(K));
-  for (size_t v = 0; v < prt.vertices; ++v) {  // any finite values do; these look like transfer
-    eval_sh(order, glm::dvec3(mesh.normals[v]), y.data());
-    for (int k = 0; k < K; ++k) prt.transfer[v * K + k] = static_cast<float>(0.25 * y[k]);
-  }
+  const PrtArrays prt = synthetic_prt(mesh, order);
 
   HeadlessRenderer r(renderer_options(lesson, false));
   r.set_envmap(make_procedural_envmap("sky", 32, {}));
@@ -141,7 +128,7 @@ nlohmann::json bench_render(const Lesson& lesson, const std::string& scene_path,
   j["width"] = width;
   j["height"] = height;
   j["order"] = order;
-  j["coeffs"] = K;
+  j["coeffs"] = prt.coeffs;
   j["frames_per_round"] = 1;  // per variant
   j["rounds"] = rounds;
   j["prt_ms"] = median(prt_ms);
