@@ -4,6 +4,7 @@ add_library(prtlab_cli STATIC
   commands.cpp
   cmd_info.cpp
   info_text.cpp
+  envmap_arg.cpp
   cmd_project.cpp
   cmd_precompute.cpp
   cmd_bench.cpp

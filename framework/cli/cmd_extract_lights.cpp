@@ -19,19 +19,13 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/command.h"
+#include "cli/envmap_arg.h"
 #include "core/error.h"
 #include "core/npy.h"
-#include "envmap/exr_io.h"
 #include "lights/light_extraction.h"
-#include "scene/scene.h"
 
 namespace prt::cli {
 namespace {
-
-bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() &&
-         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
 
 nlohmann::json light_json(const ExtractedLight& l) {
   return {{"direction", {l.direction.x, l.direction.y, l.direction.z}},
@@ -66,20 +60,7 @@ int run_extract_lights(const Context& ctx, const std::vector<std::string>& argv)
   lo.threshold = args.get_double("--threshold", lo.threshold);
   if (!(lo.threshold > 0 && lo.threshold <= 1))
     throw UsageError{"--threshold must be in (0, 1], got " + args.get("--threshold")};
-  const std::string layout = args.get("--layout", "auto");
-  if (layout != "auto" && layout != "latlong" && layout != "cubemap-cross")
-    throw UsageError{"--layout must be latlong or cubemap-cross, got '" + layout + "'"};
-
-  EnvMap env;
-  if (ends_with(path, ".json")) {
-    Scene scene = load_scene(path);
-    if (args.has("--clamp-invalid")) scene.envmap.clamp_invalid = true;
-    env = build_scene_envmap(scene);
-  } else {
-    EnvLoadOptions opts;
-    opts.clamp_invalid = args.has("--clamp-invalid");
-    env = load_envmap(path, layout, opts);
-  }
+  const EnvMap env = load_envmap_argument(path, args);
   const LightExtraction x = extract_lights(ctx.lesson, env, lo);
 
   std::filesystem::create_directories(out);

@@ -9,19 +9,13 @@
 #include <vector>
 
 #include "cli/command.h"
+#include "cli/envmap_arg.h"
 #include "core/npy.h"
-#include "envmap/exr_io.h"
-#include "scene/scene.h"
 #include "transfer/lesson_table.h"
 #include "transfer/light.h"
 
 namespace prt::cli {
 namespace {
-
-bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() &&
-         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
 
 int run_project(const Context& ctx, const std::vector<std::string>& argv) {
   Args args(argv, {"--order", "--out", "--layout"}, {"--clamp-invalid"});
@@ -30,22 +24,7 @@ int run_project(const Context& ctx, const std::vector<std::string>& argv) {
   if (!args.has("--out")) throw UsageError{"missing --out"};
   const int order = static_cast<int>(args.get_int("--order", 2, 0, 30));
   const std::string path = args.positional()[0], out = args.get("--out");
-  const std::string layout = args.get("--layout", "auto");
-  if (layout != "auto" && layout != "latlong" && layout != "cubemap-cross")
-    throw UsageError{"--layout must be latlong or cubemap-cross, got '" + layout + "'"};
-
-  EnvMap env;
-  if (ends_with(path, ".json")) {
-    if (args.has("--layout"))
-      throw UsageError{"--layout applies to an .exr; a scene names its layout in \"envmap\""};
-    Scene scene = load_scene(path);
-    if (args.has("--clamp-invalid")) scene.envmap.clamp_invalid = true;
-    env = build_scene_envmap(scene);
-  } else {
-    EnvLoadOptions opts;
-    opts.clamp_invalid = args.has("--clamp-invalid");
-    env = load_envmap(path, layout, opts);
-  }
+  const EnvMap env = load_envmap_argument(path, args);
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<double> light = compute_light(ctx.lesson, env, order);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -76,11 +76,6 @@ RendererOptions renderer_options(const Lesson& lesson, bool validate) {
 
 namespace {
 
-bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() &&
-         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
 /// --latlong: the whole envmap as a lat-long panorama (envmap.h's convention: +Y at the top, u = 0
 /// looking towards +Z), turned by the light rotation as the background is, so that every light
 /// of the map is in view (a camera sees only part of the sky). Baked on the CPU: no GPU needed.
@@ -104,7 +99,7 @@ int run_render(const Context& ctx, const std::vector<std::string>& argv) {
   args.expect_positional(1, "one scene file");
   const std::string out = args.get("--out");
   if (out.empty()) throw UsageError{"--out IMAGE(.exr|.png) is required"};
-  const bool exr = ends_with(out, ".exr"), png = ends_with(out, ".png");
+  const bool exr = out.ends_with(".exr"), png = out.ends_with(".png");
   if (!exr && !png) throw UsageError{"--out must end in .exr or .png, got '" + out + "'"};
   check_output_path(out);  // a device or directory is refused before any work
   const bool latlong = args.has("--latlong");

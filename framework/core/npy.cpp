@@ -15,24 +15,6 @@
 namespace prt {
 namespace {
 
-const char* descr(NpyType t) {
-  switch (t) {
-    case NpyType::F16:
-      return "<f2";
-    case NpyType::F32:
-      return "<f4";
-    case NpyType::F64:
-      return "<f8";
-    case NpyType::I32:
-      return "<i4";
-    case NpyType::U32:
-      return "<u4";
-    case NpyType::U8:
-      return "|u1";
-  }
-  return "?";
-}
-
 size_t item_size(NpyType t) {
   switch (t) {
     case NpyType::F32:
@@ -58,7 +40,7 @@ size_t product(const std::vector<size_t>& shape) {
 void write_raw(const std::string& path, NpyType type, const void* data,
                const std::vector<size_t>& shape) {
   std::ostringstream h;
-  h << "{'descr': '" << descr(type) << "', 'fortran_order': False, 'shape': (";
+  h << "{'descr': '" << npy_descr(type) << "', 'fortran_order': False, 'shape': (";
   for (size_t i = 0; i < shape.size(); ++i)
     h << shape[i] << (shape.size() == 1 || i + 1 < shape.size() ? "," : "");
   h << "), }";
@@ -104,6 +86,24 @@ std::string dict_value(const std::string& header, const std::string& key, const 
 }
 
 }  // namespace
+
+const char* npy_descr(NpyType t) {
+  switch (t) {
+    case NpyType::F16:
+      return "<f2";
+    case NpyType::F32:
+      return "<f4";
+    case NpyType::F64:
+      return "<f8";
+    case NpyType::I32:
+      return "<i4";
+    case NpyType::U32:
+      return "<u4";
+    case NpyType::U8:
+      return "|u1";
+  }
+  return "?";
+}
 
 size_t NpyArray::size() const { return product(shape); }
 

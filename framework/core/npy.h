@@ -18,6 +18,9 @@ namespace prt {
 
 enum class NpyType { F16, F32, F64, I32, U32, U8 };
 
+/// numpy's dtype string for t ("<f4", "|u1", …): the header's 'descr', and meta.json's "dtype".
+const char* npy_descr(NpyType t);
+
 struct NpyArray {
   NpyType type = NpyType::F64;
   std::vector<size_t> shape;

@@ -23,24 +23,6 @@ namespace prt {
 namespace fs = std::filesystem;
 namespace {
 
-const char* dtype_name(NpyType t) {
-  switch (t) {
-    case NpyType::F16:
-      return "<f2";
-    case NpyType::F32:
-      return "<f4";
-    case NpyType::F64:
-      return "<f8";
-    case NpyType::I32:
-      return "<i4";
-    case NpyType::U32:
-      return "<u4";
-    case NpyType::U8:
-      return "|u1";
-  }
-  return "?";
-}
-
 /// The names a generation owns even when its meta.json does not list them (an older prtlab's
 /// DIR): they are never carried over from the old DIR into a new generation.
 bool generation_name(const std::string& name) {
@@ -210,7 +192,7 @@ void publish_generation(const std::string& dir_arg, const std::vector<Generation
       f.write(path);
       const NpyArray a = read_npy(path);  // what was really written, not what was meant
       listed[f.name] = {{"shape", a.shape},
-                        {"dtype", dtype_name(a.type)},
+                        {"dtype", npy_descr(a.type)},
                         {"sha256", file_sha256(path)},
                         {"bytes", fs::file_size(path)}};
       fsync_path(path, false);

@@ -92,6 +92,13 @@ def test_every_subcommand_rejects_unknown_options():
     ["rotate-light", "l.npy", "--rotate-deg", "1,2", "--out", "o.npy"],
     ["rotate-light", "l.npy", "--rotate-deg", "1,x,3", "--out", "o.npy"],
     ["rotate-light", "--rotate-deg", "1,2,3", "--out", "o.npy"],   # missing LIGHT
+    # the ENVMAP argument (cli/envmap_arg.h, one loader for both commands): a scene names its
+    # own layout, and --layout takes latlong or cubemap-cross only
+    ["project", "assignments/scenes/sphere.json", "--order", "2", "--out", "l.npy",
+     "--layout", "latlong"],
+    ["extract-lights", "assignments/scenes/sphere.json", "--out", "d", "--layout", "latlong"],
+    ["project", "e.exr", "--order", "2", "--out", "l.npy", "--layout", "sideways"],
+    ["extract-lights", "e.exr", "--out", "d", "--layout", "sideways"],
 ])
 def test_bad_arguments_exit_2_with_usage(args):
     p = run(*args)
