@@ -9,18 +9,29 @@ HybridLights::HybridLights(const vk::Device& device, const vk::CommandPool& pool
                            const EnvMap& env, int coeffs)
     : shadow_(device, pool, shaders) {
   mesh_pass.attach_lights(shadow_.set_layout());
+  reload(prt_dir, scene, mesh, env, coeffs, mesh_pass);
+}
+
+void HybridLights::reload(const std::string& prt_dir, const Scene& scene, const Mesh& mesh,
+                          const EnvMap& env, int coeffs, vk::MeshPass& mesh_pass) {
   if (prt_dir.empty() || coeffs <= 0) {
+    arrays_ = HybridArrays{};
     arrays_.note = "no --prt data";
     return;
   }
-  arrays_ = load_hybrid_arrays(prt_dir, coeffs, scene_keys(scene, mesh, env));
+  HybridArrays a = load_hybrid_arrays(prt_dir, coeffs, scene_keys(scene, mesh, env));
+  arrays_ = std::move(a);
+  uploaded_.reset();  // prepare() uploads the new lights (and their count) at the next frame
   if (!available()) return;
   residual_.light = arrays_.residual;
   residual_.coeffs = coeffs;
   residual_.light_file = arrays_.source;
-  const std::vector<double> albedo = vertex_albedo(scene, mesh);
-  const Bounds b = mesh.bounds();
-  shadow_.set_mesh(b.lo, b.hi, std::vector<float>(albedo.begin(), albedo.end()), mesh_pass);
+  if (!mesh_set_) {
+    const std::vector<double> albedo = vertex_albedo(scene, mesh);
+    const Bounds b = mesh.bounds();
+    shadow_.set_mesh(b.lo, b.hi, std::vector<float>(albedo.begin(), albedo.end()), mesh_pass);
+    mesh_set_ = true;
+  }
 }
 
 std::vector<float> HybridLights::prepare(HybridMode mode, const glm::dmat3& R,

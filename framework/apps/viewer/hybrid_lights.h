@@ -1,8 +1,10 @@
 // prtlab/apps/viewer/hybrid_lights.h — the viewer's hybrid (docs/hybrid.md): the lights of the
 // --prt DIR as shadow maps, and the PRT only / hybrid / lights toggle (panel "shading", key L).
 //
-// Loaded once from DIR/lights.npy and DIR/light_residual.npy (render/prt_arrays.h); a DIR
-// without them (precompute said "skipped: no lights extracted") offers PRT only. The lights
+// Read from DIR/lights.npy and DIR/light_residual.npy (render/prt_arrays.h) at the first load of
+// the --prt arrays and again by reload() whenever the viewer re-reads them (a new precompute run
+// into DIR: other lights, none, or lights where there were none); a DIR without them (precompute
+// said "skipped: no lights extracted") offers PRT only. The lights
 // turn with the environment: directions R·ω_j for the panel's light rotation R, the residual's
 // SH by the lesson's rotation like the full light. Per frame: light() is the SH the mesh pass
 // binds (the residual's in hybrid mode), record_shadows() the depth passes before the
@@ -31,6 +33,11 @@ class HybridLights {
                vk::MeshPass& mesh_pass, const std::string& prt_dir, const Scene& scene,
                const Mesh& mesh, const EnvMap& env, int coeffs);
 
+  /// Re-reads DIR's lights (after a new precompute run into it). All or nothing: an InputError
+  /// leaves the previous lights in place.
+  void reload(const std::string& prt_dir, const Scene& scene, const Mesh& mesh, const EnvMap& env,
+              int coeffs, vk::MeshPass& mesh_pass);
+
   bool available() const { return !arrays_.residual.empty(); }
   const std::string& note() const { return arrays_.note; }
   size_t light_count() const { return arrays_.lights.size(); }
@@ -51,7 +58,8 @@ class HybridLights {
   vk::ShadowPass shadow_;
   HybridArrays arrays_;
   PrtArrays residual_;
-  std::optional<glm::dmat3> uploaded_;
+  std::optional<glm::dmat3> uploaded_;  ///< the rotation the uploaded lights were turned by
+  bool mesh_set_ = false;               ///< shadow_.set_mesh ran (the first time lights appear)
 };
 
 }  // namespace prt::viewer

@@ -229,12 +229,13 @@ void Session::update_data() {
       s_.order = first_load_ ? s_.max_order : std::min(s_.order, s_.max_order);
       first_load_ = false;
       bound_view_.reset();
-      if (!hybrid_) {
+      if (!hybrid_)
         hybrid_ = std::make_unique<viewer::HybridLights>(device_, pool_, opt_.shaders, mesh_pass_,
                                                          opt_.prt_dir, scene_, mesh_, env_,
                                                          data_.student().coeffs);
-        status_.have_lights = hybrid_->available();
-      }
+      else  // a new precompute run: its lights (other ones, none, or some where none were)
+        hybrid_->reload(opt_.prt_dir, scene_, mesh_, env_, data_.student().coeffs, mesh_pass_);
+      status_.have_lights = hybrid_->available();
     } catch (const InputError& e) {  // e.g. a precompute run with another mesh: keep the old data
       status_.data_error = e.what();
       std::fprintf(stderr, "prtlab view: %s\n", e.what());

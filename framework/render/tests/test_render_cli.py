@@ -223,3 +223,61 @@ def test_viewer_hybrid_frames_validation_clean(sun_scene, tmp_path):
     below = (h // 2 + h // 8, w // 2)
     assert img["hybrid"][below].max() > 40, "the sphere should be visible below the panel"
     assert np.abs(img["lights"][h // 2:] - img["prt"][h // 2:]).max() > 20
+
+
+def test_viewer_picks_up_lights_from_a_new_precompute_run(sun_scene, tmp_path):
+    """The viewer re-reads the lights with the rest of --prt (hybrid_lights.h): started on a DIR
+    without lights (lights-only shading falls back to PRT only), then a precompute run with the
+    sun swapped in while it runs, the first frame after the reload is the lights-only picture a
+    viewer started on that DIR draws. Before the fix the lights were read once, at the first
+    load, and the frame after the reload stayed PRT only."""
+    if shutil.which("xvfb-run") is None:
+        pytest.skip("xvfb-run not installed (apt install xvfb)")
+    import ctypes
+    import json
+    import time
+
+    lit, _, lit_dir, plain_dir = sun_scene
+    scene = json.loads(lit.read_text())
+    scene["render"] = {"light_rotation_deg": [0, 180, 0]}  # the sun faces the camera
+    turned = tmp_path / "turned.json"
+    turned.write_text(json.dumps(scene))
+    fresh = tmp_path / "fresh.png"
+    run(PRTLAB_REF, "view", turned, "--prt", lit_dir, "--shading", "lights", "--frames", 3,
+        "--screenshot", fresh, "--validate", check=0, prefix=("xvfb-run", "-a"))
+
+    prt = tmp_path / "prt"
+    shutil.copytree(plain_dir, prt)
+    before, after, log = tmp_path / "before.png", tmp_path / "after.png", tmp_path / "stderr.txt"
+    with open(log, "w") as err:
+        proc = subprocess.Popen(
+            ["xvfb-run", "-a", str(PRTLAB_REF), "view", str(turned), "--prt", str(prt),
+             "--shading", "lights", "--frames", "3", "--screenshot", str(before),
+             "--screenshot-after-reload", str(after), "--validate"],
+            cwd=REPO, stdout=subprocess.DEVNULL, stderr=err)
+    try:
+        deadline = time.monotonic() + 120
+        while not before.exists() or f"wrote {before}" not in log.read_text():
+            assert proc.poll() is None, f"viewer exited {proc.returncode}:\n{log.read_text()}"
+            assert time.monotonic() < deadline, log.read_text()
+            time.sleep(0.1)
+        # What precompute does (prtdir/prt_dir.h): the new DIR built beside the old one, mtimes
+        # past the old ones, swapped in with one renameat2(RENAME_EXCHANGE).
+        staging = tmp_path / ".prt.new"
+        shutil.copytree(lit_dir, staging)
+        mtime_ns = time.time_ns() + 10 * 10**9
+        for f in staging.iterdir():
+            os.utime(f, ns=(mtime_ns, mtime_ns))
+        libc = ctypes.CDLL(None, use_errno=True)
+        if libc.renameat2(-100, bytes(staging), -100, bytes(prt), 2) != 0:  # AT_FDCWD, EXCHANGE
+            raise OSError(ctypes.get_errno(), "renameat2")
+        rc = proc.wait(timeout=120)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert rc == 0, log.read_text()
+    a, b, c = (np.asarray(Image.open(p)).astype(int) for p in (before, after, fresh))
+    h = a.shape[0]
+    below = slice(h // 2 + h // 8, None)  # below the panel, as in the other viewer tests
+    assert np.abs(c[below] - a[below]).max() > 20, "before the run: PRT only, not the lights"
+    assert np.abs(b[below] - c[below]).max() <= 2, "after it: the new DIR's lights"
