@@ -15,9 +15,11 @@
 #include <cstdint>
 #include <vector>
 
+#include <glm/mat3x3.hpp>
 #include <glm/vec3.hpp>
 
 #include "envmap/envmap.h"
+#include "image/image.h"
 #include "mesh/mesh.h"
 #include "scene/scene.h"
 #include "visibility/visibility.h"
@@ -31,6 +33,16 @@ struct PixelSurface {
   uint32_t triangle = 0;
   float u = 0, v = 0;
 };
+
+/// The unit direction of the camera ray through the centre of pixel (x, y) of a width × height
+/// view (row 0 at the top): what trace_camera traces.
+glm::dvec3 camera_ray_direction(const Camera& cam, int width, int height, int x, int y);
+
+/// A picture of the view: shaded[i] at hit pixels, elsewhere the environment along the view ray
+/// turned by R, L(Rᵀd) (the background the renderer draws under light rotation R).
+Image view_image(const std::vector<PixelSurface>& px, const std::vector<glm::dvec3>& shaded,
+                 const EnvMap& env, const Camera& cam, int width, int height,
+                 const glm::dmat3& R = glm::dmat3(1.0));
 
 /// width × height pixel surfaces (row-major, row 0 at the top). albedo: per vertex.
 std::vector<PixelSurface> trace_camera(const Mesh& mesh, const std::vector<double>& albedo,

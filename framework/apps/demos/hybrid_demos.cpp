@@ -126,18 +126,7 @@ std::vector<glm::dvec3> pixels_of(const Image& img) {
 
 /// A CPU image: shaded hit pixels over the envmap along the view ray.
 Image cpu_image(const HybridScene& s, const std::vector<glm::dvec3>& shaded) {
-  const glm::dvec3 fwd = glm::normalize(s.cam.target - s.cam.eye);
-  const glm::dvec3 right = glm::normalize(glm::cross(fwd, s.cam.up)), up = glm::cross(right, fwd);
-  const double th = std::tan(s.cam.fov_deg * std::numbers::pi / 360.0), aspect = double(s.W) / s.H;
-  Image img(s.W, s.H);
-  for (int y = 0; y < s.H; ++y)
-    for (int x = 0; x < s.W; ++x) {
-      const size_t i = static_cast<size_t>(y) * s.W + x;
-      const glm::dvec3 d = glm::normalize(fwd + (2.0 * (x + 0.5) / s.W - 1) * th * aspect * right +
-                                          (1 - 2.0 * (y + 0.5) / s.H) * th * up);
-      img.set(x, y, glm::vec3(s.px[i].hit ? shaded[i] : s.in.env.lookup_bilinear(d)));
-    }
-  return img;
+  return view_image(s.px, shaded, s.in.env, s.cam, s.W, s.H);
 }
 
 /// Exposure (stops) mapping the truth's 99th-percentile luminance to 0.8.

@@ -131,23 +131,7 @@ SceneView load_view(const std::string& root, int W, const Lesson& lesson) {
 /// Background pixels show the envmap along the view ray (rotated by R).
 Image compose(const SceneView& v, const std::vector<glm::dvec3>& shaded,
               const glm::dmat3& R = glm::dmat3(1.0)) {
-  const glm::dvec3 fwd = glm::normalize(v.cam.target - v.cam.eye);
-  const glm::dvec3 right = glm::normalize(glm::cross(fwd, v.cam.up)), up = glm::cross(right, fwd);
-  const double th = std::tan(v.cam.fov_deg * std::numbers::pi / 360.0), aspect = double(v.W) / v.H;
-  Image img(v.W, v.H);
-  for (int y = 0; y < v.H; ++y)
-    for (int x = 0; x < v.W; ++x) {
-      const size_t i = static_cast<size_t>(y) * v.W + x;
-      if (v.px[i].hit) {
-        img.set(x, y, glm::vec3(shaded[i]));
-      } else {
-        const glm::dvec3 d =
-            glm::normalize(fwd + (2.0 * (x + 0.5) / v.W - 1) * th * aspect * right +
-                           (1 - 2.0 * (y + 0.5) / v.H) * th * up);
-        img.set(x, y, glm::vec3(v.in.env.lookup_bilinear(glm::transpose(R) * d)));
-      }
-    }
-  return img;
+  return view_image(v.px, shaded, v.in.env, v.cam, v.W, v.H, R);
 }
 
 std::string fmt(const char* f, double a, double b = 0, double c = 0) {
