@@ -10,7 +10,8 @@ assignments/):
   mutant-<name>    each mutant of autograder/mutants/mutants.toml: ONE known mistake
   stub-NN          the untouched stubs of assignments/
   hostile-*        a build error, a hang in Part 1, a NaN in Part 1, a Part 1 that writes
-                   300 MB and forks before computing the right answer, an empty upload
+                   128 MiB and forks before computing the right answer, one that writes a
+                   300 MiB file (past the sandbox's 256 MiB per-file limit), an empty upload
 then times `prtgrade warmup --hidden --slots P` (the one-time build: what a Gradescope image
 does in setup.sh, docs/instructor-guide.md) and `prtgrade grade OUT/subs/* --hidden
 --parallel P`, sampling once a second the resident memory of the whole process tree and, every
@@ -19,8 +20,8 @@ does in setup.sh, docs/instructor-guide.md) and `prtgrade grade OUT/subs/* --hid
 Every gradebook row is checked against what its submission must score (summary.json):
   reference  every part full marks;    mutant  the parts in its `fails` lose points, every
   other part keeps full marks;         stub, build error, empty  0 in every part;
-  hang / NaN in Part 1  "light" loses, the rest full;   writes-and-forks  full marks (the
-  sandbox contains it; it must not cost the other students anything).
+  hang / NaN / writes-too-much in Part 1  "light" loses, the rest full;   writes-and-forks
+  full marks (the sandbox contains it; it must not cost the other students anything).
 Writes OUT/class_bench.json (figures, load average, every row's verdict) and exits 1 if a row
 is wrong. Not part of `make test` (about an hour on a 2-core machine).
 """
@@ -46,12 +47,21 @@ HOSTILE_BODIES = {
     # name: (text inserted at the top of project_light's body, parts that must lose points)
     "hang": ("for (volatile int spin = 0;; spin = spin + 1) {}\n", ["light"]),
     "nan": ("out[0] = 0.0 / 0.0 * env.texel_count();\n  return;\n", ["light"]),
+    # 128 MiB in /tmp (half the sandbox's per-file limit) and 8 sleepers left behind: contained,
+    # so it keeps its marks and costs the others nothing
     "writes-and-forks": (
         "{ std::FILE* f = std::fopen(\"/tmp/prtlab-hostile.bin\", \"wb\");\n"
         "    static char block[1 << 20];\n"
-        "    for (int i = 0; f && i < 300; ++i) std::fwrite(block, 1, sizeof block, f);\n"
+        "    for (int i = 0; f && i < 128; ++i) std::fwrite(block, 1, sizeof block, f);\n"
         "    if (f) std::fclose(f);\n"
         "    for (int i = 0; i < 8; ++i) if (fork() == 0) { sleep(600); _exit(0); } }\n", []),
+    # 300 MiB in one file: past the per-file limit (sandbox.Limits.file_size, 256 MiB), so the
+    # step is killed by SIGXFSZ and Part 1 is lost with that message
+    "writes-too-much": (
+        "{ std::FILE* f = std::fopen(\"/tmp/prtlab-hostile.bin\", \"wb\");\n"
+        "    static char block[1 << 20];\n"
+        "    for (int i = 0; f && i < 300; ++i) std::fwrite(block, 1, sizeof block, f);\n"
+        "    if (f) std::fclose(f); }\n", ["light"]),
 }
 
 
