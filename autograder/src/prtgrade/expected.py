@@ -10,7 +10,11 @@ A case's directory holds what its part's `expected()` wrote: the reference's out
 parts whose hints need the instructor-only NumPy solution (light, rotation), the hints'
 alternative arrays (alternatives.npz, hints.save_alternatives). LAYOUT names what a directory
 holds; it is part of the live cache's path, so a cache written before a change of layout is
-recomputed rather than read without its alternatives.
+recomputed rather than read without its alternatives. So is grader_code_hash(), the hash of the
+grader's own Python: a case's key covers its part and parameters, but its inputs are drawn by
+the part's prepare() (envmaps.py, scenes.py, …), run afresh for every student; an edit of that
+code with an old cache would grade every student's output for the new inputs against the
+reference's output for the old ones.
 """
 from __future__ import annotations
 
@@ -27,6 +31,20 @@ from .runner import Binary, GraderError
 
 SHIPPED_DIR = Path("autograder") / "expected"
 LAYOUT = "v2"  # v2: alternatives.npz beside the reference outputs (light, rotation)
+
+
+PACKAGE_DIR = Path(__file__).resolve().parent
+
+
+def grader_code_hash(package: Path | None = None) -> str:
+    """SHA-256 (16 hex digits) over every .py file of the prtgrade package: relative path and
+    bytes, in sorted order. Any edit, a comment included, starts a new live cache."""
+    root = Path(package) if package else PACKAGE_DIR
+    h = hashlib.sha256()
+    for f in sorted(root.rglob("*.py")):
+        h.update(f.relative_to(root).as_posix().encode() + b"\0")
+        h.update(f.read_bytes() + b"\0")
+    return h.hexdigest()[:16]
 
 
 def file_hash(path: Path) -> str:
@@ -51,7 +69,7 @@ class Expected:
                               trusted=True, lesson="reference")
             base = workspace.state_dir(root) / "expected"
             sandbox.protect(base)
-            self.dir = base / f"{file_hash(self.ref.path)}-{LAYOUT}"
+            self.dir = base / f"{file_hash(self.ref.path)}-{LAYOUT}-{grader_code_hash()}"
             self.dir.mkdir(exist_ok=True)
         else:
             self.dir = Path(shipped_dir) if shipped_dir else root / SHIPPED_DIR
