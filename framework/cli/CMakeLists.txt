@@ -18,7 +18,6 @@ add_library(prtlab_cli STATIC
 )
 target_link_libraries(prtlab_cli PUBLIC prtlab::framework prtlab_app_demos prtlab_app_report
                       nlohmann_json::nlohmann_json)
-target_link_libraries(prtlab_cli PRIVATE embree)  # cmd_bench.cpp times raw rtcOccluded1M
 if(PRTLAB_WITH_RENDER)  # the Vulkan commands (the ASan build has no renderer)
   target_sources(prtlab_cli PRIVATE cmd_render.cpp cmd_view.cpp bench_render.cpp)
   target_link_libraries(prtlab_cli PRIVATE prtlab_app_viewer)

@@ -11,7 +11,9 @@
 //   1. raw Embree and the shadowed pass on the same rays, alternating (bench transfer's method:
 //      rounds below 500k vertices, one round above; ratio = the median of raw_s / shadowed_s).
 //      1M vertices × 1024 samples is ~5·10⁸ rays, 24 GB in Embree's layout: the raw side builds
-//      them in pieces of ~4M rays (untimed) and times only the rtcOccluded1M calls;
+//      them in pieces of whole batches, ~4M rays (untimed), in the solver's trace order
+//      (TransferSolver::batch_rays_embree), and times only Visibility::occlude_embree on each
+//      batch (the solver's call: the same streams, packets and flags);
 //   2. the interreflection pipeline as precompute runs it: the shadowed pass with hit records,
 //      chunked under memory_budget (precompute/memory_plan.h, the same planner), then each
 //      bounce relative to the shadowed pass. Peak RSS (VmHWM, reset through
@@ -30,8 +32,6 @@
 #include <fstream>
 #include <sstream>
 #include <sys/resource.h>
-
-#include <embree3/rtcore.h>
 
 #include "core/parallel.h"
 #include "mesh/procedural_mesh.h"
@@ -73,33 +73,30 @@ Mesh scale_mesh(size_t target, std::string* name) {
   return make_open_box_with_object(2.0, d, 0.5, 2 * r, r);
 }
 
-/// Raw Embree over the solver's rays (vertex_rays_embree), built in pieces outside the clock.
+/// Raw Embree over the solver's rays in its trace order (batch_rays_embree), built in pieces of
+/// whole batches outside the clock; each batch traced by Visibility::occlude_embree (the
+/// solver's call: streams of kStreamChunk, the same flags), batches in parallel.
 double raw_embree_seconds(const TransferSolver& solver, const Visibility& vis, size_t ns,
                           uint64_t* rays_out, double* cpu_out) {
-  const size_t nv = solver.vertex_count();
-  const size_t piece = std::max<size_t>(16, (size_t(4) << 20) / std::max<size_t>(ns, 1));
-  std::vector<EmbreeRay> rays(piece * ns);
-  std::vector<uint32_t> index(ns);
-  constexpr size_t kStream = Visibility::kStreamChunk;
-  RTCScene scene = vis.embree_scene();
+  const size_t nv = solver.vertex_count(), batch = TransferSolver::kBatchVertices;
+  const size_t piece_batches =
+      std::max<size_t>(1, (size_t(4) << 20) / std::max<size_t>(ns * batch, 1));
+  std::vector<EmbreeRay> rays(piece_batches * batch * ns);
+  std::vector<size_t> start(piece_batches + 1);
   double seconds = 0, cpu = 0;
   uint64_t total = 0;
-  for (size_t v0 = 0; v0 < nv; v0 += piece) {
-    size_t m = 0;
-    for (size_t v = v0; v < std::min(nv, v0 + piece); ++v)
-      m += solver.vertex_rays_embree(v, rays.data() + m, index.data());
+  for (size_t v0 = 0; v0 < nv; v0 += piece_batches * batch) {
+    size_t m = 0, k = 0;
+    for (size_t b = v0; b < std::min(nv, v0 + piece_batches * batch); b += batch, ++k) {
+      start[k] = m;
+      m += solver.batch_rays_embree(b, std::min(nv, b + batch), rays.data() + m);
+    }
+    start[k] = m;
     total += m;
     const auto t0 = Clock::now();
     const double c0 = cpu_seconds();
-    parallel_for((m + kStream - 1) / kStream, 4, [&](size_t b, size_t e, int) {
-      RTCIntersectContext ctx;
-      rtcInitIntersectContext(&ctx);
-      ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-      for (size_t s = b; s < e; ++s) {
-        const size_t first = s * kStream, n = std::min(kStream, m - first);
-        rtcOccluded1M(scene, &ctx, reinterpret_cast<RTCRay*>(&rays[first]),
-                      static_cast<unsigned>(n), sizeof(RTCRay));
-      }
+    parallel_for(k, 1, [&](size_t b, size_t e, int) {
+      for (size_t i = b; i < e; ++i) vis.occlude_embree(&rays[start[i]], start[i + 1] - start[i]);
     });
     seconds += since(t0);
     cpu += cpu_seconds() - c0;
@@ -123,7 +120,7 @@ nlohmann::json run_order(const Lesson& L, const Mesh& mesh, const std::vector<do
   // 1. raw Embree vs the shadowed pass (occlusion only), alternating.
   j["load_average_before"] = load_average();
   if (!big) solver.shadowed(L, false);  // warm-up (above 500k the first round is the warm-up)
-  std::vector<double> raw_t, sh_t, ratios, sh_cpu, cpu_ratios;
+  std::vector<double> raw_t, sh_t, ratios, raw_cpu, sh_cpu, cpu_ratios;
   uint64_t raw_rays = 0;
   for (int r = 0; r < rounds; ++r) {
     double raw_s = 0, sh_s = 0, raw_c = 0, sh_c = 0;
@@ -141,6 +138,7 @@ nlohmann::json run_order(const Lesson& L, const Mesh& mesh, const std::vector<do
     raw_t.push_back(raw_s);
     sh_t.push_back(sh_s);
     ratios.push_back(raw_s / sh_s);
+    raw_cpu.push_back(raw_c);
     sh_cpu.push_back(sh_c);
     cpu_ratios.push_back(raw_c / sh_c);
   }
@@ -157,7 +155,10 @@ nlohmann::json run_order(const Lesson& L, const Mesh& mesh, const std::vector<do
   j["ratio_rounds"] = ratios;
   const double sh_c = median(sh_cpu);
   j["shadowed_cpu_seconds"] = sh_c;
+  j["raw_embree_cpu_seconds"] = median(raw_cpu);
   j["ratio_cpu"] = median(cpu_ratios);  // the same ratio in CPU time (see cpu_seconds)
+  j["ray_order"] = "sample by sample within batches of " +
+                   std::to_string(TransferSolver::kBatchVertices) + " vertices";
   j["shadowed_rays_per_s"] = rays / sh_s;
   j["shadowed_ns_per_ray"] = 1e9 * sh_s / static_cast<double>(rays);
 
@@ -284,6 +285,14 @@ nlohmann::json bench_scale(const Lesson& L, const ScaleOptions& o) {
       checks[k]["interreflected_ns_per_ray_1M_over_100k"] =
           (*b)["interreflected_ns_per_ray"].get<double>() /
           (*a)["interreflected_ns_per_ray"].get<double>();
+      // The same in CPU seconds per ray (the figures that compare on a loaded machine).
+      auto per_ray = [](const nlohmann::json& r, const char* key) {
+        return r[key].get<double>() / r["rays"].get<double>();
+      };
+      checks[k]["shadowed_cpu_per_ray_1M_over_100k"] =
+          per_ray(*b, "shadowed_cpu_seconds") / per_ray(*a, "shadowed_cpu_seconds");
+      checks[k]["raw_cpu_per_ray_1M_over_100k"] =
+          per_ray(*b, "raw_embree_cpu_seconds") / per_ray(*a, "raw_embree_cpu_seconds");
     }
     if (b) checks[k]["peak_rss_bytes_1M"] = (*b)["peak_rss_bytes"];
   }

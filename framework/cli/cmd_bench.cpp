@@ -1,13 +1,16 @@
 // prtlab bench transfer|project [--scene S] --json: throughput figures as one JSON object.
 //
 // transfer: the same rays, in the same process, traced twice —
-//   raw_embree  the rays prebuilt in Embree's layout, rtcOccluded1M (INCOHERENT) over them in
-//               parallel: the ceiling for this mesh and sample set;
+//   raw_embree  the rays prebuilt in Embree's layout, batch by batch in the solver's trace order
+//               (TransferSolver::batch_rays_embree), and only Visibility::occlude_embree
+//               (rtcOccluded1M, INCOHERENT) over each batch, batches in parallel: the ceiling
+//               for this mesh and sample set;
 //   shadowed    TransferSolver::shadowed with the lesson: ray generation + tracing + the
 //               lesson's per-vertex sums, i.e. what `precompute` spends.
 //   ratio = shadowed rays/s ÷ raw rays/s (target ≥ 0.9), the median of 5 alternating rounds
 //   (the machines are shared: one round is noisy). Both sides trace the same rays (built by
-//   the solver's generator), with the same flags and the same 1024-ray streams. Then the
+//   the solver's generator) in the same order, with the same flags and the same streams (one
+//   per batch, cut into 1024-ray pieces), so the same packets. Then the
 //   interreflection path: shadowed with hit records (rtcIntersect1M), and each bounce (a gather
 //   over stored hits, no rays) relative to the shadowed pass (target ≤ 0.25). Every pass is timed
 //   in wall seconds and in CPU seconds of the process (ratio_cpu, cpu_relative_to_shadowed: what
@@ -24,7 +27,6 @@
 #include <sys/mman.h>
 #include <vector>
 
-#include <embree3/rtcore.h>
 #include <nlohmann/json.hpp>
 
 #include "cli/bench_scale.h"
@@ -50,39 +52,37 @@ double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-/// The rays of every vertex prebuilt in Embree's layout by the solver's own generator
-/// (TransferSolver::vertex_rays_embree: the rays shadowed() traces, bit for bit, tfar = +inf).
-std::vector<EmbreeRay> raw_rays(const TransferSolver& solver, size_t samples) {
+/// The rays of every vertex prebuilt in Embree's layout by the solver's own generator, batch by
+/// batch in the solver's trace order (TransferSolver::batch_rays_embree: the rays shadowed()
+/// traces, bit for bit and in the same order, tfar = +inf); start: each batch's first ray.
+struct RawRays {
   std::vector<EmbreeRay> rays;
-  std::vector<EmbreeRay> tmp(samples);
-  std::vector<uint32_t> idx(samples);
-  for (size_t v = 0; v < solver.vertex_count(); ++v) {
-    const size_t m = solver.vertex_rays_embree(v, tmp.data(), idx.data());
-    rays.insert(rays.end(), tmp.begin(), tmp.begin() + static_cast<std::ptrdiff_t>(m));
+  std::vector<size_t> start;  ///< per batch, + the end
+};
+RawRays raw_rays(const TransferSolver& solver, size_t samples) {
+  const size_t batch = TransferSolver::kBatchVertices, nv = solver.vertex_count();
+  RawRays raw;
+  std::vector<EmbreeRay> tmp(batch * samples);
+  for (size_t b = 0; b < nv; b += batch) {
+    raw.start.push_back(raw.rays.size());
+    const size_t m = solver.batch_rays_embree(b, std::min(nv, b + batch), tmp.data());
+    raw.rays.insert(raw.rays.end(), tmp.begin(), tmp.begin() + static_cast<std::ptrdiff_t>(m));
   }
-  return rays;
+  raw.start.push_back(raw.rays.size());
+  return raw;
 }
 
-/// Raw Embree: rtcOccluded1M (INCOHERENT) over the prebuilt rays in streams of 1024
-/// (Visibility::kStreamChunk, as the solver), in parallel. The rays are consumed (Embree marks
-/// occluded ones), so each timing gets a fresh copy, made before the clock starts.
-double raw_embree_seconds(const Visibility& vis, const std::vector<EmbreeRay>& pristine,
-                          double* cpu) {
-  static_assert(sizeof(EmbreeRay) == sizeof(RTCRay), "EmbreeRay is RTCRay (visibility.cpp)");
-  std::vector<EmbreeRay> rays = pristine;
-  constexpr size_t kStream = Visibility::kStreamChunk;
-  RTCScene scene = vis.embree_scene();
+/// Raw Embree: each batch's prebuilt rays through Visibility::occlude_embree (rtcOccluded1M in
+/// streams of Visibility::kStreamChunk, the solver's call and flags), batches in parallel as
+/// the solver runs them. The rays are consumed (Embree marks occluded ones), so each timing gets
+/// a fresh copy, made before the clock starts.
+double raw_embree_seconds(const Visibility& vis, const RawRays& pristine, double* cpu) {
+  std::vector<EmbreeRay> rays = pristine.rays;
+  const std::vector<size_t>& start = pristine.start;
   auto t0 = Clock::now();
   const double c0 = cpu_seconds();
-  parallel_for((rays.size() + kStream - 1) / kStream, 4, [&](size_t b, size_t e, int) {
-    RTCIntersectContext ctx;
-    rtcInitIntersectContext(&ctx);
-    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-    for (size_t s = b; s < e; ++s) {
-      const size_t first = s * kStream, m = std::min(kStream, rays.size() - first);
-      rtcOccluded1M(scene, &ctx, reinterpret_cast<RTCRay*>(&rays[first]), static_cast<unsigned>(m),
-                    sizeof(RTCRay));
-    }
+  parallel_for(start.size() - 1, 1, [&](size_t b, size_t e, int) {
+    for (size_t k = b; k < e; ++k) vis.occlude_embree(&rays[start[k]], start[k + 1] - start[k]);
   });
   *cpu = cpu_seconds() - c0;
   return since(t0);
@@ -127,8 +127,8 @@ nlohmann::json bench_transfer(const Lesson& L, const std::string& scene_path, in
   TransferSolver solver(mesh, albedo, samples, &vis);
 
   solver.shadowed(L, false);  // warm-up: page in the BVH, the allocator, the threads
-  const std::vector<EmbreeRay> pristine = raw_rays(solver, samples.count());
-  const uint64_t raw_n = pristine.size();
+  const RawRays pristine = raw_rays(solver, samples.count());
+  const uint64_t raw_n = pristine.rays.size();
   // kRounds alternating pairs (raw first in even rounds, shadowed first in odd ones), so that a
   // burst of load from other processes hits both sides; every figure is the rounds' median.
   constexpr int kRounds = 5;

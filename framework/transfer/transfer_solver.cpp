@@ -16,10 +16,11 @@
 namespace prt {
 namespace {
 
-// Vertices per parallel_for chunk: ~16 × 512 rays per stream call keeps Embree busy while the
-// chunks stay small enough to balance two to sixteen threads.
-// A batch is one block of hit records (hit_store.h).
-constexpr size_t kVertexChunk = HitStore::kBlockVertices;
+// Vertices per parallel_for chunk, one batch (one traced stream): ~16 × 512 rays per stream
+// keeps Embree busy while the chunks stay small enough to balance two to sixteen threads.
+// A batch is one block of hit records (hit_store.h). Measured (`bench transfer`, CPU seconds,
+// load ~7): batches of 32 and 64 vertices traced no faster (transfer_solver.h, "Ray order").
+constexpr size_t kVertexChunk = TransferSolver::kBatchVertices;
 
 /// The sample directions in the layouts the ray generator reads (TransferSolver members).
 struct SampleDirs {
@@ -34,31 +35,69 @@ inline EmbreeRay& ray_of(EmbreeRayHit& r) {
   return r.ray;
 }
 
-/// Writes the rays of the samples with n·ω > 0 (in sample order) from origin o (Embree's
-/// coordinates) into rays[0..m) and their sample indices into index[0..m); returns m.
-/// Two passes: (1) branch-free compaction of the indices — every index is written at slot m
-/// and m advances only when n·ω > 0, so the ~50% unpredictable horizon test costs no
-/// mispredictions (index needs d.count entries); (2) each kept ray copied from its sample's
-/// template with the origin set. Measured: one fused pass spent ~8% of the shadowed pass on
-/// stores whose address waited on the test. The test is glm::dot's sum, (n.x·x + n.y·y) + n.z·z
-/// in double, and the floats are the casts fill_ray makes (visibility.cpp): the rays are the
-/// ones a VisRay from vertex_rays() becomes, bit for bit.
+/// Ray r of a batch: its sample's template with the origin set. The floats are the casts
+/// fill_ray makes (visibility.cpp): the ray a VisRay from vertex_rays() becomes, bit for bit.
 template <typename Ray>
-size_t emit_vertex_rays(const SampleDirs& d, const glm::dvec3& n, const glm::vec3& o, Ray* rays,
-                        uint32_t* index) {
+void set_ray(const SampleDirs& d, size_t sample, const glm::vec3& o, Ray& out) {
+  EmbreeRay& ray = ray_of(out);
+  ray = d.rays[sample];
+  ray.org_x = o.x;
+  ray.org_y = o.y;
+  ray.org_z = o.z;
+}
+
+/// The horizon test n·ω > 0 of vertex_rays(): glm::dot's sum, (n.x·x + n.y·y) + n.z·z in
+/// double, so both generators keep the same samples bit for bit (NaN counts as above, as there).
+inline size_t above(double nx, double ny, double nz, double x, double y, double z) {
+  const double cos_theta = nx * x + ny * y + nz * z;
+  return cos_theta <= 0.0 ? 0 : 1;
+}
+
+/// One batch's rays in trace order: whose each ray is (per thread, reused from batch to batch).
+struct BatchRays {
+  std::vector<size_t> first;       ///< per sample: its first ray in the stream, + the end
+  std::vector<uint8_t> vertex;     ///< per ray: its vertex, counted from the batch's first
+  std::vector<double> nx, ny, nz;  ///< per batch vertex: the unit normal (vertex_rays()'s)
+  std::vector<glm::vec3> origin;   ///< per batch vertex: vertex_origin_embree
+
+  void reserve(size_t vertices, size_t samples) {
+    first.resize(samples + 1);
+    vertex.resize(vertices * samples);
+    nx.resize(vertices), ny.resize(vertices), nz.resize(vertices), origin.resize(vertices);
+  }
+};
+
+/// The rays of the batch of vertices [b, e) in trace order (transfer_solver.h, "Ray order"):
+/// sample by sample, and within a sample the batch's vertices with n·ω > 0, in vertex order,
+/// each from its own origin; x.first and x.vertex say whose each ray is. Per vertex the rays
+/// are those of vertex_rays() (the same samples, the same floats). Two steps per sample:
+/// (1) branch-free compaction of the batch's vertices above the horizon — every vertex is
+/// written at slot q and q advances only when n·ω > 0, so the ~50% unpredictable test costs no
+/// mispredictions; (2) their rays copied from the sample's template with each origin set.
+/// Measured on the vertex-by-vertex generator this replaced: one fused pass spent ~8% of the
+/// shadowed pass on stores whose address waited on the test. Returns the count.
+template <typename Ray>
+size_t emit_batch_rays(const SampleDirs& d, const Mesh& mesh, const Visibility& vis, size_t b,
+                       size_t e, BatchRays& x, Ray* rays) {
+  const size_t nb = e - b;
+  for (size_t k = 0; k < nb; ++k) {
+    const glm::dvec3 n = glm::normalize(glm::dvec3(mesh.normals[b + k]));
+    x.nx[k] = n.x, x.ny[k] = n.y, x.nz[k] = n.z;
+    x.origin[k] = vis.vertex_origin_embree(b + k);
+  }
   size_t m = 0;
   for (size_t i = 0; i < d.count; ++i) {
-    index[m] = static_cast<uint32_t>(i);
-    const double cos_theta = n.x * d.x[i] + n.y * d.y[i] + n.z * d.z[i];
-    m += cos_theta <= 0.0 ? 0 : 1;
+    x.first[i] = m;
+    uint8_t* kept = x.vertex.data() + m;
+    size_t q = 0;
+    for (size_t k = 0; k < nb; ++k) {
+      kept[q] = static_cast<uint8_t>(k);
+      q += above(x.nx[k], x.ny[k], x.nz[k], d.x[i], d.y[i], d.z[i]);
+    }
+    for (size_t j = 0; j < q; ++j) set_ray(d, i, x.origin[kept[j]], rays[m + j]);
+    m += q;
   }
-  for (size_t r = 0; r < m; ++r) {
-    EmbreeRay& ray = ray_of(rays[r]);
-    ray = d.rays[index[r]];
-    ray.org_x = o.x;
-    ray.org_y = o.y;
-    ray.org_z = o.z;
-  }
+  x.first[d.count] = m;
   return m;
 }
 
@@ -104,11 +143,11 @@ class GatherPrefetch {
 
 /// What one thread of shadowed() reuses from batch to batch (no allocation per batch).
 struct ShadowScratch {
-  std::vector<EmbreeRay> rays;         ///< occlusion pass
-  std::vector<EmbreeRayHit> ray_hits;  ///< closest-hit pass (keep_hits)
-  std::vector<uint32_t> index;         ///< sample index of each ray
-  std::vector<size_t> start;           ///< first ray of each vertex of the batch, + the end
-  std::vector<uint8_t> occluded;       ///< per sample, all 0 between vertices
+  std::vector<EmbreeRay> rays;         ///< occlusion pass, in trace order
+  std::vector<EmbreeRayHit> ray_hits;  ///< closest-hit pass (keep_hits), in trace order
+  BatchRays batch;                     ///< whose each ray is
+  std::vector<uint8_t> occluded;       ///< [batch vertex][sample] flags, 0 below the horizon
+  std::vector<uint32_t> next_record;   ///< per batch vertex: its next hit record in its block
 };
 
 }  // namespace
@@ -177,11 +216,13 @@ void TransferSolver::vertex_rays(size_t v, std::vector<VisRay>& rays,
   }
 }
 
-size_t TransferSolver::vertex_rays_embree(size_t v, EmbreeRay* rays, uint32_t* sample_index) const {
+size_t TransferSolver::batch_rays_embree(size_t b, size_t e, EmbreeRay* rays) const {
+  PRT_ASSERT(e > b && e - b <= kVertexChunk, "one batch");
   const SampleDirs d{dir_x_.data(), dir_y_.data(), dir_z_.data(), sample_rays_.data(),
                      samples_.count()};
-  return emit_vertex_rays(d, glm::normalize(glm::dvec3(mesh_.normals[v])),
-                          vis_->vertex_origin_embree(v), rays, sample_index);
+  BatchRays x;
+  x.reserve(e - b, samples_.count());
+  return emit_batch_rays(d, mesh_, *vis_, b, e, x, rays);
 }
 
 std::vector<double> TransferSolver::unshadowed(const Lesson& lesson) const {
@@ -216,67 +257,61 @@ std::vector<double> TransferSolver::shadowed(const Lesson& lesson, bool keep_hit
                  c1 = keep_hits ? hits_.chunk_end(c) : nv;
     std::vector<std::vector<uint32_t>> blocks(keep_hits ? hits_.chunk_blocks(c) : 0);
     parallel_for(c1 - c0, kVertexChunk, [&](size_t bb, size_t be, int thread) {
-      const size_t b = c0 + bb, e = c0 + be;
+      const size_t b = c0 + bb, e = c0 + be, nb = e - b;
       ShadowScratch& s = scratch[static_cast<size_t>(thread)];
-      if (s.start.empty()) {  // this thread's first batch: room for kVertexChunk vertices
-        const size_t room = kVertexChunk * ns;
-        (keep_hits ? s.ray_hits.resize(room) : s.rays.resize(room));
-        s.index.resize(room);
-        s.start.resize(kVertexChunk + 1);
-        s.occluded.assign(ns, 0);
+      BatchRays& x = s.batch;
+      if (x.first.empty()) {  // this thread's first batch: room for kVertexChunk vertices
+        (keep_hits ? s.ray_hits.resize(kVertexChunk * ns) : s.rays.resize(kVertexChunk * ns));
+        x.reserve(kVertexChunk, ns);
+        s.occluded.resize(kVertexChunk * ns);
+        s.next_record.resize(kVertexChunk);
       }
-      // 1. All rays of the batch, in Embree's layout, in one stream.
-      size_t n_rays = 0;
-      for (size_t v = b; v < e; ++v) {
-        s.start[v - b] = n_rays;
-        const glm::dvec3 n = glm::normalize(glm::dvec3(mesh_.normals[v]));
-        const glm::vec3 o = vis_->vertex_origin_embree(v);
-        n_rays +=
-            keep_hits
-                ? emit_vertex_rays(dirs, n, o, s.ray_hits.data() + n_rays, s.index.data() + n_rays)
-                : emit_vertex_rays(dirs, n, o, s.rays.data() + n_rays, s.index.data() + n_rays);
-      }
-      s.start[e - b] = n_rays;
+      // 1. All rays of the batch, in Embree's layout, in trace order, in one stream.
+      const size_t n_rays = keep_hits
+                                ? emit_batch_rays(dirs, mesh_, *vis_, b, e, x, s.ray_hits.data())
+                                : emit_batch_rays(dirs, mesh_, *vis_, b, e, x, s.rays.data());
       if (keep_hits)
         vis_->intersect_embree(s.ray_hits.data(), n_rays);
       else
         vis_->occlude_embree(s.rays.data(), n_rays);
 
-      // 2. The hit records of the batch: one block, sized exactly (counted first).
+      // 2. Back to [vertex][sample]: the flags, and the hit records of the batch (one block,
+      //    sized exactly: counted first), each vertex's in sample order (the stream goes
+      //    through the samples in order).
+      uint8_t* occ = s.occluded.data();
+      std::fill(occ, occ + nb * ns, uint8_t{0});
       uint64_t n_blocked = 0;
+      for (size_t i = 0; i < ns; ++i)
+        for (size_t r = x.first[i]; r < x.first[i + 1]; ++r) {
+          const uint8_t blocked = keep_hits ? (s.ray_hits[r].geom_id != UINT32_MAX ? 1 : 0)
+                                            : (s.rays[r].tfar < 0.0f ? 1 : 0);  // −inf: occluded
+          occ[x.vertex[r] * ns + i] = blocked;
+          n_blocked += blocked;
+        }
       if (keep_hits) {
-        HitBlockWriter block(e - b, ns);
-        for (size_t v = b; v < e; ++v) {
-          size_t h = 0;
-          for (size_t r = s.start[v - b]; r < s.start[v - b + 1]; ++r)
-            h += s.ray_hits[r].geom_id != UINT32_MAX;
+        HitBlockWriter block(nb, ns);
+        uint32_t offset = 0;
+        for (size_t k = 0; k < nb; ++k) {
+          const uint8_t* row = occ + k * ns;
+          const uint32_t h = static_cast<uint32_t>(std::count(row, row + ns, uint8_t{1}));
           block.count(h);
+          s.next_record[k] = offset;
+          offset += h;
         }
         block.allocate();
-        for (size_t r = 0; r < n_rays; ++r) {
-          const EmbreeRayHit& h = s.ray_hits[r];
-          if (h.geom_id == UINT32_MAX) continue;
-          block.set(n_blocked++, s.index[r], h.prim_id, h.u, h.v);
-        }
+        for (size_t i = 0; i < ns; ++i)
+          for (size_t r = x.first[i]; r < x.first[i + 1]; ++r) {
+            const EmbreeRayHit& h = s.ray_hits[r];
+            if (h.geom_id == UINT32_MAX) continue;
+            block.set(s.next_record[x.vertex[r]]++, static_cast<uint32_t>(i), h.prim_id, h.u, h.v);
+          }
         blocks[bb / kVertexChunk] = block.take();
       }
 
-      // 3. The lesson, vertex by vertex, on per-sample flags (zero below the horizon).
+      // 3. The lesson, vertex by vertex, on its row of flags.
       for (size_t v = b; v < e; ++v) {
-        const size_t r0 = s.start[v - b], r1 = s.start[v - b + 1];
-        if (keep_hits) {
-          for (size_t r = r0; r < r1; ++r)
-            s.occluded[s.index[r]] = s.ray_hits[r].geom_id != UINT32_MAX;
-        } else {
-          for (size_t r = r0; r < r1; ++r) {
-            const uint8_t blocked = s.rays[r].tfar < 0.0f ? 1 : 0;  // Embree's −inf marker
-            s.occluded[s.index[r]] = blocked;
-            n_blocked += blocked;
-          }
-        }
-        const VertexVisibility vis{s.occluded.data(), nullptr};
+        const VertexVisibility vis{occ + (v - b) * ns, nullptr};
         lesson.transfer_shadowed(vertex(v), samples_, vis, &out[v * nc]);
-        for (size_t r = r0; r < r1; ++r) s.occluded[s.index[r]] = 0;
       }
       check_finite("transfer_shadowed", &out[b * nc], (e - b) * nc, coeffs(), b);
       traced += n_rays;

@@ -4,10 +4,28 @@
 // (prt::parallel_for, deterministic: each vertex's result depends only on its inputs),
 //   1. shadowed / interreflected: trace the rays of a batch of vertices first — only samples
 //      with n·ω > 0, from Visibility::vertex_origin (p + δ·n + δ·t̂, visibility.h), written
-//      straight into Embree's ray layout in a buffer each thread reuses — then
+//      straight into Embree's ray layout in a buffer each thread reuses, in the order below —
+//      then
 //   2. call the lesson function for each vertex of the batch, and
 //   3. check its output: a NaN or Inf raises NumericError naming the stage, vertex and
 //      coefficient ("transfer_shadowed: vertex 12, coefficient 3 is NaN").
+//
+// Ray order. A batch is kBatchVertices = 16 consecutive vertices (one block of hit records,
+// hit_store.h), traced as one stream sample by sample: for ω_0, the rays of the batch's
+// vertices with n·ω_0 > 0 in vertex order, then for ω_1, … Embree cuts an incoherent stream
+// into packets of 8 consecutive rays (visibility.h), so a packet is ~8 nearly parallel rays
+// from neighbouring vertices (consecutive indices are neighbours on the procedural meshes; a
+// mesh whose vertex order is not spatially coherent gains less — not measured) and
+// consecutive packets (the next vertices, the next stratified direction) walk the same BVH
+// nodes, in cache. Vertex by vertex (each vertex's rays fanning over its
+// hemisphere, consecutive packets in different parts of the BVH) cost more per ray, more so
+// once the BVH leaves the L3. `prtlab bench scale`, order 2, 1024 samples, CPU ns per ray of
+// the shadowed pass: 176 → 136 at 100k vertices, 307 → 186 at 1M (docs/report.md, "Cost
+// against size"). Tried and dropped: batches of 32 and 64 vertices (no faster than 16 in
+// `bench transfer`), Embree's COHERENT flag on the new order (about 2x slower). No bit changes:
+// each vertex gets the same rays and, from them, the same flags and hit records in sample
+// order (Embree's results for a ray do not depend on its packet mates here: tested against
+// single rays, transfer_test.cpp).
 //
 // Interreflection (lesson.h): the shadowed pass, when asked to keep hits, traces closest hits
 // (rtcIntersect1M) instead of occlusion and stores, per vertex, the occluded samples' triangle
@@ -80,14 +98,18 @@ class TransferSolver {
   /// The vertex as the lesson sees it (unit normal in double, its albedo).
   TransferVertex vertex(size_t v) const;
   /// The rays the shadowed pass traces for vertex v (the samples with n·ω > 0, in sample
-  /// order), appended to rays; their sample indices to sample_index. For `prtlab bench`.
+  /// order), appended to rays; their sample indices to sample_index. The slow, obvious path the
+  /// batched generator is tested against (transfer_test.cpp).
   void vertex_rays(size_t v, std::vector<VisRay>& rays, std::vector<uint32_t>& sample_index) const;
-  /// The same rays, written straight in Embree's layout (visibility.h EmbreeRay: Embree's
-  /// coordinates, tnear 0, tfar +inf, the mask all ones), with their sample indices; returns
-  /// their count. rays and sample_index need room for samples.count() entries (entries past the
-  /// count returned are scratch: they may be overwritten). What shadowed() traces;
-  /// `prtlab bench` builds its raw-Embree rays with it too.
-  size_t vertex_rays_embree(size_t v, EmbreeRay* rays, uint32_t* sample_index) const;
+  /// Vertices per batch of shadowed(): one stream of rays, traced in the order above.
+  static constexpr size_t kBatchVertices = HitStore::kBlockVertices;
+  /// The rays of the batch of vertices [b, e) (b a multiple of kBatchVertices, e − b ≤ it)
+  /// in the order shadowed() traces them ("Ray order" above), in Embree's layout
+  /// (visibility.h EmbreeRay: Embree's coordinates, tnear 0, tfar +inf, the mask all ones; per
+  /// vertex the rays of vertex_rays(), bit for bit); returns their count. rays needs room for
+  /// (e − b) · samples.count() entries. What shadowed() traces; `prtlab bench` builds its
+  /// raw-Embree rays with it.
+  size_t batch_rays_embree(size_t b, size_t e, EmbreeRay* rays) const;
 
  private:
   const Mesh& mesh_;

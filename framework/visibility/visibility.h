@@ -4,10 +4,16 @@
 // geometry, RTC_BUILD_QUALITY_HIGH: built once, traced millions of times). It is immutable after
 // construction and safe to trace from many threads at once.
 //
-// Rays are traced in streams (rtcOccluded1M / rtcIntersect1M with the INCOHERENT flag): PRT
-// rays start at one vertex and fan out over a hemisphere, so they share an origin but not a
-// direction, and Embree's stream path beats single rays by ~1.5x for them while the COHERENT
-// flag makes them ~2.4x slower (measured on these machines, Embree 3.13.5).
+// Rays are traced in streams (rtcOccluded1M / rtcIntersect1M with the INCOHERENT flag), which
+// Embree 3 cuts into packets of 8 consecutive rays. What a packet holds is the caller's choice:
+// TransferSolver::shadowed orders a batch's rays sample by sample across neighbouring vertices
+// (transfer_solver.h, "Ray order"), so a packet is ~8 nearly parallel rays from nearby origins.
+// Measured on these machines (Embree 3.13.5): for one vertex's rays fanning over its
+// hemisphere the stream path beat single rays by ~1.5x and the COHERENT flag was ~2.4x slower;
+// on the sample-by-sample order COHERENT is still ~2x slower than INCOHERENT (`bench
+// transfer`, CPU seconds). A ray's result (flag, triangle, u, v bits) does not depend on its
+// packet mates in these tests: the solver's batched results equal single-ray ones
+// (transfer_test.cpp).
 //
 // Precision: two things make a ray from a surface hit that same surface at t ≈ 0
 // ("shadow acne"): float rounding in the triangle test, and positions far from the origin.

@@ -1,14 +1,20 @@
-// Tests of the transfer module on its own: TransferField::interpolate and the stage checks.
+// Tests of the transfer module on its own: TransferField::interpolate, the stage checks, the hit
+// store, and the solver's batched ray order against single rays.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "core/error.h"
+#include "mesh/procedural_mesh.h"
+#include "sampling/sample_set.h"
 #include "transfer/hit_store.h"
 #include "transfer/lesson.h"
+#include "transfer/lesson_table.h"
 #include "transfer/transfer_solver.h"
+#include "visibility/visibility.h"
 
 namespace prt {
 namespace {
@@ -99,6 +105,123 @@ TEST(HitStore, RoundTripInMemoryAndSpilled) {
   check_store_round_trip(100000, 48);  // 4-byte samples, spilled
   EXPECT_EQ(hit_record_bytes(65536), 14u);
   EXPECT_EQ(hit_record_bytes(65537), 16u);
+}
+
+// The shadowed pass traces a batch's rays sample by sample across its vertices
+// (transfer_solver.h, "Ray order") and hands each result back to its vertex and sample. Checked
+// against an independent path: every vertex's own rays (vertex_rays(), in sample order) traced
+// one at a time (Visibility::occluded / intersect), on a mesh of many batches (and a short last
+// one). The flags the lesson sees and the hit records a bounce sees must be those rays'
+// results, bit for bit; a result given to the wrong vertex or sample fails here.
+TEST(TransferSolver, BatchedRaysMatchSingleRaysPerVertexAndSample) {
+  const Mesh mesh = make_open_box_with_object(2.0, 10, 0.5, 20, 10);
+  const size_t nv = mesh.vertex_count(), batch = TransferSolver::kBatchVertices;
+  ASSERT_GT(nv, 8 * batch);
+  ASSERT_NE(nv % batch, 0u);  // a short last batch
+  const SampleSet samples = make_sample_set(1, 256, 3);
+  const size_t ns = samples.count();
+  const Visibility vis(mesh);
+  TransferSolver solver(mesh, std::vector<double>(nv, 0.5), samples, &vis);
+
+  // What the lesson is given, per vertex and sample.
+  std::vector<uint8_t> seen_occluded(nv * ns, 2), seen_hit_occluded(nv * ns, 2);
+  std::vector<SampleHit> seen_hits(nv * ns);
+  Lesson recorder;
+  recorder.name = "recorder";
+  recorder.transfer_shadowed = [&](const TransferVertex& v, const SampleSet& s,
+                                   const VertexVisibility& vv, double* out) {
+    std::copy(vv.occluded, vv.occluded + s.count(), &seen_occluded[v.index * ns]);
+    std::fill(out, out + s.coeffs, 0.0);
+  };
+  recorder.transfer_bounce = [&](const TransferVertex& v, const SampleSet& s,
+                                 const VertexVisibility& vv, const TransferField&, double* out) {
+    std::copy(vv.occluded, vv.occluded + s.count(), &seen_hit_occluded[v.index * ns]);
+    std::copy(vv.hits, vv.hits + s.count(), &seen_hits[v.index * ns]);
+    std::fill(out, out + s.coeffs, 0.0);
+  };
+  solver.shadowed(recorder, false);
+  const std::vector<uint8_t> occlusion_pass = seen_occluded;
+  const std::vector<double> prev = solver.shadowed(recorder, true);
+  solver.bounce(recorder, prev, "bounce_1");
+
+  auto bits = [](float f) {
+    uint32_t b;
+    std::memcpy(&b, &f, sizeof b);
+    return b;
+  };
+  size_t traced = 0, blocked = 0, failures = 0;
+  for (size_t v = 0; v < nv && failures < 10; ++v) {
+    std::vector<VisRay> rays;
+    std::vector<uint32_t> index;
+    solver.vertex_rays(v, rays, index);
+    std::vector<uint8_t> expect_occluded(ns, 0);
+    std::vector<SampleHit> expect_hits(ns);
+    for (size_t r = 0; r < rays.size(); ++r) {
+      expect_occluded[index[r]] = vis.occluded(rays[r]) ? 1 : 0;
+      const VisHit h = vis.intersect(rays[r]);
+      if (h.triangle != UINT32_MAX) expect_hits[index[r]] = SampleHit{h.triangle, h.u, h.v};
+    }
+    traced += rays.size();
+    for (size_t i = 0; i < ns; ++i) {
+      const size_t k = v * ns + i;
+      const SampleHit& e = expect_hits[i];
+      const SampleHit& g = seen_hits[k];
+      const bool hit = e.triangle != UINT32_MAX;
+      blocked += expect_occluded[i];
+      const bool ok = occlusion_pass[k] == expect_occluded[i] &&
+                      seen_occluded[k] == (hit ? 1 : 0) && seen_hit_occluded[k] == (hit ? 1 : 0) &&
+                      g.triangle == e.triangle && bits(g.u) == bits(e.u) && bits(g.v) == bits(e.v);
+      if (!ok && failures++ < 10)
+        ADD_FAILURE() << "vertex " << v << ", sample " << i << ": occluded "
+                      << int(occlusion_pass[k]) << " (single ray " << int(expect_occluded[i])
+                      << "), hit triangle " << g.triangle << " u " << g.u << " v " << g.v
+                      << " (single ray " << e.triangle << " u " << e.u << " v " << e.v << ")";
+    }
+  }
+  EXPECT_EQ(solver.rays_traced(), traced);
+  // The scene shadows a fair share of the rays, so the comparison is not trivially all zeros.
+  EXPECT_GT(blocked, traced / 10);
+  EXPECT_LT(blocked, traced * 9 / 10);
+}
+
+// `prtlab bench` builds its raw-Embree rays with batch_rays_embree: per batch, the rays of
+// vertex_rays() for the batch's vertices (converted as Visibility converts a VisRay: origin
+// minus embree_origin(), both cast to float), sample by sample and, within a sample, in vertex
+// order — the order transfer_solver.h documents.
+TEST(TransferSolver, BatchRaysAreTheVertexRaysSampleBySample) {
+  const Mesh mesh = make_open_box_with_object(2.0, 6, 0.5, 12, 6);
+  const size_t nv = mesh.vertex_count(), batch = TransferSolver::kBatchVertices;
+  const SampleSet samples = make_sample_set(1, 128, 5);
+  const size_t ns = samples.count();
+  const Visibility vis(mesh);
+  const TransferSolver solver(mesh, std::vector<double>(nv, 0.5), samples, &vis);
+  auto as_float = [](const glm::dvec3& p) {
+    return glm::vec3(static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z));
+  };
+  std::vector<EmbreeRay> rays(batch * ns);
+  for (size_t b = 0; b < nv; b += batch) {
+    const size_t e = std::min(nv, b + batch);
+    // Expected: (sample, vertex) pairs in that order, with their floats.
+    std::vector<std::pair<uint32_t, size_t>> expect;
+    for (size_t v = b; v < e; ++v) {
+      std::vector<VisRay> vr;
+      std::vector<uint32_t> index;
+      solver.vertex_rays(v, vr, index);
+      for (uint32_t i : index) expect.emplace_back(i, v);
+    }
+    std::sort(expect.begin(), expect.end());
+    const size_t m = solver.batch_rays_embree(b, e, rays.data());
+    ASSERT_EQ(m, expect.size()) << "batch at " << b;
+    for (size_t r = 0; r < m; ++r) {
+      const auto [i, v] = expect[r];
+      const glm::vec3 o = as_float(vis.vertex_origin(v) - vis.embree_origin());
+      const glm::vec3 d = as_float(samples.dirs[i]);
+      const EmbreeRay& g = rays[r];
+      ASSERT_TRUE(g.org_x == o.x && g.org_y == o.y && g.org_z == o.z && g.dir_x == d.x &&
+                  g.dir_y == d.y && g.dir_z == d.z && g.tnear == 0.0f && std::isinf(g.tfar))
+          << "batch at " << b << ", ray " << r << ": expected vertex " << v << ", sample " << i;
+    }
+  }
 }
 
 }  // namespace
