@@ -5,8 +5,9 @@
 
 A row: name (the folder OUT/<name>/ and the key), submission, sid/student/email (from the
 Gradescope export, lms.py), status ("graded", "not graded": the tests never ran, "pending"),
-note, graded_at (ISO 8601, local time with its offset), seconds (wall time of that grading),
-submitted_at and late_penalty/late_note (late.py), cases ("public" or "hidden seed N") and
+note, graded_at (ISO 8601, local time with its offset), seconds (wall time of that grading, in
+ms steps: 0.1 s steps wrote 0.0 for a grading that fails at once), submitted_at and
+late_penalty/late_note (late.py), cases ("public" or "hidden seed N") and
 parts: {part id: {score, max, bonus, graded_at, cases}}. score, max_score, core and bonus
 are recomputed from parts: score = core + bonus − late penalty (not below 0), max_score =
 the core parts' maximum (the total set on Gradescope; bonus comes on top).
@@ -145,7 +146,7 @@ class Gradebook:
                 if v:
                     row[k] = v
             row.update(name=entry["name"], submission=entry["submission"], graded_at=when,
-                       seconds=round(seconds, 1), output=run.output,
+                       seconds=round(seconds, 3), output=run.output,
                        late_penalty=run.penalty, late_note=run.penalty_note,
                        status="not graded" if failed else "graded",
                        note=(failed.splitlines()[0][:200] if failed else note))
