@@ -16,6 +16,11 @@ from prtgrade.results import RunResult, TestResult
 from prtgrade.rubric_check import RubricError
 
 PACKAGED = Path(cases.__file__).with_name("rubric.toml")
+# A student release ships the rubric without its hidden cases (release.py: hidden_cases = 0 in
+# every part), so the tests that edit or rely on the instructor's hidden_cases lines skip there.
+instructor_rubric = pytest.mark.skipif(
+    "hidden_cases = 3" not in PACKAGED.read_text(),
+    reason="student release: its rubric has no hidden cases (autograder/src/prtgrade/release.py)")
 
 
 def rubric_file(tmp_path: Path, text: str) -> Path:
@@ -73,9 +78,10 @@ def test_unknown_scene_is_an_error_with_a_suggestion(tmp_path):
      'cases.unshadowed[1] ("torus, order 3, 144 samples").samples', "must be in [1, "),
     ('order = 2\nsamples = 256\nbounces = 1', 'order = 2\nsamples = 256\nbounces = 1\nbounce = 2',
      'cases.interreflected[0] ("sphere in an open box, 1 bounce").bounce', 'unknown key "bounce"'),
-    ('rtol = 1e-9\nhidden_cases = 3', 'rtol = "1e-9"\nhidden_cases = 3',
-     "parts.light.rtol", "expected a number"),
-    ('hidden_cases = 0\n', 'hidden_cases = 2\n', "parts.shader.hidden_cases", "no random hidden"),
+    pytest.param('rtol = 1e-9\nhidden_cases = 3', 'rtol = "1e-9"\nhidden_cases = 3',
+                 "parts.light.rtol", "expected a number", marks=instructor_rubric),
+    pytest.param('hidden_cases = 0\n', 'hidden_cases = 2\n', "parts.shader.hidden_cases",
+                 "no random hidden", marks=instructor_rubric),
     ('bonus = true\n# The bounce', 'bonus = "yes"\n# The bounce', "parts.interreflected.bonus",
      "expected true or false"),
     ('[meta]\n', '[meta]\ntotl = 100\n', "meta.totl", 'did you mean "total"'),
@@ -100,6 +106,7 @@ def test_totals_are_checked(tmp_path):
     assert r.total == 99 and sum(c.points for c in r.cases if not r.parts[c.part].bonus) == 99
 
 
+@instructor_rubric
 def test_a_part_with_points_and_no_case_is_an_error(tmp_path):
     text = PACKAGED.read_text()
     head, _, _ = text.partition("# ---- public cases")

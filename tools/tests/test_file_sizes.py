@@ -2,7 +2,8 @@
 
 Most files are 100–250 lines, one concept each (CONTRIBUTING.md); a longer one must
 say why in its first lines, after the marker "Long on purpose:", so the next reader knows
-whether to split it or not. Counted: the C++, GLSL and Python files git tracks under framework/.
+whether to split it or not. Counted: the C++, GLSL and Python files git tracks under framework/ (all of them there,
+outside a git checkout).
 """
 from __future__ import annotations
 
@@ -17,9 +18,12 @@ SUFFIXES = {".cpp", ".h", ".glsl", ".vert", ".frag", ".py"}
 
 
 def tracked_framework_files() -> list[Path]:
-    out = subprocess.run(["git", "ls-files", "framework"], cwd=ROOT, capture_output=True,
-                         text=True, check=True).stdout.split()
-    return [ROOT / p for p in out if Path(p).suffix in SUFFIXES]
+    """The files git tracks under framework/; outside a git checkout (a student release
+    unpacked from its archive, as `make release-check` runs it) every file there."""
+    r = subprocess.run(["git", "ls-files", "framework"], cwd=ROOT, capture_output=True, text=True)
+    if r.returncode != 0 or not (ROOT / ".git").exists():
+        return sorted(p for p in (ROOT / "framework").rglob("*") if p.suffix in SUFFIXES)
+    return [ROOT / p for p in r.stdout.split() if Path(p).suffix in SUFFIXES]
 
 
 def test_long_framework_files_say_why_at_the_top():

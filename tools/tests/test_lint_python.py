@@ -59,6 +59,9 @@ def test_ruff_finds_nothing_in_the_autograder():
 
 
 @_skip_without("mypy")
+@pytest.mark.skipif(not (AUTOGRADER / "src" / "prtgrade" / "shmath.py").is_file(),
+                    reason="student release: it leaves out shmath.py (the instructor's NumPy "
+                    "solution, imported by two parts' hints), so mypy is the instructor tree's check")
 def test_mypy_finds_nothing_in_the_autograder():
     r = _run(MYPY_ARGS)
     out = r.stdout + r.stderr
