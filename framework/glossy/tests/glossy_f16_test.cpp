@@ -15,6 +15,7 @@
 #include "core/error.h"
 #include "core/half.h"
 #include "core/npy.h"
+#include "core/tests/test_dir.h"
 #include "glossy/glossy_arrays.h"
 #include "glossy/glossy_memory.h"
 #include "glossy/glossy_precompute.h"
@@ -107,8 +108,7 @@ TEST(GlossyF16, WritesAndReadsHalfFiles) {
   const GlossyStageResult r = run_glossy_stage(mesh, plan, s.prt);
   ASSERT_EQ(r.stages.size(), 1u);
   EXPECT_NE(r.stages[0].reason.find("float16"), std::string::npos) << r.stages[0].reason;
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "prtlab_glossy_f16";
-  std::filesystem::remove_all(dir);
+  const std::filesystem::path dir = fresh_test_dir("prtlab_glossy_f16");
   publish_generation(dir.string(), glossy_files(r), nlohmann::json::object());
   const std::string file = (dir / "transfer_glossy_unshadowed.npy").string();
   const NpyArray a = read_npy(file);

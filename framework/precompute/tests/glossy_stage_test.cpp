@@ -10,6 +10,7 @@
 
 #include "core/error.h"
 #include "core/npy.h"
+#include "core/tests/test_dir.h"
 #include "glossy/glossy_precompute.h"
 
 namespace prt {
@@ -88,8 +89,7 @@ TEST(GlossyStage, PlansRunsAndWritesTheGlossyVerticesOnly) {
   const auto& sh = r.matrices[1].second;
   for (size_t g = 0; g < plan.vertices.size(); ++g) EXPECT_LE(sh[g * 81], un[g * 81] + 1e-7f);
 
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "prtlab_glossy_stage";
-  std::filesystem::remove_all(dir);
+  const std::filesystem::path dir = fresh_test_dir("prtlab_glossy_stage");
   publish_generation(dir.string(), glossy_files(r), nlohmann::json::object());
   const NpyArray idx = read_npy((dir / "glossy_vertices.npy").string());
   EXPECT_EQ(idx.type, NpyType::U32);

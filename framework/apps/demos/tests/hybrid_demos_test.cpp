@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/demos/lecture_demos.h"
+#include "core/tests/test_dir.h"
 #include "transfer/lesson_table.h"
 
 namespace prt {
@@ -24,8 +25,7 @@ namespace fs = std::filesystem;
 
 /// A root with the default scene only (the test runs in the source directory).
 fs::path synthetic_root() {
-  const fs::path root = fs::temp_directory_path() / "prtlab_hybrid_demos_root";
-  fs::remove_all(root);
+  const fs::path root = fresh_test_dir("prtlab_hybrid_demos_root");
   fs::create_directories(root / "assignments" / "scenes");
   fs::copy_file("assignments/scenes/default.json", root / "assignments/scenes/default.json");
   return root;

@@ -7,16 +7,15 @@
 
 #include <gtest/gtest.h>
 
+#include "core/tests/test_dir.h"
+
 namespace prt {
 namespace {
 
 namespace fs = std::filesystem;
 
 fs::path fresh_dir(const char* name) {
-  const fs::path d = fs::temp_directory_path() / (std::string("prtlab_demos_") + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return fresh_test_dir(std::string("prtlab_demos_") + name);
 }
 
 void touch(const fs::path& p) { std::ofstream(p) << "x"; }
