@@ -3,10 +3,9 @@
 // remove each other's files mid-run. The name carries the test suite, the test and the process id.
 #pragma once
 
-#include <unistd.h>
-
 #include <filesystem>
 #include <string>
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 

@@ -14,9 +14,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path fresh_dir(const char* name) {
-  return fresh_test_dir(std::string("prtlab_demos_") + name);
-}
+fs::path fresh_dir(const char* name) { return fresh_test_dir(std::string("prtlab_demos_") + name); }
 
 void touch(const fs::path& p) { std::ofstream(p) << "x"; }
 
