@@ -66,7 +66,6 @@ std::vector<double> light_visibility(const std::vector<PixelSurface>& px,
       if (!px[i].hit) continue;
       const glm::dvec3 o = vis->offset_origin(px[i].position, px[i].normal);
       for (size_t j = 0; j < nl; ++j) {
-        if (glm::dot(px[i].normal, lights[j].direction) <= 0) continue;  // unlit anyway: no rays
         rays.clear();
         for (const glm::dvec3& d : dirs[j]) rays.push_back({o, d, 1e30});
         occluded.assign(rays.size(), 0);
@@ -80,31 +79,40 @@ std::vector<double> light_visibility(const std::vector<PixelSurface>& px,
   return v;
 }
 
-std::vector<glm::dvec3> light_pixels(const std::vector<PixelSurface>& px,
+std::vector<glm::dvec3> light_pixels(const std::vector<PixelSurface>& px, const Mesh& mesh,
+                                     const std::vector<double>& albedo,
                                      const std::vector<ExtractedLight>& lights,
                                      const std::vector<double>& visibility) {
   const size_t nl = lights.size();
   PRT_ASSERT(visibility.empty() || visibility.size() == px.size() * nl,
              "one visibility per pixel and light");
+  PRT_ASSERT(albedo.size() == mesh.vertex_count(), "one albedo per vertex");
   std::vector<glm::dvec3> out(px.size(), glm::dvec3(0.0));
   std::vector<double> v(nl, 1.0);
   for (size_t i = 0; i < px.size(); ++i) {
     if (!px[i].hit) continue;
     if (!visibility.empty())
       v.assign(visibility.begin() + i * nl, visibility.begin() + (i + 1) * nl);
-    out[i] = shade_lights(lights, px[i].normal, px[i].albedo, v);
+    // Σ_j E_j V_j (Σ_k w_k ρ_k max(0, n_k·ω_j)) / π = Σ_k w_k shade_lights(n_k, ρ_k, V).
+    const uint32_t* tri = &mesh.indices[3 * static_cast<size_t>(px[i].triangle)];
+    const double w[3] = {1.0 - px[i].u - px[i].v, px[i].u, px[i].v};
+    for (int k = 0; k < 3; ++k) {
+      const glm::dvec3 n = glm::normalize(glm::dvec3(mesh.normals[tri[k]]));
+      out[i] += w[k] * shade_lights(lights, n, albedo[tri[k]], v);
+    }
   }
   return out;
 }
 
 std::vector<glm::dvec3> hybrid_pixels(const std::vector<PixelSurface>& px, const Mesh& mesh,
+                                      const std::vector<double>& albedo,
                                       const std::vector<double>& transfer, int coeffs,
                                       const std::vector<double>& residual_light, int order,
                                       const std::vector<ExtractedLight>& lights,
                                       const Visibility* vis, int rays_per_light) {
   std::vector<glm::dvec3> b = prt_pixels(px, mesh, transfer, coeffs, residual_light, order);
   const std::vector<glm::dvec3> l =
-      light_pixels(px, lights, light_visibility(px, lights, vis, rays_per_light));
+      light_pixels(px, mesh, albedo, lights, light_visibility(px, lights, vis, rays_per_light));
   for (size_t i = 0; i < b.size(); ++i) b[i] += l[i];
   return b;
 }

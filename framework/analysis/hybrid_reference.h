@@ -4,6 +4,8 @@
 //
 //   B(x) = Σ_k T_k(x) R_k  +  Σ_j (ρ/π) E_j V_j(x) max(0, n·ω_j)            (docs/hybrid.md)
 //
+// with everything but V_j interpolated from the vertices, as the renderer does (light_pixels).
+//
 // R is the SH projection of the residual envmap (DIR/light_residual.npy), T the transfer
 // interpolated over the hit triangle as in prt_pixels, (ω_j, E_j) the extracted lights
 // (lights/light_extraction.h). V_j comes from shadow rays from the pixel's offset origin
@@ -30,20 +32,28 @@ const char* to_string(HybridMode m);  ///< "prt", "hybrid", "lights"
 bool parse_hybrid_mode(const std::string& name, HybridMode* out);
 
 /// V_j per pixel and light, row-major [pixel][light]: 1 for pixels not hit (unused). vis = null:
-/// every light visible (the unshadowed hybrid). rays_per_light ≥ 1 (above).
+/// every light visible (the unshadowed hybrid). rays_per_light ≥ 1 (above). Traced at every hit
+/// pixel, also where the pixel's normal faces away from ω_j: the cosine light_pixels weights V_j
+/// with is interpolated from the vertices and may be positive there.
 std::vector<double> light_visibility(const std::vector<PixelSurface>& px,
                                      const std::vector<ExtractedLight>& lights,
                                      const Visibility* vis, int rays_per_light = 1);
 
-/// The lights' share Σ_j (ρ/π) E_j V_j max(0, n·ω_j) per pixel (0 where nothing was hit);
-/// visibility from light_visibility (empty: all visible).
-std::vector<glm::dvec3> light_pixels(const std::vector<PixelSurface>& px,
+/// The lights' share per pixel (0 where nothing was hit), shaded as the renderer's Hybrid and
+/// Lights variants do (render/shaders/prt_mesh_surface.glsl): the unshadowed part per vertex,
+/// ρ_k max(0, n_k·ω_j) with n_k the unit vertex normal and ρ_k the vertex albedo (Gouraud, like
+/// the PRT term), interpolated over the hit triangle with the pixel's barycentrics; only V_j is
+/// per pixel:  Σ_j (E_j/π) V_j Σ_k w_k ρ_k max(0, n_k·ω_j). albedo: per vertex. visibility from
+/// light_visibility (empty: all visible).
+std::vector<glm::dvec3> light_pixels(const std::vector<PixelSurface>& px, const Mesh& mesh,
+                                     const std::vector<double>& albedo,
                                      const std::vector<ExtractedLight>& lights,
                                      const std::vector<double>& visibility = {});
 
 /// The hybrid per pixel: prt_pixels(px, mesh, transfer, coeffs, residual_light, order) +
-/// light_pixels(px, lights, light_visibility(px, lights, vis, rays_per_light)).
+/// light_pixels(px, mesh, albedo, lights, light_visibility(px, lights, vis, rays_per_light)).
 std::vector<glm::dvec3> hybrid_pixels(const std::vector<PixelSurface>& px, const Mesh& mesh,
+                                      const std::vector<double>& albedo,
                                       const std::vector<double>& transfer, int coeffs,
                                       const std::vector<double>& residual_light, int order,
                                       const std::vector<ExtractedLight>& lights,

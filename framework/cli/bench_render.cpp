@@ -15,6 +15,7 @@
 #include "cli/bench_render.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <vector>
@@ -201,27 +202,50 @@ nlohmann::json bench_render_hybrid(const Lesson& lesson, const std::string& scen
   f.width = width;
   f.height = height;
   // Variants: 0 = PRT alone, 1 + k = the hybrid with k lights (maps kept: nothing moves),
-  // 2 + max_lights = the hybrid with 1 light and its map redrawn every frame.
-  const int nv = max_lights + 3, k1 = std::min(1, max_lights);
+  // 2 + max_lights = the hybrid with 1 light and its map redrawn every frame, 3 + max_lights =
+  // the hybrid with 1 light and every triangle drawn with the taps (the split's control,
+  // render/shadow_pass.h "Triangles without taps").
+  const int nv = max_lights + 4, k1 = std::min(1, max_lights);
+  const int redrawn = nv - 2, all_taps = nv - 1;
   auto time_one = [&](int v, bool warm_up) {
     f.shading = v == 0 ? Shading::Prt : Shading::Hybrid;
-    f.lights = v == nv - 1 ? k1 : v - 1;
-    f.redraw_shadow_maps = v == nv - 1;
+    f.lights = v >= redrawn ? k1 : v - 1;
+    f.redraw_shadow_maps = v == redrawn;
+    f.taps_everywhere = v == all_taps;
     return r.time_frames(f, 1, warm_up);
   };
   const int rounds = 3 * std::max(frames, 1);
   std::vector<std::vector<double>> ms(static_cast<size_t>(nv));
-  std::vector<double> ratios, dynamic_ratios;
-  for (int v = 0; v < nv; ++v) time_one(v, true);
+  std::vector<double> ratios, dynamic_ratios, all_taps_ratios;
+  // The static variants in rounds of their own, then the redrawn one against PRT alone: a map
+  // redrawn drops every k's split (the next frame that keeps the maps splits them again).
+  for (int v = 0; v < nv; ++v)
+    if (v != redrawn) time_one(v, true), time_one(v, false);
   for (int round = 0; round < rounds; ++round) {  // each round all variants, order rotated
     std::vector<double> t(static_cast<size_t>(nv));
     for (int i = 0; i < nv; ++i) {
       const int v = (i + round) % nv;
+      if (v == redrawn) continue;
       t[v] = time_one(v, false);
       ms[v].push_back(t[v]);
     }
     ratios.push_back(t[1 + k1] / t[0]);
-    dynamic_ratios.push_back(t[nv - 1] / t[0]);
+    all_taps_ratios.push_back(t[all_taps] / t[0]);
+  }
+  f.shading = Shading::Hybrid;  // the split of k = 1, for the record
+  f.lights = k1;
+  f.redraw_shadow_maps = f.taps_everywhere = false;
+  r.time_frames(f, 1, false);
+  const std::array<size_t, 2> split = r.hybrid_split();
+  time_one(redrawn, true);
+  for (int round = 0; round < rounds; ++round) {  // PRT and the redrawn map, alternating
+    double t[2];
+    for (int i = 0; i < 2; ++i) {
+      const bool prt = (i + round) % 2 == 0;
+      t[prt ? 0 : 1] = time_one(prt ? 0 : redrawn, false);
+    }
+    ms[redrawn].push_back(t[1]);
+    dynamic_ratios.push_back(t[1] / t[0]);
   }
   nlohmann::json j;
   j["bench"] = "render --hybrid";
@@ -238,9 +262,13 @@ nlohmann::json bench_render_hybrid(const Lesson& lesson, const std::string& scen
   nlohmann::json per_k = nlohmann::json::array();
   for (int k = 0; k <= max_lights; ++k) per_k.push_back(median(ms[1 + k]));
   j["hybrid_ms"] = per_k;  // index k; shadow maps drawn once (nothing moves)
-  j["hybrid_k1_redrawn_ms"] = median(ms[nv - 1]);  // the map drawn every frame
+  j["hybrid_k1_redrawn_ms"] = median(ms[redrawn]);    // the map drawn every frame
+  j["hybrid_k1_all_taps_ms"] = median(ms[all_taps]);  // no split: every triangle with taps
+  j["k1_triangles_with_taps"] = split[0];
+  j["k1_triangles_without_taps"] = split[1];
   j["ratio_k1"] = median(ratios);
   j["ratio_k1_redrawn"] = median(dynamic_ratios);
+  j["ratio_k1_all_taps"] = median(all_taps_ratios);
   j["target_ratio_k1"] = 1.5;
   j["met"] = median(ratios) <= 1.5;
   j["load_average_start"] = load_start;

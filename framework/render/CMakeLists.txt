@@ -41,6 +41,7 @@ set_property(GLOBAL APPEND PROPERTY PRTLAB_FRAMEWORK_SHADERS
   ${CMAKE_CURRENT_SOURCE_DIR}/shaders/prt_shadow.glsl
   ${CMAKE_CURRENT_SOURCE_DIR}/shaders/shadow_depth.vert
   ${CMAKE_CURRENT_SOURCE_DIR}/shaders/shadow_coords.comp
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/shadow_classify.comp
   ${CMAKE_CURRENT_SOURCE_DIR}/shaders/sky.vert
   ${CMAKE_CURRENT_SOURCE_DIR}/shaders/sky.frag)
 get_property(framework_shaders GLOBAL PROPERTY PRTLAB_FRAMEWORK_SHADERS)

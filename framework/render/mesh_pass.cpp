@@ -149,7 +149,7 @@ void MeshPass::set_mesh(const Mesh& mesh) {
   positions_ = upload(mesh.positions.data(), vertices_ * sizeof(glm::vec3), vs);
   normals_ = upload(mesh.normals.data(), vertices_ * sizeof(glm::vec3), vs);
   indices_ = upload(mesh.indices.data(), mesh.indices.size() * sizeof(uint32_t),
-                    VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+                    VK_BUFFER_USAGE_INDEX_BUFFER_BIT | VK_BUFFER_USAGE_STORAGE_BUFFER_BIT);
   coeffs_ = 0;
   transfer_attributes_ = 0;
   glossy_bands_ = 0;
@@ -239,7 +239,7 @@ void MeshPass::bind_glossy(const void* matrices, size_t bytes, size_t count, boo
   variants_[static_cast<int>(MeshShading::PrtGlossy)] = Variant{};
 }
 
-MeshPass::Variant MeshPass::build(MeshShading shading) const {
+MeshPass::Variant MeshPass::build(MeshShading shading, bool lit) const {
   // The entry point is the variant; the defines only give the data's shape.
   ShaderDefines defines;
   if (shading == MeshShading::PrtGlossy) {
@@ -250,6 +250,8 @@ MeshPass::Variant MeshPass::build(MeshShading shading) const {
   if (shading == MeshShading::Hybrid || shading == MeshShading::Lights)
     defines.push_back({"PRT_SHADOW_LIGHTS", std::to_string(shadow_lights_)});
   const bool lights = shading == MeshShading::Hybrid || shading == MeshShading::Lights;
+  PRT_ASSERT(!lit || lights, "only the Hybrid and Lights variants have a lit pipeline");
+  if (lit) defines.push_back({"PRT_SHADOW_LIT", "1"});
   PRT_ASSERT(!lights || lights_layout_, "Hybrid/Lights variant before attach_lights");
   const int shadow_attrs = lights ? shadow_lights_ : 0;  // one vec4 per light
   bool attrs = transfer_attributes_ > 0 &&
@@ -263,9 +265,10 @@ MeshPass::Variant MeshPass::build(MeshShading shading) const {
   const int shadow_location = 2 + (attrs ? transfer_attributes_ : 0);
   if (lights) defines.push_back({"PRT_SHADOW_LOCATION", std::to_string(shadow_location)});
   ShaderSource vs = load_shader_source(shaders_, entry_point(shading), defines);
-  ShaderSource fs =
-      load_shader_source(shaders_, lights ? "prt_mesh_hybrid.frag" : "prt_mesh.frag", defines);
-  if (shading != MeshShading::Lambert && shading != MeshShading::Lights) warn_shader_todos(vs);
+  ShaderSource fs = load_shader_source(
+      shaders_, lights && !lit ? "prt_mesh_hybrid.frag" : "prt_mesh.frag", defines);
+  if (shading != MeshShading::Lambert && shading != MeshShading::Lights && !lit)
+    warn_shader_todos(vs);
   ShaderModule vm = make_shader_module(device_, compile_glsl(vs, ShaderStage::Vertex));
   ShaderModule fm = make_shader_module(device_, compile_glsl(fs, ShaderStage::Fragment));
   GraphicsPipelineDesc d;
@@ -284,7 +287,9 @@ MeshPass::Variant MeshPass::build(MeshShading shading) const {
   if (shadow_attrs > 0) {  // ShadowPass::coords(): vec4 [V][4], slot j at 16 j
     shadow_binding = static_cast<int>(d.vertex_strides.size());
     d.vertex_strides.push_back(64u);
-    for (int j = 0; j < shadow_attrs; ++j)
+    // The lit pipeline reads none of them (the binding stays, so that both pipelines of a
+    // split draw share the vertex buffers bound).
+    for (int j = 0; j < (lit ? 0 : shadow_attrs); ++j)
       d.attributes.push_back({static_cast<uint32_t>(shadow_location + j),
                               static_cast<uint32_t>(shadow_binding), VK_FORMAT_R32G32B32A32_SFLOAT,
                               16u * j});
@@ -315,8 +320,8 @@ void MeshPass::invalidate_pipelines() {
 
 bool MeshPass::stale(const Variant& v) const { return !v.pipeline || v.coeffs != coeffs_; }
 
-MeshPass::Variant& MeshPass::variant(MeshShading shading) {
-  const int k = std::clamp(shadow_lights_, 0, 4);
+MeshPass::Variant& MeshPass::variant(MeshShading shading, bool lit) {
+  const int k = std::clamp(shadow_lights_, 0, 4) + (lit ? 10 : 0);
   if (shading == MeshShading::Hybrid) return variants_[kMeshShadings + k];
   if (shading == MeshShading::Lights) return variants_[kMeshShadings + 5 + k];
   return variants_[static_cast<int>(shading)];
@@ -325,6 +330,10 @@ MeshPass::Variant& MeshPass::variant(MeshShading shading) {
 void MeshPass::prepare(MeshShading shading) {
   Variant& v = variant(shading);
   if (stale(v)) v = build(shading);
+  if (shading == MeshShading::Hybrid || shading == MeshShading::Lights) {
+    Variant& l = variant(shading, true);
+    if (stale(l)) l = build(shading, true);
+  }
 }
 
 void MeshPass::draw(VkCommandBuffer cmd, MeshShading shading, const MeshDrawParams& p) {
@@ -338,6 +347,9 @@ void MeshPass::draw(VkCommandBuffer cmd, MeshShading shading, const MeshDrawPara
   if (shading == MeshShading::PrtGlossy) PRT_ASSERT(has_glossy(), "glossy draw before set_glossy");
   Variant& v = variant(shading);
   if (stale(v)) v = build(shading);
+  const bool split = lights && p.split_indices != VK_NULL_HANDLE;
+  Variant* lit = split && p.split_lit ? &variant(shading, true) : nullptr;
+  if (lit && stale(*lit)) *lit = build(shading, true);
 
   MeshPushConstants pc{};
   std::memcpy(pc.view_proj, glm::value_ptr(p.view_proj), sizeof pc.view_proj);
@@ -367,8 +379,24 @@ void MeshPass::draw(VkCommandBuffer cmd, MeshShading shading, const MeshDrawPara
     vkCmdBindVertexBuffers(cmd, static_cast<uint32_t>(v.shadow_binding), 1, &p.shadow_coords,
                            offsets);
   }
-  vkCmdBindIndexBuffer(cmd, indices_.handle(), 0, VK_INDEX_TYPE_UINT32);
-  vkCmdDrawIndexed(cmd, index_count_, 1, 0, 0, 0);
+  if (!split) {
+    vkCmdBindIndexBuffer(cmd, indices_.handle(), 0, VK_INDEX_TYPE_UINT32);
+    vkCmdDrawIndexed(cmd, index_count_, 1, 0, 0, 0);
+    return;
+  }
+  // The triangles ShadowPass split (shadow_pass.h): list 0 with the taps, list 1 lit per
+  // vertex. Both pipelines share the layout, the sets, the push constants and the vertex
+  // bindings (the lit one reads a subset of the same attributes).
+  PRT_ASSERT(!lit || (lit->shadow_binding == v.shadow_binding &&
+                      lit->transfer_attributes == v.transfer_attributes),
+             "lit pipeline with other vertex bindings");
+  vkCmdBindIndexBuffer(cmd, p.split_indices, 0, VK_INDEX_TYPE_UINT32);
+  vkCmdDrawIndexedIndirect(cmd, p.split_draws, p.split_draws_offset, 1,
+                           sizeof(VkDrawIndexedIndirectCommand));
+  if (lit) vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, lit->pipeline.get());
+  vkCmdDrawIndexedIndirect(cmd, p.split_draws,
+                           p.split_draws_offset + sizeof(VkDrawIndexedIndirectCommand), 1,
+                           sizeof(VkDrawIndexedIndirectCommand));
 }
 
 }  // namespace prt::vk

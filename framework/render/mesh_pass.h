@@ -27,10 +27,13 @@
 // set_glossy_f16 binds the matrices as binary16 instead (docs/glossy.md#float16): binding 3 is
 // then read as uint pairs with unpackHalf2x16 (define PRT_GLOSSY_F16).
 // The hybrid (docs/hybrid.md; after attach_lights): the Hybrid variant (prt_mesh_hybrid.vert)
-// shades PRT as Prt does and passes position, normal and albedo on; the Lights variant
-// (prt_mesh_lights.vert) passes only those; both end in prt_mesh_hybrid.frag, which adds the
-// shadow-mapped lights of set 1 (render/shadow_pass.h) per fragment. The other variants'
-// pipelines, layout and shaders are untouched by it: a frame without lights is the same bytes.
+// shades PRT as Prt does and passes each light's ρ max(0, n·ω_j) and shadow lookup on; the
+// Lights variant (prt_mesh_lights.vert) passes only those; both end in prt_mesh_hybrid.frag,
+// which adds the shadow-mapped lights of set 1 (render/shadow_pass.h) per fragment. Each also
+// has a "lit" pipeline (PRT_SHADOW_LIT: the lights added per vertex, prt_mesh.frag) for the
+// triangles ShadowPass found need no taps (MeshDrawParams::split_indices: two indirect draws).
+// The other variants' pipelines, layout and shaders are untouched by it: a frame without
+// lights is the same bytes.
 #pragma once
 
 #include <cstdint>
@@ -61,6 +64,15 @@ struct MeshDrawParams {
   glm::vec3 eye{0.0f};             ///< PrtGlossy: camera position (view direction per vertex)
   VkDescriptorSet lights = VK_NULL_HANDLE;  ///< Hybrid, Lights: set 1 (ShadowPass::set())
   VkBuffer shadow_coords = VK_NULL_HANDLE;  ///< Hybrid, Lights: ShadowPass::coords()
+  /// Hybrid, Lights: ShadowPass::split_indices / split_draws — when set, the triangles of list 0
+  /// are drawn with the taps and those of list 1 with the variant's lit pipeline
+  /// (PRT_SHADOW_LIT: the lights per vertex, prt_mesh.frag), or also with the taps when
+  /// split_lit is false (the same triangles in the same order: the control); when null, the
+  /// mesh's own index list, all with the taps.
+  VkBuffer split_indices = VK_NULL_HANDLE;
+  VkBuffer split_draws = VK_NULL_HANDLE;
+  VkDeviceSize split_draws_offset = 0;  ///< of the two commands in split_draws
+  bool split_lit = true;
 };
 
 class MeshPass {
@@ -99,6 +111,9 @@ class MeshPass {
   /// The vertex buffers, also usable as storage buffers (float x, y, z per vertex).
   VkBuffer positions_buffer() const { return positions_.handle(); }
   VkBuffer normals_buffer() const { return normals_.handle(); }
+  /// The indices (uint32, 3 per triangle), also usable as a storage buffer.
+  VkBuffer indices_buffer() const { return indices_.handle(); }
+  uint32_t index_count() const { return index_count_; }
   size_t vertex_count() const { return vertices_; }
   bool has_reference() const { return has_reference_; }
 
@@ -126,7 +141,8 @@ class MeshPass {
     std::vector<std::string> files;  ///< the files read from disk (ShaderSource::disk_files)
     std::vector<long long> mtimes;
   };
-  Variant build(MeshShading shading) const;
+  /// lit: the Hybrid or Lights variant's pipeline for the triangles without taps.
+  Variant build(MeshShading shading, bool lit = false) const;
   bool stale(const Variant& v) const;  ///< missing or built for another K
   Buffer make_storage(const void* data, size_t bytes, const char* what,
                       const std::string& source) const;
@@ -155,9 +171,10 @@ class MeshPass {
   int coeffs_ = 0;
   int shadow_lights_ = 0;
   bool has_reference_ = false;
-  /// One per MeshShading; Hybrid and Lights one per shadow-light count 0..4 (after the others).
-  Variant variants_[kMeshShadings + 2 * 5];
-  Variant& variant(MeshShading shading);
+  /// One per MeshShading; Hybrid and Lights one per shadow-light count 0..4 (after the others),
+  /// then their lit pipelines likewise.
+  Variant variants_[kMeshShadings + 4 * 5];
+  Variant& variant(MeshShading shading, bool lit = false);
 };
 
 /// InputError(source, "shape", …) if bytes > limit: the size, the limit, the device and the

@@ -153,6 +153,10 @@ struct HeadlessRenderer::Impl {
       m.eye = glm::vec3(f.camera.eye);
       m.lights = shadow_pass.set();
       m.shadow_coords = shadow_pass.coords();
+      m.split_indices = shadow_pass.split_indices(active_lights);
+      m.split_draws = shadow_pass.split_draws();
+      m.split_draws_offset = shadow_pass.split_draws_offset(active_lights);
+      m.split_lit = !f.taps_everywhere;
       mesh_pass.draw(cmd, mesh_shading(f), m);
     }
     vkCmdEndRenderPass(cmd);
@@ -233,6 +237,10 @@ HeadlessRenderer::HeadlessRenderer(const RendererOptions& options)
     : impl_(std::make_unique<Impl>(options)) {}
 
 HeadlessRenderer::~HeadlessRenderer() = default;
+
+std::array<size_t, 2> HeadlessRenderer::hybrid_split() const {
+  return impl_->shadow_pass.split_triangles(impl_->active_lights);
+}
 
 std::string HeadlessRenderer::device_name() const {
   return impl_->ctx.device.properties().deviceName;

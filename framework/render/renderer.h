@@ -20,6 +20,7 @@
 // rasterises deterministically; tests/render_test.cpp checks it).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -57,6 +58,10 @@ struct FrameSettings {
   /// Hybrid / Lights: draw the shadow maps this frame even if nothing moved (they are redrawn
   /// only when the lights, their rotation or the mesh changed; the bench's dynamic case).
   bool redraw_shadow_maps = false;
+  /// Hybrid / Lights: draw every triangle with the shadow-map taps, also those the shadow pass
+  /// found need none (render/shadow_pass.h, "Triangles without taps"), in the same order: the
+  /// control the tests and `prtlab bench render --hybrid` compare the split with.
+  bool taps_everywhere = false;
 };
 
 struct RendererOptions {
@@ -74,6 +79,10 @@ class HeadlessRenderer {
 
   /// The Vulkan device in use ("llvmpipe (LLVM 15.0.6, 256 bits)" on lavapipe).
   std::string device_name() const;
+  /// After a Hybrid or Lights frame: how many of the triangles the frame's k lights split were
+  /// for the shadow-map taps and how many not (render/shadow_pass.h, "Triangles without
+  /// taps"); {0, 0} if that k has no split (the first frame after a map was drawn has none).
+  std::array<size_t, 2> hybrid_split() const;
 
   void set_mesh(const Mesh& mesh);
   void set_envmap(const EnvMap& env);

@@ -2,7 +2,9 @@
 #include "render/shadow_pass.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <numbers>
 
@@ -25,14 +27,16 @@ const std::vector<VkDescriptorType> kBindings = {
     VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, kImage, kImage, kImage, kImage,
     VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kImage, kImage, kImage, kImage};
 constexpr uint32_t kCompareBinding = 1, kDepthBinding = 6;
-// The compute pass's set: the same bindings, then 10 positions, 11 normals, 12 the coordinates.
+// The compute passes' set: the same bindings, then 10 positions, 11 normals, 12 the
+// coordinates, 13 the mesh's indices, 14 the split index lists (two per k = 1..count), 15
+// their indirect draws (two per k = 1..4).
 std::vector<VkDescriptorType> compute_bindings() {
   std::vector<VkDescriptorType> b = kBindings;
-  for (int i = 0; i < 3; ++i) b.push_back(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
+  for (int i = 0; i < 6; ++i) b.push_back(VK_DESCRIPTOR_TYPE_STORAGE_BUFFER);
   return b;
 }
-constexpr uint32_t kCoordsWorkgroup = 64;  // shadow_coords.comp local_size_x
-struct CoordsPush {
+constexpr uint32_t kCoordsWorkgroup = 64;  // shadow_coords.comp, shadow_classify.comp local_size_x
+struct CoordsPush {                        // shadow_classify.comp: (triangles, lights)
   uint32_t vertices, light;
 };
 
@@ -137,6 +141,10 @@ ShadowPass::ShadowPass(const Device& device, const CommandPool& pool, const Shad
       device_,
       compile_glsl(load_shader_source(shaders, "shadow_coords.comp", {}), ShaderStage::Compute));
   compute_pipeline_ = make_compute_pipeline(device_, compute_layout_.get(), cm.get());
+  ShaderModule km = make_shader_module(
+      device_,
+      compile_glsl(load_shader_source(shaders, "shadow_classify.comp", {}), ShaderStage::Compute));
+  classify_pipeline_ = make_compute_pipeline(device_, compute_layout_.get(), km.get());
 
   VkFormatProperties fp;
   vkGetPhysicalDeviceFormatProperties(device_.physical(), kShadowFormat, &fp);
@@ -172,7 +180,7 @@ ShadowPass::ShadowPass(const Device& device, const CommandPool& pool, const Shad
   write_storage(5, albedo_.handle());
   coords_ = device_buffer(device_, pool_, zero, sizeof zero,
                           VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
-  for (uint32_t b = 10; b <= 12; ++b)
+  for (uint32_t b = 10; b <= 15; ++b)
     write_storage_buffer(device_, compute_set_.set, b, coords_.handle());
   set_lights({});
 }
@@ -197,7 +205,17 @@ void ShadowPass::set_mesh(const glm::dvec3& lo, const glm::dvec3& hi,
   write_storage_buffer(device_, compute_set_.set, 10, mesh.positions_buffer());
   write_storage_buffer(device_, compute_set_.set, 11, mesh.normals_buffer());
   write_storage_buffer(device_, compute_set_.set, 12, coords_.handle());
+  triangles_ = mesh.index_count() / 3;
+  split_draws_ = Buffer(device_, 2 * kMaxShadowLights * sizeof(VkDrawIndexedIndirectCommand),
+                        VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDIRECT_BUFFER_BIT |
+                            VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                        true);  // host-visible: split_triangles() reads the counts
+  write_storage_buffer(device_, compute_set_.set, 13, mesh.indices_buffer());
+  write_storage_buffer(device_, compute_set_.set, 15, split_draws_.handle());
+  split_lists_for_ = -1;
+  make_split_lists();
   for (bool& d : dirty_) d = true;
+  for (bool& v : split_valid_) v = false;
 }
 
 void ShadowPass::set_lights(const std::vector<ShadowLight>& lights) {
@@ -242,9 +260,25 @@ void ShadowPass::set_lights(const std::vector<ShadowLight>& lights) {
   }
   for (int j = count_; j < kMaxShadowLights; ++j) bind_map(j, placeholder_);
   for (bool& d : dirty_) d = true;
+  for (bool& v : split_valid_) v = false;
+  make_split_lists();
   lights_ = device_buffer(device_, pool_, &block, sizeof block, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
   write_uniform_buffer(device_, set_.set, 0, lights_.handle());
   write_uniform_buffer(device_, compute_set_.set, 0, lights_.handle());
+}
+
+void ShadowPass::make_split_lists() {
+  // Here, outside any command buffer's recording, and never in record(): a descriptor written
+  // while lavapipe records crashed its queue thread now and then (seen in 12 of 12 runs of the
+  // RenderHybrid tests), and every binding must name a live buffer whenever the set is bound.
+  const int lights = std::max(count_, 1);
+  if (triangles_ == 0 || split_lists_for_ == lights) return;
+  split_lists_ =
+      Buffer(device_, static_cast<VkDeviceSize>(lights) * 6 * triangles_ * sizeof(uint32_t),
+             VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_INDEX_BUFFER_BIT, false);
+  write_storage_buffer(device_, compute_set_.set, 14, split_lists_.handle());
+  split_lists_for_ = lights;
+  for (bool& v : split_valid_) v = false;
 }
 
 void ShadowPass::bind_map(uint32_t j, const Image& map) {
@@ -298,12 +332,73 @@ void ShadowPass::record(VkCommandBuffer cmd, const MeshPass& mesh, int active, b
     vkCmdDispatch(cmd, static_cast<uint32_t>((vertices_ + kCoordsWorkgroup - 1) / kCoordsWorkgroup),
                   1, 1);
   }
+  // The triangles' split for these k maps ("Triangles without taps" in the header), one per k,
+  // kept until a map changes. Not in a frame that drew a map: a map redrawn every frame (a
+  // turning environment) would pay the split every frame and never use it twice, so such
+  // frames draw every triangle with the taps, and the first frame that keeps its maps splits.
+  const int k = std::min(active, count_);
+  if (any) {
+    for (bool& v : split_valid_) v = false;
+  } else if (k > 0 && triangles_ > 0 && !split_valid_[k - 1]) {
+    // The previous frame's index and indirect reads, and its coordinate writes, first.
+    VkMemoryBarrier before{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+    before.srcAccessMask =
+        VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_INDEX_READ_BIT | VK_ACCESS_INDIRECT_COMMAND_READ_BIT;
+    before.dstAccessMask =
+        VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
+    vkCmdPipelineBarrier(cmd,
+                         VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_VERTEX_INPUT_BIT |
+                             VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT,
+                         VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT, 0,
+                         1, &before, 0, nullptr, 0, nullptr);
+    // k's lists at 6T (k − 1) in split_lists_: taps first, then 3T further the others.
+    const uint32_t first = static_cast<uint32_t>(6 * triangles_ * (k - 1)),
+                   second = first + static_cast<uint32_t>(3 * triangles_);
+    const VkDrawIndexedIndirectCommand draws[2] = {{0, 1, first, 0, 0}, {0, 1, second, 0, 0}};
+    vkCmdUpdateBuffer(cmd, split_draws_.handle(), split_draws_offset(k), sizeof draws, draws);
+    VkMemoryBarrier counts{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+    counts.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+    counts.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT;
+    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                         0, 1, &counts, 0, nullptr, 0, nullptr);
+    const CoordsPush push{static_cast<uint32_t>(triangles_), static_cast<uint32_t>(k)};
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, classify_pipeline_.get());
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, compute_layout_.get(), 0, 1,
+                            &compute_set_.set, 0, nullptr);
+    vkCmdPushConstants(cmd, compute_layout_.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push,
+                       &push);
+    vkCmdDispatch(
+        cmd, static_cast<uint32_t>((triangles_ + kCoordsWorkgroup - 1) / kCoordsWorkgroup), 1, 1);
+    split_valid_[k - 1] = true;
+    any = true;
+  }
   if (!any) return;
   VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
   mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
-  mb.dstAccessMask = VK_ACCESS_VERTEX_ATTRIBUTE_READ_BIT;
+  mb.dstAccessMask = VK_ACCESS_VERTEX_ATTRIBUTE_READ_BIT | VK_ACCESS_INDEX_READ_BIT |
+                     VK_ACCESS_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_HOST_READ_BIT;
   vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                       VK_PIPELINE_STAGE_VERTEX_INPUT_BIT, 0, 1, &mb, 0, nullptr, 0, nullptr);
+                       VK_PIPELINE_STAGE_VERTEX_INPUT_BIT | VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT |
+                           VK_PIPELINE_STAGE_HOST_BIT,
+                       0, 1, &mb, 0, nullptr, 0, nullptr);
+}
+
+VkBuffer ShadowPass::split_indices(int active) const {
+  const int k = std::min(active, count_);
+  return k > 0 && split_valid_[k - 1] ? split_lists_.handle() : VK_NULL_HANDLE;
+}
+
+VkDeviceSize ShadowPass::split_draws_offset(int active) const {
+  const int k = std::max(std::min(active, count_), 1);
+  return static_cast<VkDeviceSize>(k - 1) * 2 * sizeof(VkDrawIndexedIndirectCommand);
+}
+
+std::array<size_t, 2> ShadowPass::split_triangles(int active) const {
+  if (!split_indices(active) || !split_draws_.mapped()) return {0, 0};
+  VkDrawIndexedIndirectCommand d[2];
+  std::memcpy(d, static_cast<const char*>(split_draws_.mapped()) + split_draws_offset(active),
+              sizeof d);
+  return {d[0].indexCount / 3u, d[1].indexCount / 3u};
 }
 
 }  // namespace prt::vk

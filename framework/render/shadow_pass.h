@@ -7,8 +7,9 @@
 //
 //     B = PRT(residual) + Σ_j (ρ/π) E_j V_j max(0, n·ω_j)           (lights/light_extraction.h)
 //
-// with ρ the vertex albedo interpolated, n the interpolated normal and V_j from map j — the same
-// sum as analysis/hybrid_reference.h's light_pixels, whose V_j are shadow rays over the disc.
+// with ρ max(0, n·ω_j) computed per vertex (ρ the vertex albedo, n the unit vertex normal) and
+// interpolated, and V_j per fragment from map j — the same sum as analysis/hybrid_reference.h's
+// light_pixels, whose V_j are shadow rays over the disc.
 //
 // Map j: an orthographic projection along ω_j fitted to the mesh's bounding box (fit_shadow_frame:
 // the box's 8 corners in a basis (t, b, ω_j), a square of side s = the larger extent + 2% each
@@ -51,8 +52,30 @@
 // comparison bias of (texel + r + texel) × the receiver's slope tan(n, ω_j), capped at 8
 // (receiver-plane bias). Too much bias detaches shadows from their casters ("peter-panning"):
 // the test against ray-traced visibility (render/tests/shadow_test.cpp) watches both.
+//
+// Triangles without taps. The taps are most of the hybrid's cost on lavapipe (every fragment
+// runs them: a branch skips nothing), yet most fragments of a sunny scene are plainly lit. So
+// once the maps are drawn and kept (the first frame that does not redraw them), a compute pass
+// (shadow_classify.comp, its header has the bound) sorts the triangles, for the frame's k
+// lights, into two index lists: those whose every fragment could find V_j < 1 for some light
+// (drawn with the taps), and the rest — each light either unoccluded over the whole footprint
+// of every tap any fragment of the triangle can take (V_j = 1 exactly), or below the horizon of
+// all three vertices. The second list is drawn with a "lit" pipeline (PRT_SHADOW_LIT in
+// prt_mesh_surface.glsl): the lights' share Σ_j (E_j/π) ρ max(0, n·ω_j) per vertex, added to the
+// Gouraud PRT radiance, and prt_mesh.frag — PRT's cost, and the same image as the taps with
+// V_j = 1 (the fragment stage interpolates exactly those vertex terms). Both lists go out as
+// indirect draws (counts from the pass's atomics). A frame that redraws a map drops every
+// split and draws all triangles with the taps (a turning environment would pay the pass each
+// frame and never use it twice); each k keeps its own split until a map changes.
+// Measured (`prtlab bench render --hybrid`, bunny_city order 2, 1280×720, this 2-core EPYC on
+// lavapipe): 99 422 of 108 176 triangles need no taps; k = 1 costs 1.07–1.14× the PRT frame,
+// against 1.43–1.62× with every triangle tapped in the same process (FrameSettings::
+// taps_everywhere). The pass itself costs about one PRT frame (on bunny_city), paid once per
+// change of the maps.
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -117,6 +140,17 @@ class ShadowPass {
   /// Per vertex and light slot j < 4: (u, v, reference depth, kernel radius in u) as vec4
   /// [V][4] — the mesh pass's shadow attributes (stride 64 bytes, slot j at offset 16 j).
   VkBuffer coords() const { return coords_.handle(); }
+  /// The mesh's triangles split for the first `active` lights (header, "Triangles without
+  /// taps"): an index buffer holding, for k = active, list 0 (needs the taps) and list 1
+  /// (none); VK_NULL_HANDLE while that k has no split (a map changed in this frame, or it was
+  /// never split). Their two VkDrawIndexedIndirectCommand (with each list's firstIndex) lie in
+  /// split_draws() at split_draws_offset(active).
+  VkBuffer split_indices(int active) const;
+  VkBuffer split_draws() const { return split_draws_.handle(); }
+  VkDeviceSize split_draws_offset(int active) const;
+  /// Triangles in list 0 (taps) and list 1 (none) of that k's split, once the frame that made
+  /// it has finished (host-visible counts); {0, 0} without one.
+  std::array<size_t, 2> split_triangles(int active) const;
 
  private:
   const Device& device_;
@@ -137,7 +171,13 @@ class ShadowPass {
   DescriptorSet compute_set_;
   PipelineLayout compute_layout_;
   Pipeline compute_pipeline_;
-  size_t vertices_ = 0;
+  Pipeline classify_pipeline_;  ///< shadow_classify.comp, same set and layout
+  void make_split_lists();      ///< split_lists_ for max(count_, 1) lights (if not so already)
+  Buffer split_lists_;          ///< per k = 1..count: 2 × 3T indices at 6T (k − 1)
+  int split_lists_for_ = -1;
+  Buffer split_draws_;                       ///< 2 indirect draws per k, host-visible
+  bool split_valid_[kMaxShadowLights] = {};  ///< the split of k is for the maps as drawn
+  size_t vertices_ = 0, triangles_ = 0;
   ShadowFrame frames_[kMaxShadowLights];
   glm::dvec3 lo_{-1.0}, hi_{1.0};
   int count_ = 0;

@@ -207,8 +207,8 @@ DemoResult demo_hybrid_shadow(const std::string& out, const std::string& root,
   const HybridScene s = load_hybrid_scene(root, lesson, 192);
   const KLights k1 = lights_for(s, lesson, 1);
   const auto prt = prt_pixels(s.px, s.in.mesh, s.T, kCoeffs, s.full, kOrder);
-  const auto hyb =
-      hybrid_pixels(s.px, s.in.mesh, s.T, kCoeffs, k1.residual, kOrder, k1.lights, s.vis.get(), 16);
+  const auto hyb = hybrid_pixels(s.px, s.in.mesh, s.in.albedo, s.T, kCoeffs, k1.residual, kOrder,
+                                 k1.lights, s.vis.get(), 16);
   const double e_prt = image_error(s.px, prt, s.truth), e_hyb = image_error(s.px, hyb, s.truth);
   const double ex = exposure_of(s.truth);
   Image img_prt = cpu_image(s, prt), img_hyb = cpu_image(s, hyb);
@@ -260,10 +260,10 @@ DemoResult demo_shadow_map_cost(const std::string& out, const std::string& root,
       image_error(s.px, prt_pixels(s.px, s.in.mesh, s.T, kCoeffs, s.full, kOrder), s.truth);
   for (int k = 0; k <= kMaxLights; ++k) {
     const KLights l = lights_for(s, lesson, k);
-    err.push_back(image_error(
-        s.px,
-        hybrid_pixels(s.px, s.in.mesh, s.T, kCoeffs, l.residual, kOrder, l.lights, s.vis.get(), 16),
-        s.truth));
+    err.push_back(image_error(s.px,
+                              hybrid_pixels(s.px, s.in.mesh, s.in.albedo, s.T, kCoeffs, l.residual,
+                                            kOrder, l.lights, s.vis.get(), 16),
+                              s.truth));
   }
   // Frame times: the renderer's, every variant once a round in a rotated order (a loaded machine
   // slows them alike), medians of 3 rounds.

@@ -150,7 +150,7 @@ nlohmann::json sweep_hybrid(const Lesson& lesson, const std::string& scene_path,
                      {"residual_projection_seconds", residual_s},
                      {"note", x.note}});
     const std::vector<glm::dvec3> lp =
-        light_pixels(px, x.lights, light_visibility(px, x.lights, &vis, 16));
+        light_pixels(px, in.mesh, in.albedo, x.lights, light_visibility(px, x.lights, &vis, 16));
     for (int N : {2, 4, 8}) {
       Stopwatch s;
       std::vector<glm::dvec3> b = prt_pixels(px, in.mesh, T, C, R, N);

@@ -9,5 +9,9 @@
 void main() {
   gl_Position = pc.view_proj * vec4(in_position, 1.0);
   out_radiance = prt_shade_diffuse(uint(gl_VertexIndex), pc.coeffs);
+#ifdef PRT_SHADOW_LIT
+  out_radiance += prt_lit_radiance();
+#else
   prt_pass_surface();
+#endif
 }

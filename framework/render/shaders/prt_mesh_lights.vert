@@ -10,6 +10,10 @@ layout(location = 0) out vec3 out_radiance;
 
 void main() {
   gl_Position = pc.view_proj * vec4(in_position, 1.0);
+#ifdef PRT_SHADOW_LIT
+  out_radiance = prt_lit_radiance();
+#else
   out_radiance = vec3(0.0);
   prt_pass_surface();
+#endif
 }

@@ -12,14 +12,16 @@
 // Tolerances (why a shadow map may be compared with ray-traced visibility at all):
 //   away from shadow edges — pixels whose CPU visibility is exactly 0 or 1 in a 5×5
 //   neighbourhood — both sides compute the same sum: V agrees exactly, the Gouraud PRT equals
-//   the barycentric prt_pixels (linear in T), and the normal and albedo are the same
-//   interpolation; left are float32 and the polygonal surface, as in render_test.cpp's
-//   kSphereTol (2e-3 absolute on radiances ~0.2–1), here taken relative: 2e-3 · max(1, |B|).
+//   the barycentric prt_pixels (linear in T), and the lights' ρ max(0, n·ω_j) is the same
+//   interpolation of the same vertex terms; left are float32 and the polygonal surface, as in
+//   render_test.cpp's kSphereTol (2e-3 absolute on radiances ~0.2–1), here taken relative:
+//   2e-3 · max(1, |B|).
 //   over the whole image the penumbrae differ (16 rays quantise V to 1/16; PCF's kernel is the
 //   PCSS estimate tan θ (d_r − d_b), with bias): relative RMS ≤ 2%, issue 14's bound for the
 //   hybrid against the truth, which a shadow map must meet to be worth having. The lights' part
 //   alone gets ≤ 5% (it is the whole of the difference, on a ~3× smaller norm).
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -168,9 +170,30 @@ struct Comparison {
   double away_worst = 0;
 };
 
-/// GPU image vs CPU pixels; `v`: the CPU's visibility per pixel (one light).
+/// The pixels on a triangle that light direction l is above the horizon of at one vertex and
+/// below it at another (the terminator): both sides shade the cosine interpolated from the
+/// vertices (analysis/hybrid_reference.h), so it is positive there also where the surface
+/// faces away, and then the shadow map must shadow the surface with its own depth at grazing
+/// incidence, which its biases (shadow_pass.h) do not promise: measured 3.2e-3 of leak at one
+/// such pixel of the turned sun. Kept out of the pixels compared "away from edges".
+std::vector<uint8_t> terminator(const std::vector<PixelSurface>& px, const Mesh& mesh,
+                                const glm::dvec3& l) {
+  std::vector<uint8_t> t(px.size(), 0);
+  for (size_t i = 0; i < px.size(); ++i) {
+    if (!px[i].hit) continue;
+    int above = 0;
+    for (int k = 0; k < 3; ++k)
+      above += glm::dot(glm::dvec3(mesh.normals[mesh.indices[3 * px[i].triangle + k]]), l) > 0;
+    t[i] = above == 1 || above == 2;
+  }
+  return t;
+}
+
+/// GPU image vs CPU pixels; `v`: the CPU's visibility per pixel (one light); `skip`: pixels
+/// (and their neighbours) left out of the comparison away from edges.
 Comparison compare(const Image& img, const std::vector<PixelSurface>& px,
-                   const std::vector<glm::dvec3>& cpu, const std::vector<double>& v, int w, int h) {
+                   const std::vector<glm::dvec3>& cpu, const std::vector<double>& v, int w, int h,
+                   const std::vector<uint8_t>& skip = {}) {
   Comparison c;
   std::vector<glm::dvec3> gpu(px.size());
   for (int y = 0; y < h; ++y)
@@ -182,7 +205,8 @@ Comparison compare(const Image& img, const std::vector<PixelSurface>& px,
       for (int dy = -2; dy <= 2 && !edge; ++dy)
         for (int dx = -2; dx <= 2 && !edge; ++dx) {
           const size_t j = (y + dy) * w + (x + dx);
-          edge = !px[j].hit || (v[j] != 0.0 && v[j] != 1.0) || v[j] != v[y * w + x];
+          edge = !px[j].hit || (v[j] != 0.0 && v[j] != 1.0) || v[j] != v[y * w + x] ||
+                 (!skip.empty() && skip[j]);
         }
       if (edge) continue;
       const size_t i = y * w + x;
@@ -206,9 +230,9 @@ TEST(RenderHybrid, MatchesTheCpuHybridOnASyntheticSun) {
   Visibility vis(s.mesh);
   const auto px = trace_camera(s.mesh, s.albedo, vis, s.camera, s.width, s.height);
   const std::vector<double> v = light_visibility(px, s.split.lights, &vis, 16);
-  const auto cpu_lights = light_pixels(px, s.split.lights, v);
-  const auto cpu_hybrid =
-      hybrid_pixels(px, s.mesh, s.transfer, kCoeffs, s.residual, kOrder, s.split.lights, &vis, 16);
+  const auto cpu_lights = light_pixels(px, s.mesh, s.albedo, s.split.lights, v);
+  const auto cpu_hybrid = hybrid_pixels(px, s.mesh, s.albedo, s.transfer, kCoeffs, s.residual,
+                                        kOrder, s.split.lights, &vis, 16);
   const Comparison h = compare(hybrid, px, cpu_hybrid, v, s.width, s.height);
   const Comparison l = compare(lights, px, cpu_lights, v, s.width, s.height);
   std::printf(
@@ -239,9 +263,54 @@ TEST(RenderHybrid, LightsTurnWithTheEnvironment) {
   const auto px = trace_camera(s.mesh, s.albedo, vis, s.camera, s.width, s.height);
   const auto turned = rotate_lights(s.split.lights, f.light_rotation);
   const std::vector<double> v = light_visibility(px, turned, &vis, 16);
-  const Comparison c = compare(img, px, light_pixels(px, turned, v), v, s.width, s.height);
+  const Comparison c = compare(img, px, light_pixels(px, s.mesh, s.albedo, turned, v), v, s.width,
+                               s.height, terminator(px, s.mesh, turned[0].direction));
   EXPECT_EQ(c.away_bad, 0) << "worst " << c.away_worst;
   EXPECT_LT(c.rel_rms, 0.05);
+}
+
+// The split of shadow_pass.h ("Triangles without taps"): the triangles the classification pass
+// finds fully lit (or facing away) for every light are drawn per vertex without the taps; the
+// image must be the one drawing every triangle with the taps, and both lists must be used
+// (the sphere's shadow on the floor needs taps, the open floor none). Same triangles, same
+// order in both: only the pipelines differ. Tolerance: 2e-4 of max(1, |B|). The lit pipeline
+// interpolates one sum (PRT + the lights) where the taps interpolate the PRT radiance and
+// ρ max(0, n·ω) apart, and lavapipe's attribute interpolation is not exact: measured up to
+// 6.1e-5 on the sphere's bright pixels, with signs that differ between R, G and B (a V_j < 1
+// would scale all three alike). A triangle wrongly split loses its shadow: seen failing with
+// the classification's texel test disabled (every facing triangle whose box fits "lit": 69 more
+// triangles, worst 2.3e-3; the penumbra's wide kernels exceed the box limit and stay taps).
+TEST(RenderHybrid, TrianglesWithoutTapsDrawTheSameImage) {
+  if (!reference_shaders_present()) GTEST_SKIP() << "no reference/shaders (student release)";
+  SunScene s;
+  HeadlessRenderer r(options());
+  s.load_into(r);
+  const size_t triangles = s.mesh.indices.size() / 3;
+  for (Shading shading : {Shading::Hybrid, Shading::Lights})
+    for (double turn : {0.0, 70.0}) {
+      FrameSettings f = s.frame(shading);
+      f.light_rotation = rotation_from_euler_xyz_deg({0, turn, 0});
+      // The first frame after the lights turned draws the maps and splits nothing; the second
+      // keeps them and splits.
+      r.render(f);
+      EXPECT_EQ(r.hybrid_split()[0] + r.hybrid_split()[1], 0u);
+      const Image split = r.render(f);
+      const std::array<size_t, 2> n = r.hybrid_split();
+      f.taps_everywhere = true;
+      const Image taps = r.render(f);
+      double worst = 0;
+      for (int y = 0; y < s.height; ++y)
+        for (int x = 0; x < s.width; ++x) {
+          const glm::dvec3 a(split.at(x, y)), b(taps.at(x, y));
+          worst = std::max(worst, glm::length(a - b) / std::max(1.0, glm::length(b)));
+        }
+      std::printf("%s, turned %.0f°: %zu triangles with taps, %zu without; worst %.2e\n",
+                  shading == Shading::Hybrid ? "hybrid" : "lights", turn, n[0], n[1], worst);
+      EXPECT_EQ(n[0] + n[1], triangles);
+      EXPECT_GT(n[0], 0u);
+      EXPECT_GT(n[1], triangles / 4);
+      EXPECT_LT(worst, 2e-4);
+    }
 }
 
 TEST(RenderHybrid, PrtFramesAreTheSameBytesWithTheHybridLoaded) {
@@ -283,7 +352,7 @@ TEST(RenderHybrid, PenumbraFollowsTheLightsSize) {
     const Image img = r.render(s.frame(Shading::Lights));
     Visibility vis(s.mesh);
     const auto px = trace_camera(s.mesh, s.albedo, vis, s.camera, s.width, s.height);
-    const auto open = light_pixels(px, s.split.lights);  // V = 1
+    const auto open = light_pixels(px, s.mesh, s.albedo, s.split.lights);  // V = 1
     int n = 0;
     for (int y = 0; y < s.height; ++y)
       for (int x = 0; x < s.width; ++x) {

@@ -62,10 +62,10 @@ TEST(Hybrid, SyntheticSunMatchesBruteForceAtOrder2) {
   const std::vector<double> residual = compute_light(lesson(), x.residual, 2);
 
   const double prt_alone = image_error(px, prt_pixels(px, mesh, T, 9, full, 2), truth);
-  const double hybrid =
-      image_error(px, hybrid_pixels(px, mesh, T, 9, residual, 2, x.lights, &vis, 16), truth);
+  const double hybrid = image_error(
+      px, hybrid_pixels(px, mesh, albedo, T, 9, residual, 2, x.lights, &vis, 16), truth);
   const double hybrid_delta =
-      image_error(px, hybrid_pixels(px, mesh, T, 9, residual, 2, x.lights, &vis, 1), truth);
+      image_error(px, hybrid_pixels(px, mesh, albedo, T, 9, residual, 2, x.lights, &vis, 1), truth);
   RecordProperty("prt_alone", std::to_string(prt_alone));
   RecordProperty("hybrid", std::to_string(hybrid));
   std::printf("relative RMS vs brute force: PRT alone %.4f, hybrid %.4f (delta light %.4f)\n",
@@ -91,10 +91,10 @@ TEST(Hybrid, ConvexObjectShadowedEqualsUnshadowed) {
   const std::vector<double> R = compute_light(lesson(), x.residual, 2);
   const SampleSet samples = make_sample_set(2, 1024, 1);
   TransferSolver solver(mesh, albedo, samples, &vis);
-  const auto shadowed =
-      hybrid_pixels(px, mesh, solver.shadowed(lesson(), false), 9, R, 2, x.lights, &vis, 16);
+  const auto shadowed = hybrid_pixels(px, mesh, albedo, solver.shadowed(lesson(), false), 9, R, 2,
+                                      x.lights, &vis, 16);
   const auto unshadowed =
-      hybrid_pixels(px, mesh, solver.unshadowed(lesson()), 9, R, 2, x.lights, nullptr);
+      hybrid_pixels(px, mesh, albedo, solver.unshadowed(lesson()), 9, R, 2, x.lights, nullptr);
   // Nothing occludes a convex object but its own facets at grazing angles (a ray leaving a
   // point just above its interpolated normal's horizon can clip a neighbouring facet): measured
   // 1.8e-3 relative RMS here. 5e-3 leaves room; the same comparison with a floor under the
@@ -107,8 +107,8 @@ TEST(Hybrid, ConvexObjectShadowedEqualsUnshadowed) {
   const std::vector<PixelSurface> px2 = trace_camera(both, a2, vis2, camera(), 48, 36);
   TransferSolver s2(both, a2, samples, &vis2);
   const double control = image_error(
-      px2, hybrid_pixels(px2, both, s2.shadowed(lesson(), false), 9, R, 2, x.lights, &vis2, 16),
-      hybrid_pixels(px2, both, s2.unshadowed(lesson()), 9, R, 2, x.lights, nullptr));
+      px2, hybrid_pixels(px2, both, a2, s2.shadowed(lesson(), false), 9, R, 2, x.lights, &vis2, 16),
+      hybrid_pixels(px2, both, a2, s2.unshadowed(lesson()), 9, R, 2, x.lights, nullptr));
   std::printf("convex 'shadowed vs unshadowed' control with a floor: %.4f\n", control);
   EXPECT_GT(control, 0.05);
 }
