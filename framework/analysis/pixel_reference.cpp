@@ -14,15 +14,19 @@
 
 namespace prt {
 
-glm::dvec3 camera_ray_direction(const Camera& cam, int width, int height, int x, int y) {
-  const glm::dvec3 fwd = glm::normalize(cam.target - cam.eye);
-  const glm::dvec3 right = glm::normalize(glm::cross(fwd, cam.up));
-  const glm::dvec3 up = glm::cross(right, fwd);
-  const double th = std::tan(cam.fov_deg * std::numbers::pi / 360.0),
-               aspect = double(width) / height;
-  const double sx = (2.0 * (x + 0.5) / width - 1.0) * th * aspect;
-  const double sy = (1.0 - 2.0 * (y + 0.5) / height) * th;
-  return glm::normalize(fwd + sx * right + sy * up);
+CameraRays::CameraRays(const Camera& cam, int width, int height)
+    : fwd_(glm::normalize(cam.target - cam.eye)),
+      right_(glm::normalize(glm::cross(fwd_, cam.up))),
+      up_(glm::cross(right_, fwd_)),
+      tan_half_(std::tan(cam.fov_deg * std::numbers::pi / 360.0)),
+      aspect_(double(width) / height),
+      width_(width),
+      height_(height) {}
+
+glm::dvec3 CameraRays::direction(int x, int y) const {
+  const double sx = (2.0 * (x + 0.5) / width_ - 1.0) * tan_half_ * aspect_;
+  const double sy = (1.0 - 2.0 * (y + 0.5) / height_) * tan_half_;
+  return glm::normalize(fwd_ + sx * right_ + sy * up_);
 }
 
 Image view_image(const std::vector<PixelSurface>& px, const std::vector<glm::dvec3>& shaded,
@@ -30,15 +34,14 @@ Image view_image(const std::vector<PixelSurface>& px, const std::vector<glm::dve
   PRT_ASSERT(px.size() == static_cast<size_t>(width) * height && shaded.size() == px.size(),
              "view_image: one pixel surface and one shaded value per pixel");
   const glm::dmat3 env_from_world = glm::transpose(R);
+  const CameraRays rays(cam, width, height);
   Image img(width, height);
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x) {
       const size_t i = static_cast<size_t>(y) * width + x;
       img.set(x, y,
-              glm::vec3(px[i].hit
-                            ? shaded[i]
-                            : env.lookup_bilinear(env_from_world *
-                                                  camera_ray_direction(cam, width, height, x, y))));
+              glm::vec3(px[i].hit ? shaded[i]
+                                  : env.lookup_bilinear(env_from_world * rays.direction(x, y))));
     }
   return img;
 }
@@ -48,10 +51,11 @@ std::vector<PixelSurface> trace_camera(const Mesh& mesh, const std::vector<doubl
                                        int height) {
   PRT_ASSERT(albedo.size() == mesh.vertex_count(), "trace_camera: one albedo per vertex");
   std::vector<PixelSurface> px(static_cast<size_t>(width) * height);
+  const CameraRays rays(cam, width, height);
   parallel_for(px.size(), 64, [&](size_t b, size_t e, int) {
     for (size_t i = b; i < e; ++i) {
       const int x = static_cast<int>(i % width), y = static_cast<int>(i / width);
-      VisRay r{cam.eye, camera_ray_direction(cam, width, height, x, y), 1e30};
+      VisRay r{cam.eye, rays.direction(x, y), 1e30};
       const VisHit h = vis.intersect(r);
       if (h.triangle == UINT32_MAX) continue;
       const uint32_t* tri = &mesh.indices[3 * static_cast<size_t>(h.triangle)];

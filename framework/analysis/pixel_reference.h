@@ -34,9 +34,20 @@ struct PixelSurface {
   float u = 0, v = 0;
 };
 
-/// The unit direction of the camera ray through the centre of pixel (x, y) of a width × height
-/// view (row 0 at the top): what trace_camera traces.
-glm::dvec3 camera_ray_direction(const Camera& cam, int width, int height, int x, int y);
+/// The camera rays of a width × height view (row 0 at the top): the camera's basis and the
+/// image plane's extent computed once, then one direction per pixel — what trace_camera traces
+/// and view_image looks the background up along.
+class CameraRays {
+ public:
+  CameraRays(const Camera& cam, int width, int height);
+  /// The unit direction through the centre of pixel (x, y).
+  glm::dvec3 direction(int x, int y) const;
+
+ private:
+  glm::dvec3 fwd_, right_, up_;
+  double tan_half_ = 1, aspect_ = 1;
+  int width_ = 1, height_ = 1;
+};
 
 /// A picture of the view: shaded[i] at hit pixels, elsewhere the environment along the view ray
 /// turned by R, L(Rᵀd) (the background the renderer draws under light rotation R).
