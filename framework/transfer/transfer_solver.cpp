@@ -46,59 +46,59 @@ void set_ray(const SampleDirs& d, size_t sample, const glm::vec3& o, Ray& out) {
   ray.org_z = o.z;
 }
 
-/// The horizon test n·ω > 0 of vertex_rays(): glm::dot's sum, (n.x·x + n.y·y) + n.z·z in
-/// double, so both generators keep the same samples bit for bit (NaN counts as above, as there).
-inline size_t above(double nx, double ny, double nz, double x, double y, double z) {
-  const double cos_theta = nx * x + ny * y + nz * z;
-  return cos_theta <= 0.0 ? 0 : 1;
-}
+/// A batch's trace order (transfer_solver.h, "Ray order"), as the ray generator walks it: per
+/// sample, which of the batch's vertices see it above their horizon (bit k: vertex b + k).
+/// Sample i's rays are its set bits in vertex order, after the rays of samples 0 … i−1.
+struct BatchOrder {
+  static_assert(TransferSolver::kBatchVertices == 16, "one bit per batch vertex in a uint16_t");
+  std::vector<uint16_t> above;  ///< per sample
+  glm::vec3 origin[16];         ///< per batch vertex: vertex_origin_embree
+  size_t rays = 0;              ///< the batch's ray count (set bits of `above`)
 
-/// One batch's rays in trace order: whose each ray is (per thread, reused from batch to batch).
-struct BatchRays {
-  std::vector<size_t> first;       ///< per sample: its first ray in the stream, + the end
-  std::vector<uint8_t> vertex;     ///< per ray: its vertex, counted from the batch's first
-  std::vector<double> nx, ny, nz;  ///< per batch vertex: the unit normal (vertex_rays()'s)
-  std::vector<glm::vec3> origin;   ///< per batch vertex: vertex_origin_embree
-
-  void reserve(size_t vertices, size_t samples) {
-    first.resize(samples + 1);
-    vertex.resize(vertices * samples);
-    nx.resize(vertices), ny.resize(vertices), nz.resize(vertices), origin.resize(vertices);
+  /// Fills the order of the batch of vertices [b, e). The horizon test is vertex_rays()'s
+  /// n·ω > 0 with glm::dot's sum, (n.x·x + n.y·y) + n.z·z in double, so both generators keep
+  /// the same samples bit for bit (NaN counts as above, as there). The normals sit in local
+  /// arrays (a batch slot past e has n = 0: below every horizon, and masked off anyway): the
+  /// compiler keeps them in registers across the 16 tests of a sample — read through a
+  /// struct beside byte stores it reloaded every one (perf annotate: most of the generator).
+  void fill(const SampleDirs& d, const Mesh& mesh, const Visibility& vis, size_t b, size_t e) {
+    const size_t nb = e - b;
+    double nx[16] = {}, ny[16] = {}, nz[16] = {};
+    for (size_t k = 0; k < nb; ++k) {
+      const glm::dvec3 n = glm::normalize(glm::dvec3(mesh.normals[b + k]));
+      nx[k] = n.x, ny[k] = n.y, nz[k] = n.z;
+      origin[k] = vis.vertex_origin_embree(b + k);
+    }
+    const unsigned valid = nb >= 16 ? 0xFFFFu : (1u << nb) - 1u;
+    above.resize(d.count);
+    size_t m = 0;
+    for (size_t i = 0; i < d.count; ++i) {
+      const double x = d.x[i], y = d.y[i], z = d.z[i];
+      unsigned bits = 0;
+      for (unsigned k = 0; k < 16; ++k) {
+        const double cos_theta = nx[k] * x + ny[k] * y + nz[k] * z;
+        bits |= (cos_theta <= 0.0 ? 0u : 1u) << k;
+      }
+      bits &= valid;
+      above[i] = static_cast<uint16_t>(bits);
+      m += static_cast<size_t>(__builtin_popcount(bits));
+    }
+    rays = m;
   }
 };
 
-/// The rays of the batch of vertices [b, e) in trace order (transfer_solver.h, "Ray order"):
-/// sample by sample, and within a sample the batch's vertices with n·ω > 0, in vertex order,
-/// each from its own origin; x.first and x.vertex say whose each ray is. Per vertex the rays
-/// are those of vertex_rays() (the same samples, the same floats). Two steps per sample:
-/// (1) branch-free compaction of the batch's vertices above the horizon — every vertex is
-/// written at slot q and q advances only when n·ω > 0, so the ~50% unpredictable test costs no
-/// mispredictions; (2) their rays copied from the sample's template with each origin set.
-/// Measured on the vertex-by-vertex generator this replaced: one fused pass spent ~8% of the
-/// shadowed pass on stores whose address waited on the test. Returns the count.
+/// The batch's rays in trace order, from its order; slot[j] = batch vertex · samples + sample
+/// of ray j: where its result goes in the [vertex][sample] flags. Returns the count (o.rays).
 template <typename Ray>
-size_t emit_batch_rays(const SampleDirs& d, const Mesh& mesh, const Visibility& vis, size_t b,
-                       size_t e, BatchRays& x, Ray* rays) {
-  const size_t nb = e - b;
-  for (size_t k = 0; k < nb; ++k) {
-    const glm::dvec3 n = glm::normalize(glm::dvec3(mesh.normals[b + k]));
-    x.nx[k] = n.x, x.ny[k] = n.y, x.nz[k] = n.z;
-    x.origin[k] = vis.vertex_origin_embree(b + k);
-  }
-  size_t m = 0;
-  for (size_t i = 0; i < d.count; ++i) {
-    x.first[i] = m;
-    uint8_t* kept = x.vertex.data() + m;
-    size_t q = 0;
-    for (size_t k = 0; k < nb; ++k) {
-      kept[q] = static_cast<uint8_t>(k);
-      q += above(x.nx[k], x.ny[k], x.nz[k], d.x[i], d.y[i], d.z[i]);
+size_t emit_rays(const SampleDirs& d, const BatchOrder& o, Ray* rays, uint32_t* slot) {
+  size_t n = 0;
+  for (size_t i = 0; i < d.count; ++i)
+    for (unsigned left = o.above[i]; left != 0; left &= left - 1) {
+      const unsigned k = static_cast<unsigned>(__builtin_ctz(left));
+      set_ray(d, i, o.origin[k], rays[n]);
+      slot[n++] = static_cast<uint32_t>(k * d.count + i);
     }
-    for (size_t j = 0; j < q; ++j) set_ray(d, i, x.origin[kept[j]], rays[m + j]);
-    m += q;
-  }
-  x.first[d.count] = m;
-  return m;
+  return n;
 }
 
 /// Prefetches for the bounce gathers (TransferSolver::bounce). The lesson's
@@ -143,11 +143,12 @@ class GatherPrefetch {
 
 /// What one thread of shadowed() reuses from batch to batch (no allocation per batch).
 struct ShadowScratch {
+  BatchOrder order;                    ///< the batch's trace order
   std::vector<EmbreeRay> rays;         ///< occlusion pass, in trace order
   std::vector<EmbreeRayHit> ray_hits;  ///< closest-hit pass (keep_hits), in trace order
-  BatchRays batch;                     ///< whose each ray is
+  std::vector<uint32_t> slot;          ///< per ray: where its result goes
   std::vector<uint8_t> occluded;       ///< [batch vertex][sample] flags, 0 below the horizon
-  std::vector<uint32_t> next_record;   ///< per batch vertex: its next hit record in its block
+  std::vector<SampleHit> hits;         ///< [batch vertex][sample], where occluded (keep_hits)
 };
 
 }  // namespace
@@ -220,9 +221,10 @@ size_t TransferSolver::batch_rays_embree(size_t b, size_t e, EmbreeRay* rays) co
   PRT_ASSERT(e > b && e - b <= kVertexChunk, "one batch");
   const SampleDirs d{dir_x_.data(), dir_y_.data(), dir_z_.data(), sample_rays_.data(),
                      samples_.count()};
-  BatchRays x;
-  x.reserve(e - b, samples_.count());
-  return emit_batch_rays(d, mesh_, *vis_, b, e, x, rays);
+  BatchOrder order;
+  order.fill(d, mesh_, *vis_, b, e);
+  std::vector<uint32_t> slot(order.rays);
+  return emit_rays(d, order, rays, slot.data());
 }
 
 std::vector<double> TransferSolver::unshadowed(const Lesson& lesson) const {
@@ -259,52 +261,59 @@ std::vector<double> TransferSolver::shadowed(const Lesson& lesson, bool keep_hit
     parallel_for(c1 - c0, kVertexChunk, [&](size_t bb, size_t be, int thread) {
       const size_t b = c0 + bb, e = c0 + be, nb = e - b;
       ShadowScratch& s = scratch[static_cast<size_t>(thread)];
-      BatchRays& x = s.batch;
-      if (x.first.empty()) {  // this thread's first batch: room for kVertexChunk vertices
+      if (s.slot.empty()) {  // this thread's first batch: room for kVertexChunk vertices
         (keep_hits ? s.ray_hits.resize(kVertexChunk * ns) : s.rays.resize(kVertexChunk * ns));
-        x.reserve(kVertexChunk, ns);
+        s.slot.resize(kVertexChunk * ns);
         s.occluded.resize(kVertexChunk * ns);
-        s.next_record.resize(kVertexChunk);
+        if (keep_hits) s.hits.resize(kVertexChunk * ns);
       }
-      // 1. All rays of the batch, in Embree's layout, in trace order, in one stream.
-      const size_t n_rays = keep_hits
-                                ? emit_batch_rays(dirs, mesh_, *vis_, b, e, x, s.ray_hits.data())
-                                : emit_batch_rays(dirs, mesh_, *vis_, b, e, x, s.rays.data());
-      if (keep_hits)
-        vis_->intersect_embree(s.ray_hits.data(), n_rays);
-      else
-        vis_->occlude_embree(s.rays.data(), n_rays);
-
-      // 2. Back to [vertex][sample]: the flags, and the hit records of the batch (one block,
-      //    sized exactly: counted first), each vertex's in sample order (the stream goes
-      //    through the samples in order).
+      // 1. All rays of the batch, in Embree's layout, in trace order, in one stream; then each
+      //    result to its [vertex][sample] flag (and hit record).
+      s.order.fill(dirs, mesh_, *vis_, b, e);
       uint8_t* occ = s.occluded.data();
+      const uint32_t* slot = s.slot.data();
       std::fill(occ, occ + nb * ns, uint8_t{0});
       uint64_t n_blocked = 0;
-      for (size_t i = 0; i < ns; ++i)
-        for (size_t r = x.first[i]; r < x.first[i + 1]; ++r) {
-          const uint8_t blocked = keep_hits ? (s.ray_hits[r].geom_id != UINT32_MAX ? 1 : 0)
-                                            : (s.rays[r].tfar < 0.0f ? 1 : 0);  // −inf: occluded
-          occ[x.vertex[r] * ns + i] = blocked;
+      size_t n_rays = 0;
+      if (keep_hits) {
+        EmbreeRayHit* rays = s.ray_hits.data();
+        SampleHit* hit = s.hits.data();
+        n_rays = emit_rays(dirs, s.order, rays, s.slot.data());
+        vis_->intersect_embree(rays, n_rays);
+        for (size_t j = 0; j < n_rays; ++j) {
+          const EmbreeRayHit& h = rays[j];
+          if (h.geom_id == UINT32_MAX) continue;
+          occ[slot[j]] = 1;
+          hit[slot[j]] = SampleHit{h.prim_id, h.u, h.v};
+          ++n_blocked;
+        }
+      } else {
+        EmbreeRay* rays = s.rays.data();
+        n_rays = emit_rays(dirs, s.order, rays, s.slot.data());
+        vis_->occlude_embree(rays, n_rays);
+        for (size_t j = 0; j < n_rays; ++j) {
+          const uint8_t blocked = rays[j].tfar < 0.0f ? 1 : 0;  // −inf: occluded
+          occ[slot[j]] = blocked;
           n_blocked += blocked;
         }
+      }
+
+      // 2. The hit records of the batch (one block, sized exactly: counted first), each
+      //    vertex's in sample order.
       if (keep_hits) {
         HitBlockWriter block(nb, ns);
-        uint32_t offset = 0;
         for (size_t k = 0; k < nb; ++k) {
           const uint8_t* row = occ + k * ns;
-          const uint32_t h = static_cast<uint32_t>(std::count(row, row + ns, uint8_t{1}));
-          block.count(h);
-          s.next_record[k] = offset;
-          offset += h;
+          block.count(static_cast<size_t>(std::count(row, row + ns, uint8_t{1})));
         }
         block.allocate();
-        for (size_t i = 0; i < ns; ++i)
-          for (size_t r = x.first[i]; r < x.first[i + 1]; ++r) {
-            const EmbreeRayHit& h = s.ray_hits[r];
-            if (h.geom_id == UINT32_MAX) continue;
-            block.set(s.next_record[x.vertex[r]]++, static_cast<uint32_t>(i), h.prim_id, h.u, h.v);
-          }
+        size_t r = 0;
+        for (size_t k = 0; k < nb; ++k) {
+          const uint8_t* row = occ + k * ns;
+          const SampleHit* hit = s.hits.data() + k * ns;
+          for (size_t i = 0; i < ns; ++i)
+            if (row[i]) block.set(r++, static_cast<uint32_t>(i), hit[i].triangle, hit[i].u, hit[i].v);
+        }
         blocks[bb / kVertexChunk] = block.take();
       }
 

@@ -21,8 +21,18 @@
 // hemisphere, consecutive packets in different parts of the BVH) cost more per ray, more so
 // once the BVH leaves the L3. `prtlab bench scale`, order 2, 1024 samples, CPU ns per ray of
 // the shadowed pass: 176 → 136 at 100k vertices, 307 → 186 at 1M (docs/report.md, "Cost
-// against size"). Tried and dropped: batches of 32 and 64 vertices (no faster than 16 in
-// `bench transfer`), Embree's COHERENT flag on the new order (about 2x slower). No bit changes:
+// against size"). The generator: per sample a 16-bit mask of the batch's vertices above the
+// horizon (normals in registers), the rays written from the masks' set bits, and each result
+// read back through its [vertex][sample] slot. It replaced a per-sample compaction through
+// byte arrays that reloaded every operand from memory (perf, `bench transfer`: 8.4% of the
+// process's samples, now 2.3%; the read-back 3.1%, now 1.1%);
+// `bench scale`, 100k vertices, order 2, 1024 samples, CPU ns per ray, alternating, load
+// 2.8–3.9: 94.8 / 104.8 → 79.5 / 72.8 (raw Embree 69–76: shadowed ÷ raw 0.72 / 0.74 → 0.90 /
+// 0.93). Tried and dropped: batches of 32 and 64 vertices (no faster than 16 in `bench
+// transfer`), Embree's COHERENT flag on the new order (about 2x slower), generating, tracing
+// and reading back each batch in pieces of kStreamChunk rays so they stay in the L2 (same
+// packets; 76.7 / 86.3 / 77.1 ns per ray against 71.4 / 78.7 / 75.7 for the whole batch,
+// alternating, load 2.4–4.2: no gain). No bit changes:
 // each vertex gets the same rays and, from them, the same flags and hit records in sample
 // order (Embree's results for a ray do not depend on its packet mates here: tested against
 // single rays, transfer_test.cpp).
