@@ -312,7 +312,8 @@ std::vector<double> TransferSolver::shadowed(const Lesson& lesson, bool keep_hit
           const uint8_t* row = occ + k * ns;
           const SampleHit* hit = s.hits.data() + k * ns;
           for (size_t i = 0; i < ns; ++i)
-            if (row[i]) block.set(r++, static_cast<uint32_t>(i), hit[i].triangle, hit[i].u, hit[i].v);
+            if (row[i])
+              block.set(r++, static_cast<uint32_t>(i), hit[i].triangle, hit[i].u, hit[i].v);
         }
         blocks[bb / kVertexChunk] = block.take();
       }

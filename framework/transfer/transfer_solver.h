@@ -28,11 +28,12 @@
 // process's samples, now 2.3%; the read-back 3.1%, now 1.1%);
 // `bench scale`, 100k vertices, order 2, 1024 samples, CPU ns per ray, alternating, load
 // 2.8–3.9: 94.8 / 104.8 → 79.5 / 72.8 (raw Embree 69–76: shadowed ÷ raw 0.72 / 0.74 → 0.90 /
-// 0.93). Tried and dropped: batches of 32 and 64 vertices (no faster than 16 in `bench
-// transfer`), Embree's COHERENT flag on the new order (about 2x slower), generating, tracing
-// and reading back each batch in pieces of kStreamChunk rays so they stay in the L2 (same
-// packets; 76.7 / 86.3 / 77.1 ns per ray against 71.4 / 78.7 / 75.7 for the whole batch,
-// alternating, load 2.4–4.2: no gain). No bit changes:
+// 0.93); at 1M, one run each, load 1.8–1.9: 136.0 → 116.2 (0.80 → 1.04). Tried and dropped:
+// batches of 32 and 64 vertices (no faster than 16 in `bench transfer`), Embree's COHERENT
+// flag on the new order (about 2x slower), generating, tracing and reading back each batch in
+// pieces of kStreamChunk rays so they stay in the L2 (same packets; 76.7 / 86.3 / 77.1 ns per
+// ray against 71.4 / 78.7 / 75.7 for the whole batch, alternating, load 2.4–4.2: no gain).
+// No bit changes:
 // each vertex gets the same rays and, from them, the same flags and hit records in sample
 // order (Embree's results for a ray do not depend on its packet mates here: tested against
 // single rays, transfer_test.cpp).
@@ -44,7 +45,10 @@
 // A gather costs two dependent loads per blocked ray at random places of the mesh (the hit
 // triangle's indices, then its vertices' rows of T^{b−1}); TransferField::interpolate is
 // inline (lesson.h) and the solver prefetches the next vertices' triangles and rows while the
-// lesson sums the current one, which changes no bit of the result.
+// lesson sums the current one, which changes no bit of the result. What is left is mostly the
+// lesson's (docs/report.md, "Where the bounces go"): on `bench transfer` the framework's scatter
+// and prefetches are ~14% of a bounce, and with every row in L1 a bounce would still cost 0.24 of
+// the shadowed pass; other prefetch distances and localities measured no better.
 // Memory: 14 bytes per occluded ray (hit_store.h) — for 100k vertices × 1024 samples with a
 // third of the traced rays blocked, about 0.24 GB, 2.4 GB at 1M. With set_memory() the vertices
 // are worked through in chunks and, past one chunk, each chunk's records go to an anonymous
