@@ -130,4 +130,10 @@ void write_file_atomic(const std::string& path, const std::string& bytes) {
   }
 }
 
+long long file_mtime_ns(const std::string& path) {
+  struct stat st {};
+  if (stat(path.c_str(), &st) != 0) return 0;
+  return static_cast<long long>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec;
+}
+
 }  // namespace prt

@@ -29,4 +29,6 @@ void write_file_atomic(const std::string& path, const std::string& bytes);
 void check_output_path(const std::string& path);
 /// mkdir -p; InputError if a component exists and is not a directory.
 void make_directories(const std::string& path);
+/// Modification time of a file in nanoseconds (0 if missing): what hot reload compares.
+long long file_mtime_ns(const std::string& path);
 }  // namespace prt

@@ -16,6 +16,7 @@ add_library(prtlab_render STATIC
   prt_arrays.cpp
   mesh_pass.cpp
   sky_pass.cpp
+  shadow_frame.cpp
   shadow_pass.cpp
   renderer.cpp
 )

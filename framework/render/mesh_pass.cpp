@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cstring>
-#include <sys/stat.h>
 
 #include <glm/gtc/type_ptr.hpp>
 
 #include "core/error.h"
+#include "core/file_io.h"
 #include "render/vk_check.h"
 
 namespace prt::vk {
@@ -56,12 +56,6 @@ std::string mib(size_t bytes) {
 }
 
 }  // namespace
-
-long long file_mtime_ns(const std::string& path) {
-  struct stat st {};
-  if (stat(path.c_str(), &st) != 0) return 0;
-  return static_cast<long long>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec;
-}
 
 void check_storage_buffer_size(size_t bytes, size_t limit, const std::string& device_name,
                                const char* what, const std::string& source) {

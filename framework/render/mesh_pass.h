@@ -182,7 +182,4 @@ class MeshPass {
 void check_storage_buffer_size(size_t bytes, size_t limit, const std::string& device_name,
                                const char* what, const std::string& source);
 
-/// Modification time of a file in nanoseconds (0 if missing), for hot reload.
-long long file_mtime_ns(const std::string& path);
-
 }  // namespace prt::vk

@@ -11,7 +11,7 @@
 // interpolated, and V_j per fragment from map j — the same sum as analysis/hybrid_reference.h's
 // light_pixels, whose V_j are shadow rays over the disc.
 //
-// Map j: an orthographic projection along ω_j fitted to the mesh's bounding box (fit_shadow_frame:
+// Map j: an orthographic projection along ω_j fitted to the mesh's bounding box (shadow_frame.h:
 // the box's 8 corners in a basis (t, b, ω_j), a square of side s = the larger extent + 2% each
 // side, depth 0 at the side nearest the light, 1 at the farthest), kShadowMapSize² texels of
 // D32_SFLOAT, drawn every frame (a moving object would need it; the bench times it honestly).
@@ -83,6 +83,7 @@
 #include <glm/vec3.hpp>
 
 #include "render/shader_library.h"
+#include "render/shadow_frame.h"
 #include "render/vk_pipeline.h"
 
 namespace prt::vk {
@@ -90,7 +91,6 @@ namespace prt::vk {
 class MeshPass;
 
 inline constexpr int kMaxShadowLights = 4;  ///< lights/light_extraction.h's kMaxLights
-inline constexpr uint32_t kShadowMapSize = 1024;
 /// Blocker-search gathers per vertex (shadow_coords.comp) and compare taps per fragment
 /// (prt_mesh_hybrid.frag); shaders/prt_shadow.glsl has the same numbers.
 inline constexpr int kShadowSearchTaps = 8;
@@ -102,19 +102,6 @@ struct ShadowLight {
   glm::dvec3 irradiance{0.0};     ///< E_j RGB: irradiance at normal incidence (lights.npy power)
   double solid_angle = 0;         ///< Ω_j, sr
 };
-
-/// tan θ of the cap of solid angle Ω: θ = acos(1 − Ω/2π); 0 for Ω ≤ 0 (a delta light).
-double light_tan_half_angle(double solid_angle);
-
-/// A light's orthographic shadow frame (see the header comment).
-struct ShadowFrame {
-  glm::mat4 clip_from_world{1.0f};  ///< world → (x, y ∈ [−1, 1], depth ∈ [0, 1], 1)
-  float side = 1;                   ///< world size of the square map
-  float depth_range = 1;            ///< world distance depth 0 → 1
-  float texel = 1;                  ///< side / size
-};
-ShadowFrame fit_shadow_frame(const glm::dvec3& direction, const glm::dvec3& lo,
-                             const glm::dvec3& hi, uint32_t size = kShadowMapSize);
 
 class ShadowPass {
  public:

@@ -1,6 +1,7 @@
 #include "apps/viewer/prt_source.h"
 
 #include "core/error.h"
+#include "core/file_io.h"
 
 namespace prt::viewer {
 
@@ -27,15 +28,15 @@ void PrtSource::watch(TransferMode mode) {
   for (const std::string& p :
        {prt_dir_ + "/meta.json", prt_dir_ + "/light.npy", prt_dir_ + "/transfer_" + m + ".npy",
         glossy_transfer_file(prt_dir_, m)})
-    watched_.emplace_back(p, vk::file_mtime_ns(p));
+    watched_.emplace_back(p, file_mtime_ns(p));
   if (!ref_dir_.empty())
     for (const std::string& p : {ref_dir_ + "/meta.json", ref_dir_ + "/transfer_" + m + ".npy"})
-      watched_.emplace_back(p, vk::file_mtime_ns(p));
+      watched_.emplace_back(p, file_mtime_ns(p));
 }
 
 bool PrtSource::changed_on_disk() const {
   for (const auto& [path, mtime] : watched_)
-    if (vk::file_mtime_ns(path) != mtime) return true;
+    if (file_mtime_ns(path) != mtime) return true;
   return false;
 }
 

@@ -19,6 +19,7 @@
 #include "apps/viewer/swapchain.h"
 #include "apps/viewer/window.h"
 #include "core/error.h"
+#include "core/file_io.h"
 #include "render/camera.h"
 #include "render/mesh_pass.h"
 #include "render/sky_pass.h"
@@ -144,7 +145,7 @@ class Session {
   double radius_ = 1;
 
   long long lesson_mtime_now() const {
-    return lesson_file_.empty() ? 0 : vk::file_mtime_ns(lesson_file_);
+    return lesson_file_.empty() ? 0 : file_mtime_ns(lesson_file_);
   }
 };
 
