@@ -62,9 +62,9 @@ struct MeshDrawParams {
   glm::vec3 lambert_dir{0, 1, 0};  ///< Lambert variant: unit direction to the light
   float lambert_radiance = 1.0f;   ///< Lambert variant: B = max(0, n·l) · this
   glm::vec3 eye{0.0f};             ///< PrtGlossy: camera position (view direction per vertex)
-  VkDescriptorSet lights = VK_NULL_HANDLE;  ///< Hybrid, Lights: set 1 (ShadowPass::set())
-  VkBuffer shadow_coords = VK_NULL_HANDLE;  ///< Hybrid, Lights: ShadowPass::coords()
-  /// Hybrid, Lights: ShadowPass::split_indices / split_draws — when set, the triangles of list 0
+  VkDescriptorSet lights = VK_NULL_HANDLE;  ///< Hybrid, Lights: set 1 (ShadowPass::draw_params)
+  VkBuffer shadow_coords = VK_NULL_HANDLE;  ///< Hybrid, Lights: the same, vertex attributes
+  /// Hybrid, Lights: the split from ShadowPass::draw_params — when set, the triangles of list 0
   /// are drawn with the taps and those of list 1 with the variant's lit pipeline
   /// (PRT_SHADOW_LIT: the lights per vertex, prt_mesh.frag), or also with the taps when
   /// split_lit is false (the same triangles in the same order: the control); when null, the

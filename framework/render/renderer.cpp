@@ -151,11 +151,7 @@ struct HeadlessRenderer::Impl {
       m.coeffs = f.shading == Shading::Prt || f.shading == Shading::Hybrid ? coeffs_for(f) : 0;
       m.lambert_dir = glm::vec3(glm::normalize(f.lambert_dir));
       m.eye = glm::vec3(f.camera.eye);
-      m.lights = shadow_pass.set();
-      m.shadow_coords = shadow_pass.coords();
-      m.split_indices = shadow_pass.split_indices(active_lights);
-      m.split_draws = shadow_pass.split_draws();
-      m.split_draws_offset = shadow_pass.split_draws_offset(active_lights);
+      shadow_pass.draw_params(active_lights, m);
       m.split_lit = !f.taps_everywhere;
       mesh_pass.draw(cmd, mesh_shading(f), m);
     }

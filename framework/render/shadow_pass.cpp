@@ -37,6 +37,25 @@ struct CoordsPush {                        // shadow_classify.comp: (triangles, 
   uint32_t vertices, light;
 };
 
+/// One global memory dependency: src (stages, accesses) before dst.
+void memory_barrier(VkCommandBuffer cmd, VkPipelineStageFlags src_stages, VkAccessFlags src,
+                    VkPipelineStageFlags dst_stages, VkAccessFlags dst) {
+  VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
+  mb.srcAccessMask = src;
+  mb.dstAccessMask = dst;
+  vkCmdPipelineBarrier(cmd, src_stages, dst_stages, 0, 1, &mb, 0, nullptr, 0, nullptr);
+}
+
+/// One compute pass over `items` (vertices or triangles) with the passes' set and layout.
+void dispatch(VkCommandBuffer cmd, VkPipeline pipeline, VkPipelineLayout layout,
+              VkDescriptorSet set, const CoordsPush& push, size_t items) {
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout, 0, 1, &set, 0, nullptr);
+  vkCmdPushConstants(cmd, layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+  vkCmdDispatch(cmd, static_cast<uint32_t>((items + kCoordsWorkgroup - 1) / kCoordsWorkgroup), 1,
+                1);
+}
+
 // The C++ mirror of PrtShadowLight / PrtLights in shaders/prt_shadow.glsl (std140).
 struct LightBlock {
   float clip_from_world[16];
@@ -269,24 +288,14 @@ void ShadowPass::record(VkCommandBuffer cmd, const MeshPass& mesh, int active, b
                        glm::value_ptr(frames_[j].clip_from_world));
     mesh.draw_positions(cmd);
     vkCmdEndRenderPass(cmd);
-    if (!any) {  // the previous frame's attribute reads before this frame's coordinate writes
-      VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
-      mb.srcAccessMask = VK_ACCESS_VERTEX_ATTRIBUTE_READ_BIT;
-      mb.dstAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
-      vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_VERTEX_INPUT_BIT,
-                           VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1, &mb, 0, nullptr, 0, nullptr);
-    }
+    if (!any)  // the previous frame's attribute reads before this frame's coordinate writes
+      memory_barrier(cmd, VK_PIPELINE_STAGE_VERTEX_INPUT_BIT, VK_ACCESS_VERTEX_ATTRIBUTE_READ_BIT,
+                     VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT);
     any = true;
     // Light j's coordinates per vertex from its map (the render pass's dependency orders the
     // depth writes before these compute reads).
-    const CoordsPush push{static_cast<uint32_t>(vertices_), static_cast<uint32_t>(j)};
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, compute_pipeline_.get());
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, compute_layout_.get(), 0, 1,
-                            &compute_set_.set, 0, nullptr);
-    vkCmdPushConstants(cmd, compute_layout_.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push,
-                       &push);
-    vkCmdDispatch(cmd, static_cast<uint32_t>((vertices_ + kCoordsWorkgroup - 1) / kCoordsWorkgroup),
-                  1, 1);
+    dispatch(cmd, compute_pipeline_.get(), compute_layout_.get(), compute_set_.set,
+             {static_cast<uint32_t>(vertices_), static_cast<uint32_t>(j)}, vertices_);
   }
   // The triangles' split for these k maps ("Triangles without taps" in the header), one per k,
   // kept until a map changes. Not in a frame that drew a map: a map redrawn every frame (a
@@ -297,46 +306,40 @@ void ShadowPass::record(VkCommandBuffer cmd, const MeshPass& mesh, int active, b
     for (bool& v : split_valid_) v = false;
   } else if (k > 0 && triangles_ > 0 && !split_valid_[k - 1]) {
     // The previous frame's index and indirect reads, and its coordinate writes, first.
-    VkMemoryBarrier before{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
-    before.srcAccessMask =
-        VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_INDEX_READ_BIT | VK_ACCESS_INDIRECT_COMMAND_READ_BIT;
-    before.dstAccessMask =
-        VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
-    vkCmdPipelineBarrier(cmd,
-                         VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_VERTEX_INPUT_BIT |
-                             VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT,
-                         VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT, 0,
-                         1, &before, 0, nullptr, 0, nullptr);
+    memory_barrier(
+        cmd,
+        VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_VERTEX_INPUT_BIT |
+            VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT,
+        VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_INDEX_READ_BIT | VK_ACCESS_INDIRECT_COMMAND_READ_BIT,
+        VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT,
+        VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT | VK_ACCESS_TRANSFER_WRITE_BIT);
     // k's lists at 6T (k − 1) in split_lists_: taps first, then 3T further the others.
     const uint32_t first = static_cast<uint32_t>(6 * triangles_ * (k - 1)),
                    second = first + static_cast<uint32_t>(3 * triangles_);
     const VkDrawIndexedIndirectCommand draws[2] = {{0, 1, first, 0, 0}, {0, 1, second, 0, 0}};
     vkCmdUpdateBuffer(cmd, split_draws_.handle(), split_draws_offset(k), sizeof draws, draws);
-    VkMemoryBarrier counts{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
-    counts.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
-    counts.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT;
-    vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                         0, 1, &counts, 0, nullptr, 0, nullptr);
-    const CoordsPush push{static_cast<uint32_t>(triangles_), static_cast<uint32_t>(k)};
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, classify_pipeline_.get());
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, compute_layout_.get(), 0, 1,
-                            &compute_set_.set, 0, nullptr);
-    vkCmdPushConstants(cmd, compute_layout_.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push,
-                       &push);
-    vkCmdDispatch(
-        cmd, static_cast<uint32_t>((triangles_ + kCoordsWorkgroup - 1) / kCoordsWorkgroup), 1, 1);
+    memory_barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT,
+                   VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                   VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+    dispatch(cmd, classify_pipeline_.get(), compute_layout_.get(), compute_set_.set,
+             {static_cast<uint32_t>(triangles_), static_cast<uint32_t>(k)}, triangles_);
     split_valid_[k - 1] = true;
     any = true;
   }
   if (!any) return;
-  VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
-  mb.srcAccessMask = VK_ACCESS_SHADER_WRITE_BIT;
-  mb.dstAccessMask = VK_ACCESS_VERTEX_ATTRIBUTE_READ_BIT | VK_ACCESS_INDEX_READ_BIT |
-                     VK_ACCESS_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_HOST_READ_BIT;
-  vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                       VK_PIPELINE_STAGE_VERTEX_INPUT_BIT | VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT |
-                           VK_PIPELINE_STAGE_HOST_BIT,
-                       0, 1, &mb, 0, nullptr, 0, nullptr);
+  memory_barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                 VK_PIPELINE_STAGE_VERTEX_INPUT_BIT | VK_PIPELINE_STAGE_DRAW_INDIRECT_BIT |
+                     VK_PIPELINE_STAGE_HOST_BIT,
+                 VK_ACCESS_VERTEX_ATTRIBUTE_READ_BIT | VK_ACCESS_INDEX_READ_BIT |
+                     VK_ACCESS_INDIRECT_COMMAND_READ_BIT | VK_ACCESS_HOST_READ_BIT);
+}
+
+void ShadowPass::draw_params(int active, MeshDrawParams& m) const {
+  m.lights = set_.set;
+  m.shadow_coords = coords_.handle();
+  m.split_indices = split_indices(active);
+  m.split_draws = split_draws_.handle();
+  m.split_draws_offset = split_draws_offset(active);
 }
 
 VkBuffer ShadowPass::split_indices(int active) const {

@@ -89,6 +89,7 @@
 namespace prt::vk {
 
 class MeshPass;
+struct MeshDrawParams;
 
 inline constexpr int kMaxShadowLights = 4;  ///< lights/light_extraction.h's kMaxLights
 /// Blocker-search gathers per vertex (shadow_coords.comp) and compare taps per fragment
@@ -110,7 +111,6 @@ class ShadowPass {
   /// Set 1 of the mesh pass's Hybrid and Lights variants: 0 the lights (uniform), 1–4 the maps
   /// (compare sampler), 5 the albedo per vertex (storage), 6–9 the maps (raw depth).
   VkDescriptorSetLayout set_layout() const { return set_layout_.get(); }
-  VkDescriptorSet set() const { return set_.set; }
 
   /// The mesh's bounding box (the maps' fit), ρ per vertex, and the mesh pass whose positions
   /// and normals the coordinate pass reads (set after its set_mesh).
@@ -124,17 +124,13 @@ class ShadowPass {
   /// mesh is drawn), each followed by its coordinate pass: each map only if its light or the
   /// mesh changed since it was drawn, or always with redraw.
   void record(VkCommandBuffer cmd, const MeshPass& mesh, int active, bool redraw = false);
-  /// Per vertex and light slot j < 4: (u, v, reference depth, kernel radius in u) as vec4
-  /// [V][4] — the mesh pass's shadow attributes (stride 64 bytes, slot j at offset 16 j).
-  VkBuffer coords() const { return coords_.handle(); }
-  /// The mesh's triangles split for the first `active` lights (header, "Triangles without
-  /// taps"): an index buffer holding, for k = active, list 0 (needs the taps) and list 1
-  /// (none); VK_NULL_HANDLE while that k has no split (a map changed in this frame, or it was
-  /// never split). Their two VkDrawIndexedIndirectCommand (with each list's firstIndex) lie in
-  /// split_draws() at split_draws_offset(active).
-  VkBuffer split_indices(int active) const;
-  VkBuffer split_draws() const { return split_draws_.handle(); }
-  VkDeviceSize split_draws_offset(int active) const;
+  /// What the mesh pass's Hybrid and Lights draws of the first `active` lights need from this
+  /// pass, into m: set 1, the shadow attributes — per vertex and light slot j < 4 (u, v,
+  /// reference depth, kernel radius in u) as vec4 [V][4], stride 64 bytes, slot j at offset
+  /// 16 j — and, when that k has a split (header, "Triangles without taps"), its index lists
+  /// and their two indirect draws; without one (a map changed in this frame, or it was never
+  /// split) m.split_indices is null.
+  void draw_params(int active, MeshDrawParams& m) const;
   /// Triangles in list 0 (taps) and list 1 (none) of that k's split, once the frame that made
   /// it has finished (host-visible counts); {0, 0} without one.
   std::array<size_t, 2> split_triangles(int active) const;
@@ -159,8 +155,13 @@ class ShadowPass {
   PipelineLayout compute_layout_;
   Pipeline compute_pipeline_;
   Pipeline classify_pipeline_;  ///< shadow_classify.comp, same set and layout
-  void make_split_lists();      ///< split_lists_ for max(count_, 1) lights (if not so already)
-  Buffer split_lists_;          ///< per k = 1..count: 2 × 3T indices at 6T (k − 1)
+  /// k = active's index lists (list 0 needs the taps, list 1 not), or VK_NULL_HANDLE without
+  /// a split; their two VkDrawIndexedIndirectCommand (each with its list's firstIndex) lie in
+  /// split_draws_ at split_draws_offset(active).
+  VkBuffer split_indices(int active) const;
+  VkDeviceSize split_draws_offset(int active) const;
+  void make_split_lists();  ///< split_lists_ for max(count_, 1) lights (if not so already)
+  Buffer split_lists_;      ///< per k = 1..count: 2 × 3T indices at 6T (k − 1)
   int split_lists_for_ = -1;
   Buffer split_draws_;                       ///< 2 indirect draws per k, host-visible
   bool split_valid_[kMaxShadowLights] = {};  ///< the split of k is for the maps as drawn

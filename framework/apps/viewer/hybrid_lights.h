@@ -51,15 +51,10 @@ class HybridLights {
   static vk::MeshShading shading(HybridMode mode, vk::MeshShading prt);
   /// The depth passes, outside the render pass, when the lights moved (nothing for PrtOnly).
   void record_shadows(VkCommandBuffer cmd, HybridMode mode, const vk::MeshPass& mesh_pass);
-  VkDescriptorSet set() const { return shadow_.set(); }
-  VkBuffer coords() const { return shadow_.coords(); }
-  /// The split of the triangles for all the lights, once the maps were kept for a frame
-  /// (render/shadow_pass.h, "Triangles without taps"): into the mesh pass's draw params.
-  void split_into(vk::MeshDrawParams& m) const {
-    const int k = static_cast<int>(arrays_.lights.size());
-    m.split_indices = shadow_.split_indices(k);
-    m.split_draws = shadow_.split_draws();
-    m.split_draws_offset = shadow_.split_draws_offset(k);
+  /// The shadow pass's part of the mesh pass's draw, for all the lights (ShadowPass::draw_params:
+  /// set 1, the shadow attributes, the triangles' split once the maps were kept for a frame).
+  void draw_params(vk::MeshDrawParams& m) const {
+    shadow_.draw_params(static_cast<int>(arrays_.lights.size()), m);
   }
 
  private:

@@ -78,11 +78,7 @@ void record_frame(VkCommandBuffer cmd, const vk::Swapchain& swapchain, uint32_t 
     m.coeffs = d.coeffs;
     m.scale = d.scale;
     m.eye = glm::vec3(d.camera.eye);
-    if (hybrid) {
-      m.lights = hybrid->set();
-      m.shadow_coords = hybrid->coords();
-      hybrid->split_into(m);
-    }
+    if (hybrid) hybrid->draw_params(m);
     m.lambert_dir =
         glm::normalize(glm::vec3(glm::mat3(d.light_rotation) * glm::vec3(0.3f, 1.0f, 0.5f)));
     mesh_pass.draw(cmd, d.shading, m);
