@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -81,7 +82,7 @@ struct BatchOrder {
       }
       bits &= valid;
       above[i] = static_cast<uint16_t>(bits);
-      m += static_cast<size_t>(__builtin_popcount(bits));
+      m += static_cast<size_t>(std::popcount(bits));
     }
     rays = m;
   }
@@ -94,7 +95,7 @@ size_t emit_rays(const SampleDirs& d, const BatchOrder& o, Ray* rays, uint32_t* 
   size_t n = 0;
   for (size_t i = 0; i < d.count; ++i)
     for (unsigned left = o.above[i]; left != 0; left &= left - 1) {
-      const unsigned k = static_cast<unsigned>(__builtin_ctz(left));
+      const unsigned k = static_cast<unsigned>(std::countr_zero(left));
       set_ray(d, i, o.origin[k], rays[n]);
       slot[n++] = static_cast<uint32_t>(k * d.count + i);
     }
