@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import secrets
 import signal
 import time
@@ -215,6 +216,21 @@ def test_nine_large_files_hit_the_total_budget(attack):
     assert "the limit for everything one step writes" in text, text
     kib = int(text.split("wrote-kib ")[1].split()[0])
     assert kib * 1024 <= sandbox.CASE_BUDGET, kib
+
+
+@needs_root
+@needs_budget
+def test_a_flood_of_empty_files_hits_the_inode_limit(attack):
+    """Empty files cost no bytes of the budget but a kernel inode and dentry each (~1 KB of
+    memory nobody's rlimits count): 60 000 were created in 3 s before the budget tmpfs had an
+    inode limit, and a compiled loop makes millions before the step's timeout. Now creating
+    them fails at sandbox.CASE_INODES."""
+    doc, _ = attack(f'mkdir d; i=0; while [ $i -lt {sandbox.CASE_INODES + 2000} ]; do '
+                    ': > d/f$i; i=$((i+1)); done; echo "made all $i" >&2; exit 4')
+    text = no_points(doc)
+    assert "made all" not in text, text
+    refused = re.search(r"d/f(\d+): No space left on device", text)
+    assert refused and int(refused.group(1)) < sandbox.CASE_INODES, text
 
 
 @needs_root

@@ -28,7 +28,8 @@ What a step gets under bwrap (docs/instructor-guide.md, "Safety"):
     not reference/, not the expected data, not another slot, not the reference binary, not
     /run or /run/lock;
   * a total byte budget for everything it writes: where the grader may mount (root with
-    CAP_SYS_ADMIN) its writable directory is a tmpfs of that size (`budget()`), and its /tmp
+    CAP_SYS_ADMIN) its writable directory is a tmpfs of that size and of CASE_INODES files
+    (`budget()`), and its /tmp
     is a folder inside it (a private tmpfs of Limits.tmp_bytes instead when a view path lies
     under the host's /tmp); without mount rights /tmp is such a private tmpfs and the case
     directory is measured afterwards (parts/common.py check_work_size);
@@ -64,6 +65,10 @@ MECHANISMS = ("bwrap", "bwrap-userns", "unshare")
 # limit the parts always had (parts/common.py MAX_WORK_BYTES), now enforced while it writes.
 # A tmpfs holds it in memory: at most this much per case running at once (--jobs).
 CASE_BUDGET = 512 * MiB
+# Files (inodes) that budget may hold: an empty file costs none of its bytes but ~1 KB of kernel
+# memory no rlimit counts (60 000 made in 3 s by a shell loop before this limit). A case writes a
+# handful of arrays and images, and Mesa's shader cache some dozens.
+CASE_INODES = 16384
 # /etc entries a step may need: the dynamic loader's cache, Debian's alternatives (c++ → g++),
 # Vulkan and Mesa configuration (lavapipe), and ccache's configuration for the compile.
 ETC_ENTRIES = ("ld.so.cache", "ld.so.conf", "ld.so.conf.d", "alternatives", "vulkan", "drirc",
@@ -297,8 +302,8 @@ def _libc():
     return ctypes.CDLL(None, use_errno=True)
 
 
-def _mount_tmpfs(path: Path, nbytes: int, uid: int, gid: int) -> None:
-    opts = f"size={nbytes},mode=0755,uid={uid},gid={gid}".encode()
+def _mount_tmpfs(path: Path, nbytes: int, uid: int, gid: int, inodes: int = CASE_INODES) -> None:
+    opts = f"size={nbytes},nr_inodes={inodes},mode=0755,uid={uid},gid={gid}".encode()
     if _libc().mount(b"prtgrade-budget", str(path).encode(), b"tmpfs",
                      _MS_NOSUID | _MS_NODEV, opts) != 0:
         e = ctypes.get_errno()
@@ -355,15 +360,15 @@ def release_stale_budgets(under: Path) -> None:
             pass
 
 
-def mount_budget(path: Path, nbytes: int) -> bool:
-    """Make the empty directory `path` a tmpfs of nbytes owned by the sandbox user; False
-    (nothing done) where the grader may not mount."""
+def mount_budget(path: Path, nbytes: int, inodes: int = CASE_INODES) -> bool:
+    """Make the empty directory `path` a tmpfs of nbytes and at most `inodes` files owned by
+    the sandbox user; False (nothing done) where the grader may not mount."""
     path = Path(path)
     path.mkdir(parents=True, exist_ok=True)
     if not can_budget():
         return False
     uid, gid = sandbox_user() or (os.getuid(), os.getgid())
-    _mount_tmpfs(path, nbytes, uid, gid)
+    _mount_tmpfs(path, nbytes, uid, gid, inodes)
     return True
 
 

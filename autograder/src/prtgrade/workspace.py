@@ -310,8 +310,10 @@ class Slot:
             self.release_build()
             if self.build.exists():
                 shutil.rmtree(self.build)
-            if not incremental:  # a budget: the template's size + what the compile may add
-                sandbox.mount_budget(self.build, sandbox.dir_size(self.template) + BUILD_BUDGET)
+            if not incremental:  # a budget: the template's size and files + what the compile adds
+                files = sum(1 for _ in self.template.rglob("*"))
+                sandbox.mount_budget(self.build, sandbox.dir_size(self.template) + BUILD_BUDGET,
+                                     files + sandbox.CASE_INODES)
             shutil.copytree(self.template, self.build, symlinks=True, dirs_exist_ok=True)
             sandbox.give_to_sandbox(self.build)
         return ninja(self.build, ["prtlab"], log, trusted=False, timeout_s=timeout_s, jobs=2,
