@@ -6,7 +6,9 @@
 #include <cstring>
 #include <fcntl.h>
 #include <filesystem>
+#include <memory>
 #include <stdexcept>
+#include <sys/mman.h>
 #include <unistd.h>
 
 #include "core/error.h"
@@ -177,19 +179,37 @@ HitStore::Chunk HitStore::get(size_t c) const {
     return out;
   }
   const auto t0 = Clock::now();
-  out.buffer.resize(rec.block_offset.back());
-  char* p = reinterpret_cast<char*>(out.buffer.data());
-  size_t left = out.buffer.size() * sizeof(uint32_t);
-  uint64_t at = rec.file_offset;
-  while (left > 0) {
-    const ssize_t n = ::pread(fd_, p, left, static_cast<off_t>(at));
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) fail(scratch_dir_, "read back");
-    p += n, left -= static_cast<size_t>(n), at += static_cast<uint64_t>(n);
+  const size_t words = rec.block_offset.back(), bytes = words * sizeof(uint32_t);
+  // mmap needs a page-aligned file offset; the chunk starts `lead` bytes into its first page.
+  const uint64_t page = static_cast<uint64_t>(::sysconf(_SC_PAGESIZE));
+  const uint64_t at = rec.file_offset / page * page, lead = rec.file_offset - at;
+  void* m = ::mmap(nullptr, lead + bytes, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd_,
+                   static_cast<off_t>(at));
+  if (m != MAP_FAILED) {
+    out.data = std::shared_ptr<const void>(
+        m, [n = lead + bytes](const void* q) { ::munmap(const_cast<void*>(q), n); });
+    base = reinterpret_cast<const uint32_t*>(static_cast<const char*>(m) + lead);
+  } else {  // e.g. a filesystem without mmap: read it
+    auto buffer = std::make_shared<std::vector<uint32_t>>(words);
+    char* p = reinterpret_cast<char*>(buffer->data());
+    size_t left = bytes;
+    uint64_t from = rec.file_offset;
+    while (left > 0) {
+      const ssize_t n = ::pread(fd_, p, left, static_cast<off_t>(from));
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) fail(scratch_dir_, "read back");
+      p += n, left -= static_cast<size_t>(n), from += static_cast<uint64_t>(n);
+    }
+    base = buffer->data();
+    out.data = std::move(buffer);
   }
-  base = out.buffer.data();
   for (size_t b = 0; b + 1 < rec.block_offset.size(); ++b)
     out.blocks.emplace_back(base + rec.block_offset[b], wide(samples_));
+  const ChunkRecord& next = chunks_[(c + 1) % chunks_.size()];
+  if (!next.block_offset.empty())  // a hint: whether it is taken changes no value
+    ::posix_fadvise(fd_, static_cast<off_t>(next.file_offset),
+                    static_cast<off_t>(next.block_offset.back() * sizeof(uint32_t)),
+                    POSIX_FADV_WILLNEED);
   read_seconds_ += since(t0);
   return out;
 }

@@ -35,6 +35,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -130,10 +131,18 @@ class HitStore {
   /// std::runtime_error naming the scratch directory when the file cannot be written.
   void put(size_t c, std::vector<std::vector<uint32_t>> blocks);
 
-  /// The blocks of one chunk: views into the store (one chunk) or into `buffer`, read back.
+  /// The blocks of one chunk: views into the store (one chunk) or, spilled, into `data`, which
+  /// holds the chunk's part of the scratch file mapped read-only (mmap, MAP_POPULATE), or, where
+  /// mapping fails, a buffer it was read into. Mapped, the records are the page cache's own
+  /// pages: a read into a fresh buffer zero-filled and faulted in the chunk's pages and then
+  /// copied them: 0.6–0.7 s a 300 MB chunk, against 0.05–0.07 s mapped (bench scale, 100k
+  /// vertices, --memory-budget 800M: 2 spilled chunks, 4 reads; load 5.5–7). Reading chunk c also
+  /// asks the kernel to read ahead chunk c + 1 (chunk 0 after the last: the next bounce starts
+  /// there), so a file that fell out of the page cache is read while chunk c is gathered. The views
+  /// last as long as the Chunk.
   struct Chunk {
     std::vector<HitBlockView> blocks;
-    std::vector<uint32_t> buffer;
+    std::shared_ptr<const void> data;
   };
   Chunk get(size_t c) const;
 
