@@ -220,17 +220,21 @@ def test_nine_large_files_hit_the_total_budget(attack):
 
 @needs_root
 @needs_budget
-def test_a_flood_of_empty_files_hits_the_inode_limit(attack):
+@pytest.mark.parametrize("where", ["d", "/tmp/flood"])
+def test_a_flood_of_empty_files_hits_the_inode_limit(attack, where):
     """Empty files cost no bytes of the budget but a kernel inode and dentry each (~1 KB of
     memory nobody's rlimits count): 60 000 were created in 3 s before the budget tmpfs had an
     inode limit, and a compiled loop makes millions before the step's timeout. Now creating
-    them fails at sandbox.CASE_INODES."""
-    doc, _ = attack(f'mkdir d; i=0; while [ $i -lt {sandbox.CASE_INODES + 2000} ]; do '
-                    ': > d/f$i; i=$((i+1)); done; echo "made all $i" >&2; exit 4')
+    them fails at sandbox.CASE_INODES. /tmp: where a view path lies under the host's /tmp (as
+    here) the step's /tmp is a tmpfs of its own, not in the budget: 65 536 were made there
+    before it was counted too."""
+    n = 4 * sandbox.CASE_INODES
+    doc, _ = attack(FLOOD.format(d=where, n=n))
     text = no_points(doc)
-    assert "made all" not in text, text
-    refused = re.search(r"d/f(\d+): No space left on device", text)
-    assert refused and int(refused.group(1)) < sandbox.CASE_INODES, text
+    assert f"stopped at {n}" not in text and most_files_made(text) < 2 * sandbox.CASE_INODES, text
+    full = re.search(r"/f(\d+): No space left on device", text)
+    assert (f"more than {sandbox.CASE_INODES} files" in text
+            or full and int(full.group(1)) < sandbox.CASE_INODES), text
 
 
 @needs_root
@@ -288,3 +292,43 @@ def test_include_of_the_reference_by_absolute_path(tmp_path):
     assert "does not compile" in text and str(target) in text and "No such file" in text, text
     assert doc["extra_data"]["sandbox"] == sandbox.mechanism()  # said when the build fails too
     assert time.monotonic() - t0 < 600
+
+
+# --- without mount rights (no budget tmpfs: Gradescope's Docker default) ------------------------
+
+@pytest.fixture(params=["bwrap", "unshare"])
+def no_mount_rights(request, monkeypatch):
+    """The grader may not mount a budget (sandbox.can_budget() False), under bubblewrap (where
+    it runs here) and under the fallback (forced)."""
+    if request.param == "bwrap" and not sandbox.uses_bwrap():
+        pytest.skip(f"bubblewrap cannot create namespaces here (mechanism: {sandbox.mechanism()})")
+    monkeypatch.setattr(sandbox, "can_budget", lambda: False)
+    monkeypatch.setattr(sandbox, "mechanism", lambda: request.param)
+    return request.param
+
+
+FLOOD = ('mkdir -p {d}; i=0; while [ $i -lt {n} ]; do : > {d}/f$i || break; i=$((i+1)); '
+         '[ $((i % 1000)) = 0 ] && echo "at $i" >&2; done; echo "stopped at $i" >&2; exit 4')
+
+
+def most_files_made(text: str) -> int:
+    return max([0] + [int(n) for n in re.findall(r"(?:at|stopped at) (\d+)\b", text)])
+
+
+@needs_root
+@pytest.mark.parametrize("where", ["d", "/tmp/flood"])
+def test_a_flood_of_empty_files_without_mount_rights(attack, no_mount_rights, where):
+    """Without a budget tmpfs a case directory was measured in bytes only, after the step, and
+    /tmp was a tmpfs without an inode limit: a shell loop made 65 536 empty files there (a
+    compiled loop ~17 000 a second on this disk, ~70 000 a second in /tmp: ~0.8 KB of unswappable
+    kernel memory each, millions before the 180 s timeout). Now the step's directory and its
+    private /tmp are counted while it runs and it is killed past sandbox.CASE_INODES files;
+    the fallback's private /tmp (mounted by its own namespace) is a tmpfs of that many."""
+    n = 4 * sandbox.CASE_INODES
+    doc, _ = attack(FLOOD.format(d=where, n=n))
+    text = no_points(doc)
+    made = most_files_made(text)
+    assert f"stopped at {n}" not in text and made < 2 * sandbox.CASE_INODES, (made, text)
+    full = re.search(r"/f(\d+): No space left on device", text)
+    assert (f"more than {sandbox.CASE_INODES} files" in text
+            or full and int(full.group(1)) < sandbox.CASE_INODES), text

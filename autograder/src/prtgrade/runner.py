@@ -55,19 +55,31 @@ def _baked_source_root(binary: Path) -> Path | None:
 
 
 def run_untrusted(argv: list[str], cwd: Path, limits: sandbox.Limits, env: dict[str, str],
-                  ro: list[Path], check_outputs: bool = True) -> sandbox.StepResult:
+                  ro: list[Path], check_outputs: bool = True,
+                  quota: sandbox.Quota | None = None) -> sandbox.StepResult:
     """A student step: sandboxed with cwd writable (its /tmp inside cwd's budget when cwd is
     a budget tmpfs), then checked: a budget it filled is refused, and (check_outputs: a case
     directory the grader reads next) what it left that is not a regular file is removed and
-    refused, both named in the feedback."""
+    refused, both named in the feedback. Without a budget (no mount rights) cwd and the step's
+    private /tmp are counted against `quota` (default: sandbox.Quota([cwd]), a case's
+    budget) while it runs and once more after it: past it the step is killed and refused.
+    With a budget only a private /tmp outside it is counted (bwrap's tmpfs when a view path
+    lies under the host's /tmp), the budget bounding the rest."""
     budgeted = sandbox.is_budget(cwd)
     tmp = cwd / sandbox.TMP_NAME if budgeted else None
     if tmp is not None:
         tmp.mkdir(exist_ok=True)
         sandbox.give_to_sandbox(tmp)
+    quota = quota or sandbox.Quota([cwd])
+    if budgeted:
+        quota = sandbox.Quota([], quota.files, quota.nbytes)
     view = sandbox.View(ro=list(ro), rw=[cwd], tmp=tmp)
-    r = sandbox.run_step(argv, cwd=cwd, limits=limits, env=env, view=view)
-    refused = []
+    r = sandbox.run_step(argv, cwd=cwd, limits=limits, env=env, view=view, quota=quota)
+    refused = [r.refused] if r.refused else []
+    if not budgeted and not refused:  # what it wrote within its last WATCH_S
+        over = sandbox.quota_exceeded(quota, None)
+        if over:
+            refused.append(over.replace("killed and refused", "refused"))
     if budgeted and sandbox.budget_exhausted(cwd):
         size = os.statvfs(cwd).f_blocks * os.statvfs(cwd).f_frsize
         refused.append(f"wrote more than {size >> 20} MiB, the limit for everything one step "

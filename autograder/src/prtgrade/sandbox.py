@@ -31,8 +31,9 @@ What a step gets under bwrap (docs/instructor-guide.md, "Safety"):
     CAP_SYS_ADMIN) its writable directory is a tmpfs of that size and of CASE_INODES files
     (`budget()`), and its /tmp
     is a folder inside it (a private tmpfs of Limits.tmp_bytes instead when a view path lies
-    under the host's /tmp); without mount rights /tmp is such a private tmpfs and the case
-    directory is measured afterwards (parts/common.py check_work_size);
+    under the host's /tmp); without mount rights /tmp is such a private tmpfs, and it and the
+    case directory are counted while the step runs (Quota, every WATCH_S: killed once past
+    CASE_INODES files or CASE_BUDGET bytes) and once more after it (runner.run_untrusted);
   * rlimits (prlimit): RLIMIT_AS, RLIMIT_FSIZE (largest file, stdout/stderr included),
     RLIMIT_NPROC when it runs as nobody (that user's processes machine-wide), no core files;
   * a clean environment (only what the step lists, plus PATH/HOME/LANG) and a wall-clock
@@ -46,6 +47,7 @@ import json
 import os
 import pwd
 import resource
+import select
 import shutil
 import signal
 import stat
@@ -74,6 +76,10 @@ CASE_INODES = 16384
 ETC_ENTRIES = ("ld.so.cache", "ld.so.conf", "ld.so.conf.d", "alternatives", "vulkan", "drirc",
                "ccache.conf", "localtime", "nsswitch.conf", "passwd", "group")
 TMP_NAME = ".prtgrade-tmp"
+# Without a budget tmpfs (no mount rights) a step's writes are counted while it runs (Quota),
+# every WATCH_S: what it can write past a limit is what it writes in that time (a compiled loop
+# made ~17 000 empty files a second on disk, ~70 000 in a tmpfs /tmp, before it was counted).
+WATCH_S = 0.2
 _SYSTEM_TOP = {"usr", "bin", "sbin", "lib", "lib32", "lib64", "libx32", "etc", "sys", "proc", "dev"}  # the step's /tmp inside a budget directory
 
 
@@ -96,6 +102,18 @@ class View:
     ro: list[Path] = field(default_factory=list)
     rw: list[Path] = field(default_factory=list)
     tmp: Path | None = None
+
+
+@dataclass
+class Quota:
+    """What a step may write where no budget tmpfs holds it (the grader may not mount): its
+    writable directories and its private /tmp together hold at most `files` entries and
+    `nbytes` bytes. run_step counts them every WATCH_S while the step runs and kills it once
+    over (StepResult.refused says so)."""
+
+    dirs: list[Path]
+    files: int = CASE_INODES
+    nbytes: int = CASE_BUDGET
 
 
 @dataclass
@@ -494,7 +512,7 @@ def wrap_command(argv: list[str], limits: Limits, drop: tuple[int, int] | None,
 _PRIVATE_TMP_SH = r"""set -e
 n=$1; shift
 exec 3</tmp
-mount -t tmpfs -o mode=1777,size=256m prtgrade-tmp /tmp
+mount -t tmpfs -o mode=1777,size=256m,nr_inodes=@INODES@ prtgrade-tmp /tmp
 while [ "$n" -gt 0 ]; do
   old="/proc/self/fd/3/$1"  # --no-canonicalize: mount(8) would resolve fd 3 back to "/tmp"
   if [ -d "$old" ]; then mkdir -p "/tmp/$1"; elif [ -e "$old" ]; then : > "/tmp/$1"; fi
@@ -503,10 +521,10 @@ while [ "$n" -gt 0 ]; do
 done
 exec 3<&-
 for d in /var/tmp /dev/shm; do
-  if [ -d "$d" ]; then mount -t tmpfs -o mode=1777,size=256m prtgrade-tmp "$d"; fi
+  if [ -d "$d" ]; then mount -t tmpfs -o mode=1777,size=256m,nr_inodes=@INODES@ prtgrade-tmp "$d"; fi
 done
 exec "$@"
-"""
+""".replace("@INODES@", str(CASE_INODES))  # each tmpfs at most CASE_INODES files, as a budget
 
 
 @lru_cache(maxsize=1)
@@ -558,18 +576,103 @@ def _gone(pid: int) -> bool:
         return True
 
 
-def _wait_namespace_gone(info_r: int, timeout: float = 10.0) -> None:
-    """Read bwrap's --info-fd ({"child-pid": N}) and wait until that PID 1 (and with it the
-    whole PID namespace) is gone: after a SIGKILL of bwrap the kernel tears the namespace
-    down asynchronously."""
+def _read_child_pid(info_r: int, timeout: float) -> int | None:
+    """bwrap's --info-fd ({"child-pid": N}, the namespace's PID 1 as the host sees it), read
+    until bwrap closes it (right after it cloned the child) or `timeout` passes."""
+    data = b""
+    end = time.monotonic() + timeout
     try:
-        with os.fdopen(info_r, "rb") as f:
-            info = json.loads(f.read().decode() or "{}")
+        while time.monotonic() < end:
+            ready, _, _ = select.select([info_r], [], [], max(0.0, end - time.monotonic()))
+            chunk = os.read(info_r, 4096) if ready else b""
+            if not chunk:
+                break
+            data += chunk
+        info = json.loads(data.decode() or "{}")
     except (OSError, ValueError):
-        return
+        return None
+    finally:
+        os.close(info_r)
     pid = info.get("child-pid")
-    if not isinstance(pid, int):
-        return
+    return pid if isinstance(pid, int) else None
+
+
+def tree_usage(dirs: list[Path], max_files: int) -> tuple[int, int]:
+    """(entries, bytes of regular files) under dirs, links not followed; stops counting once
+    past max_files entries (a flood costs one bounded walk)."""
+    files = nbytes = 0
+    stack = [str(d) for d in dirs]
+    while stack and files <= max_files:
+        try:
+            it = os.scandir(stack.pop())
+        except OSError:
+            continue
+        with it:
+            for e in it:
+                files += 1
+                try:
+                    if e.is_dir(follow_symlinks=False):
+                        stack.append(e.path)
+                    elif e.is_file(follow_symlinks=False):
+                        nbytes += e.stat(follow_symlinks=False).st_size
+                except OSError:
+                    pass
+                if files > max_files:
+                    break
+    return files, nbytes
+
+
+def private_tmp_usage(pid: int) -> tuple[int, int]:
+    """(inodes, bytes) used in the /tmp of process pid when that is a file system of its own
+    (bwrap's or the fallback's private tmpfs), read with one statvfs through /proc/PID/root;
+    (0, 0) when it is the grader's /tmp or the process is gone."""
+    tmp = f"/proc/{pid}/root/tmp"
+    try:
+        if os.stat(tmp).st_dev == os.stat("/tmp").st_dev:
+            return 0, 0
+        st = os.statvfs(tmp)
+    except OSError:
+        return 0, 0
+    return max(0, st.f_files - st.f_ffree - 1), (st.f_blocks - st.f_bfree) * st.f_frsize
+
+
+def quota_exceeded(quota: Quota, pid: int | None) -> str:
+    """The refusal when the step's directories and private /tmp hold more than the quota."""
+    files, nbytes = tree_usage(quota.dirs, quota.files)
+    if pid is not None:
+        tf, tb = private_tmp_usage(pid)
+        files, nbytes = files + tf, nbytes + tb
+    if files > quota.files:
+        return (f"created more than {quota.files} files (its directory and /tmp together), "
+                "the limit for one step: killed and refused")
+    if nbytes > quota.nbytes:
+        return (f"wrote more than {quota.nbytes >> 20} MiB, the limit for everything one step "
+                "writes (its directory and /tmp together): killed and refused")
+    return ""
+
+
+def _wait_watched(proc: subprocess.Popen, deadline: float, quota: Quota | None,
+                  pid: int | None) -> tuple[bool, str]:
+    """Wait for proc until the deadline, counting its writes every WATCH_S against quota.
+    Returns (timed out, the quota's refusal or "")."""
+    while True:
+        left = deadline - time.monotonic()
+        if left <= 0:
+            return True, ""
+        try:
+            proc.wait(timeout=min(left, WATCH_S) if quota is not None else left)
+            return False, ""
+        except subprocess.TimeoutExpired:
+            pass
+        if quota is not None:
+            over = quota_exceeded(quota, pid)
+            if over:
+                return False, over
+
+
+def _wait_namespace_gone(pid: int, timeout: float = 10.0) -> None:
+    """Wait until bwrap's PID 1 (and with it the whole PID namespace) is gone: after a
+    SIGKILL of bwrap the kernel tears the namespace down asynchronously."""
     end = time.monotonic() + timeout
     while not _gone(pid) and time.monotonic() < end:
         time.sleep(0.01)
@@ -577,10 +680,12 @@ def _wait_namespace_gone(info_r: int, timeout: float = 10.0) -> None:
 
 def run_step(argv: list[str], cwd: Path, limits: Limits | None = None,
              env: dict[str, str] | None = None, network: bool = False,
-             trusted: bool = False, view: View | None = None) -> StepResult:
+             trusted: bool = False, view: View | None = None,
+             quota: Quota | None = None) -> StepResult:
     """Run argv in cwd under the limits. trusted=True (the reference binary, cmake on the
     trusted tree) keeps the grader's user, view and network but still gets timeout and
-    capture. view: what an untrusted step may see under bwrap (default: cwd writable only)."""
+    capture. view: what an untrusted step may see under bwrap (default: cwd writable only).
+    quota: counted while it runs (no budget tmpfs); a step past it is killed and refused."""
     limits = limits or Limits()
     cwd = Path(cwd)
     full_env = clean_env(env, home=str(cwd))
@@ -614,13 +719,13 @@ def run_step(argv: list[str], cwd: Path, limits: Limits | None = None,
                     if fd is not None:
                         os.close(fd)
                 return StepResult(list(argv), 127, "", f"could not start: {e}", 0.0)
+            ns_pid = None
             if info_w is not None:
                 os.close(info_w)
-            timed_out = False
-            try:
-                proc.wait(timeout=limits.timeout_s)
-            except subprocess.TimeoutExpired:
-                timed_out = True
+                ns_pid = _read_child_pid(info_r, min(10.0, limits.timeout_s))
+            timed_out, over = _wait_watched(proc, start + limits.timeout_s, quota,
+                                            ns_pid or proc.pid)
+            if timed_out or over:
                 try:
                     os.killpg(proc.pid, signal.SIGKILL)
                 except ProcessLookupError:
@@ -632,8 +737,8 @@ def run_step(argv: list[str], cwd: Path, limits: Limits | None = None,
                     os.killpg(proc.pid, signal.SIGKILL)
                 except (ProcessLookupError, PermissionError):
                     pass
-            if info_r is not None:
-                _wait_namespace_gone(info_r)
+            if ns_pid is not None:
+                _wait_namespace_gone(ns_pid)
         seconds = time.monotonic() - start
         rc = proc.returncode
         sig = ""
@@ -647,7 +752,8 @@ def run_step(argv: list[str], cwd: Path, limits: Limits | None = None,
         return StepResult(list(argv), None if timed_out else rc,
                           _read_capped(out_p, limits.keep_output),
                           _read_capped(err_p, limits.keep_output), seconds,
-                          timed_out=timed_out, signal_name="" if timed_out else sig)
+                          timed_out=timed_out, signal_name="" if timed_out else sig,
+                          refused=over)
 
 
 def scrub(path: Path) -> list[str]:

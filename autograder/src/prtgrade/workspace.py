@@ -130,10 +130,11 @@ def cmake_configure(src: Path, build: Path, log: list[str]) -> sandbox.StepResul
 
 def ninja(build: Path, targets: list[str], log: list[str], trusted: bool,
           timeout_s: float = BUILD_TIMEOUT_S, jobs: int | None = None,
-          tree: Path | None = None) -> sandbox.StepResult:
+          tree: Path | None = None, quota: sandbox.Quota | None = None) -> sandbox.StepResult:
     """ninja -C build TARGETS. Untrusted (the student's compile): sandboxed, seeing only
-    `tree` (read-only) and `build` (writable, its budget when it is a budget tmpfs); ccache is
-    off there (its machine-wide cache is neither visible nor the student's to fill)."""
+    `tree` (read-only) and `build` (writable, its budget when it is a budget tmpfs, else
+    counted against `quota`); ccache is off there (its machine-wide cache is neither visible
+    nor the student's to fill)."""
     args = ["ninja", "-C", str(build), f"-j{jobs or max(1, os.cpu_count() or 1)}"] + targets
     limits = sandbox.Limits(timeout_s=timeout_s, address_space=sandbox.GiB * 64,
                             file_size=sandbox.GiB * 2, nproc=4096)
@@ -141,7 +142,7 @@ def ninja(build: Path, targets: list[str], log: list[str], trusted: bool,
         r = sandbox.run_step(args, cwd=build, trusted=True, limits=limits)
     else:
         r = run_untrusted(args, build, limits, {"CCACHE_DISABLE": "1"},
-                          ro=[tree] if tree else [], check_outputs=False)
+                          ro=[tree] if tree else [], check_outputs=False, quota=quota)
     log.append(f"$ {' '.join(args)}\n{r.tail(6000)}")
     return r
 
@@ -306,18 +307,20 @@ class Slot:
                       incremental: bool = False) -> sandbox.StepResult:
         """Fresh copy of the template (or, incremental, the previous build), then ninja
         prtlab as the sandbox user."""
+        # What the compile may hold: the template's size and files + what the compile adds (a
+        # budget tmpfs where the grader may mount, else counted while it runs).
+        files, size = sandbox.tree_usage([self.template], 1 << 40)
+        quota = sandbox.Quota([self.build], files + sandbox.CASE_INODES, size + BUILD_BUDGET)
         if not (incremental and (self.build / "build.ninja").is_file()):
             self.release_build()
             if self.build.exists():
                 shutil.rmtree(self.build)
-            if not incremental:  # a budget: the template's size and files + what the compile adds
-                files = sum(1 for _ in self.template.rglob("*"))
-                sandbox.mount_budget(self.build, sandbox.dir_size(self.template) + BUILD_BUDGET,
-                                     files + sandbox.CASE_INODES)
+            if not incremental:
+                sandbox.mount_budget(self.build, quota.nbytes, quota.files)
             shutil.copytree(self.template, self.build, symlinks=True, dirs_exist_ok=True)
             sandbox.give_to_sandbox(self.build)
         return ninja(self.build, ["prtlab"], log, trusted=False, timeout_s=timeout_s, jobs=2,
-                     tree=self.tree)
+                     tree=self.tree, quota=quota)
 
     def release_build(self) -> None:
         """Unmount the build's budget tmpfs (the student's build is gone with it)."""

@@ -13,9 +13,10 @@ from .. import envmaps, images
 from ..compare import Verdict, fmt_pair, load_npy
 from ..hints import Hint
 from ..runner import GraderError
-from ..sandbox import StepResult, dir_size
+from ..sandbox import CASE_INODES, StepResult, tree_usage
 
 MAX_WORK_BYTES = 512 << 20
+MAX_WORK_FILES = CASE_INODES
 
 
 def step_message(command: str, r: StepResult) -> str:
@@ -25,7 +26,9 @@ def step_message(command: str, r: StepResult) -> str:
 
 
 def check_work_size(work: Path) -> str:
-    size = dir_size(work)
+    files, size = tree_usage([work], MAX_WORK_FILES)
+    if files > MAX_WORK_FILES:
+        return f"your program left more than {MAX_WORK_FILES} files in its directory (the limit)"
     if size > MAX_WORK_BYTES:
         return f"your program wrote {size >> 20} MiB into its directory (limit {MAX_WORK_BYTES >> 20} MiB)"
     return ""
@@ -33,7 +36,8 @@ def check_work_size(work: Path) -> str:
 
 def run_checked(student, command: str, args: list, work: Path) -> str:
     """Run the student's `prtlab COMMAND ARGS` in work. "" when it exited 0 and stayed within
-    MAX_WORK_BYTES; otherwise the message for the student (step_message / check_work_size)."""
+    MAX_WORK_BYTES and MAX_WORK_FILES; otherwise the message for the student (step_message /
+    check_work_size)."""
     r = student.run(command, args, cwd=work)
     if not r.ok:
         return step_message(command, r)
