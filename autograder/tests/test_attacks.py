@@ -332,3 +332,30 @@ def test_a_flood_of_empty_files_without_mount_rights(attack, no_mount_rights, wh
     full = re.search(r"/f(\d+): No space left on device", text)
     assert (f"more than {sandbox.CASE_INODES} files" in text
             or full and int(full.group(1)) < sandbox.CASE_INODES), text
+
+
+def test_the_lights_answer_is_not_in_the_case_directory(sandbox_dir, tmp_path):
+    """Part 7 copied truth.json (each sun's direction and power, the map's energy: the case's
+    answer) into the case directory before the student's extract-lights ran there: a lesson
+    file that read it scored the bonus (direction and power from the file, the energy by
+    taking the power off the peak texel of the residual). The grader reads it where it is."""
+    from types import SimpleNamespace
+
+    from prtgrade.parts import lights
+    from prtgrade.runner import Binary
+
+    spec = {"kind": "suns", "rgb": [0.5, 0.6, 0.8], "width": 64, "height": 32,
+            "suns": [{"elevation": 40.5, "azimuth": 31.0, "radius": 8.0, "rgb": [60.0, 54, 48]}]}
+    c = cases.Case("lights", "attack", {"envmap": spec, "lights": "auto"})
+    exp_dir = tmp_path / "expected"
+    exp_dir.mkdir()
+    (exp_dir / "truth.json").write_text(json.dumps(lights.truth(spec)))
+    work = sandbox_dir / "work"
+    work.mkdir()
+    exe = sandbox_dir / "prtlab"
+    exe.write_text("#!/bin/sh\ncat truth.json; ls; exit 4\n")
+    exe.chmod(0o755)
+    ok, msg, _ = lights.grade(c, SimpleNamespace(settings={}), Binary(exe, False, "student"),
+                              exp_dir, work)
+    assert not ok and "exit 4" in msg, msg
+    assert "luminous_energy" not in msg and "truth.json" in msg, msg

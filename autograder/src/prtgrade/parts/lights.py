@@ -32,7 +32,7 @@ from .. import envmaps, shbasis
 from ..compare import load_npy
 from ..hints import Hint
 from ..runner import GraderError
-from .common import copy_files, run_checked, write_env
+from .common import run_checked, write_env
 
 LUMA = np.array([0.2126, 0.7152, 0.0722])  # Rec. 709, as lights/cone_texels.h
 SUN_FRACTION_MIN = 0.08  # every sun of a case: ≥ this fraction of the map's energy (threshold 5 %)
@@ -233,7 +233,7 @@ def _hints(t: dict, got, checks: list[dict]) -> list[Hint]:
 
 
 def grade(case, part, student, exp_dir: Path, work: Path):
-    copy_files(exp_dir, work, ["truth.json"])
+    # truth.json (the answer) stays in exp_dir: a copy in work is readable by the student's step
     failed = run_checked(student, "extract-lights", _args(case, "out"), work)
     if failed:
         return False, failed, {}
