@@ -238,15 +238,23 @@ def test_a_flood_of_empty_files_hits_the_inode_limit(attack, where):
 
 
 @needs_root
-@needs_bwrap
-def test_write_to_run_lock_does_not_persist(attack):
-    """16 MiB written to /run/lock persisted on the host; /run is not there for a step."""
+@pytest.mark.parametrize("mech", ["bwrap", "unshare"])
+def test_write_to_run_lock_does_not_persist(attack, monkeypatch, mech):
+    """16 MiB written to /run/lock persisted on the host (a channel to the next step or
+    submission, too); /run is not there for a bwrap step, and the fallback's /run/lock is a
+    private tmpfs like its /tmp (it was the host's: the file stayed)."""
+    if mech == "bwrap" and not (sandbox.uses_bwrap() or UNSKIPPED):
+        pytest.skip(f"bubblewrap cannot create namespaces here (mechanism: {sandbox.mechanism()})")
+    if mech == "unshare" and not (sandbox.private_tmp_works() or UNSKIPPED):
+        pytest.skip("the fallback has no mount namespace here (no CAP_SYS_ADMIN)")
+    monkeypatch.setattr(sandbox, "mechanism", lambda: mech)
     name = f"prtgrade-attack-{secrets.token_hex(4)}"
     try:
         doc, _ = attack(f'head -c 16777216 /dev/zero > /run/lock/{name} && echo WROTE >&2; exit 4')
         text = no_points(doc)
         assert not (Path("/run/lock") / name).exists()
-        assert "WROTE" not in text and f"/run/lock/{name}" in text, text
+        if mech == "bwrap":
+            assert "WROTE" not in text and f"/run/lock/{name}" in text, text
     finally:
         (Path("/run/lock") / name).unlink(missing_ok=True)
 

@@ -1,5 +1,6 @@
 import os
 import shutil
+import subprocess
 import sys
 from pathlib import Path
 
@@ -263,3 +264,33 @@ def test_scrub_removes_links_and_special_files(tmp_path):
     assert len([n for n in removed if n in ("a", "b")]) == 1
     assert [n for n in removed if n not in ("a", "b")] == ["dirlink", "fifo", "sub/link"]
     assert (tmp_path / "ok.npy").is_file()
+
+
+def _sysv_ids(kind: str) -> set[str]:
+    """Ids of the host's SysV IPC objects (kind: shm, sem, msg) from /proc/sysvipc."""
+    lines = Path(f"/proc/sysvipc/{kind}").read_text().splitlines()[1:]
+    return {ln.split()[1] for ln in lines if ln.split()}
+
+
+@pytest.mark.skipif(not shutil.which("ipcmk"), reason="ipcmk (util-linux) missing")
+@pytest.mark.parametrize("mech", ["bwrap", "unshare"])
+def test_sysv_ipc_objects_die_with_the_step(sandbox_dir, monkeypatch, mech):
+    """A SysV shared memory segment outlives the process that made it (until IPC_RMID): the
+    fallback's step made one of 1 GiB that stayed on the host after the step (memory up to
+    kernel.shmall once touched, a channel to the next step). Each step has its own IPC
+    namespace now, under the fallback too."""
+    if mech == "bwrap" and not sandbox.uses_bwrap():
+        pytest.skip(f"bubblewrap cannot create namespaces here (mechanism: {sandbox.mechanism()})")
+    if mech == "unshare" and not sandbox.unshare_works():
+        pytest.skip("this machine refuses namespaces to the fallback too")
+    monkeypatch.setattr(sandbox, "mechanism", lambda: mech)
+    before = {k: _sysv_ids(k) for k in ("shm", "sem", "msg")}
+    r = run_step(["sh", "-c", "ipcmk -M 1073741824 && ipcmk -S 1 && ipcmk -Q"], cwd=sandbox_dir)
+    try:
+        assert r.ok, r.describe() + r.tail()
+        for k in before:
+            assert _sysv_ids(k) == before[k], (k, r.stdout)
+    finally:
+        for k, flag in (("shm", "-m"), ("sem", "-s"), ("msg", "-q")):
+            for i in _sysv_ids(k) - before[k]:
+                subprocess.run(["ipcrm", flag, i], check=False)

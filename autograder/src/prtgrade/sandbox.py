@@ -10,8 +10,9 @@ grader process (`mechanism()`, recorded in results.json's output and the report'
                 the grader is root without CAP_SYS_ADMIN (a container), as the grader's own
                 user otherwise (an instructor's laptop); bwrap then binds as that user, so
                 the view must be reachable by it (the state directory is 0755);
-  unshare       the fallback where bwrap cannot run: `unshare -n` (+ a private /tmp with
-                `-m` as root), setpriv to nobody as root, prlimit. The step then sees the whole
+  unshare       the fallback where bwrap cannot run: `unshare -n -i` (+ a private /tmp,
+                /var/tmp, /dev/shm, /run/lock with `-m` as root), setpriv to nobody as
+                root, prlimit. The step then sees the whole
                 file system its user may read; nothing survives a finished step's process
                 group, but a process that calls setsid() escapes that kill.
 
@@ -425,11 +426,13 @@ def is_budget(path: Path) -> bool:
 # ---------------------------------------------------------------------------------------------
 
 def net_prefix() -> list[str]:
-    """The command prefix that puts a step in an empty network namespace. Root has
+    """The command prefix that puts a step in an empty network namespace and an IPC namespace
+    of its own (a SysV segment it makes dies with it, not with the host's uptime). Root has
     CAP_SYS_ADMIN (containers often allow it); an ordinary user needs a user namespace
     (kernel.unprivileged_userns_clone / user.max_user_namespaces > 0), mapped to itself so
     the step does not appear as root inside."""
-    return ["unshare", "-n", "--"] if is_root() else ["unshare", "--map-current-user", "-n", "--"]
+    return (["unshare", "-n", "-i", "--"] if is_root() else
+            ["unshare", "--map-current-user", "-n", "-i", "--"])
 
 
 @lru_cache(maxsize=1)
@@ -505,7 +508,7 @@ def wrap_command(argv: list[str], limits: Limits, drop: tuple[int, int] | None,
     return cmd + list(argv), True
 
 
-# Runs as root inside `unshare -n -m` (mount propagation private: nothing leaks to the host),
+# Runs as root inside `unshare -n -i -m` (mount propagation private: nothing leaks to the host),
 # before the privilege drop. $1 = number of kept names, then the names (top-level entries of
 # the old /tmp), then the command. The old /tmp stays reachable through fd 3 only until the
 # kept folders are bound back, then fd 3 is closed: the step cannot reach the rest.
@@ -520,7 +523,7 @@ while [ "$n" -gt 0 ]; do
   shift; n=$((n - 1))
 done
 exec 3<&-
-for d in /var/tmp /dev/shm; do
+for d in /var/tmp /dev/shm /run/lock; do  # the other world-writable folders of Debian
   if [ -d "$d" ]; then mount -t tmpfs -o mode=1777,size=256m,nr_inodes=@INODES@ prtgrade-tmp "$d"; fi
 done
 exec "$@"
@@ -533,7 +536,7 @@ def private_tmp_works() -> bool:
     user's namespace loses its capabilities at the next exec)."""
     if not (is_root() and shutil.which("unshare") and os.path.isdir("/tmp")):
         return False
-    return _probe(["unshare", "-n", "-m", "--", "/bin/sh", "-c", _PRIVATE_TMP_SH,
+    return _probe(["unshare", "-n", "-i", "-m", "--", "/bin/sh", "-c", _PRIVATE_TMP_SH,
                    "prtgrade-private-tmp", "0", "true"])
 
 
@@ -550,7 +553,7 @@ def tmp_keeps(cwd: Path, argv: list[str]) -> list[str]:
 
 
 def private_tmp_prefix(keep: list[str]) -> list[str]:
-    return ["unshare", "-n", "-m", "--", "/bin/sh", "-c", _PRIVATE_TMP_SH,
+    return ["unshare", "-n", "-i", "-m", "--", "/bin/sh", "-c", _PRIVATE_TMP_SH,
             "prtgrade-private-tmp", str(len(keep)), *keep]
 
 
