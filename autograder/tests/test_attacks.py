@@ -367,3 +367,16 @@ def test_the_lights_answer_is_not_in_the_case_directory(sandbox_dir, tmp_path):
                               exp_dir, work)
     assert not ok and "exit 4" in msg, msg
     assert "luminous_energy" not in msg and "truth.json" in msg, msg
+
+
+@needs_root
+def test_nine_large_files_without_mount_rights(attack, no_mount_rights):
+    """Without a budget tmpfs, nine 240 MiB files (each under the per-file cap) all reached the
+    disk, 2160 MiB, before the case directory was measured after the step; now the step is
+    killed once its directory holds more than sandbox.CASE_BUDGET."""
+    doc, _ = attack('for i in 1 2 3 4 5 6 7 8 9; do head -c 251658240 /dev/zero > big$i; '
+                    'echo "file $i" >&2; done; cp "$(dirname "$0")/payload.npy" "$out"')
+    text = no_points(doc)
+    written = max([0] + [int(n) for n in re.findall(r"file (\d)", text)])
+    assert written < 9 and "killed" in text, text
+    assert f"more than {sandbox.CASE_BUDGET >> 20} MiB" in text, text
