@@ -380,3 +380,41 @@ def test_nine_large_files_without_mount_rights(attack, no_mount_rights):
     written = max([0] + [int(n) for n in re.findall(r"file (\d)", text)])
     assert written < 9 and "killed" in text, text
     assert f"more than {sandbox.CASE_BUDGET >> 20} MiB" in text, text
+
+
+# {depth} nested folders "a", one every 0.3 ms at most (so the kill comes after few: removing
+# folders costs ~3 ms each on this disk), then {files} files and a link at the bottom.
+DEEP = ('python3 -c "\nimport os, time\nfd = os.open(\'.\', os.O_RDONLY)\nfor i in range({depth}):\n'
+        '    os.mkdir(\'a\', dir_fd=fd); n = os.open(\'a\', os.O_RDONLY, dir_fd=fd); os.close(fd); fd = n\n'
+        '    time.sleep(0.0003)\n'
+        'for i in range({files}):\n    os.close(os.open(\'f%d\' % i, os.O_CREAT | os.O_WRONLY, dir_fd=fd))\n'
+        'os.symlink(\'/etc/passwd\', \'link\', dir_fd=fd)\nprint(\'made\', flush=True)\n'
+        'import time; time.sleep(0.5)"; exit 4')
+
+
+@needs_root
+def test_a_chain_of_folders_deeper_than_path_max(attack, no_mount_rights):
+    """2100 nested one-letter folders (0.2 s at full speed) broke every walk of the grader:
+    os.walk in scrub() and shutil.rmtree raised RecursionError (ignore_errors does not catch
+    it: the scratch directory stayed on disk and grade_submission raised after results.json),
+    and a count by path stops at PATH_MAX, so files made below it would not be counted. Now a
+    step nesting past sandbox.MAX_DEPTH is killed and refused, and what it left is moved up
+    (sandbox.flatten) before any walk."""
+    n = 2 * sandbox.CASE_INODES
+    doc, _ = attack(DEEP.format(depth=2100, files=n))
+    text = no_points(doc)
+    assert "grader error" not in text, text
+    assert f"more than {sandbox.MAX_DEPTH} levels" in text, text
+    assert not list(attack.state.glob("run-*")), "the scratch directory stayed on the host"
+
+
+@needs_root
+@needs_budget
+def test_a_chain_of_folders_deeper_than_path_max_in_a_budget(attack):
+    """The same chain inside a budget tmpfs: scrub()'s RecursionError made the case a "grader
+    error (not your fault)"; now it is moved up, and the link at its bottom is found and
+    refused like any other."""
+    doc, _ = attack(DEEP.format(depth=2100, files=10))
+    text = no_points(doc)
+    assert "grader error" not in text, text
+    assert re.search(r"\.prtgrade-deep-\d+/(a/)*link\): refused and removed", text), text

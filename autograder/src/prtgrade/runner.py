@@ -75,6 +75,7 @@ def run_untrusted(argv: list[str], cwd: Path, limits: sandbox.Limits, env: dict[
         quota = sandbox.Quota([], quota.files, quota.nbytes)
     view = sandbox.View(ro=list(ro), rw=[cwd], tmp=tmp)
     r = sandbox.run_step(argv, cwd=cwd, limits=limits, env=env, view=view, quota=quota)
+    sandbox.flatten(cwd)  # before any walk: what it nested deeper than MAX_DEPTH comes up
     refused = [r.refused] if r.refused else []
     if not budgeted and not refused:  # what it wrote within its last WATCH_S
         over = sandbox.quota_exceeded(quota, None)

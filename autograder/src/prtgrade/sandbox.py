@@ -44,6 +44,7 @@ Captured output is truncated to Limits.keep_output bytes for the report.
 from __future__ import annotations
 
 import ctypes
+import errno
 import json
 import os
 import pwd
@@ -81,6 +82,11 @@ TMP_NAME = ".prtgrade-tmp"
 # every WATCH_S: what it can write past a limit is what it writes in that time (a compiled loop
 # made ~17 000 empty files a second on disk, ~70 000 in a tmpfs /tmp, before it was counted).
 WATCH_S = 0.2
+# Folders nested deeper than this below a step's directory (or past MAX_REL_PATH characters)
+# are refused while it runs and moved up afterwards (flatten): os.walk and shutil.rmtree
+# recurse once per level (RecursionError past ~1000) and paths stop at PATH_MAX (4096).
+MAX_DEPTH = 64
+MAX_REL_PATH = 1024
 _SYSTEM_TOP = {"usr", "bin", "sbin", "lib", "lib32", "lib64", "libx32", "etc", "sys", "proc", "dev"}  # the step's /tmp inside a budget directory
 
 
@@ -602,20 +608,27 @@ def _read_child_pid(info_r: int, timeout: float) -> int | None:
 
 def tree_usage(dirs: list[Path], max_files: int) -> tuple[int, int]:
     """(entries, bytes of regular files) under dirs, links not followed; stops counting once
-    past max_files entries (a flood costs one bounded walk)."""
+    past max_files entries (a flood costs one bounded walk). A folder nested deeper than
+    MAX_DEPTH, or too long a path to read, counts as max_files + 1 (what lies below could not
+    be counted)."""
     files = nbytes = 0
-    stack = [str(d) for d in dirs]
+    stack = [(str(d), 0) for d in dirs]
     while stack and files <= max_files:
+        path, depth = stack.pop()
+        if depth > MAX_DEPTH:
+            return max_files + 1, nbytes
         try:
-            it = os.scandir(stack.pop())
-        except OSError:
+            it = os.scandir(path)
+        except OSError as e:
+            if e.errno == errno.ENAMETOOLONG:
+                return max_files + 1, nbytes
             continue
         with it:
             for e in it:
                 files += 1
                 try:
                     if e.is_dir(follow_symlinks=False):
-                        stack.append(e.path)
+                        stack.append((e.path, depth + 1))
                     elif e.is_file(follow_symlinks=False):
                         nbytes += e.stat(follow_symlinks=False).st_size
                 except OSError:
@@ -623,6 +636,73 @@ def tree_usage(dirs: list[Path], max_files: int) -> tuple[int, int]:
                 if files > max_files:
                     break
     return files, nbytes
+
+
+_DIR_FLAGS = os.O_RDONLY | os.O_DIRECTORY | os.O_NOFOLLOW
+
+
+def _open_chain(root_fd: int, chain: list[str]) -> int | None:
+    """An fd of root/chain[0]/chain[1]/…, each opened relative to the last (no long paths,
+    no links followed); None when a step of it is gone or not a folder."""
+    fd = os.dup(root_fd)
+    try:
+        for name in chain:
+            nfd = os.open(name, _DIR_FLAGS, dir_fd=fd)
+            os.close(fd)
+            fd = nfd
+    except OSError:
+        os.close(fd)
+        return None
+    return fd
+
+
+def flatten(root: Path) -> int:
+    """Move every folder below root nested deeper than MAX_DEPTH (or past MAX_REL_PATH
+    characters) up to root's top level, as .prtgrade-deep-N, so that os.walk, shutil.rmtree
+    and paths handle what a step left (2100 nested one-letter folders raised RecursionError
+    in both). Iterative, by fds, links not followed. Returns how many folders moved."""
+    try:
+        root_fd = os.open(root, _DIR_FLAGS)
+    except OSError:
+        return 0
+    moved = serial = 0
+    todo: list[list[str]] = [[]]
+    try:
+        while todo:
+            chain = todo.pop()
+            fd = _open_chain(root_fd, chain)
+            if fd is None:
+                continue
+            try:
+                with os.scandir(fd) as it:
+                    subdirs = [e.name for e in it if e.is_dir(follow_symlinks=False)]
+                length = sum(len(n) + 1 for n in chain)
+                for name in subdirs:
+                    if len(chain) < MAX_DEPTH and length + len(name) < MAX_REL_PATH:
+                        todo.append(chain + [name])
+                        continue
+                    new = ""
+                    for _ in range(2 * CASE_INODES):  # a free name at the top (the step took some?)
+                        new = f".prtgrade-deep-{serial}"
+                        serial += 1
+                        try:
+                            os.rename(name, new, src_dir_fd=fd, dst_dir_fd=root_fd)
+                            break
+                        except FileNotFoundError:
+                            new = ""
+                            break
+                        except OSError:
+                            new = ""
+                    if new:
+                        moved += 1
+                        todo.append([new])
+            except OSError:
+                pass
+            finally:
+                os.close(fd)
+    finally:
+        os.close(root_fd)
+    return moved
 
 
 def private_tmp_usage(pid: int) -> tuple[int, int]:
@@ -647,7 +727,8 @@ def quota_exceeded(quota: Quota, pid: int | None) -> str:
         files, nbytes = files + tf, nbytes + tb
     if files > quota.files:
         return (f"created more than {quota.files} files (its directory and /tmp together), "
-                "the limit for one step: killed and refused")
+                f"or folders nested more than {MAX_DEPTH} levels deep: the limit for one step: "
+                "killed and refused")
     if nbytes > quota.nbytes:
         return (f"wrote more than {quota.nbytes >> 20} MiB, the limit for everything one step "
                 "writes (its directory and /tmp together): killed and refused")
