@@ -418,3 +418,21 @@ def test_a_chain_of_folders_deeper_than_path_max_in_a_budget(attack):
     text = no_points(doc)
     assert "grader error" not in text, text
     assert re.search(r"\.prtgrade-deep-\d+/(a/)*link\): refused and removed", text), text
+
+
+def test_a_zip_entry_with_too_long_a_name_is_refused_alone(tmp_path):
+    """One entry named with 300 characters (not even an allowlisted file) raised OSError
+    (ENAMETOOLONG) out of collect(): every test of the submission failed as an "internal grader
+    error". Now that entry is refused with a note and the rest is graded."""
+    import zipfile
+
+    allow = read_allowlist(REPO)
+    z = tmp_path / "sub.zip"
+    with zipfile.ZipFile(z, "w") as zf:
+        zf.writestr("x" * 300 + ".cpp", "int x;\n")
+        zf.writestr("a/" * 3000 + "deep.cpp", "int y;\n")
+        zf.writestr(allow[0], "// mine\n")
+    got = collect(z, allow, tmp_path / "scratch")
+    assert list(got.files) == [allow[0]], list(got.files)
+    notes = "\n".join(got.notes)
+    assert "x" * 300 + ".cpp: " in notes and "deep.cpp: " in notes and "refused" in notes, notes

@@ -79,12 +79,15 @@ def safe_extract(zip_path: Path, dest: Path) -> list[str]:
             if root not in target.parents and target != root:
                 refused.append(f"{info.filename}: leaves the zip's folder: refused")
                 continue
-            if info.is_dir():
-                target.mkdir(parents=True, exist_ok=True)
-                continue
-            target.parent.mkdir(parents=True, exist_ok=True)
-            with zf.open(info) as src, open(target, "wb") as out:
-                shutil.copyfileobj(src, out, length=1 << 16)
+            try:  # a name too long for the file system, a file where a folder must go…
+                if info.is_dir():
+                    target.mkdir(parents=True, exist_ok=True)
+                    continue
+                target.parent.mkdir(parents=True, exist_ok=True)
+                with zf.open(info) as src, open(target, "wb") as out:
+                    shutil.copyfileobj(src, out, length=1 << 16)
+            except OSError as e:
+                refused.append(f"{info.filename}: cannot be unpacked ({e.strerror}): refused")
     return refused
 
 
