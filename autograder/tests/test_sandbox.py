@@ -294,3 +294,29 @@ def test_sysv_ipc_objects_die_with_the_step(sandbox_dir, monkeypatch, mech):
         for k, flag in (("shm", "-m"), ("sem", "-s"), ("msg", "-q")):
             for i in _sysv_ids(k) - before[k]:
                 subprocess.run(["ipcrm", flag, i], check=False)
+
+
+NEST_TMPFS = ('unshare -Urm sh -c "mount -t tmpfs x /tmp && head -c 104857600 /dev/zero > '
+              '/tmp/f && echo MOUNTED-AND-WROTE"; echo "rc=$?"')
+
+
+@pytest.mark.parametrize("mech", ["bwrap", "unshare"])
+def test_a_step_cannot_make_a_user_namespace(sandbox_dir, monkeypatch, mech):
+    """`unshare -Urm` gave a step (as nobody, with a budget) its own user and mount namespace,
+    where it mounted a tmpfs of half the machine's RAM and 3 million inodes outside every
+    budget and count: 573 MB and 30 000 files written in it, under bubblewrap and the
+    fallback alike. A seccomp filter (sandbox.no_userns_filter) now refuses CLONE_NEWUSER;
+    threads and fork still work."""
+    import platform
+
+    if platform.machine() not in ("x86_64", "aarch64"):
+        pytest.skip("no seccomp filter for this architecture")
+    if mech == "bwrap" and not sandbox.uses_bwrap():
+        pytest.skip(f"bubblewrap cannot create namespaces here (mechanism: {sandbox.mechanism()})")
+    monkeypatch.setattr(sandbox, "mechanism", lambda: mech)
+    r = run_step(["sh", "-c", NEST_TMPFS + "; /usr/bin/python3 -c 'import threading, os; "
+                  "t = threading.Thread(target=print, args=(\"thread-ok\",)); t.start(); t.join(); "
+                  "os.waitpid(os.fork() or os._exit(0), 0) if False else print(\"fork-ok\" if "
+                  "os.fork() == 0 else \"\", end=\"\")'"], cwd=sandbox_dir)
+    assert "MOUNTED-AND-WROTE" not in r.stdout, r.stdout + r.stderr
+    assert "rc=1" in r.stdout and "thread-ok" in r.stdout and "fork-ok" in r.stdout, r.stdout + r.stderr

@@ -35,6 +35,8 @@ What a step gets under bwrap (docs/instructor-guide.md, "Safety"):
     under the host's /tmp); without mount rights /tmp is such a private tmpfs, and it and the
     case directory are counted while the step runs (Quota, every WATCH_S: killed once past
     CASE_INODES files or CASE_BUDGET bytes) and once more after it (runner.run_untrusted);
+  * a seccomp filter (no_userns_filter, the fallback too): no new user namespace, so no
+    mount of its own (a tmpfs of half the RAM outside every budget, before);
   * rlimits (prlimit): RLIMIT_AS, RLIMIT_FSIZE (largest file, stdout/stderr included),
     RLIMIT_NPROC when it runs as nobody (that user's processes machine-wide), no core files;
   * a clean environment (only what the step lists, plus PATH/HOME/LANG) and a wall-clock
@@ -54,6 +56,7 @@ import shutil
 import signal
 import stat
 import subprocess
+import sys
 import tempfile
 import time
 from contextlib import contextmanager
@@ -212,9 +215,56 @@ def _system_args() -> list[str]:
     return args + ["--proc", "/proc", "--dev", "/dev"]
 
 
+# A seccomp filter (classic BPF over struct seccomp_data) for the step: unshare() and clone()
+# with CLONE_NEWUSER fail with EPERM, clone3() (whose flags it cannot read) with ENOSYS, so
+# glibc falls back to clone() for threads and fork; another ABI's syscalls (i386, x32) fail.
+# Without it a step (nobody, no capabilities) made its own user and mount namespace and a tmpfs
+# of half the RAM there, outside every budget. (syscall numbers of unshare, clone, clone3)
+_SYSCALLS = {"x86_64": (0xC000003E, 272, 56, 435), "aarch64": (0xC00000B7, 97, 220, 435)}
+_CLONE_NEWUSER = 0x10000000
+
+
+@lru_cache(maxsize=1)
+def no_userns_filter() -> bytes | None:
+    """The filter program (bwrap --seccomp reads it from an fd), None on other machines."""
+    import platform
+    import struct
+
+    machine = platform.machine()
+    if machine not in _SYSCALLS:
+        return None
+    arch, unshare, clone, clone3 = _SYSCALLS[machine]
+    ld, jeq, jge, jset, ret = 0x20, 0x15, 0x35, 0x45, 0x06
+    allow, eperm, enosys = 0x7FFF0000, 0x00050000 | errno.EPERM, 0x00050000 | errno.ENOSYS
+    # (code, jump-if-true label, jump-if-false label, k); labels: next instruction = None
+    prog = [(ld, None, None, 4),  # arch
+            (jeq, None, "eperm", arch),
+            (ld, None, None, 0)]  # syscall number
+    if machine == "x86_64":
+        prog.append((jge, "eperm", None, 0x40000000))  # the x32 ABI
+    prog += [(jeq, "enosys", None, clone3),
+             (jeq, "flags", None, unshare),
+             (jeq, "flags", None, clone),
+             (ret, None, None, allow)]
+    labels = {"flags": len(prog)}
+    prog += [(ld, None, None, 16),  # args[0], low 32 bits (little-endian)
+             (jset, "eperm", None, _CLONE_NEWUSER),
+             (ret, None, None, allow)]
+    labels["eperm"] = len(prog)
+    prog.append((ret, None, None, eperm))
+    labels["enosys"] = len(prog)
+    prog.append((ret, None, None, enosys))
+    out = b""
+    for i, (code, jt, jf, k) in enumerate(prog):
+        rel = [0 if t is None else labels[t] - i - 1 for t in (jt, jf)]
+        out += struct.pack("=HBBI", code, rel[0], rel[1], k)
+    return out
+
+
 def bwrap_command(argv: list[str], cwd: Path, view: View, limits: Limits, mech: str,
-                  info_fd: int | None = None) -> list[str]:
-    """The full command line of a step under mech ("bwrap" or "bwrap-userns")."""
+                  info_fd: int | None = None, seccomp_fd: int | None = None) -> list[str]:
+    """The full command line of a step under mech ("bwrap" or "bwrap-userns"); seccomp_fd:
+    an fd holding no_userns_filter()."""
     user = sandbox_user()
     cmd: list[str] = []
     if mech == "bwrap-userns" and user is not None:
@@ -225,6 +275,8 @@ def bwrap_command(argv: list[str], cwd: Path, view: View, limits: Limits, mech: 
         cmd += ["--unshare-user", "--disable-userns"]
     if info_fd is not None:
         cmd += ["--info-fd", str(info_fd)]
+    if seccomp_fd is not None:
+        cmd += ["--seccomp", str(seccomp_fd)]
     cmd += _system_args()
     paths = [Path(p) for p in view.ro + view.rw]
     # /tmp first. A view path under the host's /tmp (tests, a state dir in /tmp) is bound
@@ -493,11 +545,26 @@ def _preexec(limits: Limits):
     return fn
 
 
+# Installs no_userns_filter() (hex in argv[1], after no_new_privs) and execs the rest of its
+# argv: a fresh single-threaded process of the grader's own Python (still as the grader's
+# user), since a preexec_fn is unsafe while the grader runs cases in threads.
+_SECCOMP_LOADER = r"""import ctypes, os, sys
+class Prog(ctypes.Structure):
+    _fields_ = [("len", ctypes.c_ushort), ("filter", ctypes.c_char_p)]
+code = bytes.fromhex(sys.argv[1])
+libc = ctypes.CDLL(None, use_errno=True)
+prog = Prog(len(code) // 8, code)
+if libc.prctl(38, 1, 0, 0, 0) != 0 or libc.prctl(22, 2, ctypes.byref(prog), 0, 0) != 0:
+    sys.exit(f"prtgrade: seccomp filter refused: {os.strerror(ctypes.get_errno())}")
+os.execvp(sys.argv[2], sys.argv[2:])
+"""
+
+
 def wrap_command(argv: list[str], limits: Limits, drop: tuple[int, int] | None,
                  isolate_net: bool, tmp_keep: list[str] | None = None) -> tuple[list[str], bool]:
-    """The fallback's command chain  [unshare [--map-current-user] -n --]
-    [setpriv --reuid U --regid G --clear-groups --] prlimit --as --fsize [--nproc] --core=0 --
-    argv.  Done with util-linux tools rather than a preexec_fn: preexec_fn is unsafe while the
+    """The fallback's command chain  [unshare [--map-current-user] -n -i --]
+    [python -c _SECCOMP_LOADER FILTER] [setpriv --reuid U --regid G --clear-groups --]
+    prlimit --as --fsize [--nproc] --core=0 -- argv.  Done with util-linux tools rather than a preexec_fn: preexec_fn is unsafe while the
     grader runs cases in threads, and the network namespace must be entered while still root.
     tmp_keep (not None: a private /tmp keeping those names) replaces the unshare prefix by
     private_tmp_prefix(), which cuts the network too.
@@ -507,6 +574,9 @@ def wrap_command(argv: list[str], limits: Limits, drop: tuple[int, int] | None,
         cmd += private_tmp_prefix(tmp_keep)
     elif isolate_net:
         cmd += net_prefix()
+    filt = no_userns_filter()
+    if filt is not None:  # after the namespaces (an ordinary user's needs CLONE_NEWUSER)
+        cmd += [sys.executable, "-c", _SECCOMP_LOADER, filt.hex()]
     if drop is not None:
         cmd += ["setpriv", f"--reuid={drop[0]}", f"--regid={drop[1]}", "--clear-groups", "--"]
     if shutil.which("prlimit"):
@@ -762,6 +832,14 @@ def _wait_namespace_gone(pid: int, timeout: float = 10.0) -> None:
         time.sleep(0.01)
 
 
+def _memfd(name: str, data: bytes) -> int:
+    """A read-only fd at the start of `data` (a memfd: nothing on disk)."""
+    fd = os.memfd_create(name, os.MFD_CLOEXEC)
+    os.write(fd, data)
+    os.lseek(fd, 0, os.SEEK_SET)
+    return fd
+
+
 def run_step(argv: list[str], cwd: Path, limits: Limits | None = None,
              env: dict[str, str] | None = None, network: bool = False,
              trusted: bool = False, view: View | None = None,
@@ -773,14 +851,18 @@ def run_step(argv: list[str], cwd: Path, limits: Limits | None = None,
     limits = limits or Limits()
     cwd = Path(cwd)
     full_env = clean_env(env, home=str(cwd))
-    info_r = info_w = None
+    info_r = info_w = seccomp_fd = None
     fallback = False
     if trusted:
         cmd = list(argv)
     elif uses_bwrap() and not network:
         view = view or View(rw=[cwd])
         info_r, info_w = os.pipe()
-        cmd = bwrap_command(argv, cwd, view, limits, mechanism(), info_fd=info_w)
+        filt = no_userns_filter()
+        if filt is not None:
+            seccomp_fd = _memfd("prtgrade-seccomp", filt)
+        cmd = bwrap_command(argv, cwd, view, limits, mechanism(), info_fd=info_w,
+                            seccomp_fd=seccomp_fd)
     else:
         user = sandbox_user()
         if user is not None and not shutil.which("setpriv"):
@@ -795,14 +877,17 @@ def run_step(argv: list[str], cwd: Path, limits: Limits | None = None,
             try:
                 proc = subprocess.Popen(cmd, cwd=cwd, env=full_env, stdin=subprocess.DEVNULL,
                                         stdout=out_f, stderr=err_f, close_fds=True,
-                                        pass_fds=(info_w,) if info_w is not None else (),
+                                        pass_fds=tuple(fd for fd in (info_w, seccomp_fd)
+                                                       if fd is not None),
                                         start_new_session=True,  # the timeout kills the group
                                         preexec_fn=_preexec(limits) if fallback else None)
             except OSError as e:
-                for fd in (info_r, info_w):
+                for fd in (info_r, info_w, seccomp_fd):
                     if fd is not None:
                         os.close(fd)
                 return StepResult(list(argv), 127, "", f"could not start: {e}", 0.0)
+            if seccomp_fd is not None:
+                os.close(seccomp_fd)
             ns_pid = None
             if info_w is not None:
                 os.close(info_w)
