@@ -261,6 +261,16 @@ def no_userns_filter() -> bytes | None:
     return out
 
 
+@lru_cache(maxsize=1)
+def step_filter() -> bytes | None:
+    """no_userns_filter() where this kernel installs it (probed once: a filter that cannot be
+    loaded would fail every step), else None."""
+    filt = no_userns_filter()
+    if filt is None or not _probe([sys.executable, "-c", _SECCOMP_LOADER, filt.hex(), "true"]):
+        return None
+    return filt
+
+
 def bwrap_command(argv: list[str], cwd: Path, view: View, limits: Limits, mech: str,
                   info_fd: int | None = None, seccomp_fd: int | None = None) -> list[str]:
     """The full command line of a step under mech ("bwrap" or "bwrap-userns"); seccomp_fd:
@@ -359,13 +369,16 @@ def uses_bwrap() -> bool:
 def describe_mechanism() -> str:
     """One line for results.json's output: which sandbox graded and as whom."""
     who = "as nobody" if sandbox_user() is not None else "as the grader's own user"
+    userns = ("" if step_filter() is not None else
+              " No seccomp filter here: a step may make user namespaces.")
     if uses_bwrap():
         budget = ("a tmpfs budget per step" if can_budget() else
-                  "no write budget (no mount rights): the case directory is measured afterwards")
+                  "no write budget (no mount rights): the case directory and /tmp are counted "
+                  "while it runs")
         return (f"Sandbox: bubblewrap ({mechanism()}), {who}: own PID/mount/network/IPC/UTS "
-                f"namespaces, only its slot and case directory visible, {budget}.")
+                f"namespaces, only its slot and case directory visible, {budget}.{userns}")
     return (f"Sandbox: fallback (unshare/setpriv/prlimit), {who}: no network, but the step sees "
-            "the file system its user may read (bubblewrap could not run here).")
+            f"the file system its user may read (bubblewrap could not run here).{userns}")
 
 
 # ---------------------------------------------------------------------------------------------
@@ -574,7 +587,7 @@ def wrap_command(argv: list[str], limits: Limits, drop: tuple[int, int] | None,
         cmd += private_tmp_prefix(tmp_keep)
     elif isolate_net:
         cmd += net_prefix()
-    filt = no_userns_filter()
+    filt = step_filter()
     if filt is not None:  # after the namespaces (an ordinary user's needs CLONE_NEWUSER)
         cmd += [sys.executable, "-c", _SECCOMP_LOADER, filt.hex()]
     if drop is not None:
@@ -858,7 +871,7 @@ def run_step(argv: list[str], cwd: Path, limits: Limits | None = None,
     elif uses_bwrap() and not network:
         view = view or View(rw=[cwd])
         info_r, info_w = os.pipe()
-        filt = no_userns_filter()
+        filt = step_filter()
         if filt is not None:
             seccomp_fd = _memfd("prtgrade-seccomp", filt)
         cmd = bwrap_command(argv, cwd, view, limits, mechanism(), info_fd=info_w,
