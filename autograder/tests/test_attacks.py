@@ -173,11 +173,22 @@ def test_hard_links_fifos_and_file_symlinks_are_refused(tmp_path):
     assert f"{cpp[2]}: the file is a symbolic link" in notes
 
 
+@pytest.fixture(params=["bwrap", "unshare"])
+def each_sandbox(request, monkeypatch):
+    """The test under bubblewrap (where it runs here) and under the fallback (forced)."""
+    if request.param == "bwrap" and not (sandbox.uses_bwrap() or UNSKIPPED):
+        pytest.skip(f"bubblewrap cannot create namespaces here (mechanism: {sandbox.mechanism()})")
+    if request.param == "unshare" and not (sandbox.unshare_works() or UNSKIPPED):
+        pytest.skip("the fallback has no namespaces here")
+    monkeypatch.setattr(sandbox, "mechanism", lambda: request.param)
+    return request.param
+
+
 @needs_root
-@needs_bwrap
-def test_double_fork_setsid_escapee_dies_with_its_step(attack):
+def test_double_fork_setsid_escapee_dies_with_its_step(attack, each_sandbox):
     """A double-forked setsid() process outlived its grading and read the next student's
-    source; now nothing of a step exists once the step has returned."""
+    source; now nothing of a step exists once the step has returned (the fallback: its own
+    PID namespace too, unshare -p --kill-child; the escapee survived there before)."""
     token = f"prtgrade-escapee-{secrets.token_hex(4)}"
     try:
         doc, _ = attack(f'(TOKEN={token} setsid sh -c "while :; do sleep 1; done # {token}" '
@@ -189,8 +200,7 @@ def test_double_fork_setsid_escapee_dies_with_its_step(attack):
 
 
 @needs_root
-@needs_bwrap
-def test_fork_storm_then_a_normal_step_succeeds(attack):
+def test_fork_storm_then_a_normal_step_succeeds(attack, each_sandbox):
     """2000 children (escaping the process group) exhausted nobody's process limit, and the
     next step failed with EAGAIN. The storm dies with its step; the next grading passes."""
     token = f"prtgrade-storm-{secrets.token_hex(4)}"

@@ -10,11 +10,11 @@ grader process (`mechanism()`, recorded in results.json's output and the report'
                 the grader is root without CAP_SYS_ADMIN (a container), as the grader's own
                 user otherwise (an instructor's laptop); bwrap then binds as that user, so
                 the view must be reachable by it (the state directory is 0755);
-  unshare       the fallback where bwrap cannot run: `unshare -n -i` (+ a private /tmp,
+  unshare       the fallback where bwrap cannot run: `unshare -n -i -p` (+ a private /tmp,
                 /var/tmp, /dev/shm, /run/lock with `-m` as root), setpriv to nobody as
-                root, prlimit. The step then sees the whole
-                file system its user may read; nothing survives a finished step's process
-                group, but a process that calls setsid() escapes that kill.
+                root, prlimit. The step then sees the whole file system its user may read;
+                in its own PID namespace nothing outlives it (a setsid() daemon included),
+                where unshare may make one (else a setsid() process escapes the group kill).
 
 What a step gets under bwrap (docs/instructor-guide.md, "Safety"):
   * its own PID, mount, network, IPC and UTS namespaces (cgroup where the kernel allows);
@@ -502,8 +502,24 @@ def net_prefix() -> list[str]:
     CAP_SYS_ADMIN (containers often allow it); an ordinary user needs a user namespace
     (kernel.unprivileged_userns_clone / user.max_user_namespaces > 0), mapped to itself so
     the step does not appear as root inside."""
-    return (["unshare", "-n", "-i", "--"] if is_root() else
-            ["unshare", "--map-current-user", "-n", "-i", "--"])
+    base = ["unshare", "-n", "-i"] if is_root() else ["unshare", "--map-current-user", "-n", "-i"]
+    return base + _pid_ns_flags() + ["--"]
+
+
+# A PID namespace of its own: the step is its PID 1, and when it exits the kernel kills what is
+# left in it (a setsid() daemon included, which escaped the process-group kill before);
+# --kill-child: the same when the grader kills unshare (the timeout); --mount-proc: /proc shows
+# only the step's processes (not the grader's command line).
+PID_NS_FLAGS = ["-p", "--kill-child", "--mount-proc"]
+
+
+@lru_cache(maxsize=1)
+def _pid_ns_flags() -> list[str]:
+    """PID_NS_FLAGS where unshare may make a PID namespace here (probed once), else []."""
+    if not shutil.which("unshare"):
+        return []
+    base = ["unshare", "-n", "-i"] if is_root() else ["unshare", "--map-current-user", "-n", "-i"]
+    return list(PID_NS_FLAGS) if _probe(base + PID_NS_FLAGS + ["--", "true"]) else []
 
 
 @lru_cache(maxsize=1)
@@ -625,8 +641,7 @@ def private_tmp_works() -> bool:
     user's namespace loses its capabilities at the next exec)."""
     if not (is_root() and shutil.which("unshare") and os.path.isdir("/tmp")):
         return False
-    return _probe(["unshare", "-n", "-i", "-m", "--", "/bin/sh", "-c", _PRIVATE_TMP_SH,
-                   "prtgrade-private-tmp", "0", "true"])
+    return _probe(private_tmp_prefix([]) + ["true"])
 
 
 def tmp_keeps(cwd: Path, argv: list[str]) -> list[str]:
@@ -642,8 +657,8 @@ def tmp_keeps(cwd: Path, argv: list[str]) -> list[str]:
 
 
 def private_tmp_prefix(keep: list[str]) -> list[str]:
-    return ["unshare", "-n", "-i", "-m", "--", "/bin/sh", "-c", _PRIVATE_TMP_SH,
-            "prtgrade-private-tmp", str(len(keep)), *keep]
+    return ["unshare", "-n", "-i", "-m", *_pid_ns_flags(), "--", "/bin/sh", "-c",
+            _PRIVATE_TMP_SH, "prtgrade-private-tmp", str(len(keep)), *keep]
 
 
 # ---------------------------------------------------------------------------------------------
