@@ -446,3 +446,32 @@ def test_a_zip_entry_with_too_long_a_name_is_refused_alone(tmp_path):
     assert list(got.files) == [allow[0]], list(got.files)
     notes = "\n".join(got.notes)
     assert "x" * 300 + ".cpp: " in notes and "deep.cpp: " in notes and "refused" in notes, notes
+
+
+@needs_root
+def test_include_of_an_endless_file_is_bounded(sandbox_dir, each_sandbox):
+    """`#include "/dev/zero"` (or /proc/self/pagemap) in a lesson file: cc1plus reads it into a
+    doubling buffer until its address space runs out, and the student's compile had 64 GiB: at
+    an 8 GiB limit it held 4.2 GB after 9.5 s, so at 64 GiB one line takes the machine's memory
+    (two at once with -j2). The student's compile now has STUDENT_BUILD_ADDRESS_SPACE (a lesson
+    compile and the link peak at ~110 MB); the include fails at once. (The bomb runs only under
+    that limit: never at 64 GiB on a shared machine.)"""
+    from prtgrade import workspace
+
+    build = sandbox_dir / "build"
+    build.mkdir()
+    (sandbox_dir / "z.cpp").write_text('#include "/dev/zero"\n')
+    os.chmod(sandbox_dir / "z.cpp", 0o644)
+    (build / "build.ninja").write_text(
+        "rule sh\n  command = sh -c \"$cmd\"\n"
+        "build limit: sh\n  cmd = echo as-kib=$$(ulimit -v) >&2\n"
+        f"build bomb: sh limit\n  cmd = [ $$(ulimit -v) -le {2 << 20} ] && "
+        f"g++ -fsyntax-only {sandbox_dir}/z.cpp\n")
+    sandbox.give_to_sandbox(build)
+    log: list[str] = []
+    t0 = time.monotonic()
+    r = workspace.ninja(build, ["bomb"], log, trusted=False, jobs=1, tree=sandbox_dir)
+    text = "\n".join(log)
+    kib = re.search(r"as-kib=(\d+)", text)
+    assert kib and int(kib.group(1)) * 1024 <= workspace.STUDENT_BUILD_ADDRESS_SPACE, text
+    assert not r.ok and "out of memory" in text and time.monotonic() - t0 < 30, text

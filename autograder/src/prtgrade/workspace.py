@@ -33,6 +33,11 @@ EXCLUDE_ANY = {"__pycache__", ".pytest_cache"}
 BUILD_TIMEOUT_S = 1800  # the first build of the whole framework on 2 cores
 STUDENT_BUILD_TIMEOUT_S = 300
 BUILD_BUDGET = 512 << 20  # bytes the student's compile may write on top of the template copy
+# Address space of each process of the student's compile: a lesson file's compile and the link
+# of prtlab peak at ~110 MB resident and pass under 1 GiB; `#include "/dev/zero"` (or
+# /proc/self/pagemap) makes cc1plus read until its address space is spent (4.2 GB resident in
+# 9.5 s at 8 GiB: at the trusted builds' 64 GiB one line took the machine's memory).
+STUDENT_BUILD_ADDRESS_SPACE = 2 << 30
 
 
 def repo_root() -> Path:
@@ -136,8 +141,9 @@ def ninja(build: Path, targets: list[str], log: list[str], trusted: bool,
     counted against `quota`); ccache is off there (its machine-wide cache is neither visible
     nor the student's to fill)."""
     args = ["ninja", "-C", str(build), f"-j{jobs or max(1, os.cpu_count() or 1)}"] + targets
-    limits = sandbox.Limits(timeout_s=timeout_s, address_space=sandbox.GiB * 64,
-                            file_size=sandbox.GiB * 2, nproc=4096)
+    limits = sandbox.Limits(timeout_s=timeout_s, file_size=sandbox.GiB * 2, nproc=4096,
+                            address_space=sandbox.GiB * 64 if trusted else
+                            STUDENT_BUILD_ADDRESS_SPACE)
     if trusted:
         r = sandbox.run_step(args, cwd=build, trusted=True, limits=limits)
     else:
