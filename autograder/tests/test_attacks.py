@@ -475,3 +475,47 @@ def test_include_of_an_endless_file_is_bounded(sandbox_dir, each_sandbox):
     kib = re.search(r"as-kib=(\d+)", text)
     assert kib and int(kib.group(1)) * 1024 <= workspace.STUDENT_BUILD_ADDRESS_SPACE, text
     assert not r.ok and "out of memory" in text and time.monotonic() - t0 < 30, text
+
+
+TWO_CASE_RUBRIC = ONE_CASE_RUBRIC + """
+[[cases.light]]
+name = "second"
+envmap = { kind = "constant", rgb = [0.25, 0.5, 1.0] }
+order = 2
+"""
+
+
+@needs_root
+def test_a_later_step_cannot_read_an_earlier_cases_directory(sandbox_dir, tmp_path, monkeypatch,
+                                                             each_sandbox):
+    """Under the fallback a case's directory (the sandbox user's) stayed readable until the
+    submission was done: the second case's step listed and read the first case's directory (a
+    hidden case's inputs, the reference data a case is given, into a visible case's output).
+    A finished case's directory is the grader's own (0700) now."""
+    monkeypatch.setattr(sandbox, "can_budget", lambda: False)  # Gradescope's: files stay
+    rubric = tmp_path / "rubric.toml"
+    rubric.write_text(TWO_CASE_RUBRIC)
+    exp_root = tmp_path / "expected"
+    for c in cases.build_rubric(path=rubric).cases:
+        d = exp_root / c.key()
+        d.mkdir(parents=True)
+        np.save(d / "light.npy", shmath.project_latlong(envmaps.image(c.params["envmap"]), 2))
+        (d / ".done").write_text("x")
+    os.chmod(exp_root, 0o700)
+    state = sandbox_dir / "state"
+    state.mkdir()
+    os.chmod(state, 0o755)
+    monkeypatch.setenv("PRTGRADE_STATE", str(state))
+    exe = sandbox_dir / "fake" / "bin" / "prtlab"  # its view: sandbox_dir/fake
+    exe.parent.mkdir(parents=True)
+    exe.write_text("#!/bin/sh\n" + OUT_ARG + 'echo "read=$(cat "$PWD"/../1-*/env.exr | wc -c)" '
+                   '>&2; exit 4\n')
+    exe.chmod(0o755)
+    (tmp_path / "sub").mkdir()
+    grade_submission(tmp_path / "sub", tmp_path / "out", rubric_path=rubric, student_binary=exe,
+                     expected_mode="shipped", expected_dir=exp_root)
+    doc = json.loads((tmp_path / "out" / "results.json").read_text())
+    second = doc["tests"][1]["output"]
+    assert "second" in doc["tests"][1]["name"] and "exit" in second, second
+    assert "read=814" in doc["tests"][0]["output"]  # its own input: the probe works
+    assert "read=0" in second, second  # nothing of the first case's env.exr

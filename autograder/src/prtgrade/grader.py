@@ -129,6 +129,7 @@ def grade_submission(submission: Path, out_dir: Path, *, hidden: bool = False,
             if keep and mounted:
                 work.rmdir()
                 work.with_name(work.name + ".kept").rename(work)
+            sandbox.take_back(work)  # no later step enters it (the fallback sees every folder)
 
         def grade_case(c, t, work: Path) -> None:
             try:

@@ -549,6 +549,19 @@ def give_to_sandbox(path: Path) -> None:
                 pass
 
 
+def take_back(path: Path) -> None:
+    """A finished case's directory becomes the grader's own, 0700: a later step of the
+    fallback (which sees every folder the sandbox user may enter) cannot read what a case was
+    given. Nothing when the steps run as the grader's own user."""
+    if sandbox_user() is None:
+        return
+    try:
+        os.chown(path, os.getuid(), os.getgid(), follow_symlinks=False)
+        os.chmod(path, 0o700)
+    except OSError:
+        pass
+
+
 def protect(path: Path) -> None:
     """Expected data: only the grader (its owner) may enter."""
     path.mkdir(parents=True, exist_ok=True)
