@@ -185,3 +185,38 @@ def test_missing_expected_array_is_a_grader_error_naming_the_file(module, output
     settings = SimpleNamespace(settings={"rtol": 1e-9})
     with pytest.raises(GraderError, match=r"expected.*\.npy was not written"):
         part.grade(case, settings, _WritesItsOutput(output), exp_dir, work)
+
+
+def test_part1_reversed_m_order_is_named():
+    """Writing (l, m) to k = l(l+1) − m reverses each band: found by a student of the release
+    (no hint before: the message gave only the worst coefficient)."""
+    from prtgrade.parts import light
+
+    exp = RNG.normal(size=(16, 3))  # order 3
+    got = np.zeros_like(exp)
+    for l in range(4):
+        for m in range(-l, l + 1):
+            got[l * (l + 1) - m] = exp[l * (l + 1) + m]
+    assert got[0].tolist() == exp[0].tolist() and got[1].tolist() == exp[3].tolist()
+    alts = [("layout", light.channel_major(exp), light.LAYOUT_TEXT),
+            ("m-reversed", light.m_reversed(exp), light.M_REVERSED_TEXT)]
+    hs = hints.diagnose(got, exp, scales=light.SCALES, alternatives=alts)
+    assert [h.key for h in hs] == ["m-reversed"] and "k = l(l+1) + m" in hs[0].text
+    assert hints.diagnose(exp[::-1].copy(), exp, alternatives=alts) == []  # not any reversal
+
+
+@pytest.mark.parametrize("band0", [0.0, -1.0, 0.282095])
+def test_part6_band0_changed_is_named(band0):
+    """Band 0 left at zero (out[0] = in[0] forgotten), negated or scaled by a 1×1 'rotation':
+    bands 1 and up right. Found by a student of the release: no hint before."""
+    from prtgrade.parts import rotation
+
+    exp = RNG.normal(size=(25, 3))
+    got = exp.copy()
+    got[0] = band0 * exp[0]
+    h = rotation.band0_hint(got, exp, 1e-9)
+    assert h is not None and h.key == "band0" and "out[0] = in[0]" in h.text
+    assert rotation.band0_hint(exp, exp, 1e-9) is None
+    other = got.copy()
+    other[4] += 1.0  # band 2 wrong as well: not this hint
+    assert rotation.band0_hint(other, exp, 1e-9) is None

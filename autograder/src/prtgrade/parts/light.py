@@ -51,6 +51,19 @@ LAYOUT_TEXT = ("your coefficients are laid out channel-major, out[c*K + k]: the 
                "out[k*3 + c] (row k = coefficient, column c = R, G, B)")
 
 
+M_REVERSED_TEXT = ("within each band your coefficients are in reverse m order (coefficient "
+                   "l(l+1) + m holds the one of −m): the index is k = l(l+1) + m with m from −l "
+                   "to l, the order in which eval_sh fills y — use y[k] for out[k*3 + c]")
+
+
+def m_reversed(exp: np.ndarray) -> np.ndarray:
+    """What writing coefficient (l, m) to k = l(l+1) − m gives: each band's rows of exp in
+    reverse order (band l is rows l² … l² + 2l)."""
+    order = math.isqrt(exp.shape[0]) - 1
+    rows = [l * (l + 1) - m for l in range(order + 1) for m in range(-l, l + 1)]
+    return np.ascontiguousarray(exp[rows])
+
+
 def channel_major(exp: np.ndarray) -> np.ndarray:
     """What out[c*K + k] = L_{k,c} reads as when taken as [K, 3] row-major: exp.T's entries in
     exp's shape."""
@@ -107,6 +120,7 @@ def grade(case, part, student, exp_dir: Path, work: Path):
     if not v.ok and not v.structural:
         alts = [(k, a, _text(k)) for k, a in hints.load_alternatives(exp_dir).items()]
         alts.append(("layout", channel_major(exp), LAYOUT_TEXT))  # from exp alone: no shmath
+        alts.append(("m-reversed", m_reversed(exp), M_REVERSED_TEXT))
         hs = hints.diagnose(got, exp, scales=SCALES, alternatives=alts)
         if not hs and v.metrics.get("rel_err", 1) < 1e-4:
             hs = [hints.Hint("float32", "close but not within 1e-9: accumulate the sum in double "
