@@ -220,3 +220,18 @@ def test_part6_band0_changed_is_named(band0):
     other = got.copy()
     other[4] += 1.0  # band 2 wrong as well: not this hint
     assert rotation.band0_hint(other, exp, 1e-9) is None
+
+
+def test_transfer_weight_in_the_denominator_is_named():
+    """scale = ρ / (π · w) instead of ρ / π · w (the 1/π placed with the weight under the
+    fraction bar): (N/4π)² too large. Found by a student of the release: the hint only said
+    'a constant factor is wrong'."""
+    from prtgrade.parts import transfer
+
+    n = 256
+    case = SimpleNamespace(params={"samples": n})
+    exp = RNG.normal(size=(40, 9))
+    w = 4 * math.pi / n
+    got = exp / w ** 2  # (ρ/(π w)) / (ρ w / π)
+    hs = hints.diagnose(got, exp, scales=transfer._scales(case))
+    assert len(hs) == 1 and "ρ/(π·w)" in hs[0].text, hs

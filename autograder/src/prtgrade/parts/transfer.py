@@ -113,6 +113,9 @@ def _scales(case) -> dict[float, str]:
         n: "N× too large: the sum is not divided by the sample count (weight 4π instead of 4π/N)",
         1 / n: "1/N× too small: the sample count is divided out twice",
         4 * math.pi / n: "the weight 4π/N is applied twice",
+        (n / (4 * math.pi)) ** 2: "(N/4π)²× too large: the weight divides instead of "
+                                  "multiplying, ρ/(π·w) for (ρ/π)·w — write "
+                                  "v.albedo / kPi * samples.weight",
     }
 
 
