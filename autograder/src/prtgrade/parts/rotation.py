@@ -96,6 +96,7 @@ def grade(case, part, student, exp_dir: Path, work: Path):
     hs = []
     if not v.ok and not v.structural:
         alts = hints.load_alternatives(exp_dir)
+        assert got is not None  # compare_arrays calls a file that did not load structural
         h0 = band0_hint(got, exp, part.settings["rtol"])
         hs = [h0] if h0 else hints.diagnose(
             got, exp, alternatives=[(k, alts[k], TEXTS[k]) for k in TEXTS if k in alts],
