@@ -235,3 +235,19 @@ def test_transfer_weight_in_the_denominator_is_named():
     got = exp / w ** 2  # (ρ/(π w)) / (ρ w / π)
     hs = hints.diagnose(got, exp, scales=transfer._scales(case))
     assert len(hs) == 1 and "ρ/(π·w)" in hs[0].text, hs
+
+
+def test_a_bounce_over_unoccluded_samples_is_named_not_an_internal_error():
+    """transfer_bounce summing over every sample calls interpolate() on escaped rays: the
+    framework stops with exit 3 ("internal error"). Found by a student of the release: the
+    message read as a framework bug; it now names the mistake."""
+    from prtgrade.parts import common
+    from prtgrade.sandbox import StepResult
+
+    err = ("prtlab: internal error at framework/transfer/transfer_field.cpp:16: interpolate() "
+           "needs a hit: this sample's ray escaped (triangle == UINT32_MAX; check "
+           "vis.occluded[i] first) (hit.triangle < triangles)")
+    msg = common.step_message("precompute", StepResult(["prtlab"], 3, "", err, 0.1))
+    assert "Hint: your transfer_bounce" in msg and "vis.occluded[i] != 0" in msg
+    other = common.step_message("precompute", StepResult(["prtlab"], 3, "", "boom", 0.1))
+    assert "Hint" not in other

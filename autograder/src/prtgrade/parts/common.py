@@ -19,10 +19,23 @@ MAX_WORK_BYTES = 512 << 20
 MAX_WORK_FILES = CASE_INODES
 
 
+# Framework checks that stop a student's mistake as an internal error (exit 3): (what the
+# output says, the hint that names the mistake in the lesson's terms).
+STEP_HINTS = [
+    ("interpolate() needs a hit",
+     "your transfer_bounce called prev.interpolate() on a sample whose ray escaped: only the "
+     "occluded samples (vis.occluded[i] != 0) have a hit — the bounce sums over those alone, "
+     "so skip the others (this exit 3 is your code's, not a bug of the framework)"),
+]
+
+
 def step_message(command: str, r: StepResult) -> str:
     msg = f"`prtlab {command}` {r.describe()}"
     tail = r.tail(1200)
-    return msg + (f"\n--- its output (last lines) ---\n{tail}" if tail else "")
+    out = r.tail(100_000)
+    hint = next((h for key, h in STEP_HINTS if key in out), "")
+    return (msg + (f"\n--- its output (last lines) ---\n{tail}" if tail else "") +
+            (f"\nHint: {hint}" if hint else ""))
 
 
 def check_work_size(work: Path) -> str:
