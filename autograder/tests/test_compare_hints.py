@@ -205,23 +205,6 @@ def test_part1_reversed_m_order_is_named():
     assert hints.diagnose(exp[::-1].copy(), exp, alternatives=alts) == []  # not any reversal
 
 
-@pytest.mark.parametrize("band0", [0.0, -1.0, 0.282095])
-def test_part6_band0_changed_is_named(band0):
-    """Band 0 left at zero (out[0] = in[0] forgotten), negated or scaled by a 1×1 'rotation':
-    bands 1 and up right. Found by a student of the release: no hint before."""
-    from prtgrade.parts import rotation
-
-    exp = RNG.normal(size=(25, 3))
-    got = exp.copy()
-    got[0] = band0 * exp[0]
-    h = rotation.band0_hint(got, exp, 1e-9)
-    assert h is not None and h.key == "band0" and "out[0] = in[0]" in h.text
-    assert rotation.band0_hint(exp, exp, 1e-9) is None
-    other = got.copy()
-    other[4] += 1.0  # band 2 wrong as well: not this hint
-    assert rotation.band0_hint(other, exp, 1e-9) is None
-
-
 def test_transfer_weight_in_the_denominator_is_named():
     """scale = ρ / (π · w) instead of ρ / π · w (the 1/π placed with the weight under the
     fraction bar): (N/4π)² too large. Found by a student of the release: the hint only said

@@ -44,25 +44,6 @@ TEXTS = {
 }
 
 
-BAND0_TEXT = ("bands 1 and up are right but band 0 (coefficient 0) is not: band 0 is constant "
-              "over the sphere, so a rotation leaves it unchanged — copy it, out[0] = in[0] "
-              "(got {got:.6g}, expected {exp:.6g})")
-
-
-def band0_hint(got: np.ndarray, exp: np.ndarray, rtol: float) -> hints.Hint | None:
-    """The hint when only band 0 is wrong (left at the zero the caller wrote, negated, or put
-    through a matrix): every row but 0 within rtol of the largest expected value, row 0 not.
-    From exp alone (no shmath)."""
-    g, e = np.asarray(got, dtype=np.float64), np.asarray(exp, dtype=np.float64)
-    if g.shape != e.shape or g.shape[0] < 2 or not np.all(np.isfinite(g)):
-        return None
-    tol = rtol * float(np.abs(e).max(initial=0.0))
-    if np.abs(g[1:] - e[1:]).max() > tol or np.abs(g[0] - e[0]).max() <= tol:
-        return None
-    worst = int(np.argmax(np.abs(g[0] - e[0])))
-    return hints.Hint("band0", BAND0_TEXT.format(got=g[0, worst], exp=e[0, worst]))
-
-
 def alternative_arrays(case, light: np.ndarray, exp: np.ndarray) -> dict[str, np.ndarray]:
     """{key: what the mistake gives}; {} when Python's rotation does not reproduce the
     reference's exp. Needs shmath (the reference side only)."""
@@ -96,9 +77,6 @@ def grade(case, part, student, exp_dir: Path, work: Path):
     hs = []
     if not v.ok and not v.structural:
         alts = hints.load_alternatives(exp_dir)
-        assert got is not None  # compare_arrays calls a file that did not load structural
-        h0 = band0_hint(got, exp, part.settings["rtol"])
-        hs = [h0] if h0 else hints.diagnose(
-            got, exp, alternatives=[(k, alts[k], TEXTS[k]) for k in TEXTS if k in alts],
-            alt_tol=1e-6)
+        hs = hints.diagnose(got, exp, alternatives=[(k, alts[k], TEXTS[k]) for k in TEXTS
+                                                    if k in alts], alt_tol=1e-6)
     return v.ok, message(v, hs), details(v, hs)
