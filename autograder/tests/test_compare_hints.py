@@ -234,3 +234,16 @@ def test_a_bounce_over_unoccluded_samples_is_named_not_an_internal_error():
     assert "Hint: your transfer_bounce" in msg and "vis.occluded[i] != 0" in msg
     other = common.step_message("precompute", StepResult(["prtlab"], 3, "", "boom", 0.1))
     assert "Hint" not in other
+
+
+def test_a_timed_out_step_hints_at_an_endless_loop():
+    """A Part 1 loop whose counter never advances: every case waited 60 s and said only
+    'timed out after 60 s (killed)' (a student of the release); now it says what to look for."""
+    from prtgrade.parts import common
+    from prtgrade.sandbox import StepResult
+
+    r = StepResult(["prtlab"], None, "", "", 60.0, timed_out=True)
+    msg = common.step_message("project", r)
+    assert "timed out after 60 s" in msg and "Hint:" in msg and "never ends" in msg
+    ok = common.step_message("project", StepResult(["prtlab"], 2, "", "bad", 0.1))
+    assert "never ends" not in ok

@@ -29,11 +29,20 @@ STEP_HINTS = [
 ]
 
 
+# Every public case takes the reference under a few seconds: a timeout is a loop that never ends
+# (a counter that never advances) or work far beyond the formula's.
+TIMEOUT_HINT = ("the reference solution takes a few seconds at most on this case: look for a loop "
+                "that never ends (a counter that is never incremented, a wrong condition) or work "
+                "repeated far more often than the formula needs (e.g. recursion over bounces)")
+
+
 def step_message(command: str, r: StepResult) -> str:
     msg = f"`prtlab {command}` {r.describe()}"
     tail = r.tail(1200)
     out = r.tail(100_000)
     hint = next((h for key, h in STEP_HINTS if key in out), "")
+    if r.timed_out and not hint:
+        hint = TIMEOUT_HINT
     return (msg + (f"\n--- its output (last lines) ---\n{tail}" if tail else "") +
             (f"\nHint: {hint}" if hint else ""))
 
