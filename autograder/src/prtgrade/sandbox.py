@@ -237,7 +237,8 @@ def no_userns_filter() -> bytes | None:
     ld, jeq, jge, jset, ret = 0x20, 0x15, 0x35, 0x45, 0x06
     allow, eperm, enosys = 0x7FFF0000, 0x00050000 | errno.EPERM, 0x00050000 | errno.ENOSYS
     # (code, jump-if-true label, jump-if-false label, k); labels: next instruction = None
-    prog = [(ld, None, None, 4),  # arch
+    prog: list[tuple[int, str | None, str | None, int]] = [
+            (ld, None, None, 4),  # arch
             (jeq, None, "eperm", arch),
             (ld, None, None, 0)]  # syscall number
     if machine == "x86_64":
@@ -730,18 +731,18 @@ def tree_usage(dirs: list[Path], max_files: int) -> tuple[int, int]:
             return max_files + 1, nbytes
         try:
             it = os.scandir(path)
-        except OSError as e:
-            if e.errno == errno.ENAMETOOLONG:
+        except OSError as err:
+            if err.errno == errno.ENAMETOOLONG:
                 return max_files + 1, nbytes
             continue
         with it:
-            for e in it:
+            for entry in it:
                 files += 1
                 try:
-                    if e.is_dir(follow_symlinks=False):
-                        stack.append((e.path, depth + 1))
-                    elif e.is_file(follow_symlinks=False):
-                        nbytes += e.stat(follow_symlinks=False).st_size
+                    if entry.is_dir(follow_symlinks=False):
+                        stack.append((entry.path, depth + 1))
+                    elif entry.is_file(follow_symlinks=False):
+                        nbytes += entry.stat(follow_symlinks=False).st_size
                 except OSError:
                     pass
                 if files > max_files:
@@ -930,7 +931,7 @@ def run_step(argv: list[str], cwd: Path, limits: Limits | None = None,
             if seccomp_fd is not None:
                 os.close(seccomp_fd)
             ns_pid = None
-            if info_w is not None:
+            if info_w is not None and info_r is not None:
                 os.close(info_w)
                 ns_pid = _read_child_pid(info_r, min(10.0, limits.timeout_s))
             timed_out, over = _wait_watched(proc, start + limits.timeout_s, quota,
