@@ -57,6 +57,37 @@ def test_first_build_is_announced_with_its_size_and_then_counts(tmp_path, monkey
     assert lines[0].startswith("rebuilding the grading copy"), lines
 
 
+def test_the_students_own_files_do_not_rebuild_the_template(tmp_path, monkeypatch):
+    """In a student's repository the allowlisted files are the student's work, which every
+    grade writes over the template anyway. Seen as a student of a release: each grade after an
+    edit said 'rebuilding the grading copy of the framework (the framework changed …)'."""
+    root = tmp_path / "repo"
+    (root / "framework").mkdir(parents=True)
+    (root / "assignments" / "prt").mkdir(parents=True)
+    (root / "CMakeLists.txt").write_text("# fake\n")
+    (root / "framework" / "x.cpp").write_text("int x;\n")
+    (root / "assignments" / "ALLOWLIST").write_text("# the student's files\nassignments/prt/a.cpp\n")
+    lesson = root / "assignments" / "prt" / "a.cpp"
+    lesson.write_text("int a;\n")
+    monkeypatch.setenv("PRTGRADE_STATE", str(tmp_path / "state"))
+    monkeypatch.setattr(workspace, "cmake_configure", fake_configure)
+    monkeypatch.setattr(workspace, "ninja", fake_ninja)
+    lines: list[str] = []
+    workspace.Slot(root, 0).prepare([], say=lines.append)
+    assert "first time only" in lines[0], lines
+
+    lines.clear()
+    lesson.write_text("int a = 1;\n")  # the student's edit: the tree follows, no rebuild
+    slot = workspace.Slot(root, 0)
+    slot.prepare([], say=lines.append)
+    assert lines == []
+    assert (slot.tree / "assignments" / "prt" / "a.cpp").read_text() == "int a = 1;\n"
+
+    (root / "assignments" / "ALLOWLIST").write_text("assignments/prt/a.cpp\n")  # not the lesson's
+    workspace.Slot(root, 0).prepare([], say=lines.append)
+    assert lines and lines[0].startswith("rebuilding the grading copy"), lines
+
+
 def test_estimate_uses_this_machines_build_log(tmp_path):
     build = tmp_path / "build"
     build.mkdir()

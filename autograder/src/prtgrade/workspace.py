@@ -26,6 +26,7 @@ from pathlib import Path
 from . import sandbox
 from .runner import run_untrusted
 from .locks import file_lock
+from .submission import read_allowlist
 
 EXCLUDE_TOP = {"reference", "autograder", ".git", ".venv", "build", "out", "report", ".cache",
                "shared"}
@@ -228,6 +229,14 @@ class Slot:
         self.build = self.dir / "build"
         self.template = self.dir / "build.template"
         self.rels = trusted_files(root)
+        # The template is rebuilt when the framework changes, not the lesson's own files:
+        # every submission writes those over the template's (overlay: fresh mtimes, so ninja
+        # recompiles them anyway). In a student's repository they are the student's work, and
+        # counting them made every local grade rebuild the template and say "the framework
+        # changed".
+        lesson = set(read_allowlist(root)) if (root / "assignments" / "ALLOWLIST").is_file() \
+            else set()
+        self.framework_rels = [r for r in self.rels if r not in lesson]
         self.overlaid: list[str] = []
 
     def locked(self, blocking: bool = True):
@@ -244,7 +253,7 @@ class Slot:
         self.dir.mkdir(parents=True, exist_ok=True)
         sandbox.release_stale_budgets(self.dir)  # a grader killed mid-submission (we hold the lock)
         sync_tree(self.root, self.tree, self.rels)
-        fp = fingerprint(self.root, self.rels)
+        fp = fingerprint(self.root, self.framework_rels)
         stamp = self.template / ".prtgrade-fingerprint"
         if stamp.is_file() and stamp.read_text() == fp:
             return
