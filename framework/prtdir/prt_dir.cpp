@@ -86,6 +86,58 @@ void remove_dead_staging(const fs::path& parent, const std::string& name) {
   }
 }
 
+/// meta.json's structure, before any field of it is used: meta.json is not hashed, so an edit
+/// of it must be refused by field (InputError), never reach a JSON type error (exit 3) or make
+/// a reader look outside DIR. Fields the readers use: format, files (name → shape, dtype,
+/// sha256, bytes), scene_keys, stages (render's note on the lights stage).
+void check_meta(const nlohmann::json& m, const std::string& meta_path, const std::string& rerun) {
+  auto fail = [&](const std::string& field, const std::string& what) {
+    throw InputError(meta_path, field, what + rerun);
+  };
+  if (!m.is_object()) fail("", "is not a JSON object");
+  if (!m.contains("format") || !m["format"].is_string() ||
+      m["format"].get<std::string>() != kPrtDirFormat)
+    fail("format", "is not \"" + std::string(kPrtDirFormat) +
+                       "\" (written by an older prtlab, or not by prtlab)");
+  if (!m.contains("files") || !m["files"].is_object())
+    fail("files", "is missing or not an object of file records");
+  for (const auto& [name, f] : m["files"].items()) {
+    const std::string at = "files/" + name;
+    if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos ||
+        name == "meta.json")
+      fail(at, "is not the plain name of a file in the directory");
+    if (!f.is_object()) fail(at, "is not an object {shape, dtype, sha256, bytes}");
+    if (!f.contains("shape") || !f["shape"].is_array()) fail(at + "/shape", "is not an array");
+    for (size_t i = 0; i < f["shape"].size(); ++i)
+      if (!f["shape"][i].is_number_unsigned())
+        fail(at + "/shape/" + std::to_string(i), "is not a non-negative integer");
+    if (!f.contains("dtype") || !f["dtype"].is_string()) fail(at + "/dtype", "is not a string");
+    if (!f.contains("sha256") || !f["sha256"].is_string() ||
+        f["sha256"].get<std::string>().size() != 64 ||
+        f["sha256"].get<std::string>().find_first_not_of("0123456789abcdef") != std::string::npos)
+      fail(at + "/sha256", "is not 64 lowercase hex digits");
+    if (f.contains("bytes") && !f["bytes"].is_number_unsigned())
+      fail(at + "/bytes", "is not a non-negative integer");
+  }
+  if (m.contains("scene_keys")) {
+    const nlohmann::json& k = m["scene_keys"];
+    if (!k.is_object()) fail("scene_keys", "is not an object");
+    for (const auto& [key, v] : k.items())
+      if (!v.is_string()) fail("scene_keys/" + key, "is not a string");
+  }
+  if (m.contains("stages")) {
+    const nlohmann::json& st = m["stages"];
+    if (!st.is_array()) fail("stages", "is not an array");
+    for (size_t i = 0; i < st.size(); ++i) {
+      const std::string at = "stages/" + std::to_string(i);
+      if (!st[i].is_object()) fail(at, "is not an object");
+      for (const char* key : {"name", "status", "reason"})
+        if (st[i].contains(key) && !st[i][key].is_string())
+          fail(at + "/" + key, "is not a string");
+    }
+  }
+}
+
 }  // namespace
 
 nlohmann::json SceneKeys::to_json() const {
@@ -245,10 +297,7 @@ Generation open_generation(const std::string& dir, const std::vector<std::string
   } catch (const nlohmann::json::exception& e) {
     throw InputError(meta_path, "", std::string("is not valid JSON (") + e.what() + ")" + rerun);
   }
-  if (!g.meta.is_object() || g.meta.value("format", std::string()) != kPrtDirFormat)
-    throw InputError(meta_path, "format",
-                     "is not \"" + std::string(kPrtDirFormat) +
-                         "\" (written by an older prtlab, or not by prtlab)" + rerun);
+  check_meta(g.meta, meta_path, rerun);
   for (const std::string& name : need) {
     const std::string path = g.path(name);
     if (!g.lists(name))
@@ -267,8 +316,7 @@ Generation open_generation(const std::string& dir, const std::vector<std::string
       throw InputError(
           path, "",
           "has another size than meta.json records (changed since precompute wrote it)" + rerun);
-    const std::string want = f.value("sha256", std::string());
-    if (want.empty() || file_sha256(path) != want)
+    if (file_sha256(path) != f["sha256"].get<std::string>())
       throw InputError(path, "sha256",
                        "does not match meta.json (changed since precompute wrote it)" + rerun);
   }

@@ -3,6 +3,7 @@
 #include "prtdir/prt_dir.h"
 
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <stdexcept>
 #include <string>
@@ -130,6 +131,48 @@ TEST_F(PrtDir, ReadersRefuseWhatIsNotTheGeneration) {
   // An array removed after publishing.
   fs::remove(dir_ + "/light.npy");
   refused({"light.npy"}, {}, "", "missing");
+}
+
+// meta.json is not hashed: an edit of it (by hand, by another tool) must be refused by field
+// like a bad array, not escape as a JSON type error (exit 3). Before: nlohmann's type_error.302
+// for "format": 2 or "sha256": 5, type_error.306 for a file entry that is a number; "files":
+// null made `info DIR` call an empty directory a valid generation; a listed "../x.npy" made
+// `info DIR` hash a file outside DIR.
+TEST_F(PrtDir, AnEditedMetaJsonIsRefusedByField) {
+  const std::vector<GenerationFile> files{array_file("light.npy", {1, 2, 3})};
+  auto edited = [&](const std::function<void(nlohmann::json&)>& edit, const std::string& field) {
+    publish_generation(dir_, files, {{"scene_keys", SceneKeys{"m", "a", "e", ""}.to_json()}});
+    nlohmann::json meta = nlohmann::json::parse(read("meta.json"));
+    edit(meta);
+    std::ofstream(dir_ + "/meta.json") << meta.dump();
+    try {
+      open_generation(dir_, {"light.npy"}, SceneKeys{"m", "a", "e", ""});
+      ADD_FAILURE() << "accepted " << meta.dump();
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), field) << e.what();
+      EXPECT_NE(std::string(e.what()).find("re-run prtlab precompute"), std::string::npos)
+          << e.what();
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "not an InputError: " << e.what() << " for " << meta.dump();
+    }
+  };
+  using J = nlohmann::json;
+  edited([](J& m) { m["format"] = 2; }, "format");
+  edited([](J& m) { m["files"] = nullptr; }, "files");
+  edited([](J& m) { m["files"] = J::array(); }, "files");
+  edited([](J& m) { m["files"]["light.npy"] = 5; }, "files/light.npy");
+  edited([](J& m) { m["files"]["light.npy"]["sha256"] = 5; }, "files/light.npy/sha256");
+  edited([](J& m) { m["files"]["light.npy"]["bytes"] = -1; }, "files/light.npy/bytes");
+  edited([](J& m) { m["files"]["light.npy"]["bytes"] = "344"; }, "files/light.npy/bytes");
+  edited([](J& m) { m["files"]["light.npy"]["shape"] = "x"; }, "files/light.npy/shape");
+  edited([](J& m) { m["files"]["light.npy"]["shape"] = J::array({-4}); }, "files/light.npy/shape/0");
+  edited([](J& m) { m["files"]["../light.npy"] = m["files"]["light.npy"]; }, "files/../light.npy");
+  edited([](J& m) { m["files"]["light.npy"]["dtype"] = 8; }, "files/light.npy/dtype");
+  edited([](J& m) { m["scene_keys"] = 5; }, "scene_keys");
+  edited([](J& m) { m["scene_keys"]["mesh"] = 5; }, "scene_keys/mesh");
+  edited([](J& m) { m["stages"] = 5; }, "stages");
+  edited([](J& m) { m["stages"] = J::array({J{{"name", "lights"}, {"status", 5}}}); }, "stages/0/status");
+  edited([](J& m) { m["stages"] = J::array({7}); }, "stages/0");
 }
 
 TEST(SceneKeysOf, MeshAndEnvmapKeysChangeWithTheirContent) {
