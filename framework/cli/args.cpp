@@ -27,6 +27,8 @@ Args::Args(const std::vector<std::string>& args, const std::vector<std::string>&
           if (i + 1 >= args.size()) throw UsageError{"option " + name + " needs a value"};
           value = args[++i];
         }
+        // An empty value is never a path or a number: `--out "$DIR"` with DIR unset.
+        if (value.empty()) throw UsageError{"option " + name + " needs a value, got ''"};
         values_.emplace_back(name, value);
       } else if (contains(switches, name) && !inline_value) {
         switches_.push_back(name);
@@ -34,6 +36,7 @@ Args::Args(const std::vector<std::string>& args, const std::vector<std::string>&
         throw UsageError{"unknown option " + name};
       }
     } else {
+      if (a.empty()) throw UsageError{"an empty argument (an unset variable?)"};
       positional_.push_back(a);
     }
   }
@@ -71,8 +74,8 @@ double Args::get_double(const std::string& opt, double fallback) const {
   std::string s = get(opt);
   char* end = nullptr;
   double v = std::strtod(s.c_str(), &end);
-  if (s.empty() || *end != '\0' || !(v == v))
-    throw UsageError{"option " + opt + " expects a number, got '" + s + "'"};
+  if (s.empty() || *end != '\0' || !std::isfinite(v))  // "nan", "inf", "1e999"
+    throw UsageError{"option " + opt + " expects a finite number, got '" + s + "'"};
   return v;
 }
 

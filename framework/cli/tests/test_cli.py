@@ -106,6 +106,36 @@ def test_bad_arguments_exit_2_with_usage(args):
     assert "usage:" in p.stderr
 
 
+# An empty argument is never a path or a number (`--out "$OUTDIR"` with the variable unset).
+# Before: precompute and extract-lights --out "" exited 3 (std::filesystem "cannot make
+# absolute path"), report --out "" ran its whole sweep before failing, demo --out "" wrote
+# into the working directory, info DIR --scene "" skipped the scene check it was asked for and
+# precompute --inputs-from "" was taken as absent. --error-budget took "1e999" (infinity).
+SPHERE = "assignments/scenes/sphere.json"
+
+
+@pytest.mark.parametrize("args", [
+    ["precompute", SPHERE, "--out", ""],
+    ["precompute", SPHERE, "--out", "o", "--inputs-from", ""],
+    ["precompute", "", "--out", "o"],
+    ["extract-lights", SPHERE, "--out", ""],
+    ["report", "--out", ""],
+    ["report", "--out=", "--quick"],
+    ["demo", "sh-basis", "--out", ""],
+    ["info", "build", "--scene", ""],
+    ["sh-eval", "--lmax", "2", "--dirs", "", "--out", "y.npy"],
+    ["project", SPHERE, "--order", "2", "--out", ""],
+    ["render", SPHERE, "--prt", "", "--out", "x.png"],
+    ["report", "--out", "r", "--error-budget", "1e999"],
+])
+def test_empty_or_non_finite_arguments_exit_2_with_usage(args, tmp_path):
+    p = subprocess.run([str(PRTLAB_REF), *args], capture_output=True, text=True, timeout=60,
+                       cwd=REPO)
+    assert p.returncode == 2, f"exit {p.returncode}\n{p.stderr}"
+    assert "usage:" in p.stderr, p.stderr
+    assert "internal error" not in p.stderr
+
+
 # ---------------------------------------------------------------- info
 
 def write_glb(path, positions, indices):
