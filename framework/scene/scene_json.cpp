@@ -383,7 +383,9 @@ Scene parse_scene(const json& j, const std::string& path_for_errors, const std::
 Scene load_scene(const std::string& path) {
   // Depth, syntax and number-range errors with the position or the JSON pointer
   // (core/json_parse.h).
-  const json j = parse_json(read_file(path), path);
+  const std::string text = read_file(path);
+  const json j = parse_json(text, path);
+  check_unique_keys(text, path);
   return parse_scene(j, path, fs::path(path).parent_path().string());
 }
 

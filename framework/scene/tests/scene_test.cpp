@@ -388,6 +388,35 @@ TEST(Transform, NormalsByInverseTranspose) {
   }
 }
 
+// A key given twice: nlohmann keeps the last value, so "samples": 16 … "samples": 4096 ran
+// 4096 samples and a second "objects" array replaced the first, both with exit 0 and no word.
+TEST_F(SceneDir, DuplicateKeysNameTheSecondOne) {
+  auto refused = [&](const std::string& text, const std::string& field) {
+    const std::string path = write("dup.json", text);
+    try {
+      load_scene(path);
+      ADD_FAILURE() << "accepted " << text;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), path);
+      EXPECT_EQ(e.field(), field) << e.what();
+      EXPECT_NE(e.reason().find("duplicate key"), std::string::npos) << e.what();
+    }
+  };
+  const std::string env = R"("envmap": {"procedural": "constant"})";
+  const std::string obj = R"("objects": [{"primitive": "sphere"}])";
+  refused("{" + env + ", " + obj + R"(, "prt": {"samples": 16, "order": 1, "samples": 64}})",
+          "/prt/samples");
+  refused("{" + env + ", " + obj + ", " + obj + "}", "/objects");
+  refused("{" + env + R"(, "objects": [{"primitive": "box"}, {"primitive": "sphere",
+          "params": {"radius": 1, "radius": 2}}]})",
+          "/objects/1/params/radius");
+  refused(R"({"materials": {"a~/b": {"albedo": 0.1, "albedo": 0.2}}, )" + env + ", " + obj + "}",
+          "/materials/a~0~1b/albedo");
+  // The same key in two different objects is no duplicate.
+  EXPECT_NO_THROW(load_scene(write("ok.json", "{" + env + R"(, "objects": [{"primitive": "box",
+      "params": {"size": 1}}, {"primitive": "plane", "params": {"size": 1}}]})")));
+}
+
 TEST(SceneBuild, TranslatedSphereBounds) {
   // A UV sphere of radius 0.5 (make_primitive "sphere") moved to (3, -2, 1) and scaled by 2:
   // radius 1 in world space. Its vertices lie on the sphere and include both poles (±Y), so the
