@@ -8,6 +8,7 @@
 #include <glm/geometric.hpp>
 
 #include "core/error.h"
+#include "core/limits.h"
 
 namespace prt {
 
@@ -173,7 +174,15 @@ namespace {
 struct Entry {
   PrimitiveInfo info;
   std::function<Mesh(const std::map<std::string, double>&)> build;
+  /// The vertex count build() would make, computed before anything is allocated.
+  std::function<uint64_t(const std::map<std::string, double>&)> vertices;
 };
+
+/// Vertices of make_sphere, make_plane (a grid of n cells a side) and make_torus.
+uint64_t sphere_vertices(double segments, double rings) {
+  return 2 + uint64_t(rings - 1) * uint64_t(segments);
+}
+uint64_t grid_vertices(double n) { return uint64_t(n + 1) * uint64_t(n + 1); }
 
 constexpr double kMaxCount = 4096;
 
@@ -194,15 +203,18 @@ const std::vector<Entry>& entries() {
                    I("rings", 32, 2, "latitude bands, pole to pole")}},
                  [=](const auto& p) {
                    return make_sphere(p.at("radius"), i(p, "segments"), i(p, "rings"));
-                 }});
+                 },
+                 [](const auto& p) { return sphere_vertices(p.at("segments"), p.at("rings")); }});
     t.push_back({{"plane",
                   "square in y = 0, normal +Y",
                   {R("size", 4, "side length"), I("divisions", 32, 1, "grid cells per side")}},
-                 [=](const auto& p) { return make_plane(p.at("size"), i(p, "divisions")); }});
+                 [=](const auto& p) { return make_plane(p.at("size"), i(p, "divisions")); },
+                 [](const auto& p) { return grid_vertices(p.at("divisions")); }});
     t.push_back({{"box",
                   "cube centred at the origin, outward normals",
                   {R("size", 1, "edge length"), I("divisions", 8, 1, "grid cells per face side")}},
-                 [=](const auto& p) { return make_box(p.at("size"), i(p, "divisions")); }});
+                 [=](const auto& p) { return make_box(p.at("size"), i(p, "divisions")); },
+                 [](const auto& p) { return 6 * grid_vertices(p.at("divisions")); }});
     t.push_back({{"torus",
                   "torus around Y in y = 0",
                   {R("major_radius", 1, "radius of the tube's centre circle"),
@@ -212,7 +224,8 @@ const std::vector<Entry>& entries() {
                  [=](const auto& p) {
                    return make_torus(p.at("major_radius"), p.at("minor_radius"), i(p, "segments"),
                                      i(p, "sides"));
-                 }});
+                 },
+                 [](const auto& p) { return uint64_t(p.at("segments")) * uint64_t(p.at("sides")); }});
     t.push_back({{"sphere-on-plane",
                   "sphere resting on a plane at y = 0 (shadows)",
                   {R("radius", 1, "sphere radius"), R("plane_size", 6, "plane side length"),
@@ -223,6 +236,10 @@ const std::vector<Entry>& entries() {
                    return make_sphere_on_plane(p.at("radius"), p.at("plane_size"),
                                                i(p, "plane_divisions"), i(p, "segments"),
                                                i(p, "rings"));
+                 },
+                 [](const auto& p) {
+                   return grid_vertices(p.at("plane_divisions")) +
+                          sphere_vertices(p.at("segments"), p.at("rings"));
                  }});
     t.push_back({{"open-box",
                   "box open at +Y, inward normals, floor y = 0, sphere inside",
@@ -234,11 +251,16 @@ const std::vector<Entry>& entries() {
                    return make_open_box_with_object(p.at("size"), i(p, "divisions"),
                                                     p.at("object_radius"), i(p, "segments"),
                                                     i(p, "rings"));
+                 },
+                 [](const auto& p) {
+                   return 5 * grid_vertices(p.at("divisions")) +
+                          sphere_vertices(p.at("segments"), p.at("rings"));
                  }});
     t.push_back({{"closed-box",
                   "closed cube centred at the origin, inward normals (a room)",
                   {R("size", 2, "edge length"), I("divisions", 16, 1, "grid cells per face side")}},
-                 [=](const auto& p) { return make_closed_box(p.at("size"), i(p, "divisions")); }});
+                 [=](const auto& p) { return make_closed_box(p.at("size"), i(p, "divisions")); },
+                 [](const auto& p) { return 6 * grid_vertices(p.at("divisions")); }});
     return t;
   }();
   return table;
@@ -318,6 +340,13 @@ Mesh make_primitive(const std::string& name, const std::map<std::string, double>
     throw InputError(file, param_field("object_radius"),
                      "must be smaller than size/2 (" + fmt(values["size"] / 2) + "), got " +
                          fmt(values["object_radius"]));
+  // Counts up to kMaxCount each still make 6·4097² ≈ 10⁸ vertices (a box): checked against the
+  // mesh limit before a byte is allocated, as a loaded mesh's declared counts are.
+  const uint64_t vertices = entry->vertices(values);
+  if (vertices > limit_value(Limit::MeshVertices))
+    throw InputError(file, prefix + sep + "params",
+                     "\"" + name + "\" with these parameters has " + std::to_string(vertices) +
+                         " vertices; " + limit_note(Limit::MeshVertices));
   return entry->build(values);
 }
 

@@ -4,6 +4,7 @@
 #include "mesh/procedural_mesh.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <numbers>
 #include <tuple>
@@ -12,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
+#include "core/limits.h"
 
 namespace prt {
 namespace {
@@ -288,6 +290,43 @@ TEST(PrimitiveRegistry, ErrorsNameTheSceneField) {
   EXPECT_EQ(e.substr(0, e.find(" | ")), "/objects/2/params/divisions");
   e = error("open-box", {{"object_radius", 1.5}});
   EXPECT_EQ(e.substr(0, e.find(" | ")), "/objects/2/params/object_radius");
+  // Counts within kMaxCount can still exceed the vertex limit: a box of 4096 divisions would
+  // be 6·4097² = 6·16,785,409 = 100,712,454 vertices. Before: built in full (> 3 GB, killed
+  // by a 3 GB RSS limit after 37 s under ASan) before any limit was checked.
+  e = error("box", {{"divisions", 4096}});
+  EXPECT_EQ(e, "/objects/2/params | \"box\" with these parameters has 100712454 vertices; " +
+                   limit_note(Limit::MeshVertices))
+      << e;
+  e = error("open-box", {{"divisions", 2048}, {"segments", 4096}, {"rings", 4096}});
+  EXPECT_NE(e.find("has " + std::to_string(5 * 2049 * 2049 + 2 + 4095 * 4096) + " vertices"),
+            std::string::npos)
+      << e;
+  // Exact at the boundary, with each primitive's own count: a plane of n cells has (n+1)².
+  ::setenv("PRTLAB_MAX_VERTICES", "9", 1);
+  EXPECT_EQ(make_primitive("plane", {{"divisions", 2}}, "t").vertex_count(), 9u);
+  EXPECT_EQ(error("plane", {{"divisions", 3}}).substr(0, 16), "/objects/2/param");
+  ::setenv("PRTLAB_MAX_VERTICES", "26", 1);  // a sphere: 2 + (rings − 1)·segments
+  EXPECT_EQ(make_primitive("sphere", {{"segments", 8}, {"rings", 4}}, "t").vertex_count(), 26u);
+  EXPECT_EQ(error("sphere", {{"segments", 9}, {"rings", 4}}).substr(0, 16), "/objects/2/param");
+  ::setenv("PRTLAB_MAX_VERTICES", "12", 1);  // a torus: segments·sides
+  EXPECT_EQ(make_primitive("torus", {{"segments", 4}, {"sides", 3}}, "t").vertex_count(), 12u);
+  EXPECT_EQ(error("torus", {{"segments", 4}, {"sides", 4}}).substr(0, 16), "/objects/2/param");
+  ::setenv("PRTLAB_MAX_VERTICES", "24", 1);  // a box: 6·(n+1)²
+  EXPECT_EQ(make_primitive("box", {{"divisions", 1}}, "t").vertex_count(), 24u);
+  EXPECT_EQ(make_primitive("closed-box", {{"divisions", 1}}, "t").vertex_count(), 24u);
+  EXPECT_EQ(error("closed-box", {{"divisions", 2}}).substr(0, 16), "/objects/2/param");
+  ::setenv("PRTLAB_MAX_VERTICES", "34", 1);  // open box 5·4 + sphere 2 + 2·6; on plane 4 + 14 …
+  EXPECT_EQ(make_primitive("open-box", {{"divisions", 1}, {"segments", 6}, {"rings", 3}}, "t")
+                .vertex_count(),
+            34u);
+  EXPECT_EQ(make_primitive("sphere-on-plane",
+                           {{"plane_divisions", 4}, {"segments", 7}, {"rings", 2}}, "t")
+                .vertex_count(),
+            34u);  // 5² + 2 + 1·7
+  EXPECT_EQ(error("sphere-on-plane", {{"plane_divisions", 4}, {"segments", 8}, {"rings", 2}})
+                .substr(0, 16),
+            "/objects/2/param");
+  ::unsetenv("PRTLAB_MAX_VERTICES");
   try {
     make_primitive("cube", {}, "inline");
     FAIL();
