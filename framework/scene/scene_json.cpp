@@ -28,6 +28,7 @@ constexpr int64_t kMaxBounces = 64;
 constexpr int64_t kMaxImageSize = 8192;
 constexpr int64_t kMaxEnvResolution = 4096;  // make_procedural_envmap's limit
 constexpr double kMaxExposureStops = 64;
+constexpr double kMinScale = 1e-12, kMaxScale = 1e12;  // transform/scale, per component
 
 /// The material an object without "material" gets (created on demand when not defined).
 constexpr const char* kDefaultMaterial = "default";
@@ -171,7 +172,14 @@ void SceneParser::parse_materials(const json& j, const std::string& ptr,
 glm::dmat4 SceneParser::parse_transform(const json& j, const std::string& ptr) const {
   r_.check_object(j, ptr, {"translate", "rotate_deg", "scale"});
   glm::dvec3 t(0.0), rot(0.0), s(1.0);
-  if (const json* v = JsonReader::find(j, "translate")) t = r_.vec3(*v, ptr + "/translate");
+  if (const json* v = JsonReader::find(j, "translate")) {
+    t = r_.vec3(*v, ptr + "/translate");
+    for (int c = 0; c < 3; ++c)  // as mesh coordinates and the camera (core/limits.h)
+      if (std::fabs(t[c]) > kMaxCoordinateMagnitude)
+        r_.fail(JsonReader::child(ptr + "/translate", static_cast<size_t>(c)),
+                "must be within ±" + format_limit(kMaxCoordinateMagnitude) + ", got " +
+                    format_number(t[c]));
+  }
   if (const json* v = JsonReader::find(j, "rotate_deg")) rot = r_.vec3(*v, ptr + "/rotate_deg");
   if (const json* v = JsonReader::find(j, "scale")) {
     const std::string sp = ptr + "/scale";
@@ -181,11 +189,19 @@ glm::dmat4 SceneParser::parse_transform(const json& j, const std::string& ptr) c
       s = r_.vec3(*v, sp);
     else
       r_.fail(sp, "expected a number or an array of 3 numbers, got " + JsonReader::describe(*v));
-    for (int i = 0; i < 3; ++i)
+    for (int i = 0; i < 3; ++i) {
+      const std::string at = v->is_array() ? JsonReader::child(sp, static_cast<size_t>(i)) : sp;
       if (!(s[i] > 0))
-        r_.fail(v->is_array() ? JsonReader::child(sp, static_cast<size_t>(i)) : sp,
-                "must be > 0, got " + format_number(s[i]) +
-                    " (zero flattens the object; mirroring is not supported)");
+        r_.fail(at, "must be > 0, got " + format_number(s[i]) +
+                        " (zero flattens the object; mirroring is not supported)");
+      // Below 1e-12 the normal matrix (the inverse of the scale, cubed in its determinant)
+      // leaves double's range and float positions round to a point: scale 1e-120 gave every
+      // normal the +Y fallback and every triangle zero area, silently.
+      if (s[i] < kMinScale || s[i] > kMaxScale)
+        r_.fail(at, "must be in [1e-12, 1e12], got " + format_number(s[i]) +
+                        " (a scale outside it collapses the object or overflows its "
+                        "coordinates; rescale the mesh file instead)");
+    }
   }
   return make_transform(t, rot, s);
 }

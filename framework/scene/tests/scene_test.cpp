@@ -202,6 +202,15 @@ const BadField kBadFields[] = {
      "mirroring"},
     {"scale_bool", "/objects/0/transform/scale", "true", "/objects/0/transform/scale",
      "number or an array"},
+    // Before: translate 1e300 failed later as "procedural:sphere: positions[0]: not finite",
+    // naming neither the scene nor the field; scale 1e-120 was accepted and collapsed the
+    // sphere to a point with every normal the +Y fallback (all transfer rows equal), exit 0.
+    {"translate_far", "/objects/0/transform/translate", "[0, 1e300, 0]",
+     "/objects/0/transform/translate/1", "must be within ±1e+16, got 1e+300"},
+    {"scale_tiny", "/objects/0/transform/scale", "1e-120", "/objects/0/transform/scale",
+     "must be in [1e-12, 1e12], got 1e-120"},
+    {"scale_huge", "/objects/0/transform/scale", "[1, 1e13, 1]", "/objects/0/transform/scale/1",
+     "[1e-12, 1e12]"},
     {"translate_short", "/objects/0/transform/translate", "[1, 2]",
      "/objects/0/transform/translate", "got array of 2 elements"},
     {"transform_unknown", "/objects/0/transform/rotate", "[0, 0, 0]", "/objects/0/transform/rotate",
@@ -457,6 +466,24 @@ TEST(SceneBuild, TranslatedSphereBounds) {
   EXPECT_EQ(all.vertex_material.front(), 1u);
   EXPECT_EQ(all.vertex_material.back(), 0u);
   EXPECT_EQ(all.triangle_count(), sphere.triangle_count() + 2);
+}
+
+// Coordinates pushed past ±1e16 by the transform (each part within its own bound): the scene's
+// transform is named. Before: "procedural:sphere: positions[0]: … exceeds 1e+16", no scene.
+TEST(SceneBuild, TransformedCoordinatesBeyondTheLimitNameTheTransform) {
+  json j = json::parse(R"({"envmap": {"procedural": "constant"},
+      "objects": [{"primitive": "box"}, {"primitive": "sphere", "params": {"radius": 1e5},
+                   "transform": {"scale": 1e12}}]})");  // 1e5 · 1e12 = 1e17
+  const Scene s = parse_scene(j, "t.json", "");
+  try {
+    build_scene_mesh(s);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "t.json");
+    EXPECT_EQ(e.field(), "/objects/1/transform") << e.what();
+    EXPECT_NE(e.reason().find("primitive sphere to coordinate 1e+17"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(SceneBuild, PrimitiveErrorsNameTheSceneField) {
