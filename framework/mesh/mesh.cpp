@@ -175,6 +175,13 @@ void emit_mesh_warning(std::vector<std::string>* sink, const std::string& path,
 void validate_loaded_mesh(const Mesh& mesh, std::vector<std::string>* sink,
                           const std::string& path) {
   const MeshStats st = validate_mesh(mesh);
+  // No triangle with area: nothing to draw and no normal to take (every vertex would get the
+  // +Y fallback), so the transfer would be that of a flat floor wherever the points lie.
+  if (st.triangles > 0 && st.zero_area_triangles == st.triangles)
+    throw InputError(path, "indices",
+                     "all " + std::to_string(st.triangles) +
+                         " triangles have zero area (collinear or repeated corners): the mesh "
+                         "has no surface");
   if (st.zero_area_triangles)
     emit_mesh_warning(sink, path,
                       std::to_string(st.zero_area_triangles) + " zero-area triangles (kept)");

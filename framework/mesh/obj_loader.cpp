@@ -64,6 +64,11 @@ void prescan_obj(const std::string& path, const std::string& text) {
   const uint64_t max_corners = limit_value(Limit::FaceCorners);
   size_t seen[3] = {0, 0, 0}, face_no = 0;
   auto at = [](size_t line) { return "line " + std::to_string(line) + ": "; };
+  // A token as quoted in a message: a 1 MB "number" is not echoed whole to the terminal.
+  auto quoted = [](const std::string& tok) {
+    return tok.size() <= 40 ? tok : tok.substr(0, 32) + "… (" + std::to_string(tok.size()) +
+                                        " characters)";
+  };
   for_each_line(text, [&](size_t line, const std::vector<std::string_view>& t) {
     const bool is_v = t[0] == "v", is_vn = t[0] == "vn";
     if (is_v || is_vn) {
@@ -75,10 +80,10 @@ void prescan_obj(const std::string& path, const std::string& text) {
         const double x = std::strtod(tok.c_str(), &end);
         if (end == tok.c_str() || *end != '\0' || !std::isfinite(x))
           throw InputError(path, field,
-                           at(line) + "coordinate '" + tok + "' is not a finite number");
+                           at(line) + "coordinate '" + quoted(tok) + "' is not a finite number");
         if (is_v && std::fabs(x) > kMaxCoordinateMagnitude)
           throw InputError(path, field,
-                           at(line) + "coordinate " + tok + " exceeds " +
+                           at(line) + "coordinate " + quoted(tok) + " exceeds " +
                                format_limit(kMaxCoordinateMagnitude) +
                                " in magnitude (core/limits.h)");
       }
@@ -112,7 +117,7 @@ void prescan_obj(const std::string& path, const std::string& text) {
                         (i > 0 ? uint64_t(i) <= n : uint64_t(-(i + 1)) < before);
         if (!ok)
           throw InputError(path, field,
-                           at(line) + kinds[part] + " index '" + num +
+                           at(line) + kinds[part] + " index '" + quoted(num) +
                                "' out of range (the file has " + std::to_string(n) + " " +
                                (part == 0   ? "v"
                                 : part == 1 ? "vt"

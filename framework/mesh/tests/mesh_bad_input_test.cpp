@@ -7,11 +7,13 @@
 #include <string>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "core/error.h"
 #include "mesh/gltf_loader.h"
+#include "mesh/mesh.h"
 #include "mesh/obj_loader.h"
 #include "mesh/tests/gltf_writer.h"
 
@@ -167,6 +169,38 @@ TEST(ObjBadInput, NanAndInfCoordinates) {
   EXPECT_EQ(failure_of([&] { load_obj(p); }).field, "vn 2");
   const std::string huge = write_obj("huge.obj", "v 0 0 0\nv 2e16 0 0\nv 0 1 0\nf 1 2 3\n");
   EXPECT_NE(failure_of([&] { load_obj(huge); }).reason.find("exceeds 1e+16"), std::string::npos);
+}
+
+// A mesh none of whose triangles has area (collinear or repeated corners) has no surface and no
+// normals: before, it loaded with a warning, every vertex got the +Y fallback normal, and
+// precompute went on (exit 0). A mesh with some such triangles still loads (counted, warned).
+TEST(ObjBadInput, EveryTriangleZeroAreaIsRefused) {
+  for (const char* text : {"v 0 0 0\nv 1 1 1\nv 2 2 2\nf 1 2 3\n",           // collinear
+                           "v 0 0 0\nv 0 0 0\nv 0 0 0\nf 1 2 3\n",           // one point
+                           "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 1 1\nf 2 2 3\n"}) {  // repeated
+    const std::string p = write_obj("flat.obj", text);
+    const Failure f = failure_of([&] { load_obj(p); });
+    EXPECT_EQ(f.file, p) << text;
+    EXPECT_EQ(f.field, "indices") << text << f.reason;
+    EXPECT_NE(f.reason.find("zero area"), std::string::npos) << f.reason;
+  }
+  std::vector<std::string> warnings;
+  EXPECT_EQ(load_obj(write_obj("half.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 1 2\n"),
+                     &warnings)
+                .triangle_count(),
+            2u);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("1 zero-area triangles (kept)"), std::string::npos) << warnings[0];
+}
+
+// A coordinate of a million digits was echoed whole (a 1 MB error message).
+TEST(ObjBadInput, LongTokensAreShortenedInMessages) {
+  const std::string p =
+      write_obj("long.obj", "v " + std::string(1000000, '1') + "x 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  const Failure f = failure_of([&] { load_obj(p); });
+  EXPECT_EQ(f.field, "v 1");
+  EXPECT_LT(f.reason.size(), 200u) << f.reason.substr(0, 200);
+  EXPECT_NE(f.reason.find("(1000001 characters)"), std::string::npos) << f.reason.substr(0, 200);
 }
 
 // Issue 12: the face index 99999999999999999999 was accepted (it overflows an int).
