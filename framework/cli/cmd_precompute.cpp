@@ -11,6 +11,7 @@
 #include "precompute/memory_plan.h"
 #include "precompute/plan.h"
 #include "precompute/precompute.h"
+#include "prtdir/prt_dir.h"
 #include "scene/scene.h"
 
 namespace prt::cli {
@@ -61,8 +62,10 @@ int run_precompute(const Context& ctx, const std::vector<std::string>& argv) {
                        "' is not a size (expected e.g. 4G, 512M, 1.5GiB or a number of bytes)"};
     opt.memory_budget = bytes;
   }
+  // DIR checked before any work (the root, a file, the working directory: prtdir/prt_dir.h).
   // Spilled hit records (precompute/memory_plan.h) go beside DIR, in a file with no name.
-  opt.scratch_dir = std::filesystem::absolute(args.get("--out")).parent_path().string();
+  opt.scratch_dir =
+      std::filesystem::path(check_generation_dir(args.get("--out"))).parent_path().string();
 
   const Scene scene = load_scene(args.positional()[0]);
   const PrecomputeInputs in = load_precompute_inputs(scene, ctx.lesson);

@@ -217,15 +217,41 @@ std::string file_sha256(const std::string& path) {
   return out;
 }
 
-void publish_generation(const std::string& dir_arg, const std::vector<GenerationFile>& files,
-                        nlohmann::json meta) {
-  fs::path dir = fs::path(dir_arg).lexically_normal();
-  if (dir.filename().empty()) dir = dir.parent_path();  // "out/" → "out"
+std::string check_generation_dir(const std::string& dir_arg) {
+  if (dir_arg.empty()) throw InputError("<DIR>", "", "an empty path is not a directory");
   std::error_code ec;
+  // Absolute first: "." and ".." must name the directories they are, so that the staging
+  // directory goes beside DIR (before, "--out ." staged inside DIR and copied DIR into itself).
+  fs::path dir = fs::absolute(fs::path(dir_arg), ec).lexically_normal();
+  if (ec) throw InputError(dir_arg, "", "cannot resolve the path: " + ec.message());
+  if (dir.filename().empty()) dir = dir.parent_path();  // "out/" → "out"
   if (fs::is_symlink(dir, ec)) dir = fs::canonical(dir, ec);  // swap the target, not the link
+  if (!dir.has_relative_path())
+    throw InputError(dir_arg, "", "is the root directory, not a precompute DIR of its own");
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
     throw InputError(dir_arg, "", "exists and is not a directory (expected a precompute DIR)");
-  const fs::path parent = dir.has_parent_path() ? dir.parent_path() : fs::path(".");
+  // The whole DIR is swapped for the new generation: never the directory a user works in or
+  // one above it ("--out .", "--out ..", "--out ~" from inside it).
+  const fs::path cwd = fs::weakly_canonical(fs::current_path(ec), ec);
+  const fs::path real = fs::weakly_canonical(dir, ec);
+  if (!ec && !cwd.empty()) {
+    auto c = cwd.begin();
+    auto r = real.begin();
+    while (r != real.end() && c != cwd.end() && *r == *c) ++r, ++c;
+    if (r == real.end())
+      throw InputError(dir_arg, "",
+                       "is the working directory or one above it (" + cwd.string() +
+                           "); precompute replaces DIR whole: give a directory of its own, "
+                           "e.g. --out prt");
+  }
+  return dir.string();
+}
+
+void publish_generation(const std::string& dir_arg, const std::vector<GenerationFile>& files,
+                        nlohmann::json meta) {
+  const fs::path dir = check_generation_dir(dir_arg);
+  std::error_code ec;
+  const fs::path parent = dir.parent_path();
   make_directories(parent.string());
   remove_dead_staging(parent, dir.filename().string());
   // (Built with append: GCC 12's -Wrestrict misfires on "literal" + std::string at -O3.)

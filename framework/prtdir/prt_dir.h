@@ -68,6 +68,12 @@ struct GenerationFile {
   std::function<void(const std::string& path)> write;
 };
 
+/// The directory publish_generation(dir) would replace, resolved (absolute, symlink followed),
+/// or InputError(dir, "", …) when it cannot be one: the filesystem root, an existing
+/// non-directory, or the working directory or one above it (the swap replaces DIR whole).
+/// precompute calls it before any work.
+std::string check_generation_dir(const std::string& dir);
+
 /// Writes files into a fresh staging directory, records their shape/dtype/sha256 under
 /// meta["files"] (read back from what was written), writes meta.json last, and swaps the
 /// staging directory with dir (created if absent; its parent is created too). On any error the

@@ -175,6 +175,44 @@ TEST_F(PrtDir, AnEditedMetaJsonIsRefusedByField) {
   edited([](J& m) { m["stages"] = J::array({7}); }, "stages/0");
 }
 
+// DIR is replaced whole, so it must be a directory of its own. Before: "--out ." staged inside
+// DIR and copied DIR into the staging directory within it ("cannot carry over: File exists");
+// "--out .." and "--out /" hard-linked every entry of the parent (of /) into a staging
+// directory, stopped only by the first entry that could not be linked.
+TEST_F(PrtDir, TheRootAndTheWorkingDirectoryAreNoDir) {
+  auto refused = [&](const std::string& dir, const std::string& words) {
+    try {
+      publish_generation(dir, {array_file("light.npy", {1})}, {});
+      ADD_FAILURE() << "published into " << dir;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), dir);
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+    }
+  };
+  const fs::path work = root_ / "work";
+  fs::create_directories(work / "sub");
+  std::ofstream(work / "notes.txt") << "the user's";
+  const fs::path before = fs::current_path();
+  fs::current_path(work / "sub");
+  refused("/", "root directory");
+  refused("..", "working directory or one above it");
+  refused(".", "working directory or one above it");
+  refused("./", "working directory or one above it");
+  refused((work / "sub").string(), "working directory or one above it");
+  refused(root_.string(), "working directory or one above it");
+  EXPECT_THROW(check_generation_dir("../notes.txt"), InputError);  // a file
+  // Nothing was staged or swapped: the tree is as it was.
+  EXPECT_TRUE(fs::exists(work / "notes.txt"));
+  size_t entries = 0;
+  for (const auto& e : fs::directory_iterator(work)) entries += e.path().filename() != "" ? 1 : 0;
+  EXPECT_EQ(entries, 2u);  // notes.txt, sub
+  // A sibling of the working directory is fine, given relative to it.
+  publish_generation("../prt", {array_file("light.npy", {1})}, {});
+  EXPECT_TRUE(fs::exists(work / "prt" / "meta.json"));
+  EXPECT_EQ(check_generation_dir("../prt"), (work / "prt").string());
+  fs::current_path(before);
+}
+
 TEST(SceneKeysOf, MeshAndEnvmapKeysChangeWithTheirContent) {
   Mesh a = make_plane(1.0, 2), b = a;
   b.positions[0].x += 1e-3f;
