@@ -295,6 +295,40 @@ def named_cases(work: Path) -> list[Case]:
                       ["precompute", str(p), "--out", str(w / "prt_hits"), "--no-cache"],
                       [str(p)], expect_code=2, expect_text=("hit records", "PRTLAB_MAX_ARRAY_BYTES"),
                       max_seconds=60))
+
+    # The "garbage" pass (docs/cli.md#limits). A key twice: the parser kept the last silently.
+    p = w / "duplicate_samples.json"
+    p.write_text(json.dumps(sphere_scene(w)).replace('"samples": 16', '"samples": 16, "samples": 64'))
+    cases.append(info_case("scene/duplicate_key", p, expect_code=1,
+                           expect_text=("/prt/samples", "duplicate key")))
+    # A box of 4096 divisions: 6·4097² vertices built (> 3 GB) before the vertex limit.
+    p = w / "box_4096.json"
+    p.write_text(json.dumps(sphere_scene(w, objects=[{"primitive": "box", "params": {"divisions": 4096}}])))
+    cases.append(info_case("scene/primitive_box_4096_divisions", p, expect_code=1,
+                           expect_text=("/objects/0/params", "PRTLAB_MAX_VERTICES"), max_seconds=20))
+    # Scale 1e-120: the sphere collapsed to a point, every normal the +Y fallback, exit 0.
+    p = w / "scale_1e-120.json"
+    s = sphere_scene(w)
+    s["objects"][0]["transform"] = {"scale": 1e-120}
+    p.write_text(json.dumps(s))
+    cases.append(info_case("scene/scale_1e-120", p, expect_code=1,
+                           expect_text=("/objects/0/transform/scale",)))
+    # Every triangle zero-area: loaded with a warning, +Y normals everywhere.
+    p = w / "collinear.obj"
+    p.write_text("v 0 0 0\nv 1 1 1\nv 2 2 2\nf 1 2 3\n")
+    cases.append(info_case("obj/every_triangle_zero_area", p, expect_code=1,
+                           expect_text=("zero area",)))
+    # --out "": exit 3 (std::filesystem "cannot make absolute path").
+    p = w / "empty_out.json"
+    p.write_text(json.dumps(sphere_scene(w)))
+    cases.append(Case("io/precompute_out_empty", ["precompute", str(p), "--out", ""], ["--out"],
+                      expect_code=2, expect_text=("--out needs a value",), max_seconds=10))
+    # meta.json edited: "format": 2 was nlohmann's type_error.302 (exit 3).
+    d = w / "meta_format_2"
+    d.mkdir(exist_ok=True)
+    (d / "meta.json").write_text(json.dumps({"format": 2, "files": {}}))
+    cases.append(info_case("npy/meta_json_format_number", d, expect_code=1,
+                           expect_text=("meta.json", "format")))
     return cases
 
 
