@@ -306,8 +306,11 @@ bool Generation::lists(const std::string& name) const {
   return meta.contains("files") && meta["files"].is_object() && meta["files"].contains(name);
 }
 
-Generation open_generation(const std::string& dir, const std::vector<std::string>& need,
-                           const SceneKeys& expect) {
+namespace {
+
+/// One reading of DIR: meta.json (its text in *meta_text), then each needed file against it.
+Generation open_generation_once(const std::string& dir, const std::vector<std::string>& need,
+                                const SceneKeys& expect, std::string* meta_text) {
   const std::string rerun = ": re-run prtlab precompute";
   const std::string meta_path = dir + "/meta.json";
   std::error_code ec;
@@ -318,8 +321,9 @@ Generation open_generation(const std::string& dir, const std::vector<std::string
     throw InputError(meta_path, "",
                      "missing: " + dir + " is not a complete precompute directory" + rerun);
   Generation g{dir, {}};
+  *meta_text = read_file(meta_path);
   try {
-    g.meta = nlohmann::json::parse(read_file(meta_path));
+    g.meta = nlohmann::json::parse(*meta_text);
   } catch (const nlohmann::json::exception& e) {
     throw InputError(meta_path, "", std::string("is not valid JSON (") + e.what() + ")" + rerun);
   }
@@ -359,6 +363,30 @@ Generation open_generation(const std::string& dir, const std::vector<std::string
   check(expect.envmap, have.envmap, "envmap", "environment map");
   check(expect.glossy_vertices, have.glossy_vertices, "glossy_vertices", "set of glossy vertices");
   return g;
+}
+
+}  // namespace
+
+Generation open_generation(const std::string& dir, const std::vector<std::string>& need,
+                           const SceneKeys& expect) {
+  // A precompute publishing into DIR meanwhile swaps the whole directory between our reading of
+  // meta.json and of an array: the array then "does not match" a meta.json that is no longer
+  // DIR's. Before: that was the error ("re-run prtlab precompute", though DIR was complete).
+  // Read again while meta.json keeps changing under us; a mismatch it explains is not DIR's.
+  constexpr int kAttempts = 5;
+  for (int attempt = 1;; ++attempt) {
+    std::string meta_text;
+    try {
+      return open_generation_once(dir, need, expect, &meta_text);
+    } catch (const InputError&) {
+      std::string now;
+      try {
+        now = read_file(dir + "/meta.json");
+      } catch (const InputError&) {
+      }
+      if (attempt == kAttempts || meta_text.empty() || now == meta_text) throw;
+    }
+  }
 }
 
 }  // namespace prt

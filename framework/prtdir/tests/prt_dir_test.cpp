@@ -2,6 +2,9 @@
 // all-or-nothing on failure, stale and foreign files, and every refusal a reader makes.
 #include "prtdir/prt_dir.h"
 
+#include <atomic>
+#include <chrono>
+#include <thread>
 #include <filesystem>
 #include <functional>
 #include <fstream>
@@ -211,6 +214,34 @@ TEST_F(PrtDir, TheRootAndTheWorkingDirectoryAreNoDir) {
   EXPECT_TRUE(fs::exists(work / "prt" / "meta.json"));
   EXPECT_EQ(check_generation_dir("../prt"), (work / "prt").string());
   fs::current_path(before);
+}
+
+// A reader racing a writer: precompute publishing into DIR while render opens it. Every open
+// must see one whole generation. Before: now and then "light.npy: sha256: does not match
+// meta.json (changed since precompute wrote it): re-run prtlab precompute" — meta.json of one
+// generation against the array of the next (1 of 40 renders racing 40 precomputes by hand).
+TEST_F(PrtDir, AReaderRacingAWriterSeesOneGeneration) {
+  publish_generation(dir_, {array_file("light.npy", {0})}, {});
+  std::atomic<bool> stop{false};
+  std::thread writer([&] {
+    for (int i = 1; !stop; ++i)
+      publish_generation(dir_, {array_file("light.npy", {double(i), double(i)})}, {});
+  });
+  int opened = 0, refused = 0;
+  std::string first_refusal;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::milliseconds(1500)) {
+    try {
+      open_generation(dir_, {"light.npy"});
+      ++opened;
+    } catch (const InputError& e) {
+      if (!refused++) first_refusal = e.what();
+    }
+  }
+  stop = true;
+  writer.join();
+  EXPECT_GT(opened, 0);
+  EXPECT_EQ(refused, 0) << first_refusal;
 }
 
 TEST(SceneKeysOf, MeshAndEnvmapKeysChangeWithTheirContent) {
