@@ -86,6 +86,58 @@ void remove_dead_staging(const fs::path& parent, const std::string& name) {
   }
 }
 
+/// meta.json's structure, before any field of it is used: meta.json is not hashed, so an edit
+/// of it must be refused by field (InputError), never reach a JSON type error (exit 3) or make
+/// a reader look outside DIR. Fields the readers use: format, files (name → shape, dtype,
+/// sha256, bytes), scene_keys, stages (render's note on the lights stage).
+void check_meta(const nlohmann::json& m, const std::string& meta_path, const std::string& rerun) {
+  auto fail = [&](const std::string& field, const std::string& what) {
+    throw InputError(meta_path, field, what + rerun);
+  };
+  if (!m.is_object()) fail("", "is not a JSON object");
+  if (!m.contains("format") || !m["format"].is_string() ||
+      m["format"].get<std::string>() != kPrtDirFormat)
+    fail("format", "is not \"" + std::string(kPrtDirFormat) +
+                       "\" (written by an older prtlab, or not by prtlab)");
+  if (!m.contains("files") || !m["files"].is_object())
+    fail("files", "is missing or not an object of file records");
+  for (const auto& [name, f] : m["files"].items()) {
+    const std::string at = "files/" + name;
+    if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos ||
+        name == "meta.json")
+      fail(at, "is not the plain name of a file in the directory");
+    if (!f.is_object()) fail(at, "is not an object {shape, dtype, sha256, bytes}");
+    if (!f.contains("shape") || !f["shape"].is_array()) fail(at + "/shape", "is not an array");
+    for (size_t i = 0; i < f["shape"].size(); ++i)
+      if (!f["shape"][i].is_number_unsigned())
+        fail(at + "/shape/" + std::to_string(i), "is not a non-negative integer");
+    if (!f.contains("dtype") || !f["dtype"].is_string()) fail(at + "/dtype", "is not a string");
+    if (!f.contains("sha256") || !f["sha256"].is_string() ||
+        f["sha256"].get<std::string>().size() != 64 ||
+        f["sha256"].get<std::string>().find_first_not_of("0123456789abcdef") != std::string::npos)
+      fail(at + "/sha256", "is not 64 lowercase hex digits");
+    if (f.contains("bytes") && !f["bytes"].is_number_unsigned())
+      fail(at + "/bytes", "is not a non-negative integer");
+  }
+  if (m.contains("scene_keys")) {
+    const nlohmann::json& k = m["scene_keys"];
+    if (!k.is_object()) fail("scene_keys", "is not an object");
+    for (const auto& [key, v] : k.items())
+      if (!v.is_string()) fail("scene_keys/" + key, "is not a string");
+  }
+  if (m.contains("stages")) {
+    const nlohmann::json& st = m["stages"];
+    if (!st.is_array()) fail("stages", "is not an array");
+    for (size_t i = 0; i < st.size(); ++i) {
+      const std::string at = "stages/" + std::to_string(i);
+      if (!st[i].is_object()) fail(at, "is not an object");
+      for (const char* key : {"name", "status", "reason"})
+        if (st[i].contains(key) && !st[i][key].is_string())
+          fail(at + "/" + key, "is not a string");
+    }
+  }
+}
+
 }  // namespace
 
 nlohmann::json SceneKeys::to_json() const {
@@ -165,15 +217,41 @@ std::string file_sha256(const std::string& path) {
   return out;
 }
 
-void publish_generation(const std::string& dir_arg, const std::vector<GenerationFile>& files,
-                        nlohmann::json meta) {
-  fs::path dir = fs::path(dir_arg).lexically_normal();
-  if (dir.filename().empty()) dir = dir.parent_path();  // "out/" → "out"
+std::string check_generation_dir(const std::string& dir_arg) {
+  if (dir_arg.empty()) throw InputError("<DIR>", "", "an empty path is not a directory");
   std::error_code ec;
+  // Absolute first: "." and ".." must name the directories they are, so that the staging
+  // directory goes beside DIR (before, "--out ." staged inside DIR and copied DIR into itself).
+  fs::path dir = fs::absolute(fs::path(dir_arg), ec).lexically_normal();
+  if (ec) throw InputError(dir_arg, "", "cannot resolve the path: " + ec.message());
+  if (dir.filename().empty()) dir = dir.parent_path();  // "out/" → "out"
   if (fs::is_symlink(dir, ec)) dir = fs::canonical(dir, ec);  // swap the target, not the link
+  if (!dir.has_relative_path())
+    throw InputError(dir_arg, "", "is the root directory, not a precompute DIR of its own");
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
     throw InputError(dir_arg, "", "exists and is not a directory (expected a precompute DIR)");
-  const fs::path parent = dir.has_parent_path() ? dir.parent_path() : fs::path(".");
+  // The whole DIR is swapped for the new generation: never the directory a user works in or
+  // one above it ("--out .", "--out ..", "--out ~" from inside it).
+  const fs::path cwd = fs::weakly_canonical(fs::current_path(ec), ec);
+  const fs::path real = fs::weakly_canonical(dir, ec);
+  if (!ec && !cwd.empty()) {
+    auto c = cwd.begin();
+    auto r = real.begin();
+    while (r != real.end() && c != cwd.end() && *r == *c) ++r, ++c;
+    if (r == real.end())
+      throw InputError(dir_arg, "",
+                       "is the working directory or one above it (" + cwd.string() +
+                           "); precompute replaces DIR whole: give a directory of its own, "
+                           "e.g. --out prt");
+  }
+  return dir.string();
+}
+
+void publish_generation(const std::string& dir_arg, const std::vector<GenerationFile>& files,
+                        nlohmann::json meta) {
+  const fs::path dir = check_generation_dir(dir_arg);
+  std::error_code ec;
+  const fs::path parent = dir.parent_path();
   make_directories(parent.string());
   remove_dead_staging(parent, dir.filename().string());
   // (Built with append: GCC 12's -Wrestrict misfires on "literal" + std::string at -O3.)
@@ -228,8 +306,11 @@ bool Generation::lists(const std::string& name) const {
   return meta.contains("files") && meta["files"].is_object() && meta["files"].contains(name);
 }
 
-Generation open_generation(const std::string& dir, const std::vector<std::string>& need,
-                           const SceneKeys& expect) {
+namespace {
+
+/// One reading of DIR: meta.json (its text in *meta_text), then each needed file against it.
+Generation open_generation_once(const std::string& dir, const std::vector<std::string>& need,
+                                const SceneKeys& expect, std::string* meta_text) {
   const std::string rerun = ": re-run prtlab precompute";
   const std::string meta_path = dir + "/meta.json";
   std::error_code ec;
@@ -240,15 +321,13 @@ Generation open_generation(const std::string& dir, const std::vector<std::string
     throw InputError(meta_path, "",
                      "missing: " + dir + " is not a complete precompute directory" + rerun);
   Generation g{dir, {}};
+  *meta_text = read_file(meta_path);
   try {
-    g.meta = nlohmann::json::parse(read_file(meta_path));
+    g.meta = nlohmann::json::parse(*meta_text);
   } catch (const nlohmann::json::exception& e) {
     throw InputError(meta_path, "", std::string("is not valid JSON (") + e.what() + ")" + rerun);
   }
-  if (!g.meta.is_object() || g.meta.value("format", std::string()) != kPrtDirFormat)
-    throw InputError(meta_path, "format",
-                     "is not \"" + std::string(kPrtDirFormat) +
-                         "\" (written by an older prtlab, or not by prtlab)" + rerun);
+  check_meta(g.meta, meta_path, rerun);
   for (const std::string& name : need) {
     const std::string path = g.path(name);
     if (!g.lists(name))
@@ -267,8 +346,7 @@ Generation open_generation(const std::string& dir, const std::vector<std::string
       throw InputError(
           path, "",
           "has another size than meta.json records (changed since precompute wrote it)" + rerun);
-    const std::string want = f.value("sha256", std::string());
-    if (want.empty() || file_sha256(path) != want)
+    if (file_sha256(path) != f["sha256"].get<std::string>())
       throw InputError(path, "sha256",
                        "does not match meta.json (changed since precompute wrote it)" + rerun);
   }
@@ -285,6 +363,30 @@ Generation open_generation(const std::string& dir, const std::vector<std::string
   check(expect.envmap, have.envmap, "envmap", "environment map");
   check(expect.glossy_vertices, have.glossy_vertices, "glossy_vertices", "set of glossy vertices");
   return g;
+}
+
+}  // namespace
+
+Generation open_generation(const std::string& dir, const std::vector<std::string>& need,
+                           const SceneKeys& expect) {
+  // A precompute publishing into DIR meanwhile swaps the whole directory between our reading of
+  // meta.json and of an array: the array then "does not match" a meta.json that is no longer
+  // DIR's. Before: that was the error ("re-run prtlab precompute", though DIR was complete).
+  // Read again while meta.json keeps changing under us; a mismatch it explains is not DIR's.
+  constexpr int kAttempts = 5;
+  for (int attempt = 1;; ++attempt) {
+    std::string meta_text;
+    try {
+      return open_generation_once(dir, need, expect, &meta_text);
+    } catch (const InputError&) {
+      std::string now;
+      try {
+        now = read_file(dir + "/meta.json");
+      } catch (const InputError&) {
+      }
+      if (attempt == kAttempts || meta_text.empty() || now == meta_text) throw;
+    }
+  }
 }
 
 }  // namespace prt

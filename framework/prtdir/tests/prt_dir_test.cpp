@@ -2,7 +2,11 @@
 // all-or-nothing on failure, stale and foreign files, and every refusal a reader makes.
 #include "prtdir/prt_dir.h"
 
+#include <atomic>
+#include <chrono>
+#include <thread>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <stdexcept>
 #include <string>
@@ -130,6 +134,114 @@ TEST_F(PrtDir, ReadersRefuseWhatIsNotTheGeneration) {
   // An array removed after publishing.
   fs::remove(dir_ + "/light.npy");
   refused({"light.npy"}, {}, "", "missing");
+}
+
+// meta.json is not hashed: an edit of it (by hand, by another tool) must be refused by field
+// like a bad array, not escape as a JSON type error (exit 3). Before: nlohmann's type_error.302
+// for "format": 2 or "sha256": 5, type_error.306 for a file entry that is a number; "files":
+// null made `info DIR` call an empty directory a valid generation; a listed "../x.npy" made
+// `info DIR` hash a file outside DIR.
+TEST_F(PrtDir, AnEditedMetaJsonIsRefusedByField) {
+  const std::vector<GenerationFile> files{array_file("light.npy", {1, 2, 3})};
+  auto edited = [&](const std::function<void(nlohmann::json&)>& edit, const std::string& field) {
+    publish_generation(dir_, files, {{"scene_keys", SceneKeys{"m", "a", "e", ""}.to_json()}});
+    nlohmann::json meta = nlohmann::json::parse(read("meta.json"));
+    edit(meta);
+    std::ofstream(dir_ + "/meta.json") << meta.dump();
+    try {
+      open_generation(dir_, {"light.npy"}, SceneKeys{"m", "a", "e", ""});
+      ADD_FAILURE() << "accepted " << meta.dump();
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field(), field) << e.what();
+      EXPECT_NE(std::string(e.what()).find("re-run prtlab precompute"), std::string::npos)
+          << e.what();
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "not an InputError: " << e.what() << " for " << meta.dump();
+    }
+  };
+  using J = nlohmann::json;
+  edited([](J& m) { m["format"] = 2; }, "format");
+  edited([](J& m) { m["files"] = nullptr; }, "files");
+  edited([](J& m) { m["files"] = J::array(); }, "files");
+  edited([](J& m) { m["files"]["light.npy"] = 5; }, "files/light.npy");
+  edited([](J& m) { m["files"]["light.npy"]["sha256"] = 5; }, "files/light.npy/sha256");
+  edited([](J& m) { m["files"]["light.npy"]["bytes"] = -1; }, "files/light.npy/bytes");
+  edited([](J& m) { m["files"]["light.npy"]["bytes"] = "344"; }, "files/light.npy/bytes");
+  edited([](J& m) { m["files"]["light.npy"]["shape"] = "x"; }, "files/light.npy/shape");
+  edited([](J& m) { m["files"]["light.npy"]["shape"] = J::array({-4}); }, "files/light.npy/shape/0");
+  edited([](J& m) { m["files"]["../light.npy"] = m["files"]["light.npy"]; }, "files/../light.npy");
+  edited([](J& m) { m["files"]["light.npy"]["dtype"] = 8; }, "files/light.npy/dtype");
+  edited([](J& m) { m["scene_keys"] = 5; }, "scene_keys");
+  edited([](J& m) { m["scene_keys"]["mesh"] = 5; }, "scene_keys/mesh");
+  edited([](J& m) { m["stages"] = 5; }, "stages");
+  edited([](J& m) { m["stages"] = J::array({J{{"name", "lights"}, {"status", 5}}}); }, "stages/0/status");
+  edited([](J& m) { m["stages"] = J::array({7}); }, "stages/0");
+}
+
+// DIR is replaced whole, so it must be a directory of its own. Before: "--out ." staged inside
+// DIR and copied DIR into the staging directory within it ("cannot carry over: File exists");
+// "--out .." and "--out /" hard-linked every entry of the parent (of /) into a staging
+// directory, stopped only by the first entry that could not be linked.
+TEST_F(PrtDir, TheRootAndTheWorkingDirectoryAreNoDir) {
+  auto refused = [&](const std::string& dir, const std::string& words) {
+    try {
+      publish_generation(dir, {array_file("light.npy", {1})}, {});
+      ADD_FAILURE() << "published into " << dir;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), dir);
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+    }
+  };
+  const fs::path work = root_ / "work";
+  fs::create_directories(work / "sub");
+  std::ofstream(work / "notes.txt") << "the user's";
+  const fs::path before = fs::current_path();
+  fs::current_path(work / "sub");
+  refused("/", "root directory");
+  refused("..", "working directory or one above it");
+  refused(".", "working directory or one above it");
+  refused("./", "working directory or one above it");
+  refused((work / "sub").string(), "working directory or one above it");
+  refused(root_.string(), "working directory or one above it");
+  EXPECT_THROW(check_generation_dir("../notes.txt"), InputError);  // a file
+  // Nothing was staged or swapped: the tree is as it was.
+  EXPECT_TRUE(fs::exists(work / "notes.txt"));
+  size_t entries = 0;
+  for (const auto& e : fs::directory_iterator(work)) entries += e.path().filename() != "" ? 1 : 0;
+  EXPECT_EQ(entries, 2u);  // notes.txt, sub
+  // A sibling of the working directory is fine, given relative to it.
+  publish_generation("../prt", {array_file("light.npy", {1})}, {});
+  EXPECT_TRUE(fs::exists(work / "prt" / "meta.json"));
+  EXPECT_EQ(check_generation_dir("../prt"), (work / "prt").string());
+  fs::current_path(before);
+}
+
+// A reader racing a writer: precompute publishing into DIR while render opens it. Every open
+// must see one whole generation. Before: now and then "light.npy: sha256: does not match
+// meta.json (changed since precompute wrote it): re-run prtlab precompute" — meta.json of one
+// generation against the array of the next (1 of 40 renders racing 40 precomputes by hand).
+TEST_F(PrtDir, AReaderRacingAWriterSeesOneGeneration) {
+  publish_generation(dir_, {array_file("light.npy", {0})}, {});
+  std::atomic<bool> stop{false};
+  std::thread writer([&] {
+    for (int i = 1; !stop; ++i)
+      publish_generation(dir_, {array_file("light.npy", {double(i), double(i)})}, {});
+  });
+  int opened = 0, refused = 0;
+  std::string first_refusal;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::milliseconds(1500)) {
+    try {
+      open_generation(dir_, {"light.npy"});
+      ++opened;
+    } catch (const InputError& e) {
+      if (!refused++) first_refusal = e.what();
+    }
+  }
+  stop = true;
+  writer.join();
+  EXPECT_GT(opened, 0);
+  EXPECT_EQ(refused, 0) << first_refusal;
 }
 
 TEST(SceneKeysOf, MeshAndEnvmapKeysChangeWithTheirContent) {
