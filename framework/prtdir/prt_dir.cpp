@@ -132,8 +132,7 @@ void check_meta(const nlohmann::json& m, const std::string& meta_path, const std
       const std::string at = "stages/" + std::to_string(i);
       if (!st[i].is_object()) fail(at, "is not an object");
       for (const char* key : {"name", "status", "reason"})
-        if (st[i].contains(key) && !st[i][key].is_string())
-          fail(at + "/" + key, "is not a string");
+        if (st[i].contains(key) && !st[i][key].is_string()) fail(at + "/" + key, "is not a string");
     }
   }
 }
@@ -224,7 +223,7 @@ std::string check_generation_dir(const std::string& dir_arg) {
   // directory goes beside DIR (before, "--out ." staged inside DIR and copied DIR into itself).
   fs::path dir = fs::absolute(fs::path(dir_arg), ec).lexically_normal();
   if (ec) throw InputError(dir_arg, "", "cannot resolve the path: " + ec.message());
-  if (dir.filename().empty()) dir = dir.parent_path();  // "out/" → "out"
+  if (dir.filename().empty()) dir = dir.parent_path();        // "out/" → "out"
   if (fs::is_symlink(dir, ec)) dir = fs::canonical(dir, ec);  // swap the target, not the link
   if (!dir.has_relative_path())
     throw InputError(dir_arg, "", "is the root directory, not a precompute DIR of its own");
@@ -320,8 +319,10 @@ Generation open_generation_once(const std::string& dir, const std::vector<std::s
   if (!fs::exists(meta_path, ec))
     throw InputError(meta_path, "",
                      "missing: " + dir + " is not a complete precompute directory" + rerun);
-  Generation g{dir, {}};
+  Generation g;
+  g.dir = dir;
   *meta_text = read_file(meta_path);
+  g.meta_text = *meta_text;
   try {
     g.meta = nlohmann::json::parse(*meta_text);
   } catch (const nlohmann::json::exception& e) {
@@ -366,6 +367,21 @@ Generation open_generation_once(const std::string& dir, const std::vector<std::s
 }
 
 }  // namespace
+
+bool Generation::unchanged() const {
+  try {
+    return read_file(dir + "/meta.json") == meta_text;
+  } catch (const InputError&) {
+    return false;  // gone for a moment: the fallback publish's two renames
+  }
+}
+
+void changing_generation(const std::string& dir, int attempts) {
+  throw InputError(dir + "/meta.json", "",
+                   "changed while its arrays were read, " + std::to_string(attempts) +
+                       " times in a row (is a prtlab precompute publishing into " + dir +
+                       " again and again?)");
+}
 
 Generation open_generation(const std::string& dir, const std::vector<std::string>& need,
                            const SceneKeys& expect) {

@@ -33,6 +33,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/error.h"
 #include "envmap/envmap.h"
 #include "mesh/mesh.h"
 #include "scene/scene.h"
@@ -85,13 +86,41 @@ void publish_generation(const std::string& dir, const std::vector<GenerationFile
 struct Generation {
   std::string dir;
   nlohmann::json meta;
+  std::string meta_text;  ///< meta.json as read (it lists every file's SHA-256)
   std::string path(const std::string& name) const { return dir + "/" + name; }
   bool lists(const std::string& name) const;
+  /// DIR/meta.json still reads as it did: nothing was published into DIR since. The files are
+  /// verified before they are read, so a publish between the two (or between two files) would
+  /// mix generations of the same shapes without a word: a reader calls this after reading its
+  /// arrays and reads again when it is false (read_one_generation).
+  bool unchanged() const;
 };
 
 /// Reads DIR/meta.json and verifies the named files and the non-empty keys of `expect`
 /// (see the file comment). `need` may name files that are optional: use `lists()` first.
 Generation open_generation(const std::string& dir, const std::vector<std::string>& need,
                            const SceneKeys& expect = {});
+
+/// The failure of read_one_generation.
+[[noreturn]] void changing_generation(const std::string& dir, int attempts);
+
+/// read(Generation) → T, with g = open_generation(dir, need, expect), again while g is not
+/// unchanged() afterwards (a precompute published meanwhile); an InputError naming
+/// DIR/meta.json when it changed on each of 5 readings.
+template <typename Read>
+auto read_one_generation(const std::string& dir, const std::vector<std::string>& need,
+                         const SceneKeys& expect, Read&& read) {
+  constexpr int kAttempts = 5;
+  for (int attempt = 1;; ++attempt) {
+    const Generation g = open_generation(dir, need, expect);
+    try {
+      auto result = read(g);
+      if (g.unchanged()) return result;
+    } catch (const InputError&) {
+      if (g.unchanged()) throw;  // DIR's own fault, not a mix of two generations
+    }
+    if (attempt == kAttempts) changing_generation(dir, kAttempts);
+  }
+}
 
 }  // namespace prt

@@ -52,10 +52,10 @@ void validate_prt_arrays(const PrtArrays& a, size_t expected_vertices) {
   check_finite(a.transfer, static_cast<size_t>(a.coeffs), a.transfer_file);
 }
 
-PrtArrays load_prt_arrays(const std::string& dir, const std::string& mode, size_t expected_vertices,
-                          const SceneKeys& keys) {
+namespace {
+
+PrtArrays prt_arrays_of(const Generation& g, const std::string& mode, size_t expected_vertices) {
   PrtArrays a;
-  const Generation g = open_generation(dir, {"light.npy", "transfer_" + mode + ".npy"}, keys);
   a.light_file = g.path("light.npy");
   a.transfer_file = g.path("transfer_" + mode + ".npy");
   NpyArray light = read_npy_checked(a.light_file, {-1, 3});
@@ -73,18 +73,8 @@ PrtArrays load_prt_arrays(const std::string& dir, const std::string& mode, size_
   return a;
 }
 
-HybridArrays load_hybrid_arrays(const std::string& dir, int coeffs, const SceneKeys& keys) {
+HybridArrays hybrid_arrays_of(const Generation& g, int coeffs) {
   HybridArrays h;
-  const Generation listed = open_generation(dir, {}, keys);
-  if (!listed.lists("lights.npy")) {
-    h.note = "no lights extracted";
-    if (listed.meta.contains("stages"))
-      for (const auto& st : listed.meta["stages"])
-        if (st.value("name", "") == "lights" && st.contains("reason"))
-          h.note = st.value("status", "skipped") + ": " + st.value("reason", h.note);
-    return h;
-  }
-  const Generation g = open_generation(dir, {"lights.npy", "light_residual.npy"}, keys);
   h.source = g.path("lights.npy");
   const std::string res_file = g.path("light_residual.npy");
   const NpyArray rows = read_npy_checked(h.source, {-1, kLightColumns});
@@ -99,6 +89,30 @@ HybridArrays load_hybrid_arrays(const std::string& dir, int coeffs, const SceneK
                      "has K = " + std::to_string(res.shape[0]) + " but light.npy has K = " +
                          std::to_string(coeffs) + " (both must come from the same precompute run)");
   return h;
+}
+
+}  // namespace
+
+PrtArrays load_prt_arrays(const std::string& dir, const std::string& mode, size_t expected_vertices,
+                          const SceneKeys& keys) {
+  return read_one_generation(
+      dir, {"light.npy", "transfer_" + mode + ".npy"}, keys,
+      [&](const Generation& g) { return prt_arrays_of(g, mode, expected_vertices); });
+}
+
+HybridArrays load_hybrid_arrays(const std::string& dir, int coeffs, const SceneKeys& keys) {
+  const Generation listed = open_generation(dir, {}, keys);
+  if (!listed.lists("lights.npy")) {
+    HybridArrays h;
+    h.note = "no lights extracted";
+    if (listed.meta.contains("stages"))
+      for (const auto& st : listed.meta["stages"])
+        if (st.value("name", "") == "lights" && st.contains("reason"))
+          h.note = st.value("status", "skipped") + ": " + st.value("reason", h.note);
+    return h;
+  }
+  return read_one_generation(dir, {"lights.npy", "light_residual.npy"}, keys,
+                             [&](const Generation& g) { return hybrid_arrays_of(g, coeffs); });
 }
 
 std::vector<float> rotated_light_f32(const PrtArrays& a, const glm::dmat3& R,

@@ -4,13 +4,15 @@
 
 #include <atomic>
 #include <chrono>
-#include <thread>
+#include <cstdio>
 #include <filesystem>
-#include <functional>
 #include <fstream>
+#include <functional>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <unistd.h>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -168,13 +170,18 @@ TEST_F(PrtDir, AnEditedMetaJsonIsRefusedByField) {
   edited([](J& m) { m["files"]["light.npy"]["bytes"] = -1; }, "files/light.npy/bytes");
   edited([](J& m) { m["files"]["light.npy"]["bytes"] = "344"; }, "files/light.npy/bytes");
   edited([](J& m) { m["files"]["light.npy"]["shape"] = "x"; }, "files/light.npy/shape");
-  edited([](J& m) { m["files"]["light.npy"]["shape"] = J::array({-4}); }, "files/light.npy/shape/0");
+  edited([](J& m) { m["files"]["light.npy"]["shape"] = J::array({-4}); },
+         "files/light.npy/shape/0");
   edited([](J& m) { m["files"]["../light.npy"] = m["files"]["light.npy"]; }, "files/../light.npy");
   edited([](J& m) { m["files"]["light.npy"]["dtype"] = 8; }, "files/light.npy/dtype");
   edited([](J& m) { m["scene_keys"] = 5; }, "scene_keys");
   edited([](J& m) { m["scene_keys"]["mesh"] = 5; }, "scene_keys/mesh");
   edited([](J& m) { m["stages"] = 5; }, "stages");
-  edited([](J& m) { m["stages"] = J::array({J{{"name", "lights"}, {"status", 5}}}); }, "stages/0/status");
+  edited(
+      [](J& m) {
+        m["stages"] = J::array({J{{"name", "lights"}, {"status", 5}}});
+      },
+      "stages/0/status");
   edited([](J& m) { m["stages"] = J::array({7}); }, "stages/0");
 }
 
@@ -242,6 +249,43 @@ TEST_F(PrtDir, AReaderRacingAWriterSeesOneGeneration) {
   writer.join();
   EXPECT_GT(opened, 0);
   EXPECT_EQ(refused, 0) << first_refusal;
+}
+
+// Two arrays read after open_generation verified them: a publish in between (or between the
+// two reads) mixes generations of the same shapes, which no later check can see. The writer's
+// generation i holds i in both files; a reader must never see two different values.
+TEST_F(PrtDir, ArraysReadWhileAWriterPublishesComeFromOneGeneration) {
+  publish_generation(dir_, {array_file("a.npy", {0}), array_file("b.npy", {0})}, {});
+  std::atomic<bool> stop{false};
+  std::thread writer([&] {
+    for (int i = 1; !stop; ++i)
+      publish_generation(dir_, {array_file("a.npy", {double(i)}), array_file("b.npy", {double(i)})},
+                         {});
+  });
+  auto read_both = [&](const Generation& g) {
+    return std::pair{read_npy(g.path("a.npy")).to_f64()[0], read_npy(g.path("b.npy")).to_f64()[0]};
+  };
+  int reads = 0, mixed = 0, unprotected_mixed = 0, refused = 0;
+  std::string refusal;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::milliseconds(1500)) {
+    try {
+      const auto [a, b] = read_one_generation(dir_, {"a.npy", "b.npy"}, {}, read_both);
+      mixed += a != b;
+      ++reads;
+      const auto [ua, ub] = read_both(open_generation(dir_, {"a.npy", "b.npy"}));
+      unprotected_mixed += ua != ub;  // what a reader without the recheck gets (not asserted)
+    } catch (const InputError& e) {
+      if (!refused++) refusal = e.what();
+    }
+  }
+  stop = true;
+  writer.join();
+  EXPECT_GT(reads, 0);
+  EXPECT_EQ(mixed, 0) << "of " << reads << " reads";
+  EXPECT_EQ(refused, 0) << refusal;
+  std::printf("%d reads, %d mixed; without the recheck %d mixed\n", reads, mixed,
+              unprotected_mixed);
 }
 
 TEST(SceneKeysOf, MeshAndEnvmapKeysChangeWithTheirContent) {
