@@ -66,8 +66,9 @@ void prescan_obj(const std::string& path, const std::string& text) {
   auto at = [](size_t line) { return "line " + std::to_string(line) + ": "; };
   // A token as quoted in a message: a 1 MB "number" is not echoed whole to the terminal.
   auto quoted = [](const std::string& tok) {
-    return tok.size() <= 40 ? tok : tok.substr(0, 32) + "… (" + std::to_string(tok.size()) +
-                                        " characters)";
+    return tok.size() <= 40
+               ? tok
+               : tok.substr(0, 32) + "… (" + std::to_string(tok.size()) + " characters)";
   };
   for_each_line(text, [&](size_t line, const std::vector<std::string_view>& t) {
     const bool is_v = t[0] == "v", is_vn = t[0] == "vn";

@@ -215,17 +215,18 @@ const std::vector<Entry>& entries() {
                   {R("size", 1, "edge length"), I("divisions", 8, 1, "grid cells per face side")}},
                  [=](const auto& p) { return make_box(p.at("size"), i(p, "divisions")); },
                  [](const auto& p) { return 6 * grid_vertices(p.at("divisions")); }});
-    t.push_back({{"torus",
-                  "torus around Y in y = 0",
-                  {R("major_radius", 1, "radius of the tube's centre circle"),
-                   R("minor_radius", 0.25, "tube radius (< major_radius)"),
-                   I("segments", 64, 3, "vertices around Y"),
-                   I("sides", 32, 3, "vertices around the tube")}},
-                 [=](const auto& p) {
-                   return make_torus(p.at("major_radius"), p.at("minor_radius"), i(p, "segments"),
-                                     i(p, "sides"));
-                 },
-                 [](const auto& p) { return uint64_t(p.at("segments")) * uint64_t(p.at("sides")); }});
+    t.push_back(
+        {{"torus",
+          "torus around Y in y = 0",
+          {R("major_radius", 1, "radius of the tube's centre circle"),
+           R("minor_radius", 0.25, "tube radius (< major_radius)"),
+           I("segments", 64, 3, "vertices around Y"),
+           I("sides", 32, 3, "vertices around the tube")}},
+         [=](const auto& p) {
+           return make_torus(p.at("major_radius"), p.at("minor_radius"), i(p, "segments"),
+                             i(p, "sides"));
+         },
+         [](const auto& p) { return uint64_t(p.at("segments")) * uint64_t(p.at("sides")); }});
     t.push_back({{"sphere-on-plane",
                   "sphere resting on a plane at y = 0 (shadows)",
                   {R("radius", 1, "sphere radius"), R("plane_size", 6, "plane side length"),

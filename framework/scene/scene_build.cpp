@@ -28,13 +28,13 @@ Mesh build_object_mesh(const Scene& scene, size_t i, std::vector<std::string>* w
   for (size_t v = 0; v < m.positions.size(); ++v)
     for (int c = 0; c < 3; ++c)
       if (!(std::fabs(m.positions[v][c]) <= kMaxCoordinateMagnitude))
-        throw InputError(scene.path.empty() ? "<scene>" : scene.path,
-                         (obj.pointer.empty() ? "/objects/" + std::to_string(i) : obj.pointer) +
-                             "/transform",
-                         "moves vertex " + std::to_string(v) + " of " +
-                             (obj.mesh.empty() ? "primitive " + obj.primitive : obj.mesh) +
-                             " to coordinate " + format_limit(m.positions[v][c]) + ", beyond ±" +
-                             format_limit(kMaxCoordinateMagnitude) + " (core/limits.h)");
+        throw InputError(
+            scene.path.empty() ? "<scene>" : scene.path,
+            (obj.pointer.empty() ? "/objects/" + std::to_string(i) : obj.pointer) + "/transform",
+            "moves vertex " + std::to_string(v) + " of " +
+                (obj.mesh.empty() ? "primitive " + obj.primitive : obj.mesh) + " to coordinate " +
+                format_limit(m.positions[v][c]) + ", beyond ±" +
+                format_limit(kMaxCoordinateMagnitude) + " (core/limits.h)");
   PRT_ASSERT(obj.material >= 0 && static_cast<size_t>(obj.material) < scene.materials.size(),
              "object material index out of range");
   m.vertex_material.assign(m.positions.size(), static_cast<uint32_t>(obj.material));

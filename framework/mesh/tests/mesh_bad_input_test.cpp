@@ -175,8 +175,8 @@ TEST(ObjBadInput, NanAndInfCoordinates) {
 // normals: before, it loaded with a warning, every vertex got the +Y fallback normal, and
 // precompute went on (exit 0). A mesh with some such triangles still loads (counted, warned).
 TEST(ObjBadInput, EveryTriangleZeroAreaIsRefused) {
-  for (const char* text : {"v 0 0 0\nv 1 1 1\nv 2 2 2\nf 1 2 3\n",           // collinear
-                           "v 0 0 0\nv 0 0 0\nv 0 0 0\nf 1 2 3\n",           // one point
+  for (const char* text : {"v 0 0 0\nv 1 1 1\nv 2 2 2\nf 1 2 3\n",              // collinear
+                           "v 0 0 0\nv 0 0 0\nv 0 0 0\nf 1 2 3\n",              // one point
                            "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 1 1\nf 2 2 3\n"}) {  // repeated
     const std::string p = write_obj("flat.obj", text);
     const Failure f = failure_of([&] { load_obj(p); });
@@ -185,18 +185,18 @@ TEST(ObjBadInput, EveryTriangleZeroAreaIsRefused) {
     EXPECT_NE(f.reason.find("zero area"), std::string::npos) << f.reason;
   }
   std::vector<std::string> warnings;
-  EXPECT_EQ(load_obj(write_obj("half.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 1 2\n"),
-                     &warnings)
-                .triangle_count(),
-            2u);
+  EXPECT_EQ(
+      load_obj(write_obj("half.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 1 2\n"), &warnings)
+          .triangle_count(),
+      2u);
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_NE(warnings[0].find("1 zero-area triangles (kept)"), std::string::npos) << warnings[0];
 }
 
 // A coordinate of a million digits was echoed whole (a 1 MB error message).
 TEST(ObjBadInput, LongTokensAreShortenedInMessages) {
-  const std::string p =
-      write_obj("long.obj", "v " + std::string(1000000, '1') + "x 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  const std::string p = write_obj(
+      "long.obj", "v " + std::string(1000000, '1') + "x 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
   const Failure f = failure_of([&] { load_obj(p); });
   EXPECT_EQ(f.field, "v 1");
   EXPECT_LT(f.reason.size(), 200u) << f.reason.substr(0, 200);
