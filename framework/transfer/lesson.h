@@ -174,7 +174,8 @@ void transfer_bounce(const TransferVertex& v, const SampleSet& samples, const Ve
 
 /// Part 6 (bonus). Rotate the band-1 and band-2 coefficients of one colour channel by the
 /// rotation R (the environment turns by R: L'(ω) = L(R⁻¹ω)). in/out have 9 entries; out[0]
-/// must equal in[0].
+/// = in[0] (band 0 does not rotate: the framework keeps in[0], and warns once when out[0]
+/// differs).
 void rotate_sh_bands12(const glm::dmat3& R, const double* in, double* out);
 
 /// Part 7 (bonus). Find the brightest compact light of env (the map so far: the lights already

@@ -13,6 +13,7 @@
 #include "transfer/hit_store.h"
 #include "transfer/lesson.h"
 #include "transfer/lesson_table.h"
+#include "transfer/light_rotation.h"
 #include "transfer/transfer_solver.h"
 #include "visibility/visibility.h"
 
@@ -222,6 +223,27 @@ TEST(TransferSolver, BatchRaysAreTheVertexRaysSampleBySample) {
           << "batch at " << b << ", ray " << r << ": expected vertex " << v << ", sample " << i;
     }
   }
+}
+
+// Band 0 does not rotate: a lesson that changes out[0] is told so (once), and the rotated light
+// keeps in[0]; bands 1-2 are the lesson's. Found by a student walk-through: a lesson whose band
+// 0 was negated scored full marks without a word.
+TEST(LightRotation, ALessonThatChangesBand0IsWarnedOnce) {
+  Lesson lesson;
+  lesson.name = "band0";
+  lesson.rotate_sh_bands12 = [](const glm::dmat3&, const double* in, double* out) {
+    for (int k = 0; k < 9; ++k) out[k] = in[k];
+    out[0] = -in[0];
+  };
+  std::vector<double> in(9 * 3), out(9 * 3);
+  for (size_t i = 0; i < in.size(); ++i) in[i] = 0.1 * double(i + 1);
+  testing::internal::CaptureStderr();
+  rotate_light_rgb(lesson, glm::dmat3(1.0), 2, in.data(), out.data());
+  rotate_light_rgb(lesson, glm::dmat3(1.0), 2, in.data(), out.data());
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_NE(err.find("band 0 does not rotate"), std::string::npos) << err;
+  EXPECT_EQ(err.find("band 0", err.find("band 0") + 1), std::string::npos) << "twice: " << err;
+  for (size_t i = 0; i < in.size(); ++i) EXPECT_EQ(out[i], in[i]) << i;
 }
 
 }  // namespace
