@@ -36,6 +36,31 @@ def test_structure_messages():
     assert "was not written" in cmp(None, load_error="light.npy was not written").message
 
 
+def test_load_npy_does_not_follow_links_or_block_on_fifos(tmp_path):
+    """A step's output that is a link to another file (the reference's answer, say) is not
+    read through: before, load_npy followed it and graded the linked file."""
+    import os
+    answer = tmp_path / "answer.npy"
+    np.save(answer, np.arange(3.0))
+    (tmp_path / "light.npy").symlink_to(answer)
+    arr, err = load_npy(tmp_path / "light.npy")
+    assert arr is None and "symbolic link" in err, err
+    os.mkfifo(tmp_path / "fifo.npy")
+    arr, err = load_npy(tmp_path / "fifo.npy")
+    assert arr is None and "not a regular file" in err, err
+    arr, err = load_npy(answer)
+    assert err == "" and arr is not None and arr.tolist() == [0.0, 1.0, 2.0]
+
+
+def test_a_students_image_is_not_read_through_a_link(tmp_path):
+    from prtgrade import envmaps
+    ref = envmaps.write_exr(tmp_path / "ref.exr", np.ones((2, 4, 3), dtype=np.float32))
+    assert envmaps.read_output_exr(ref).shape == (2, 4, 3)
+    (tmp_path / "image.exr").symlink_to(ref)
+    with pytest.raises(ValueError, match="symbolic link"):
+        envmaps.read_output_exr(tmp_path / "image.exr")
+
+
 def test_load_npy_refuses_pickles(tmp_path):
     p = tmp_path / "x.npy"
     np.save(p, np.array([{"a": 1}], dtype=object), allow_pickle=True)

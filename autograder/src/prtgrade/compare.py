@@ -9,6 +9,10 @@ Order of checks (the first that fails decides the message):
 """
 from __future__ import annotations
 
+import errno
+import io
+import os
+import stat
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -27,17 +31,39 @@ class Verdict:
     structural: bool = False  # failed before numbers could be compared
 
 
-def load_npy(path: Path) -> tuple[np.ndarray | None, str]:
-    """(array, "") or (None, why). Never unpickles; refuses absurd sizes."""
+def read_output(path: Path, limit: int) -> tuple[bytes | None, str]:
+    """(the bytes of a file a student's step wrote, "") or (None, why). Opened once, not
+    following a link, and read through that descriptor: a step that left a link (or a survivor
+    that swaps the file for one after the checks, where the fallback has no PID namespace to
+    end it) does not make the grader read a file of its choosing; a FIFO does not block it."""
     path = Path(path)
-    if not path.is_file():
-        return None, f"{path.name} was not written"
-    if path.stat().st_size > MAX_NPY_BYTES:
-        return None, f"{path.name} is {path.stat().st_size >> 20} MiB, larger than any valid result"
     try:
-        return np.load(path, allow_pickle=False), ""
+        fd = os.open(path, os.O_RDONLY | os.O_NOFOLLOW | os.O_NONBLOCK | os.O_CLOEXEC)
+    except FileNotFoundError:
+        return None, f"{path.name} was not written"
+    except OSError as e:
+        if e.errno == errno.ELOOP:
+            return None, f"{path.name} is a symbolic link, not the file your code writes"
+        return None, f"{path.name} cannot be read ({e.strerror})"
+    with os.fdopen(fd, "rb") as f:
+        st = os.fstat(f.fileno())
+        if not stat.S_ISREG(st.st_mode):
+            return None, f"{path.name} was not written (it is not a regular file)"
+        if st.st_size > limit:
+            return None, f"{path.name} is {st.st_size >> 20} MiB, larger than any valid result"
+        return f.read(limit + 1)[:limit], ""
+
+
+def load_npy(path: Path) -> tuple[np.ndarray | None, str]:
+    """(array, "") or (None, why). Never unpickles; refuses absurd sizes and links
+    (read_output)."""
+    data, err = read_output(path, MAX_NPY_BYTES)
+    if data is None:
+        return None, err
+    try:
+        return np.load(io.BytesIO(data), allow_pickle=False), ""
     except Exception as e:  # noqa: BLE001 — any parse failure is the student's file
-        return None, f"{path.name} is not a valid .npy file ({type(e).__name__}: {e})"
+        return None, f"{Path(path).name} is not a valid .npy file ({type(e).__name__}: {e})"
 
 
 def fmt_pair(expected: float, got: float, min_digits: int = 6) -> tuple[str, str]:

@@ -121,6 +121,26 @@ def read_exr(path: Path) -> np.ndarray:
         return np.stack(planes, axis=-1)
 
 
+MAX_EXR_BYTES = 1 << 30  # a 16k × 16k float RGB image is 3 GiB raw; our renders are < 64 MiB
+
+
+def read_output_exr(path: Path) -> np.ndarray:
+    """read_exr of an image a student's step wrote: its bytes taken through compare.read_output
+    (no link followed, at most MAX_EXR_BYTES) into a file of the grader's own, which OpenEXR
+    then parses. ValueError with the reason when there is no such file."""
+    import tempfile
+
+    from .compare import read_output
+
+    data, err = read_output(path, MAX_EXR_BYTES)
+    if data is None:
+        raise ValueError(err)
+    with tempfile.NamedTemporaryFile(suffix=".exr") as tmp:
+        tmp.write(data)
+        tmp.flush()
+        return read_exr(Path(tmp.name))
+
+
 def write_envmap(spec: dict, path: Path) -> Path:
     return write_exr(path, image(spec))
 

@@ -184,7 +184,7 @@ def render_vertex_colours(binary, colours: np.ndarray, mode: str, work: Path, na
     if not r.ok or not out.is_file():
         return None
     try:
-        return envmaps.read_exr(out)
+        return envmaps.read_output_exr(out)
     except Exception:  # noqa: BLE001 — no picture, nothing else lost
         return None
 

@@ -60,10 +60,12 @@ def expected(case, ref, d: Path) -> None:
 
 
 def _load(path: Path) -> tuple[np.ndarray | None, str]:
-    if not path.is_file():
+    if not path.is_file() and not path.is_symlink():
         return None, f"{path.name} was not written"
     try:
-        return envmaps.read_exr(path), ""
+        return envmaps.read_output_exr(path), ""
+    except ValueError as e:  # read_output's reason: a link, not a regular file, too large
+        return None, str(e)
     except Exception as e:  # noqa: BLE001
         return None, f"{path.name} is not a readable EXR ({e})"
 
