@@ -17,6 +17,7 @@
 #include "cli/render_args.h"
 #include "core/error.h"
 #include "core/file_io.h"
+#include "core/limits.h"
 #include "envmap/envmap_convert.h"
 #include "glossy/glossy_arrays.h"
 #include "image/exr_image.h"
@@ -114,6 +115,13 @@ int run_render(const Context& ctx, const std::vector<std::string>& argv) {
       static_cast<int>(args.get_int("--width", latlong ? 1024 : scene.camera.width, 1, 16384));
   f.height = static_cast<int>(
       args.get_int("--height", latlong ? (f.width + 1) / 2 : scene.camera.height, 1, 16384));
+  // The image is one EXR: within the limit any EXR read here has (core/limits.h). 16384 x 16384
+  // passed the per-side bounds and failed in lavapipe (VK_ERROR_OUT_OF_DEVICE_MEMORY, exit 3).
+  const uint64_t pixels = uint64_t(f.width) * uint64_t(f.height);
+  if (pixels > limit_value(Limit::ImagePixels))
+    throw UsageError{"--width x --height = " + std::to_string(f.width) + " x " +
+                     std::to_string(f.height) + " = " + std::to_string(pixels) +
+                     " pixels, more than one image may have: " + limit_note(Limit::ImagePixels)};
   f.order = static_cast<int>(args.get_int("--order", -1, 0, 100));
   f.background_only = background_only;
   f.shading = hybrid_shading_arg(args);

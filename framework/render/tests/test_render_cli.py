@@ -96,6 +96,15 @@ def test_order_above_the_data_is_an_input_error(prt_dir, tmp_path):
     assert p.returncode == 2 and "--order" in p.stderr, p.stderr
 
 
+def test_an_image_larger_than_the_pixel_limit_is_a_usage_error(prt_dir, tmp_path):
+    # Each side within 16384, the image not: before, lavapipe ran out of memory (exit 3).
+    p = run(PRTLAB_REF, "render", SCENE, "--prt", prt_dir, "--out", tmp_path / "x.exr",
+            "--width", 16384, "--height", 16384)
+    assert p.returncode == 2, p.stderr
+    assert "268435456 pixels" in p.stderr and "PRTLAB_MAX_IMAGE_PIXELS" in p.stderr, p.stderr
+    assert not (tmp_path / "x.exr").exists()
+
+
 @pytest.mark.display
 def test_viewer_frames_and_screenshot(prt_dir, tmp_path):
     if shutil.which("xvfb-run") is None:
