@@ -1,6 +1,7 @@
 // prtlab precompute: scene → DIR/light.npy, DIR/transfer_<mode>.npy, DIR/meta.json.
 // The driver is precompute/precompute.h; this file only turns options into PrecomputeOptions
 // and prints the stage table.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -26,6 +27,8 @@ std::vector<TransferMode> parse_modes(const std::string& s) {
     if (!parse_transfer_mode(name, &m))
       throw UsageError{"--modes: unknown transfer mode '" + name +
                        "' (expected unshadowed, shadowed, interreflected)"};
+    if (std::find(modes.begin(), modes.end(), m) != modes.end())  // as the scene's prt.modes
+      throw UsageError{"--modes: '" + name + "' given twice"};
     modes.push_back(m);
   }
   if (modes.empty()) throw UsageError{"--modes needs at least one mode"};

@@ -127,6 +127,7 @@ SPHERE = "assignments/scenes/sphere.json"
     ["project", SPHERE, "--order", "2", "--out", ""],
     ["render", SPHERE, "--prt", "", "--out", "x.png"],
     ["report", "--out", "r", "--error-budget", "1e999"],
+    ["precompute", SPHERE, "--out", "o", "--modes", "shadowed,shadowed"],  # the scene refuses it
 ])
 def test_empty_or_non_finite_arguments_exit_2_with_usage(args, tmp_path):
     p = subprocess.run([str(PRTLAB_REF), *args], capture_output=True, text=True, timeout=60,
