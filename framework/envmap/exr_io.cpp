@@ -86,6 +86,7 @@ TexelCleanup validate_radiance(const std::string& file, std::vector<float>& rgb,
 
   TexelCleanup cleanup;
   size_t nan = 0, inf = 0, huge = 0, neg = 0;
+  bool any_positive = false;
   double neg_min = 0, huge_max = 0;
   std::vector<size_t> bad;
   for (size_t i = 0; i < n; ++i) {
@@ -104,6 +105,7 @@ TexelCleanup validate_radiance(const std::string& file, std::vector<float>& rgb,
       bad.push_back(i);
       continue;
     }
+    any_positive = any_positive || std::max({t[0], t[1], t[2]}) > 0;
     const float lo = std::min({t[0], t[1], t[2]});
     if (lo >= 0 || allow_negative) continue;
     if (lo < -tau) {
@@ -116,6 +118,15 @@ TexelCleanup validate_radiance(const std::string& file, std::vector<float>& rgb,
       for (int c = 0; c < 3; ++c) t[c] = std::max(t[c], 0.0f);
     }
   }
+  // Noise is a few texels of a positive map that came out slightly below 0. A map with no
+  // positive texel at all whose negatives all fell within the threshold (τ has the floor 1e-2
+  // when the mean is ≤ 1) is no radiance: taken for noise, every texel became 0 and the map
+  // black, without a word (found by feeding the loader garbage).
+  if (cleanup.noise_clamped > 0 && !any_positive)
+    throw InputError(file, "pixels",
+                     "no texel is positive and " + std::to_string(cleanup.noise_clamped) +
+                         " are negative (min " + format_g(cleanup.noise_min) +
+                         "): not radiance (signed data, or the wrong channels?)");
   if (bad.empty()) return cleanup;
 
   std::string what;

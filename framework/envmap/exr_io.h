@@ -32,7 +32,9 @@
 //     EnvMap::cleanup(). A channel below −τ is bad data (a signed test image, a broken
 //     conversion): 1% of the map's mean or of unit radiance is far above codec noise and far
 //     below anything physical. Scaling by max(1, ·) keeps very dark maps from rejecting noise
-//     whose size does not shrink with their exposure.
+//     whose size does not shrink with their exposure. Noise needs a map to sit on: a file with
+//     no positive texel and negatives within −τ is an InputError ("no texel is positive"),
+//     not a black map.
 //   * Bad texels → InputError(file, "pixels", "3 NaN, 1 Inf, 12 negative texels (min -2.5)"),
 //     counted per texel (a texel counts once: NaN before Inf before too large before
 //     negative), unless

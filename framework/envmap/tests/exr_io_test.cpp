@@ -144,6 +144,26 @@ TEST(ExrIo, CompressionNoiseIsAcceptedAndCounted) {
   EXPECT_NE(format_envmap_stats(envmap_stats(m), p).find("compression noise"), std::string::npos);
 }
 
+TEST(ExrIo, AMapOfOnlySmallNegativesIsNoNoise) {
+  // Every texel −4e-3: each within the noise threshold, so before this check all became 0 and
+  // the map loaded black, exit 0.
+  const std::string p = temp_path("all_negative.exr");
+  write_test_exr(p, 16, 8, {"R", "G", "B"}, Imf::FLOAT, [](int, int, int) { return -4e-3f; });
+  try {
+    (void)load_latlong_exr(p);
+    FAIL() << "an all-negative map was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no texel is positive"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(p), std::string::npos) << e.what();
+  }
+  // A black map is a map (nothing was clamped), and so is noise on a dark but positive one.
+  write_test_exr(p, 16, 8, {"R", "G", "B"}, Imf::FLOAT, [](int, int, int) { return 0.0f; });
+  EXPECT_NO_THROW((void)load_latlong_exr(p));
+  write_test_exr(p, 16, 8, {"R", "G", "B"}, Imf::FLOAT,
+                 [](int x, int, int) { return x == 0 ? 1e-3f : -4e-3f; });
+  EXPECT_NO_THROW((void)load_latlong_exr(p));
+}
+
 TEST(ExrIo, RealDwabNoiseIsAccepted) {
   // Hard edges through the lossy DWAB codec (half channels): 8×8 DCT blocks ring below 0
   // next to bright texels (OpenEXR 3.1.5: 361 texels, min −8e-6). The file must load; what
