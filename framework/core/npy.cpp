@@ -1,5 +1,6 @@
 #include "core/npy.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -61,28 +62,103 @@ void write_raw(const std::string& path, NpyType type, const void* data,
   write_file_atomic(path, out);
 }
 
-// Minimal parser for the Python dict literal numpy writes.
-std::string dict_value(const std::string& header, const std::string& key, const std::string& path) {
-  auto k = header.find("'" + key + "'");
-  if (k == std::string::npos) throw InputError(path, key, "missing from the .npy header");
-  auto colon = header.find(':', k);
-  if (colon == std::string::npos) throw InputError(path, key, "malformed .npy header");
-  size_t b = colon + 1;
-  while (b < header.size() && header[b] == ' ') ++b;
-  if (b >= header.size()) throw InputError(path, key, "malformed .npy header");
-  size_t e;
-  if (header[b] == '\'') {
-    e = header.find('\'', b + 1);
-    if (e == std::string::npos) throw InputError(path, key, "unterminated string");
-    return header.substr(b + 1, e - b - 1);
+// The header: the Python dict literal numpy writes, {'descr': '<f8', 'fortran_order': False,
+// 'shape': (3, 4), } padded with spaces and a newline. Parsed as a whole, token by token, as
+// numpy reads it (ast.literal_eval, then exactly these three keys): a search for "'shape'" took
+// one inside another key's string value, took the first of a key given twice (numpy the last),
+// and read a dimension "0x1" as 0.
+struct NpyHeader {
+  std::string descr;
+  bool fortran_order = false;
+  std::vector<std::string> shape;  ///< the dimensions' digits
+};
+
+NpyHeader parse_header(const std::string& h, const std::string& path) {
+  size_t i = 0;
+  auto fail = [&](const std::string& field, const std::string& what) -> InputError {
+    return InputError(path, field, what + " (at byte " + std::to_string(i) + " of the header)");
+  };
+  auto skip = [&] {
+    while (i < h.size() && (h[i] == ' ' || h[i] == '\t' || h[i] == '\n' || h[i] == '\r')) ++i;
+  };
+  auto expect = [&](char c, const std::string& field) {
+    skip();
+    if (i >= h.size() || h[i] != c)
+      throw fail(field, std::string("malformed .npy header: expected '") + c + "'");
+    ++i;
+  };
+  auto string = [&](const std::string& field) {
+    skip();
+    if (i >= h.size() || (h[i] != '\'' && h[i] != '"'))
+      throw fail(field, "malformed .npy header: expected a string");
+    const char q = h[i++];
+    const size_t e = h.find(q, i);
+    if (e == std::string::npos) throw fail(field, "unterminated string");
+    std::string v = h.substr(i, e - i);
+    if (v.find('\\') != std::string::npos) throw fail(field, "escapes are not supported");
+    i = e + 1;
+    return v;
+  };
+  NpyHeader out;
+  std::vector<std::string> seen;
+  expect('{', "");
+  for (;;) {
+    skip();
+    if (i < h.size() && h[i] == '}') break;
+    const std::string key = string("");
+    if (std::find(seen.begin(), seen.end(), key) != seen.end())
+      throw fail(key, "given twice in the .npy header");
+    seen.push_back(key);
+    expect(':', key);
+    skip();
+    if (key == "descr") {
+      out.descr = string(key);
+    } else if (key == "fortran_order") {
+      if (h.compare(i, 4, "True") == 0) {
+        out.fortran_order = true, i += 4;
+      } else if (h.compare(i, 5, "False") == 0) {
+        i += 5;
+      } else {
+        throw fail(key, "expected True or False");
+      }
+    } else if (key == "shape") {
+      expect('(', key);
+      for (;;) {
+        skip();
+        if (i < h.size() && h[i] == ')') break;
+        const size_t b = i;
+        while (i < h.size() && h[i] >= '0' && h[i] <= '9') ++i;
+        const size_t e = i;
+        skip();
+        if (e == b || i >= h.size() || (h[i] != ',' && h[i] != ')'))
+          throw fail(key, "bad dimension '" +
+                              h.substr(b, std::min<size_t>(h.find_first_of(",)", b) - b, 40)) +
+                              "'");
+        out.shape.push_back(h.substr(b, e - b));
+        if (h[i] == ',') ++i;
+      }
+      ++i;  // ')'
+    } else {
+      throw fail(key,
+                 "unexpected key in the .npy header (numpy writes descr, fortran_order, "
+                 "shape)");
+    }
+    skip();
+    if (i < h.size() && h[i] == ',') {
+      ++i;
+      continue;
+    }
+    skip();
+    if (i < h.size() && h[i] == '}') break;
+    throw fail(key, "malformed .npy header: expected ',' or '}'");
   }
-  if (header[b] == '(') {
-    e = header.find(')', b);
-    if (e == std::string::npos) throw InputError(path, key, "unterminated tuple");
-    return header.substr(b + 1, e - b - 1);
-  }
-  e = header.find_first_of(",}", b);
-  return header.substr(b, e - b);
+  ++i;  // '}'
+  skip();
+  if (i != h.size()) throw fail("", "malformed .npy header: text after the dict");
+  for (const char* k : {"descr", "fortran_order", "shape"})
+    if (std::find(seen.begin(), seen.end(), k) == seen.end())
+      throw InputError(path, k, "missing from the .npy header");
+  return out;
 }
 
 }  // namespace
@@ -211,7 +287,8 @@ NpyArray read_npy(const std::string& path) {
   if (offset + header_len > data.size()) throw InputError(path, "", "truncated .npy header");
   std::string header = data.substr(offset, header_len);
   NpyArray a;
-  std::string d = dict_value(header, "descr", path);
+  const NpyHeader hd = parse_header(header, path);
+  const std::string& d = hd.descr;
   if (d == "<f2")
     a.type = NpyType::F16;
   else if (d == "<f4")
@@ -227,21 +304,15 @@ NpyArray read_npy(const std::string& path) {
   else
     throw InputError(path, "descr",
                      "unsupported dtype '" + d + "' (want <f2, <f4, <f8, <i4, <u4 or |u1)");
-  if (dict_value(header, "fortran_order", path) != "False")
+  if (hd.fortran_order)
     throw InputError(path, "fortran_order",
                      "Fortran-ordered arrays are not supported; save with np.ascontiguousarray");
-  std::string shape = dict_value(header, "shape", path);
-  std::stringstream ss(shape);
-  std::string tok;
-  while (std::getline(ss, tok, ',')) {
-    size_t b = tok.find_first_not_of(' ');
-    if (b == std::string::npos) continue;
-    tok = tok.substr(b);
-    char* end = nullptr;
+  std::string shape;
+  for (const std::string& tok : hd.shape) {
+    shape += (shape.empty() ? "" : ", ") + tok;
     errno = 0;
-    long long v = std::strtoll(tok.c_str(), &end, 10);
-    if (end == tok.c_str() || v < 0 || errno == ERANGE)
-      throw InputError(path, "shape", "bad dimension '" + tok + "'");
+    const unsigned long long v = std::strtoull(tok.c_str(), nullptr, 10);
+    if (errno == ERANGE) throw InputError(path, "shape", "bad dimension '" + tok + "'");
     a.shape.push_back(static_cast<size_t>(v));
   }
   // The shape's product and byte count, without wrapping: (2^32, 2^32, 1) must not pass as 0.

@@ -75,3 +75,45 @@ TEST(Npy, MagnitudeCheckNamesTheEntry) {
   prt::write_npy(p, d, {2, 3});
   EXPECT_NO_THROW(prt::check_npy_magnitude(prt::read_npy(p), p, 1e16));
 }
+
+// The header is parsed as the dict it is (found by feeding the reader garbage): a search for
+// "'shape'" found one inside another key's string, the first of a key given twice was taken
+// where numpy takes the last, and a dimension "0x1" was read as 0.
+TEST(Npy, HeaderIsParsedAsADict) {
+  const std::string p = testing::TempDir() + "/header.npy";
+  const std::string eight(8, '\0');
+  auto reason = [&](const std::string& dict, const std::string& payload) -> std::string {
+    write_raw_file(p, raw_npy(dict, payload));
+    try {
+      prt::read_npy(p);
+    } catch (const prt::InputError& e) {
+      return e.field() + ": " + e.reason();
+    }
+    return "accepted";
+  };
+  EXPECT_EQ(reason("{'descr': '<f8', 'fortran_order': False, 'shape': (1,), }", eight), "accepted");
+  EXPECT_EQ(reason("{\"descr\": \"<f8\", \"fortran_order\": False, \"shape\": (1, )}", eight),
+            "accepted");
+  EXPECT_EQ(reason("{'descr': '<f8', 'fortran_order': False, 'shape': (), }", eight), "accepted");
+  EXPECT_NE(
+      reason("{'descr': '<f8', 'fortran_order': False, 'shape': (1,), 'shape': (2,), }", eight)
+          .find("shape: given twice"),
+      std::string::npos);
+  EXPECT_NE(reason("{'descr': '<f8', 'x': 'shape: (1,)', 'fortran_order': False, }", eight)
+                .find("x: unexpected key"),
+            std::string::npos);
+  EXPECT_NE(reason("{'descr': '<f8', 'fortran_order': False, 'shape': (0x1,), }", eight)
+                .find("shape: bad dimension '0x1'"),
+            std::string::npos);
+  EXPECT_NE(reason("{'descr': '<f8', 'fortran_order': True, 'shape': (1,), }", eight)
+                .find("fortran_order: Fortran-ordered"),
+            std::string::npos);
+  EXPECT_NE(reason("{'descr': '<f8', 'shape': (1,), }", eight).find("fortran_order: missing"),
+            std::string::npos);
+  EXPECT_NE(reason("{'descr': '<f8', 'fortran_order': False, 'shape': (1,), } x", eight)
+                .find("text after the dict"),
+            std::string::npos);
+  EXPECT_NE(reason("{'descr': '<f8', 'fortran_order': False, 'shape': (-1,), }", eight)
+                .find("bad dimension"),
+            std::string::npos);
+}
