@@ -3,6 +3,7 @@
 # (framework/render, the CLI) — the one contract of the arrays on disk.
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # SHA-256 of each file, as Python's hashlib has it
 add_library(prtlab_prtdir STATIC
+  generation_read.cpp
   prt_dir.cpp
 )
 target_link_libraries(prtlab_prtdir PUBLIC prtlab_core prtlab_mesh prtlab_envmap_texels prtlab_scene

@@ -1,5 +1,7 @@
 // Scene files → Scene (scene/scene.h). The schema is documented in docs/scenes.md; this file
 // is its executable form: one parse_* function per JSON object, each listing its keys.
+// Long on purpose: the schema's one parser, read top to bottom beside docs/scenes.md; split, its
+// class would move to a header that nothing else includes.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
