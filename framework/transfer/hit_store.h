@@ -139,7 +139,9 @@ class HitStore {
   /// vertices, --memory-budget 800M: 2 spilled chunks, 4 reads; load 5.5–7). Reading chunk c also
   /// asks the kernel to read ahead chunk c + 1 (chunk 0 after the last: the next bounce starts
   /// there), so a file that fell out of the page cache is read while chunk c is gathered. The views
-  /// last as long as the Chunk.
+  /// last as long as the Chunk. The trap a mapping brings: a page the disk fails to read is a
+  /// SIGBUS where the records are used, not an error here; the file is this store's own and
+  /// unlinked, so only a failing disk could cause one.
   struct Chunk {
     std::vector<HitBlockView> blocks;
     std::shared_ptr<const void> data;
