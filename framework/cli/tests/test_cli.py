@@ -130,7 +130,7 @@ SPHERE = "assignments/scenes/sphere.json"
     ["precompute", SPHERE, "--out", "o", "--modes", "shadowed,shadowed"],  # the scene refuses it
 ])
 def test_empty_or_non_finite_arguments_exit_2_with_usage(args, tmp_path):
-    p = subprocess.run([str(PRTLAB_REF), *args], capture_output=True, text=True, timeout=60,
+    p = subprocess.run([str(PRTLAB), *args], capture_output=True, text=True, timeout=60,
                        cwd=REPO)
     assert p.returncode == 2, f"exit {p.returncode}\n{p.stderr}"
     assert "usage:" in p.stderr, p.stderr
