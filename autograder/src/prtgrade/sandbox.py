@@ -267,7 +267,8 @@ def step_filter() -> bytes | None:
     """no_userns_filter() where this kernel installs it (probed once: a filter that cannot be
     loaded would fail every step), else None."""
     filt = no_userns_filter()
-    if filt is None or not _probe([sys.executable, "-c", _SECCOMP_LOADER, filt.hex(), "true"]):
+    if filt is None or not _probe([_loader_python(), "-I", "-c", _SECCOMP_LOADER, filt.hex(),
+                                   "true"]):
         return None
     return filt
 
@@ -591,6 +592,14 @@ def _preexec(limits: Limits):
 # Installs no_userns_filter() (hex in argv[1], after no_new_privs) and execs the rest of its
 # argv: a fresh single-threaded process of the grader's own Python (still as the grader's
 # user), since a preexec_fn is unsafe while the grader runs cases in threads.
+def _loader_python() -> str:
+    """The interpreter that loads the filter, by its real path: the step's private /tmp hides a
+    virtual environment under /tmp (a release unpacked there: every fallback step failed with
+    '.venv/bin/python: not found'), while the venv's python is a link to the system's. The
+    loader needs only the standard library (-I: no site, no PYTHON* variables)."""
+    return os.path.realpath(sys.executable)
+
+
 _SECCOMP_LOADER = r"""import ctypes, os, sys
 class Prog(ctypes.Structure):
     _fields_ = [("len", ctypes.c_ushort), ("filter", ctypes.c_char_p)]
@@ -619,7 +628,7 @@ def wrap_command(argv: list[str], limits: Limits, drop: tuple[int, int] | None,
         cmd += net_prefix()
     filt = step_filter()
     if filt is not None:  # after the namespaces (an ordinary user's needs CLONE_NEWUSER)
-        cmd += [sys.executable, "-c", _SECCOMP_LOADER, filt.hex()]
+        cmd += [_loader_python(), "-I", "-c", _SECCOMP_LOADER, filt.hex()]
     if drop is not None:
         cmd += ["setpriv", f"--reuid={drop[0]}", f"--regid={drop[1]}", "--clear-groups", "--"]
     if shutil.which("prlimit"):
