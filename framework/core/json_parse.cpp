@@ -1,5 +1,6 @@
 #include "core/json_parse.h"
 
+#include <set>
 #include <vector>
 
 #include "core/error.h"
@@ -22,10 +23,12 @@ std::string line_column(const std::string& text, size_t byte) {
   return "line " + std::to_string(line) + ", column " + std::to_string(col);
 }
 
-/// A SAX pass that builds nothing and remembers the JSON pointer (RFC 6901) of the value being
-/// parsed when the parser gives up.
-class PointerAtError : public nlohmann::json_sax<json> {
+/// A SAX pass that builds nothing and follows the JSON pointer (RFC 6901) of the value being
+/// parsed: it remembers the pointer where the parser gives up, and, with a file to name
+/// (check_unique_keys), refuses a key an object already had.
+class PointerSax : public nlohmann::json_sax<json> {
  public:
+  explicit PointerSax(const std::string* unique_keys_file = nullptr) : file_(unique_keys_file) {}
   std::string pointer, token;
   bool failed = false;
 
@@ -36,50 +39,60 @@ class PointerAtError : public nlohmann::json_sax<json> {
   bool number_float(number_float_t, const string_t&) override { return value(); }
   bool string(string_t&) override { return value(); }
   bool binary(binary_t&) override { return value(); }
-  bool start_object(std::size_t) override {
-    levels_.push_back({false, 0, ""});
-    return true;
-  }
+  bool start_object(std::size_t) override { return open(false); }
+  bool start_array(std::size_t) override { return open(true); }
+  bool end_object() override { return close(); }
+  bool end_array() override { return close(); }
   bool key(string_t& k) override {
-    levels_.back().key = k;
+    Level& l = levels_.back();
+    l.key = k;
+    if (file_ && !l.keys.insert(k).second)
+      throw InputError(*file_, current(),
+                       "duplicate key \"" + k +
+                           "\" in this object (a JSON parser keeps one of the two silently)");
     return true;
   }
-  bool end_object() override { return end(); }
-  bool start_array(std::size_t) override {
-    levels_.push_back({true, 0, ""});
-    return true;
-  }
-  bool end_array() override { return end(); }
   bool parse_error(std::size_t, const std::string& last_token,
                    const nlohmann::detail::exception&) override {
     failed = true;
     token = last_token;
-    for (const Level& l : levels_) {
-      pointer += "/";
-      if (l.array) {
-        pointer += std::to_string(l.index);
-        continue;
-      }
-      for (char c : l.key)
-        pointer += c == '~' ? std::string("~0") : c == '/' ? std::string("~1") : std::string(1, c);
-    }
+    pointer = current();
     return false;
   }
 
  private:
   struct Level {
     bool array;
-    size_t index;
+    size_t index = 0;
     std::string key;
+    std::set<std::string> keys;  ///< only with a file (check_unique_keys)
   };
+  std::string current() const {
+    std::string p;
+    for (const Level& l : levels_) {
+      p += "/";
+      if (l.array) {
+        p += std::to_string(l.index);
+        continue;
+      }
+      for (char c : l.key)
+        p += c == '~' ? std::string("~0") : c == '/' ? std::string("~1") : std::string(1, c);
+    }
+    return p;
+  }
   bool value() {
     if (!levels_.empty() && levels_.back().array) ++levels_.back().index;
     return true;
   }
-  bool end() {
+  bool open(bool array) {
+    levels_.push_back({array, 0, "", {}});
+    return true;
+  }
+  bool close() {
     levels_.pop_back();
     return value();
   }
+  const std::string* file_;
   std::vector<Level> levels_;
 };
 
@@ -125,7 +138,7 @@ json parse_json(const std::string& text, const std::string& path) {
     throw InputError(path, line_column(text, e.byte), "not valid JSON: " + msg);
   } catch (const json::exception& e) {
     // out_of_range 406 (a number overflows a double) and anything else without a position.
-    PointerAtError where;
+    PointerSax where;
     json::sax_parse(text, &where);
     if (where.failed)
       throw InputError(path, where.pointer.empty() ? "/" : where.pointer,
@@ -134,6 +147,11 @@ json parse_json(const std::string& text, const std::string& path) {
                            : std::string("not valid JSON: ") + e.what());
     throw InputError(path, "", std::string("not valid JSON: ") + e.what());
   }
+}
+
+void check_unique_keys(const std::string& text, const std::string& file) {
+  PointerSax sax(&file);
+  json::sax_parse(text, &sax);
 }
 
 }  // namespace prt

@@ -29,4 +29,11 @@ void check_json_depth(const std::string& text, const std::string& path,
 /// check_json_depth, then parse (see above).
 nlohmann::json parse_json(const std::string& text, const std::string& path);
 
+/// InputError(file, JSON pointer of the second occurrence, "duplicate key …") when an object of
+/// the JSON text has a key twice: the parser keeps the last value and drops the first silently
+/// (two "samples", or two "objects" arrays of which one is lost). text must parse. The same
+/// pointer-following SAX pass as parse_json's second pass; scenes call it (a glTF or meta.json
+/// with a duplicate key is taken as nlohmann reads it).
+void check_unique_keys(const std::string& text, const std::string& file);
+
 }  // namespace prt

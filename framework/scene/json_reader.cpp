@@ -1,7 +1,6 @@
 #include "scene/json_reader.h"
 
 #include <cmath>
-#include <set>
 #include <vector>
 
 #include "core/error.h"
@@ -9,73 +8,6 @@
 namespace prt {
 
 std::string format_number(double v) { return nlohmann::json(v).dump(); }
-
-namespace {
-
-/// A SAX pass that builds nothing: per open object the keys seen so far, per open array the
-/// index of the next element, so that a repeated key is named by its JSON pointer.
-class UniqueKeys : public nlohmann::json_sax<nlohmann::json> {
- public:
-  explicit UniqueKeys(const std::string& file) : file_(file) {}
-  bool null() override { return value(); }
-  bool boolean(bool) override { return value(); }
-  bool number_integer(number_integer_t) override { return value(); }
-  bool number_unsigned(number_unsigned_t) override { return value(); }
-  bool number_float(number_float_t, const string_t&) override { return value(); }
-  bool string(string_t&) override { return value(); }
-  bool binary(binary_t&) override { return value(); }
-  bool start_object(std::size_t) override { return open(false); }
-  bool start_array(std::size_t) override { return open(true); }
-  bool end_object() override { return close(); }
-  bool end_array() override { return close(); }
-  bool key(string_t& k) override {
-    Level& l = levels_.back();
-    l.key = k;
-    if (!l.keys.insert(k).second)
-      throw InputError(file_, pointer(),
-                       "duplicate key \"" + k +
-                           "\" in this object (a JSON parser keeps one of the two silently)");
-    return true;
-  }
-  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) override {
-    return false;  // the caller has parsed the text already
-  }
-
- private:
-  struct Level {
-    bool array;
-    size_t index = 0;
-    std::string key;
-    std::set<std::string> keys;
-  };
-  std::string pointer() const {
-    std::string p;
-    for (const Level& l : levels_)
-      p = l.array ? JsonReader::child(p, l.index) : JsonReader::child(p, l.key);
-    return p;
-  }
-  bool value() {
-    if (!levels_.empty() && levels_.back().array) ++levels_.back().index;
-    return true;
-  }
-  bool open(bool array) {
-    levels_.push_back({array, 0, "", {}});
-    return true;
-  }
-  bool close() {
-    levels_.pop_back();
-    return value();
-  }
-  const std::string& file_;
-  std::vector<Level> levels_;
-};
-
-}  // namespace
-
-void check_unique_keys(const std::string& text, const std::string& file) {
-  UniqueKeys sax(file);
-  nlohmann::json::sax_parse(text, &sax);
-}
 
 void JsonReader::fail(const std::string& pointer, const std::string& what) const {
   throw InputError(file_, pointer, what);

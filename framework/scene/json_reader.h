@@ -53,11 +53,6 @@ class JsonReader {
   std::string file_;
 };
 
-/// InputError(file, JSON pointer of the second occurrence, "duplicate key …") when an object of
-/// the JSON text has a key twice: the parser keeps the last value and drops the first silently
-/// (two "samples", or two "objects" arrays of which one is lost). text must parse.
-void check_unique_keys(const std::string& text, const std::string& file);
-
 /// "must be in [lo, hi), got 1.2"-style helpers: the number as the shortest round-trip string.
 std::string format_number(double v);
 
