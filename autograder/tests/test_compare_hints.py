@@ -272,3 +272,44 @@ def test_a_timed_out_step_hints_at_an_endless_loop():
     assert "timed out after 60 s" in msg and "Hint:" in msg and "never ends" in msg
     ok = common.step_message("project", StepResult(["prtlab"], 2, "", "bad", 0.1))
     assert "never ends" not in ok
+
+
+def test_a_students_image_is_parsed_outside_the_grader(tmp_path, monkeypatch):
+    """OpenEXR never parses a student's bytes in the grader's process (exr_child): with the
+    module poisoned here, the pixels still come back, bit for bit, from the sandboxed child."""
+    import sys
+
+    from prtgrade import envmaps, exr_child
+    if exr_child.child_works() is not None:
+        pytest.skip(f"the sandboxed parser does not run here: {exr_child.child_works()}")
+    want = np.arange(2 * 5 * 3, dtype=np.float32).reshape(2, 5, 3) / 7
+    path = envmaps.write_exr(tmp_path / "image.exr", want)
+
+    class Poison:
+        def __getattr__(self, name):
+            if name.startswith("__"):  # importlib's own look-ups (__spec__, …)
+                raise AttributeError(name)
+            raise AssertionError(f"the grader itself used OpenEXR.{name} on a student's file")
+
+    monkeypatch.setitem(sys.modules, "OpenEXR", Poison())
+    got = envmaps.read_output_exr(path)
+    assert got.dtype == np.float32 and np.array_equal(got, want)
+
+
+def test_a_file_openexr_refuses_is_named_with_the_reason(tmp_path):
+    from prtgrade import envmaps
+    (tmp_path / "image.exr").write_bytes(b"v/1\x01" + b"\x00" * 200)  # the magic, then junk
+    with pytest.raises(ValueError, match=r"image\.exr is not a readable EXR \(.+\)"):
+        envmaps.read_output_exr(tmp_path / "image.exr")
+
+
+def test_an_image_without_rgb_channels_is_named(tmp_path):
+    import OpenEXR
+
+    from prtgrade import envmaps
+    y = np.ones((2, 3), dtype=np.float32)
+    with OpenEXR.File({"compression": OpenEXR.NO_COMPRESSION, "type": OpenEXR.scanlineimage},
+                      {"Y": y}) as f:
+        f.write(str(tmp_path / "image.exr"))
+    with pytest.raises(ValueError, match=r"no channel R, G, B \(it has Y\)"):
+        envmaps.read_output_exr(tmp_path / "image.exr")

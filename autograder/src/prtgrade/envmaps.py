@@ -108,37 +108,28 @@ def write_exr(path: Path, img: np.ndarray) -> Path:
 
 
 def read_exr(path: Path) -> np.ndarray:
-    """[H, W, 3] float32 (R, G, B; a missing channel is an error)."""
-    import OpenEXR
+    """[H, W, 3] float32 (R, G, B; a missing channel is a ValueError naming it). For the
+    grader's own files; a student's image goes through read_output_exr."""
+    from .exr_child import exr_rgb
 
-    with OpenEXR.File(str(path)) as f:
-        ch = f.channels()
-        if "RGB" in ch:
-            return np.asarray(ch["RGB"].pixels, dtype=np.float32)[..., :3]
-        if "RGBA" in ch:
-            return np.asarray(ch["RGBA"].pixels, dtype=np.float32)[..., :3]
-        planes = [np.asarray(ch[c].pixels, dtype=np.float32) for c in ("R", "G", "B")]
-        return np.stack(planes, axis=-1)
+    return exr_rgb(str(path))
 
 
 MAX_EXR_BYTES = 1 << 30  # a 16k × 16k float RGB image is 3 GiB raw; our renders are < 64 MiB
 
 
 def read_output_exr(path: Path) -> np.ndarray:
-    """read_exr of an image a student's step wrote: its bytes taken through compare.read_output
-    (no link followed, at most MAX_EXR_BYTES) into a file of the grader's own, which OpenEXR
-    then parses. ValueError with the reason when there is no such file."""
-    import tempfile
-
+    """The pixels of an image a student's step wrote: its bytes taken through
+    compare.read_output (no link followed, at most MAX_EXR_BYTES) and parsed by OpenEXR in a
+    sandboxed child (exr_child: never in the grader's own process). ValueError with the reason
+    when there is no such file or it is not a readable RGB EXR."""
     from .compare import read_output
+    from .exr_child import parse_untrusted_exr
 
     data, err = read_output(path, MAX_EXR_BYTES)
     if data is None:
         raise ValueError(err)
-    with tempfile.NamedTemporaryFile(suffix=".exr") as tmp:
-        tmp.write(data)
-        tmp.flush()
-        return read_exr(Path(tmp.name))
+    return parse_untrusted_exr(data, Path(path).name)
 
 
 def write_envmap(spec: dict, path: Path) -> Path:
