@@ -1,7 +1,8 @@
 """Grade one submission: collect → build → run every case → results.json + report.html.
 
 results.json is written whatever happens: a failure before the cases run fails every planned
-test with the reason; a failure inside one case fails that case only.
+test with the reason; a failure inside one case fails that case only. A student step that times
+out costs its part one timeout: the part's later cases are failed as skipped (PartTimeouts).
 """
 from __future__ import annotations
 
@@ -21,8 +22,10 @@ from . import cases as cases_mod
 from . import report, sandbox, workspace
 from .expected import Expected
 from .parts import MODULES
+from .parts.common import TIMEOUT_HINT
 from .results import RunResult, TestResult, write_failed_everything, write_results
 from .runner import Binary, GraderError
+from .sandbox import StepResult
 from .submission import SubmissionError, collect, read_allowlist
 
 
@@ -35,6 +38,51 @@ def _planned(rubric) -> list[TestResult]:
                               tags=tags, part=c.part,
                               visibility="after_due_date" if c.hidden else "visible"))
     return out
+
+
+class PartTimeouts:
+    """The first case of each part whose student step timed out, for one student build.
+
+    The cases of a part run the same student code on other inputs, so a loop that never ends
+    in one of them hangs in the others too: waiting for each would cost the part's case count
+    times the step's limit (STEP_TIMEOUT_S, up to 180 s) in silence. After the first timeout
+    the part's cases that have not started are failed as skipped, with the timeout's hint.
+    Only a failed case whose student step was killed for its time limit counts: a slow step
+    that finishes in time, or a wrong answer, skips nothing. Other parts are not affected.
+    Thread-safe (cases run in a pool)."""
+
+    def __init__(self) -> None:
+        self._first: dict[str, tuple[str, StepResult]] = {}
+        self._lock = threading.Lock()
+
+    def record(self, part: str, case_name: str, steps: list[StepResult]) -> StepResult | None:
+        """Note a failed case's steps (case_name: the rubric's, without the part's title): the
+        step that timed out when it is its part's first timeout, else None."""
+        timed = next((r for r in steps if r.timed_out), None)
+        if timed is None:
+            return None
+        with self._lock:
+            if part in self._first:
+                return None
+            self._first[part] = (case_name, timed)
+            return timed
+
+    def skip_message(self, part: str) -> str:
+        """The output of a case of `part` skipped after its first timeout; "" if none."""
+        with self._lock:
+            if part not in self._first:
+                return ""
+            name, r = self._first[part]
+        command = r.argv[1] if len(r.argv) > 1 else "prtlab"
+        return (f'skipped: case "{name}" of this part timed out after {r.seconds:.0f} s '
+                f"(`prtlab {command}`), so this case was not run: it runs the same code and "
+                f"would most likely wait as long. Fix the timeout and grade again.\n"
+                f"Hint: {TIMEOUT_HINT}")
+
+    def first(self, part: str) -> str:
+        """The name of the part's first timed-out case ("" if none)."""
+        with self._lock:
+            return self._first[part][0] if part in self._first else ""
 
 
 def compile_errors(log: str, tree: Path) -> str:
@@ -118,8 +166,16 @@ def grade_submission(submission: Path, out_dir: Path, *, hidden: bool = False,
         expected = Expected(root, expected_mode, expected_dir)
         run.meta["expected"] = expected.mode
 
+        timeouts = PartTimeouts()
+        told_stage = threading.Lock()
+
         def one(i: int) -> None:
             c, t = rubric.cases[i], planned[i]
+            skipped = timeouts.skip_message(c.part)
+            if skipped:
+                t.score, t.ok, t.output = 0.0, False, skipped
+                t.details = {"skipped_after": timeouts.first(c.part)}
+                return
             work = scratch / f"{c.number}-{c.slug}"
             work.mkdir(parents=True)
             with sandbox.budget(work, sandbox.CASE_BUDGET) as mounted:
@@ -132,12 +188,22 @@ def grade_submission(submission: Path, out_dir: Path, *, hidden: bool = False,
             sandbox.take_back(work)  # no later step enters it (the fallback sees every folder)
 
         def grade_case(c, t, work: Path) -> None:
+            case_student = student.for_case()  # this case's steps alone (cases run in threads)
             try:
                 exp_dir = expected.get(c)
                 MODULES[c.part].prepare(c, work)
-                ok, msg, det = MODULES[c.part].grade(c, rubric.parts[c.part], student, exp_dir, work)
+                ok, msg, det = MODULES[c.part].grade(c, rubric.parts[c.part], case_student,
+                                                     exp_dir, work)
                 t.score, t.ok = (c.points if ok else 0.0), bool(ok)
                 t.output, t.details = msg, det
+                timed = timeouts.record(c.part, c.name, case_student.calls) if not ok else None
+                if timed is not None:  # told now: the student waited that long in silence
+                    left = sum(1 for o in rubric.cases if o.part == c.part) - 1
+                    with told_stage:
+                        say(f"{t.name} timed out after {timed.seconds:.0f} s: the part's "
+                            f"{left} other case{'s' if left != 1 else ''} (those not started "
+                            "yet) are skipped: failed without running; look for a loop that "
+                            "never ends")
             except GraderError as e:
                 t.score, t.ok, t.output = 0.0, False, f"grader error (not your fault; tell the staff): {e}"
             except Exception as e:  # noqa: BLE001 — one case never takes the others down

@@ -2,6 +2,7 @@
 (sandboxed). Every call is one subprocess with a timeout; nothing is imported."""
 from __future__ import annotations
 
+import dataclasses
 import os
 import shutil
 from dataclasses import dataclass, field
@@ -103,6 +104,11 @@ class Binary:
     trusted: bool
     lesson: str  # "reference" or "student"
     calls: list[sandbox.StepResult] = field(default_factory=list)
+
+    def for_case(self) -> Binary:
+        """The same program with its own, empty calls list: the steps of one case alone
+        (cases run in threads; grader.PartTimeouts reads whether one of them timed out)."""
+        return dataclasses.replace(self, calls=[])
 
     def run(self, command: str, args: list[str], cwd: Path,
             timeout_s: float | None = None,
