@@ -24,6 +24,8 @@ from pathlib import Path
 
 import numpy as np
 
+from . import shbasis
+
 # A result off by a pure scale has residual at round-off level (1e-7 for float32 transfer);
 # any other error leaves an O(1) residual. 1e-3 separates the two with room for the Monte
 # Carlo difference of a mutant that also changes which samples count.
@@ -318,3 +320,73 @@ def load_alternatives(d: Path) -> dict[str, np.ndarray]:
     with np.load(p, allow_pickle=False) as z:
         arrays = z["arrays"]
         return {str(k): arrays[i] for i, k in enumerate(z["keys"])}
+
+
+def band1_rotation(R: np.ndarray) -> np.ndarray:
+    """D_1 with c' = D_1·c for band 1 of L'(ω) = L(R⁻¹ω), in the basis of shbasis.sh_eval.
+
+    Band 1 is linear in ω: Y_1m(ω) = c_1 (P ω)_m with c_1 = √(3/(4π)) and P a signed axis
+    permutation (read off sh_eval at the axes: (−y, z, −x) for m = −1, 0, 1 with the CS
+    phase). Σ c'_m Y_1m(ω) = Σ c_m Y_1m(R⁻¹ω) for all ω gives Pᵀc' = R Pᵀc, so
+    D_1 = P R Pᵀ (P is orthogonal)."""
+    P = shbasis.sh_eval(1, np.eye(3))[:, 1:4].T / math.sqrt(3 / (4 * math.pi))
+    R = np.asarray(R, dtype=np.float64)
+    return P @ R @ P.T
+
+
+# What a band-1 index mistake in rotate_sh_bands12 gives (band1_index_alternatives).
+BAND1_TEXTS = {
+    "band1-reads-0": "band 1 is off by one: your out[1..3] are band 1's rotation applied to "
+                     "in[0..2] (coefficients 0–2, band 0 included) instead of in[1..3]. Band l "
+                     "is k = l² … l²+2l (k = l(l+1)+m): band 1 is k = 1, 2, 3",
+    "band1-reads-2": "band 1 is off by one: your out[1..3] are band 1's rotation applied to "
+                     "in[2..4] instead of in[1..3]. Band l is k = l² … l²+2l (k = l(l+1)+m): "
+                     "band 1 is k = 1, 2, 3",
+    "band1-writes-0": "band 1 is off by one: its rotated coefficients are written to "
+                      "out[0..2] instead of out[1..3] (your out[1..2] hold the rotated m = 0, 1 "
+                      "and out[3] is 0). Band l is k = l² … l²+2l (k = l(l+1)+m): band 1 is "
+                      "k = 1, 2, 3, and out[0] = in[0]",
+    "band1-writes-2": "band 1 is off by one: its rotated coefficients are written to "
+                      "out[2..4] instead of out[1..3] (your out[1] is 0, out[2..3] hold the "
+                      "rotated m = −1, 0). Band l is k = l² … l²+2l (k = l(l+1)+m): band 1 is "
+                      "k = 1, 2, 3",
+    "band1-xyz": "band 1 is permuted: your out[1..3] are R·in[1..3], as if (c_{1,−1}, c_{1,0}, "
+                 "c_{1,1}) were (x, y, z). Band 1 is Y_1m ∝ (−y, z, −x) for m = −1, 0, 1 (CS "
+                 "phase, z up), so its rotation is that signed permutation of R, not R",
+}
+
+
+def band1_index_alternatives(light: np.ndarray, exp: np.ndarray,
+                             R: np.ndarray) -> dict[str, np.ndarray]:
+    """{key of BAND1_TEXTS: what that mistake gives}, from the light in[K, 3] (coefficient,
+    channel), the expected rotation exp of it by R, and R; {} for a light without band 2.
+
+    The framework calls rotate_sh_bands12 once per channel with out[0..8] zeroed, keeps in[0]
+    whatever out[0] holds and takes out[1..8] (transfer/light_rotation.cpp). With
+    D_1 = band1_rotation(R) and everything outside band 1 as expected:
+      reads-0 / reads-2    out[1..3] = D_1·in[0..2] / D_1·in[2..4] (the input window shifted)
+      writes-0             out[0..2] = D_1·in[1..3]: out[1..2] = its m = 0, 1, out[3] = 0
+      writes-2             out[2..4] = D_1·in[1..3], band 2 written after it: out[1] = 0,
+                           out[2..3] = its m = −1, 0
+      xyz                  out[1..3] = R·in[1..3] (band 1 taken for (x, y, z), no P)"""
+    L = np.asarray(light, dtype=np.float64)
+    E = np.asarray(exp, dtype=np.float64)
+    if L.shape != E.shape or L.ndim != 2 or L.shape[0] < 9:
+        return {}
+    D = band1_rotation(R)
+    rotated = D @ L[1:4]
+    alts = {}
+    for key, lo in (("band1-reads-0", 0), ("band1-reads-2", 2)):
+        a = E.copy()
+        a[1:4] = D @ L[lo:lo + 3]
+        alts[key] = a
+    a = E.copy()
+    a[1:3], a[3] = rotated[1:3], 0.0
+    alts["band1-writes-0"] = a
+    a = E.copy()
+    a[1], a[2:4] = 0.0, rotated[0:2]
+    alts["band1-writes-2"] = a
+    a = E.copy()
+    a[1:4] = np.asarray(R, dtype=np.float64) @ L[1:4]
+    alts["band1-xyz"] = a
+    return alts

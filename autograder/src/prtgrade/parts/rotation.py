@@ -5,7 +5,9 @@ to rotate bands 1–2 but its own).
 Hints: what R⁻¹ instead of R, band 2 left alone, bands 1–2 unrotated or zero would give. The
 R⁻¹ array comes from Python's least-squares rotation (shmath.rotate_sh_fit, instructor-only),
 so all of them are computed at expected-data time, once the R version reproduces the
-reference, and saved with the expected data (alternatives.npz, hints.save_alternatives)."""
+reference, and saved with the expected data (alternatives.npz, hints.save_alternatives).
+Band 1's index mistakes (a window off by one, band 1 taken for (x, y, z)) need only R and the
+light: hints.band1_index_alternatives computes them at grading time, from shipped modules."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -74,9 +76,18 @@ def grade(case, part, student, exp_dir: Path, work: Path):
     got, err = load_npy(work / "rotated.npy")
     v = compare_arrays(got, exp, rtol=part.settings["rtol"], what="rotated.npy", dtype="float64",
                        labels=LABELS, load_error=err)
-    hs = []
-    if not v.ok and not v.structural:
-        alts = hints.load_alternatives(exp_dir)
-        hs = hints.diagnose(got, exp, alternatives=[(k, alts[k], TEXTS[k]) for k in TEXTS
-                                                    if k in alts], alt_tol=1e-6)
+    hs = (diagnose(case, exp_dir, got, exp) if got is not None and not v.ok and not v.structural
+          else [])
     return v.ok, message(v, hs), details(v, hs)
+
+
+def diagnose(case, exp_dir: Path, got: np.ndarray, exp: np.ndarray) -> list[hints.Hint]:
+    """The hints for a wrong rotated.npy: the saved alternatives (TEXTS) and band 1's index
+    mistakes (hints.BAND1_TEXTS), matched to round-off (1e-6: every one is exact arithmetic
+    on the same light)."""
+    alts = hints.load_alternatives(exp_dir)
+    band1 = hints.band1_index_alternatives(load_expected(exp_dir / "light.npy"), exp,
+                                           shbasis.rotation_xyz_deg(case.params["rotate_deg"]))
+    return hints.diagnose(got, exp, alternatives=[(k, alts[k], TEXTS[k]) for k in TEXTS
+                                                  if k in alts] +
+                          [(k, a, hints.BAND1_TEXTS[k]) for k, a in band1.items()], alt_tol=1e-6)
