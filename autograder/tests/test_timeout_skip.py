@@ -13,7 +13,7 @@ import time
 import numpy as np
 import pytest
 
-from prtgrade import cases, envmaps, shmath
+from prtgrade import cases, envmaps, gradebook, shmath
 from prtgrade.grader import grade_submission
 from prtgrade.parts import glossy
 from prtgrade.parts.common import TIMEOUT_HINT
@@ -137,6 +137,10 @@ def test_a_hang_costs_one_timeout_per_part(course):
     assert by_name["Part 1: constant blue"]["status"] == "failed"
     assert by_name["Part 1: constant blue"]["score"] == 0
     assert "skipped" in by_name["Part 1: constant blue"]["output"]
+    assert len(doc["tests"]) == 4 and doc["score"] == pytest.approx(6)
+    # the gradebook's row: every planned case counted, skipped ones at 0 of their points
+    assert gradebook.parts_of(run) == {"light": {"score": 0.0, "max": 9.0, "bonus": False},
+                                       "glossy": {"score": 6.0, "max": 6.0, "bonus": True}}
 
 
 def test_two_workers_pay_at_most_two_timeouts(course):
