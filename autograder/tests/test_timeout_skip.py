@@ -164,3 +164,16 @@ def test_a_wrong_answer_skips_nothing(course):
     light = [t for t in run.tests if t.part == "light"]
     assert not any(t.passed for t in light)
     assert not any("skipped" in t.output for t in light)
+
+
+def test_a_timeout_after_a_case_that_ended_skips_nothing(course):
+    """The code ended on the part's first input: a later case that times out (think of a hidden
+    case with more samples) costs only itself, and the case after it is still run and passes."""
+    _, run, _, stages, _ = course('case "$PWD" in *constant-orange*) while :; do :; done;; '
+                                  '*) ' + CORRECT + ';; esac')
+    light = {t.name: t for t in run.tests if t.part == "light"}
+    assert light["Part 1: constant white"].passed
+    assert "timed out after" in light["Part 1: constant orange"].output
+    assert light["Part 1: constant blue"].passed, light["Part 1: constant blue"].output
+    assert not any("skipped" in t.output for t in light.values())
+    assert not any("other case" in s for s in stages)

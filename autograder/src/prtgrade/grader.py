@@ -48,21 +48,30 @@ class PartTimeouts:
     times the step's limit (STEP_TIMEOUT_S, up to 180 s) in silence. After the first timeout
     the part's cases that have not started are failed as skipped, with the timeout's hint.
     Only a failed case whose student step was killed for its time limit counts: a slow step
-    that finishes in time, or a wrong answer, skips nothing. Other parts are not affected.
-    Thread-safe (cases run in a pool)."""
+    that finishes in time, or a wrong answer, skips nothing. Nor does a timeout once a case
+    of its part has finished in time (passed or not): the code then ends on some inputs, and
+    a case that times out on a larger one (a hidden case with more samples) must not cost the
+    others their points. Other parts are not affected. Thread-safe (cases run in a pool)."""
 
     def __init__(self) -> None:
         self._first: dict[str, tuple[str, StepResult]] = {}
+        self._finished: set[str] = set()
         self._lock = threading.Lock()
+
+    def finished(self, part: str) -> None:
+        """A case of `part` ran to its end without a timeout: no later timeout skips."""
+        with self._lock:
+            self._finished.add(part)
 
     def record(self, part: str, case_name: str, steps: list[StepResult]) -> StepResult | None:
         """Note a failed case's steps (case_name: the rubric's, without the part's title): the
         step that timed out when it is its part's first timeout, else None."""
         timed = next((r for r in steps if r.timed_out), None)
         if timed is None:
+            self.finished(part)
             return None
         with self._lock:
-            if part in self._first:
+            if part in self._first or part in self._finished:
                 return None
             self._first[part] = (case_name, timed)
             return timed
@@ -197,6 +206,8 @@ def grade_submission(submission: Path, out_dir: Path, *, hidden: bool = False,
                 t.score, t.ok = (c.points if ok else 0.0), bool(ok)
                 t.output, t.details = msg, det
                 timed = timeouts.record(c.part, c.name, case_student.calls) if not ok else None
+                if ok:
+                    timeouts.finished(c.part)
                 if timed is not None:  # told now: the student waited that long in silence
                     left = sum(1 for o in rubric.cases if o.part == c.part) - 1
                     with told_stage:
