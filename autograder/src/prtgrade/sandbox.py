@@ -42,11 +42,16 @@ What a step gets under bwrap (docs/instructor-guide.md, "Safety"):
   * a clean environment (only what the step lists, plus PATH/HOME/LANG) and a wall-clock
     timeout; on expiry bwrap is killed and the namespace with it.
 Captured output is truncated to Limits.keep_output bytes for the report.
+
+This module chooses the mechanism and runs a step (run_step); beside it, one concept each:
+  sandbox_quota      the write quota counted while a step runs where no budget tmpfs holds it;
+  sandbox_leftovers  what a step left, made safe to walk and read (flatten, scrub);
+  seccomp            the no-user-namespace filter and the fallback's loader for it.
+Their public names are importable from here too.
 """
 from __future__ import annotations
 
 import ctypes
-import errno
 import json
 import os
 import pwd
@@ -54,9 +59,7 @@ import resource
 import select
 import shutil
 import signal
-import stat
 import subprocess
-import sys
 import tempfile
 import time
 from contextlib import contextmanager
@@ -64,32 +67,25 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
 
+from . import seccomp
+from .sandbox_leftovers import dir_size as dir_size, flatten as flatten, scrub as scrub
+from .sandbox_quota import (CASE_BUDGET as CASE_BUDGET, CASE_INODES as CASE_INODES,
+                            MAX_DEPTH as MAX_DEPTH, MAX_REL_PATH as MAX_REL_PATH,
+                            WATCH_S as WATCH_S, Quota as Quota,
+                            private_tmp_usage as private_tmp_usage,
+                            quota_exceeded as quota_exceeded, tree_usage as tree_usage,
+                            wait_watched)
+from .seccomp import no_userns_filter as no_userns_filter
+
 MiB = 1 << 20
 GiB = 1 << 30
 
 MECHANISMS = ("bwrap", "bwrap-userns", "unshare")
-# Everything one case step may write (its directory and /tmp together): the per-directory
-# limit the parts always had (parts/common.py MAX_WORK_BYTES), now enforced while it writes.
-# A tmpfs holds it in memory: at most this much per case running at once (--jobs).
-CASE_BUDGET = 512 * MiB
-# Files (inodes) that budget may hold: an empty file costs none of its bytes but ~1 KB of kernel
-# memory no rlimit counts (60 000 made in 3 s by a shell loop before this limit). A case writes a
-# handful of arrays and images, and Mesa's shader cache some dozens.
-CASE_INODES = 16384
 # /etc entries a step may need: the dynamic loader's cache, Debian's alternatives (c++ → g++),
 # Vulkan and Mesa configuration (lavapipe), and ccache's configuration for the compile.
 ETC_ENTRIES = ("ld.so.cache", "ld.so.conf", "ld.so.conf.d", "alternatives", "vulkan", "drirc",
                "ccache.conf", "localtime", "nsswitch.conf", "passwd", "group")
 TMP_NAME = ".prtgrade-tmp"
-# Without a budget tmpfs (no mount rights) a step's writes are counted while it runs (Quota),
-# every WATCH_S: what it can write past a limit is what it writes in that time (a compiled loop
-# made ~17 000 empty files a second on disk, ~70 000 in a tmpfs /tmp, before it was counted).
-WATCH_S = 0.2
-# Folders nested deeper than this below a step's directory (or past MAX_REL_PATH characters)
-# are refused while it runs and moved up afterwards (flatten): os.walk and shutil.rmtree
-# recurse once per level (RecursionError past ~1000) and paths stop at PATH_MAX (4096).
-MAX_DEPTH = 64
-MAX_REL_PATH = 1024
 _SYSTEM_TOP = {"usr", "bin", "sbin", "lib", "lib32", "lib64", "libx32", "etc", "sys", "proc", "dev"}  # the step's /tmp inside a budget directory
 
 
@@ -112,18 +108,6 @@ class View:
     ro: list[Path] = field(default_factory=list)
     rw: list[Path] = field(default_factory=list)
     tmp: Path | None = None
-
-
-@dataclass
-class Quota:
-    """What a step may write where no budget tmpfs holds it (the grader may not mount): its
-    writable directories and its private /tmp together hold at most `files` entries and
-    `nbytes` bytes. run_step counts them every WATCH_S while the step runs and kills it once
-    over (StepResult.refused says so)."""
-
-    dirs: list[Path]
-    files: int = CASE_INODES
-    nbytes: int = CASE_BUDGET
 
 
 @dataclass
@@ -215,60 +199,12 @@ def _system_args() -> list[str]:
     return args + ["--proc", "/proc", "--dev", "/dev"]
 
 
-# A seccomp filter (classic BPF over struct seccomp_data) for the step: unshare() and clone()
-# with CLONE_NEWUSER fail with EPERM, clone3() (whose flags it cannot read) with ENOSYS, so
-# glibc falls back to clone() for threads and fork; another ABI's syscalls (i386, x32) fail.
-# Without it a step (nobody, no capabilities) made its own user and mount namespace and a tmpfs
-# of half the RAM there, outside every budget. (syscall numbers of unshare, clone, clone3)
-_SYSCALLS = {"x86_64": (0xC000003E, 272, 56, 435), "aarch64": (0xC00000B7, 97, 220, 435)}
-_CLONE_NEWUSER = 0x10000000
-
-
-@lru_cache(maxsize=1)
-def no_userns_filter() -> bytes | None:
-    """The filter program (bwrap --seccomp reads it from an fd), None on other machines."""
-    import platform
-    import struct
-
-    machine = platform.machine()
-    if machine not in _SYSCALLS:
-        return None
-    arch, unshare, clone, clone3 = _SYSCALLS[machine]
-    ld, jeq, jge, jset, ret = 0x20, 0x15, 0x35, 0x45, 0x06
-    allow, eperm, enosys = 0x7FFF0000, 0x00050000 | errno.EPERM, 0x00050000 | errno.ENOSYS
-    # (code, jump-if-true label, jump-if-false label, k); labels: next instruction = None
-    prog: list[tuple[int, str | None, str | None, int]] = [
-            (ld, None, None, 4),  # arch
-            (jeq, None, "eperm", arch),
-            (ld, None, None, 0)]  # syscall number
-    if machine == "x86_64":
-        prog.append((jge, "eperm", None, 0x40000000))  # the x32 ABI
-    prog += [(jeq, "enosys", None, clone3),
-             (jeq, "flags", None, unshare),
-             (jeq, "flags", None, clone),
-             (ret, None, None, allow)]
-    labels = {"flags": len(prog)}
-    prog += [(ld, None, None, 16),  # args[0], low 32 bits (little-endian)
-             (jset, "eperm", None, _CLONE_NEWUSER),
-             (ret, None, None, allow)]
-    labels["eperm"] = len(prog)
-    prog.append((ret, None, None, eperm))
-    labels["enosys"] = len(prog)
-    prog.append((ret, None, None, enosys))
-    out = b""
-    for i, (code, jt, jf, k) in enumerate(prog):
-        rel = [0 if t is None else labels[t] - i - 1 for t in (jt, jf)]
-        out += struct.pack("=HBBI", code, rel[0], rel[1], k)
-    return out
-
-
 @lru_cache(maxsize=1)
 def step_filter() -> bytes | None:
     """no_userns_filter() where this kernel installs it (probed once: a filter that cannot be
     loaded would fail every step), else None."""
     filt = no_userns_filter()
-    if filt is None or not _probe([_loader_python(), "-I", "-c", _SECCOMP_LOADER, filt.hex(),
-                                   "true"]):
+    if filt is None or not _probe(seccomp.loader_argv(filt) + ["true"]):
         return None
     return filt
 
@@ -589,28 +525,6 @@ def _preexec(limits: Limits):
     return fn
 
 
-# Installs no_userns_filter() (hex in argv[1], after no_new_privs) and execs the rest of its
-# argv: a fresh single-threaded process of the grader's own Python (still as the grader's
-# user), since a preexec_fn is unsafe while the grader runs cases in threads.
-def _loader_python() -> str:
-    """The interpreter that loads the filter, by its real path: the step's private /tmp hides a
-    virtual environment under /tmp (a release unpacked there: every fallback step failed with
-    '.venv/bin/python: not found'), while the venv's python is a link to the system's. The
-    loader needs only the standard library (-I: no site, no PYTHON* variables)."""
-    return os.path.realpath(sys.executable)
-
-
-_SECCOMP_LOADER = r"""import ctypes, os, sys
-class Prog(ctypes.Structure):
-    _fields_ = [("len", ctypes.c_ushort), ("filter", ctypes.c_char_p)]
-code = bytes.fromhex(sys.argv[1])
-libc = ctypes.CDLL(None, use_errno=True)
-prog = Prog(len(code) // 8, code)
-if libc.prctl(38, 1, 0, 0, 0) != 0 or libc.prctl(22, 2, ctypes.byref(prog), 0, 0) != 0:
-    sys.exit(f"prtgrade: seccomp filter refused: {os.strerror(ctypes.get_errno())}")
-os.execvp(sys.argv[2], sys.argv[2:])
-"""
-
 
 def wrap_command(argv: list[str], limits: Limits, drop: tuple[int, int] | None,
                  isolate_net: bool, tmp_keep: list[str] | None = None) -> tuple[list[str], bool]:
@@ -628,7 +542,7 @@ def wrap_command(argv: list[str], limits: Limits, drop: tuple[int, int] | None,
         cmd += net_prefix()
     filt = step_filter()
     if filt is not None:  # after the namespaces (an ordinary user's needs CLONE_NEWUSER)
-        cmd += [_loader_python(), "-I", "-c", _SECCOMP_LOADER, filt.hex()]
+        cmd += seccomp.loader_argv(filt)
     if drop is not None:
         cmd += ["setpriv", f"--reuid={drop[0]}", f"--regid={drop[1]}", "--clear-groups", "--"]
     if shutil.which("prlimit"):
@@ -727,154 +641,6 @@ def _read_child_pid(info_r: int, timeout: float) -> int | None:
     return pid if isinstance(pid, int) else None
 
 
-def tree_usage(dirs: list[Path], max_files: int) -> tuple[int, int]:
-    """(entries, bytes of regular files) under dirs, links not followed; stops counting once
-    past max_files entries (a flood costs one bounded walk). A folder nested deeper than
-    MAX_DEPTH, or too long a path to read, counts as max_files + 1 (what lies below could not
-    be counted)."""
-    files = nbytes = 0
-    stack = [(str(d), 0) for d in dirs]
-    while stack and files <= max_files:
-        path, depth = stack.pop()
-        if depth > MAX_DEPTH:
-            return max_files + 1, nbytes
-        try:
-            it = os.scandir(path)
-        except OSError as err:
-            if err.errno == errno.ENAMETOOLONG:
-                return max_files + 1, nbytes
-            continue
-        with it:
-            for entry in it:
-                files += 1
-                try:
-                    if entry.is_dir(follow_symlinks=False):
-                        stack.append((entry.path, depth + 1))
-                    elif entry.is_file(follow_symlinks=False):
-                        nbytes += entry.stat(follow_symlinks=False).st_size
-                except OSError:
-                    pass
-                if files > max_files:
-                    break
-    return files, nbytes
-
-
-_DIR_FLAGS = os.O_RDONLY | os.O_DIRECTORY | os.O_NOFOLLOW
-
-
-def _open_chain(root_fd: int, chain: list[str]) -> int | None:
-    """An fd of root/chain[0]/chain[1]/…, each opened relative to the last (no long paths,
-    no links followed); None when a step of it is gone or not a folder."""
-    fd = os.dup(root_fd)
-    try:
-        for name in chain:
-            nfd = os.open(name, _DIR_FLAGS, dir_fd=fd)
-            os.close(fd)
-            fd = nfd
-    except OSError:
-        os.close(fd)
-        return None
-    return fd
-
-
-def flatten(root: Path) -> int:
-    """Move every folder below root nested deeper than MAX_DEPTH (or past MAX_REL_PATH
-    characters) up to root's top level, as .prtgrade-deep-N, so that os.walk, shutil.rmtree
-    and paths handle what a step left (2100 nested one-letter folders raised RecursionError
-    in both). Iterative, by fds, links not followed. Returns how many folders moved."""
-    try:
-        root_fd = os.open(root, _DIR_FLAGS)
-    except OSError:
-        return 0
-    moved = serial = 0
-    todo: list[list[str]] = [[]]
-    try:
-        while todo:
-            chain = todo.pop()
-            fd = _open_chain(root_fd, chain)
-            if fd is None:
-                continue
-            try:
-                with os.scandir(fd) as it:
-                    subdirs = [e.name for e in it if e.is_dir(follow_symlinks=False)]
-                length = sum(len(n) + 1 for n in chain)
-                for name in subdirs:
-                    if len(chain) < MAX_DEPTH and length + len(name) < MAX_REL_PATH:
-                        todo.append(chain + [name])
-                        continue
-                    new = ""
-                    for _ in range(2 * CASE_INODES):  # a free name at the top (the step took some?)
-                        new = f".prtgrade-deep-{serial}"
-                        serial += 1
-                        try:
-                            os.rename(name, new, src_dir_fd=fd, dst_dir_fd=root_fd)
-                            break
-                        except FileNotFoundError:
-                            new = ""
-                            break
-                        except OSError:
-                            new = ""
-                    if new:
-                        moved += 1
-                        todo.append([new])
-            except OSError:
-                pass
-            finally:
-                os.close(fd)
-    finally:
-        os.close(root_fd)
-    return moved
-
-
-def private_tmp_usage(pid: int) -> tuple[int, int]:
-    """(inodes, bytes) used in the /tmp of process pid when that is a file system of its own
-    (bwrap's or the fallback's private tmpfs), read with one statvfs through /proc/PID/root;
-    (0, 0) when it is the grader's /tmp or the process is gone."""
-    tmp = f"/proc/{pid}/root/tmp"
-    try:
-        if os.stat(tmp).st_dev == os.stat("/tmp").st_dev:
-            return 0, 0
-        st = os.statvfs(tmp)
-    except OSError:
-        return 0, 0
-    return max(0, st.f_files - st.f_ffree - 1), (st.f_blocks - st.f_bfree) * st.f_frsize
-
-
-def quota_exceeded(quota: Quota, pid: int | None) -> str:
-    """The refusal when the step's directories and private /tmp hold more than the quota."""
-    files, nbytes = tree_usage(quota.dirs, quota.files)
-    if pid is not None:
-        tf, tb = private_tmp_usage(pid)
-        files, nbytes = files + tf, nbytes + tb
-    if files > quota.files:
-        return (f"created more than {quota.files} files (its directory and /tmp together), "
-                f"or folders nested more than {MAX_DEPTH} levels deep: the limit for one step: "
-                "killed and refused")
-    if nbytes > quota.nbytes:
-        return (f"wrote more than {quota.nbytes >> 20} MiB, the limit for everything one step "
-                "writes (its directory and /tmp together): killed and refused")
-    return ""
-
-
-def _wait_watched(proc: subprocess.Popen, deadline: float, quota: Quota | None,
-                  pid: int | None) -> tuple[bool, str]:
-    """Wait for proc until the deadline, counting its writes every WATCH_S against quota.
-    Returns (timed out, the quota's refusal or "")."""
-    while True:
-        left = deadline - time.monotonic()
-        if left <= 0:
-            return True, ""
-        try:
-            proc.wait(timeout=min(left, WATCH_S) if quota is not None else left)
-            return False, ""
-        except subprocess.TimeoutExpired:
-            pass
-        if quota is not None:
-            over = quota_exceeded(quota, pid)
-            if over:
-                return False, over
-
-
 def _wait_namespace_gone(pid: int, timeout: float = 10.0) -> None:
     """Wait until bwrap's PID 1 (and with it the whole PID namespace) is gone: after a
     SIGKILL of bwrap the kernel tears the namespace down asynchronously."""
@@ -943,7 +709,7 @@ def run_step(argv: list[str], cwd: Path, limits: Limits | None = None,
             if info_w is not None and info_r is not None:
                 os.close(info_w)
                 ns_pid = _read_child_pid(info_r, min(10.0, limits.timeout_s))
-            timed_out, over = _wait_watched(proc, start + limits.timeout_s, quota,
+            timed_out, over = wait_watched(proc, start + limits.timeout_s, quota,
                                             ns_pid or proc.pid)
             if timed_out or over:
                 try:
@@ -976,37 +742,3 @@ def run_step(argv: list[str], cwd: Path, limits: Limits | None = None,
                           refused=over)
 
 
-def scrub(path: Path) -> list[str]:
-    """Remove what a step left in its directory that is not a regular file or a directory
-    (symbolic links, FIFOs, sockets, devices), without following anything; hard-linked files
-    lose their extra names too. Returns the removed paths, relative to `path`: the grader then
-    never reads through a link a student planted (say light.npy → the expected data)."""
-    removed: list[str] = []
-    path = Path(path)
-    for root, dirs, files in os.walk(path, followlinks=False):
-        for name in list(dirs) + files:
-            p = os.path.join(root, name)
-            try:
-                st = os.lstat(p)
-            except FileNotFoundError:
-                continue
-            if stat.S_ISDIR(st.st_mode):
-                continue
-            if stat.S_ISREG(st.st_mode) and st.st_nlink == 1:
-                continue
-            os.unlink(p)
-            if name in dirs:
-                dirs.remove(name)
-            removed.append(os.path.relpath(p, path))
-    return sorted(removed)
-
-
-def dir_size(path: Path) -> int:
-    total = 0
-    for root, _, files in os.walk(path):
-        for name in files:
-            try:
-                total += os.lstat(os.path.join(root, name)).st_size
-            except FileNotFoundError:
-                pass
-    return total
