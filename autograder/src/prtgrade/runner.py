@@ -118,7 +118,7 @@ class Binary:
         cache = cwd / ".prtlab-cache"
         cache.mkdir(exist_ok=True)
         if not self.trusted:
-            sandbox.give_to_sandbox(cwd)
+            sandbox.give_to_sandbox(cwd, own_identity=True)  # fallback: apart from other cases
         timeout = timeout_s or STEP_TIMEOUT_S.get(command, 120)
         if not self.trusted and os.environ.get("PRTGRADE_STEP_TIMEOUT"):
             timeout = float(os.environ["PRTGRADE_STEP_TIMEOUT"])  # tests: hang cases

@@ -12,7 +12,7 @@ grader process (`mechanism()`, recorded in results.json's output and the report'
                 the view must be reachable by it (the state directory is 0755);
   unshare       the fallback where bwrap cannot run: `unshare -n -i -p` (+ a private /tmp,
                 /var/tmp, /dev/shm, /run/lock with `-m` as root), setpriv to nobody as
-                root, prlimit. The step then sees the whole file system its user may read;
+                root (a case's steps: to its own uid, sandbox_identity), prlimit. The step then sees the whole file system its user may read;
                 in its own PID namespace nothing outlives it (a setsid() daemon included),
                 where unshare may make one (else a setsid() process escapes the group kill).
 
@@ -47,6 +47,7 @@ This module chooses the mechanism and runs a step (run_step); beside it, one con
   sandbox_quota      the write quota counted while a step runs where no budget tmpfs holds it;
   sandbox_leftovers  what a step left, made safe to walk and read (flatten, scrub);
   seccomp            the no-user-namespace filter and the fallback's loader for it.
+  sandbox_identity   the fallback's per-case uids: cases running at once kept apart.
 Their public names are importable from here too.
 """
 from __future__ import annotations
@@ -68,6 +69,7 @@ from functools import lru_cache
 from pathlib import Path
 
 from . import seccomp
+from .sandbox_identity import IDENTITIES
 from .sandbox_leftovers import dir_size as dir_size, flatten as flatten, scrub as scrub
 from .sandbox_quota import (CASE_BUDGET as CASE_BUDGET, CASE_INODES as CASE_INODES,
                             MAX_DEPTH as MAX_DEPTH, MAX_REL_PATH as MAX_REL_PATH,
@@ -472,12 +474,27 @@ def network_isolated() -> bool:
     return uses_bwrap() or unshare_works()
 
 
-def give_to_sandbox(path: Path) -> None:
-    """Make path (recursively) owned by the sandbox user, so steps can write there."""
+def step_user(cwd: Path) -> tuple[int, int] | None:
+    """Whom an untrusted step in cwd runs as: under the fallback the identity of the case
+    directory it lies in (sandbox_identity), else sandbox_user()."""
+    user = sandbox_user()
+    if user is not None and not uses_bwrap():
+        return IDENTITIES.lookup(cwd) or user
+    return user
+
+
+def give_to_sandbox(path: Path, own_identity: bool = False) -> None:
+    """Make path (recursively) owned by the sandbox user, so steps can write there.
+    own_identity (a case's directory): under the fallback path gets a uid of its own until
+    take_back(path) and becomes 0700, so that cases running at once cannot reach each other
+    (under bwrap none sees another's directory anyway). Inside a claimed directory, its uid."""
     user = sandbox_user()
     if user is None:
         return
-    uid, gid = user
+    if own_identity and not uses_bwrap():
+        user = IDENTITIES.claim(path)
+        os.chmod(path, 0o700)
+    uid, gid = step_user(path) or user
     os.chown(path, uid, gid)
     for root, dirs, files in os.walk(path):
         for name in dirs + files:
@@ -498,6 +515,7 @@ def take_back(path: Path) -> None:
         os.chmod(path, 0o700)
     except OSError:
         pass
+    IDENTITIES.release(path)  # its uid may serve another case now: the folder is root's
 
 
 def protect(path: Path) -> None:
@@ -681,7 +699,7 @@ def run_step(argv: list[str], cwd: Path, limits: Limits | None = None,
         cmd = bwrap_command(argv, cwd, view, limits, mechanism(), info_fd=info_w,
                             seccomp_fd=seccomp_fd)
     else:
-        user = sandbox_user()
+        user = step_user(cwd)
         if user is not None and not shutil.which("setpriv"):
             raise RuntimeError("setpriv(1) is needed to drop privileges (util-linux)")
         isolate = not network and unshare_works()
