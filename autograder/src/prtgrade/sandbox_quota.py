@@ -4,14 +4,16 @@ A step's writable directories and its private /tmp together may hold at most CAS
 entries and CASE_BUDGET bytes, and no folder nested deeper than MAX_DEPTH (or past
 MAX_REL_PATH characters). Where the grader may mount (sandbox.budget) a tmpfs of that size and
 inode count enforces the first two in the kernel; elsewhere run_step counts them while the step
-runs (wait_watched: tree_usage over the directories, one statvfs of the private /tmp, every
-WATCH_S) and kills it once over, and runner.run_untrusted counts once more after it.
-What a step can write past a limit is what it writes in one WATCH_S.
+runs (wait_watched, Gauge: a statvfs of their file systems and of the private /tmp every
+POLL_S, a walk of the directories when that says the step may be over and every WATCH_S) and
+kills it once over, and runner.run_untrusted counts once more after it. What a step can write
+past a limit is what it writes during one poll and one walk.
 """
 from __future__ import annotations
 
 import errno
 import os
+import select
 import subprocess
 import time
 from dataclasses import dataclass
@@ -27,10 +29,15 @@ CASE_BUDGET = 512 * MiB
 # memory no rlimit counts (60 000 made in 3 s by a shell loop before this limit). A case writes a
 # handful of arrays and images, and Mesa's shader cache some dozens.
 CASE_INODES = 16384
-# Without a budget tmpfs (no mount rights) a step's writes are counted while it runs (Quota),
-# every WATCH_S: what it can write past a limit is what it writes in that time (a compiled loop
-# made ~17 000 empty files a second on disk, ~70 000 in a tmpfs /tmp, before it was counted).
+# Without a budget tmpfs (no mount rights) a step's writes are counted while it runs (Quota,
+# Gauge): its entries every WATCH_S, its bytes too every BYTES_S (every WATCH_S while it holds
+# few entries), and at once when a cheap gauge read every POLL_S says it may be past its quota.
+# What it can write past a limit is what it writes during one poll and one count: a compiled
+# loop of empty files (~10 000 a second on this loaded disk) left 16 400-18 500 where it left
+# 18 900-24 400 with a count every WATCH_S only; 9 files of 200 MB left 512-515 MiB (512-544).
 WATCH_S = 0.2
+POLL_S = 0.01
+BYTES_S = 1.0
 # Folders nested deeper than this below a step's directory (or past MAX_REL_PATH characters)
 # are refused while it runs and moved up afterwards (flatten): os.walk and shutil.rmtree
 # recurse once per level (RecursionError past ~1000) and paths stop at PATH_MAX (4096).
@@ -51,11 +58,12 @@ class Quota:
 
 
 
-def tree_usage(dirs: list[Path], max_files: int) -> tuple[int, int]:
+def tree_usage(dirs: list[Path], max_files: int, sizes: bool = True) -> tuple[int, int]:
     """(entries, bytes of regular files) under dirs, links not followed; stops counting once
     past max_files entries (a flood costs one bounded walk). A folder nested deeper than
     MAX_DEPTH, or too long a path to read, counts as max_files + 1 (what lies below could not
-    be counted)."""
+    be counted). sizes=False: entries only, bytes 0 (no stat per file: 50 ms instead of 290
+    for 16 384 files on a loaded machine)."""
     files = nbytes = 0
     stack = [(str(d), 0) for d in dirs]
     while stack and files <= max_files:
@@ -74,7 +82,7 @@ def tree_usage(dirs: list[Path], max_files: int) -> tuple[int, int]:
                 try:
                     if entry.is_dir(follow_symlinks=False):
                         stack.append((entry.path, depth + 1))
-                    elif entry.is_file(follow_symlinks=False):
+                    elif sizes and entry.is_file(follow_symlinks=False):
                         nbytes += entry.stat(follow_symlinks=False).st_size
                 except OSError:
                     pass
@@ -98,12 +106,18 @@ def private_tmp_usage(pid: int) -> tuple[int, int]:
     return max(0, st.f_files - st.f_ffree - 1), (st.f_blocks - st.f_bfree) * st.f_frsize
 
 
-def quota_exceeded(quota: Quota, pid: int | None) -> str:
-    """The refusal when the step's directories and private /tmp hold more than the quota."""
+def quota_usage(quota: Quota, pid: int | None) -> tuple[int, int]:
+    """(entries, bytes) in the step's directories (tree_usage, stopping past quota.files) and
+    its private /tmp (pid: the process whose /tmp that is)."""
     files, nbytes = tree_usage(quota.dirs, quota.files)
     if pid is not None:
         tf, tb = private_tmp_usage(pid)
         files, nbytes = files + tf, nbytes + tb
+    return files, nbytes
+
+
+def refusal(quota: Quota, files: int, nbytes: int) -> str:
+    """The refusal for a usage over the quota, "" within it."""
     if files > quota.files:
         return (f"created more than {quota.files} files (its directory and /tmp together), "
                 f"or folders nested more than {MAX_DEPTH} levels deep: the limit for one step: "
@@ -114,21 +128,117 @@ def quota_exceeded(quota: Quota, pid: int | None) -> str:
     return ""
 
 
-def wait_watched(proc: subprocess.Popen, deadline: float, quota: Quota | None,
-                  pid: int | None) -> tuple[bool, str]:
-    """Wait for proc until the deadline, counting its writes every WATCH_S against quota.
-    Returns (timed out, the quota's refusal or "")."""
-    while True:
-        left = deadline - time.monotonic()
-        if left <= 0:
-            return True, ""
+def quota_exceeded(quota: Quota, pid: int | None) -> str:
+    """The refusal when the step's directories and private /tmp hold more than the quota."""
+    return refusal(quota, *quota_usage(quota, pid))
+
+
+def fs_used(dirs: list[Path]) -> tuple[int, int] | None:
+    """(inodes, bytes) in use on the file systems holding dirs, each counted once: one statvfs
+    each. None where a file system does not count inodes (btrfs says f_files = 0)."""
+    seen: set[int] = set()
+    files = nbytes = 0
+    for d in dirs:
         try:
-            proc.wait(timeout=min(left, WATCH_S) if quota is not None else left)
+            dev = os.stat(d).st_dev
+            st = os.statvfs(d)
+        except OSError:
+            continue
+        if dev in seen:
+            continue
+        if st.f_files == 0:
+            return None
+        seen.add(dev)
+        files += st.f_files - st.f_ffree
+        nbytes += (st.f_blocks - st.f_bfree) * st.f_frsize
+    return files, nbytes
+
+
+class Gauge:
+    """When to count a step's writes. A count walks its directories (tree_usage): cheap for a
+    case's dozens of files, but near CASE_INODES 50 ms for the entries alone and 290 ms with a
+    stat of each file for the bytes (a loaded 2-core machine), and whatever the step makes
+    during a walk gets past it. So every POLL_S the gauge reads what the file systems holding
+    the directories have in use (fs_used: what the step made there, plus what anything else
+    made or removed meanwhile) and the private /tmp (one statvfs each); when the last count
+    plus that growth could pass the quota it counts at once: the entries alone when only the
+    files could, everything when the bytes could. Besides, the entries are counted every
+    WATCH_S and everything every BYTES_S whatever the gauge says (where a file system counts
+    no inodes, or removals elsewhere hide the growth). The kill is always a count's: growth
+    elsewhere on the disk costs counts (the baseline is reset by each), never a refusal."""
+
+    def __init__(self, quota: Quota, pid: int | None):
+        self.quota, self.pid = quota, pid
+        self.files = self.nbytes = 0
+        self.base = fs_used(quota.dirs)
+        self.files_due = self.bytes_due = time.monotonic()  # the first poll counts
+
+    def _may_be_over(self) -> tuple[bool, bool]:
+        """(files, bytes): whether the last count plus the growth since could pass the quota."""
+        now = fs_used(self.quota.dirs)
+        if now is None or self.base is None:
+            return False, False
+        files, nbytes = self.files + now[0] - self.base[0], self.nbytes + now[1] - self.base[1]
+        if self.pid is not None:
+            tf, tb = private_tmp_usage(self.pid)
+            files, nbytes = files + tf, nbytes + tb
+        return files > self.quota.files, nbytes > self.quota.nbytes
+
+    def check(self) -> str:
+        """The quota's refusal, or "" (within it, or not counted this time)."""
+        t = time.monotonic()
+        files, nbytes = self._may_be_over()
+        # Sizes on WATCH_S too while the walk is cheap (few entries: a flood of bytes).
+        few = self.files <= self.quota.files // 4
+        nbytes = nbytes or t >= self.bytes_due or (few and t >= self.files_due)
+        files = files or nbytes or t >= self.files_due
+        if not files:
+            return ""
+        self.base = fs_used(self.quota.dirs)  # before the walk: what it makes meanwhile shows
+        self.files, counted = tree_usage(self.quota.dirs, self.quota.files, sizes=nbytes)
+        self.nbytes = counted if nbytes else self.nbytes
+        tf, tb = private_tmp_usage(self.pid) if self.pid is not None else (0, 0)
+        done = time.monotonic()
+        self.files_due = done + WATCH_S
+        if nbytes:
+            self.bytes_due = done + BYTES_S
+        return refusal(self.quota, self.files + tf, self.nbytes + tb)
+
+
+def wait_watched(proc: subprocess.Popen, deadline: float, quota: Quota | None,
+                 pid: int | None) -> tuple[bool, str]:
+    """Wait for proc until the deadline, checking its writes against quota (Gauge: every
+    POLL_S cheaply, a count when it may be over and every WATCH_S).
+    Returns (timed out, the quota's refusal or "")."""
+    if quota is None:
+        try:
+            proc.wait(timeout=max(0.0, deadline - time.monotonic()))
             return False, ""
         except subprocess.TimeoutExpired:
-            pass
-        if quota is not None:
-            over = quota_exceeded(quota, pid)
+            return True, ""
+    gauge = Gauge(quota, pid)
+    try:  # one poll(2) a POLL_S (Popen.wait's timeout sleeps and polls ~5 times in 10 ms)
+        exited = os.pidfd_open(proc.pid)
+    except OSError:
+        exited = None
+    try:
+        while True:
+            left = deadline - time.monotonic()
+            if left <= 0:
+                return True, ""
+            if exited is not None:
+                if select.select([exited], [], [], min(left, POLL_S))[0]:
+                    proc.wait()
+                    return False, ""
+            else:
+                try:
+                    proc.wait(timeout=min(left, POLL_S))
+                    return False, ""
+                except subprocess.TimeoutExpired:
+                    pass
+            over = gauge.check()
             if over:
                 return False, over
-
+    finally:
+        if exited is not None:
+            os.close(exited)
