@@ -320,3 +320,24 @@ def test_a_step_cannot_make_a_user_namespace(sandbox_dir, monkeypatch, mech):
                   "os.fork() == 0 else \"\", end=\"\")'"], cwd=sandbox_dir)
     assert "MOUNTED-AND-WROTE" not in r.stdout, r.stdout + r.stderr
     assert "rc=1" in r.stdout and "thread-ok" in r.stdout and "fork-ok" in r.stdout, r.stdout + r.stderr
+
+
+def test_the_quota_counts_at_once_when_the_disk_says_it_may_be_over(tmp_path, monkeypatch):
+    """Counted every WATCH_S only, a compiled loop of empty files left 18 900-24 400 of them
+    for a limit of 16 384 before the kill (a walk of 16 000 files with a stat each took
+    290 ms). The gauge (a statvfs every POLL_S) starts a count as soon as the growth of the
+    directory's file system could pass the quota: here at once, with WATCH_S and BYTES_S an
+    hour away. (With the gauge blind, fs_used None, this check counts nothing: seen to fail.)"""
+    from prtgrade import sandbox_quota
+
+    if sandbox_quota.fs_used([tmp_path]) is None:
+        pytest.skip("this file system counts no inodes (statvfs f_files = 0)")
+    monkeypatch.setattr(sandbox_quota, "WATCH_S", 3600.0)
+    monkeypatch.setattr(sandbox_quota, "BYTES_S", 3600.0)
+    gauge = sandbox_quota.Gauge(sandbox.Quota([tmp_path], files=100), None)
+    assert gauge.check() == ""  # the first poll counts: empty
+    for i in range(150):
+        (tmp_path / f"f{i}").touch()
+    assert "created more than 100 files" in gauge.check()
+    gauge = sandbox_quota.Gauge(sandbox.Quota([tmp_path], files=1000), None)
+    assert gauge.check() == ""  # 150 files: within the quota, whatever the gauge said
