@@ -73,3 +73,29 @@ def test_cases_running_at_once_cannot_reach_each_other(run_dir):
         sandbox.take_back(d)
         st = d.stat()
         assert st.st_uid == os.getuid() and stat.S_IMODE(st.st_mode) == 0o700
+
+
+@pytest.mark.skipif(os.geteuid() != 0, reason="the claims' locks live in /run (root)")
+def test_identities_are_apart_across_graders_and_free_again(tmp_path, monkeypatch):
+    """Two graders (two Identities, as two processes would hold) never hand out one uid at
+    once; a claimed directory's subfolders share its uid; a released uid serves again; a range
+    that is all held says so."""
+    from prtgrade.sandbox_identity import Identities
+
+    monkeypatch.setenv("PRTGRADE_CASE_UIDS", "64990-64991")
+    a, b = Identities(), Identities()
+    one, two, three = (tmp_path / n for n in ("1", "2", "3"))
+    for d in (one, two, three):
+        d.mkdir()
+    u1, u2 = a.claim(one), b.claim(two)
+    assert u1 != u2 and {u1[0], u2[0]} == {64990, 64991}
+    assert a.claim(one) == u1 and a.lookup(one / "out" / "x.npy") == u1 and a.lookup(two) is None
+    with pytest.raises(RuntimeError, match="no free uid"):
+        a.claim(three)
+    b.release(two)
+    assert a.claim(three) == u2
+    a.release(tmp_path)  # every claim below it
+    assert a.lookup(one) is None and a.lookup(three) is None
+    monkeypatch.setenv("PRTGRADE_CASE_UIDS", "nonsense")
+    with pytest.raises(RuntimeError, match="PRTGRADE_CASE_UIDS"):
+        a.claim(one)

@@ -11,8 +11,9 @@ world-readable, as for nobody.
 
 The uids come from CASE_UIDS (61184-65519, what systemd keeps for DynamicUser=;
 $PRTGRADE_CASE_UIDS=FIRST-LAST overrides), skipping any with a passwd entry or a running
-process. A claim holds an flock on LOCK_DIR/<uid> until release(), so two grader processes on
-one machine never hand out the same uid at once, and a killed grader's are free again.
+process, or that this user namespace does not map. A claim holds an flock on LOCK_DIR/<uid>
+until release(), so two grader processes on one machine never hand out the same uid at once,
+and a killed grader's are free again.
 Only root graders claim (the steps drop to the uid with setpriv); claims are per process.
 """
 from __future__ import annotations
@@ -83,7 +84,7 @@ class Identities:
             busy = _uids_running() | {u for u, _ in self._held.values()}
             locks = _lock_dir()
             for uid in range(first, last + 1):
-                if uid in busy or _has_passwd_entry(uid):
+                if uid in busy or _has_passwd_entry(uid) or not _mapped(uid):
                     continue
                 fd = os.open(locks / str(uid), os.O_RDWR | os.O_CREAT | os.O_CLOEXEC, 0o600)
                 try:
@@ -116,6 +117,20 @@ class Identities:
         """Claims whose directory is gone (a case that ended without release)."""
         for p in [p for p in self._held if not p.exists()]:
             os.close(self._held.pop(p)[1])
+
+
+def _mapped(uid: int) -> bool:
+    """Whether uid exists in this user namespace (/proc/self/uid_map: a container's may map
+    only some; setpriv and chown fail with EINVAL for the others)."""
+    try:
+        lines = Path("/proc/self/uid_map").read_text().splitlines()
+    except OSError:
+        return True
+    for ln in lines:
+        inside, _, count = (int(x) for x in ln.split())
+        if inside <= uid < inside + count:
+            return True
+    return False
 
 
 def _has_passwd_entry(uid: int) -> bool:
