@@ -44,6 +44,7 @@ What a step gets under bwrap (docs/instructor-guide.md, "Safety"):
 Captured output is truncated to Limits.keep_output bytes for the report.
 
 This module chooses the mechanism and runs a step (run_step); beside it, one concept each:
+  sandbox_budget     the budget tmpfs's mount mechanics (mount, find, release);
   sandbox_quota      the write quota counted while a step runs where no budget tmpfs holds it;
   sandbox_leftovers  what a step left, made safe to walk and read (flatten, scrub);
   seccomp            the no-user-namespace filter and the fallback's loader for it.
@@ -52,7 +53,6 @@ Their public names are importable from here too.
 """
 from __future__ import annotations
 
-import ctypes
 import json
 import os
 import pwd
@@ -68,7 +68,10 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
 
-from . import seccomp
+from . import sandbox_budget, seccomp
+from .sandbox_budget import (budget_exhausted as budget_exhausted,
+                             budget_mounts as budget_mounts, is_budget as is_budget,
+                             release_stale_budgets as release_stale_budgets)
 from .sandbox_identity import IDENTITIES
 from .sandbox_leftovers import dir_size as dir_size, flatten as flatten, scrub as scrub
 from .sandbox_quota import (CASE_BUDGET as CASE_BUDGET, CASE_INODES as CASE_INODES,
@@ -322,29 +325,8 @@ def describe_mechanism() -> str:
 
 
 # ---------------------------------------------------------------------------------------------
-# Write budgets: a size-limited tmpfs mounted by the grader (root with CAP_SYS_ADMIN)
+# Write budgets (the tmpfs mechanics: sandbox_budget): whether and for whom
 # ---------------------------------------------------------------------------------------------
-
-_MS_NOSUID, _MS_NODEV, _MNT_DETACH = 2, 4, 2
-
-
-def _libc():
-    return ctypes.CDLL(None, use_errno=True)
-
-
-def _mount_tmpfs(path: Path, nbytes: int, uid: int, gid: int, inodes: int = CASE_INODES) -> None:
-    opts = f"size={nbytes},nr_inodes={inodes},mode=0755,uid={uid},gid={gid}".encode()
-    if _libc().mount(b"prtgrade-budget", str(path).encode(), b"tmpfs",
-                     _MS_NOSUID | _MS_NODEV, opts) != 0:
-        e = ctypes.get_errno()
-        raise OSError(e, f"mount tmpfs on {path}: {os.strerror(e)}")
-
-
-def _umount(path: Path) -> None:
-    if _libc().umount2(str(path).encode(), _MNT_DETACH) != 0:
-        e = ctypes.get_errno()
-        raise OSError(e, f"umount {path}: {os.strerror(e)}")
-
 
 @lru_cache(maxsize=1)
 def can_budget() -> bool:
@@ -352,42 +334,7 @@ def can_budget() -> bool:
     PRTGRADE_NO_BUDGET=1 turns budgets off (the attack tests' "protection off" check)."""
     if not is_root() or os.environ.get("PRTGRADE_NO_BUDGET") == "1":
         return False
-    d = Path(tempfile.mkdtemp(prefix="prtgrade-probe-"))
-    try:
-        _mount_tmpfs(d, MiB, 0, 0)
-        _umount(d)
-        return True
-    except OSError:
-        return False
-    finally:
-        shutil.rmtree(d, ignore_errors=True)
-
-
-def budget_mounts(under: Path) -> list[Path]:
-    """Budget tmpfs mounted at or below `under` (from /proc/self/mountinfo)."""
-    root = str(Path(under).resolve())
-    out = []
-    try:
-        lines = Path("/proc/self/mountinfo").read_text().splitlines()
-    except OSError:
-        return []
-    for ln in lines:
-        left, _, right = ln.partition(" - ")
-        fields = left.split()
-        if len(fields) > 4 and right.startswith("tmpfs prtgrade-budget"):
-            mp = fields[4].encode().decode("unicode_escape")
-            if mp == root or mp.startswith(root + "/"):
-                out.append(Path(mp))
-    return sorted(out, key=lambda p: -len(p.parts))
-
-
-def release_stale_budgets(under: Path) -> None:
-    """Unmount budgets a killed grader left under `under` (the state directory)."""
-    for mp in budget_mounts(under):
-        try:
-            _umount(mp)
-        except OSError:
-            pass
+    return sandbox_budget.can_mount()
 
 
 def mount_budget(path: Path, nbytes: int, inodes: int = CASE_INODES) -> bool:
@@ -398,14 +345,14 @@ def mount_budget(path: Path, nbytes: int, inodes: int = CASE_INODES) -> bool:
     if not can_budget():
         return False
     uid, gid = sandbox_user() or (os.getuid(), os.getgid())
-    _mount_tmpfs(path, nbytes, uid, gid, inodes)
+    sandbox_budget.mount_tmpfs(path, nbytes, uid, gid, inodes)
     return True
 
 
 def unmount_budget(path: Path) -> None:
     """Unmount a budget at path (its content is gone); nothing when there is none."""
     if is_budget(path):
-        _umount(Path(path))
+        sandbox_budget.umount(Path(path))
 
 
 @contextmanager
@@ -416,20 +363,7 @@ def budget(path: Path, nbytes: int):
         yield mounted
     finally:
         if mounted:
-            _umount(Path(path))
-
-
-def budget_exhausted(path: Path, slack: int = MiB) -> bool:
-    """The budget tmpfs at path has less than `slack` bytes left."""
-    try:
-        st = os.statvfs(path)
-    except OSError:
-        return False
-    return st.f_bavail * st.f_frsize < slack
-
-
-def is_budget(path: Path) -> bool:
-    return Path(path).resolve() in budget_mounts(Path(path))
+            sandbox_budget.umount(Path(path))
 
 
 # ---------------------------------------------------------------------------------------------
