@@ -128,6 +128,31 @@ def fallback(monkeypatch):
     monkeypatch.setattr(sandbox, "mechanism", lambda: "unshare")
 
 
+def test_the_fallbacks_step_is_not_pid_1(sandbox_dir, fallback):
+    """In the fallback's PID namespace the step was its PID 1, which the kernel shields from
+    the signals it sends itself: abort() came back as a segmentation fault (glibc's last
+    resort), an assert() failure reported as a crash. A shell is PID 1 now, the step its
+    child; exit statuses pass through."""
+    if not sandbox.unshare_works():
+        pytest.skip("this machine refuses namespaces to the fallback too")
+    r = py("import os; os.abort()", sandbox_dir)
+    assert r.signal_name == "SIGABRT" and "abort" in r.describe(), r.describe() + r.tail()
+    r = run_step(["sh", "-c", "exit 7"], cwd=sandbox_dir)
+    assert r.returncode == 7 and r.signal_name == ""
+
+
+def test_the_fallbacks_step_dies_of_sigxfsz_and_sigpipe(sandbox_dir, fallback):
+    """The fallback's seccomp loader is Python, which ignores SIGPIPE and SIGXFSZ, and an
+    ignored signal stays ignored across exec: a file past the size limit gave a write error
+    (EFBIG) and the step went on, not "killed: ... output limit"."""
+    r = run_step(["sh", "-c", "head -c 8000000 /dev/zero > big"], cwd=sandbox_dir,
+                 limits=Limits(file_size=1 << 20))
+    assert not r.ok and r.signal_name == "SIGXFSZ", r.describe() + r.tail()
+    r = run_step(["sh", "-c", "grep SigIgn /proc/self/status"], cwd=sandbox_dir)
+    ignored = int(r.stdout.split()[1], 16)
+    assert not ignored & (1 << (13 - 1) | 1 << (25 - 1)), r.stdout  # SIGPIPE, SIGXFSZ
+
+
 @pytest.mark.skipif(os.geteuid() != 0, reason="a private /tmp needs root (a mount namespace)")
 def test_private_tmp(sandbox_dir, fallback):
     """The fallback: one submission can neither leave files in /tmp for the next nor see the

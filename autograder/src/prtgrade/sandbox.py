@@ -482,7 +482,7 @@ def wrap_command(argv: list[str], limits: Limits, drop: tuple[int, int] | None,
                  isolate_net: bool, tmp_keep: list[str] | None = None) -> tuple[list[str], bool]:
     """The fallback's command chain  [unshare [--map-current-user] -n -i --]
     [python -c _SECCOMP_LOADER FILTER] [setpriv --reuid U --regid G --clear-groups --]
-    prlimit --as --fsize [--nproc] --core=0 -- argv.  Done with util-linux tools rather than a preexec_fn: preexec_fn is unsafe while the
+    prlimit --as --fsize [--nproc] --core=0 -- [PID1_SH] argv.  Done with util-linux tools rather than a preexec_fn: preexec_fn is unsafe while the
     grader runs cases in threads, and the network namespace must be entered while still root.
     tmp_keep (not None: a private /tmp keeping those names) replaces the unshare prefix by
     private_tmp_prefix(), which cuts the network too.
@@ -497,9 +497,18 @@ def wrap_command(argv: list[str], limits: Limits, drop: tuple[int, int] | None,
         cmd += seccomp.loader_argv(filt)
     if drop is not None:
         cmd += ["setpriv", f"--reuid={drop[0]}", f"--regid={drop[1]}", "--clear-groups", "--"]
+    init = PID1_SH if (tmp_keep is not None or isolate_net) and _pid_ns_flags() else []
     if shutil.which("prlimit"):
-        return cmd + _prlimit(limits, nproc=drop is not None) + list(argv), False
-    return cmd + list(argv), True
+        return cmd + _prlimit(limits, nproc=drop is not None) + init + list(argv), False
+    return cmd + init + list(argv), True
+
+
+# PID 1 of the fallback's PID namespace, the step its child: the kernel shields a namespace's
+# PID 1 from the signals it sends itself and from SIGXFSZ, so as PID 1 the step's abort() came
+# back as a segmentation fault (glibc's last resort) and a file past RLIMIT_FSIZE as a write
+# error. The shell reports the step's death by signal N as 128 + N (run_step reads it back);
+# when it exits the namespace and whatever is left in it die (--kill-child).
+PID1_SH = ["/bin/sh", "-c", '"$@"; exit $?', "prtgrade-init"]
 
 
 # Runs as root inside `unshare -n -i -m` (mount propagation private: nothing leaks to the host),

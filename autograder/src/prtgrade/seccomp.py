@@ -71,7 +71,12 @@ def _loader_python() -> str:
     return os.path.realpath(sys.executable)
 
 
-_SECCOMP_LOADER = r"""import ctypes, os, sys
+# Python starts with SIGPIPE and SIGXFSZ ignored, and an ignored signal stays ignored across
+# exec: the loader puts both back to their defaults first (a step past RLIMIT_FSIZE got EFBIG
+# and went on instead of dying of SIGXFSZ, a writer to a closed pipe EPIPE instead of SIGPIPE).
+_SECCOMP_LOADER = r"""import ctypes, os, signal, sys
+signal.signal(signal.SIGPIPE, signal.SIG_DFL)
+signal.signal(signal.SIGXFSZ, signal.SIG_DFL)
 class Prog(ctypes.Structure):
     _fields_ = [("len", ctypes.c_ushort), ("filter", ctypes.c_char_p)]
 code = bytes.fromhex(sys.argv[1])
