@@ -52,6 +52,30 @@ def test_load_npy_does_not_follow_links_or_block_on_fifos(tmp_path):
     assert err == "" and arr is not None and arr.tolist() == [0.0, 1.0, 2.0]
 
 
+
+def test_load_npy_does_not_follow_a_students_link_to_a_folder_on_the_way(tmp_path):
+    """A step (or a survivor of one, after the checks) that swaps the folder its output is in
+    for a link to another folder does not make the grader read there; root's own links on the
+    way are followed (a system's /home → /usr/home, the test's tmp_path)."""
+    import os
+    if os.geteuid() != 0:
+        pytest.skip("only a root grader tells a student's link from its own (by owner)")
+    secret = tmp_path / "expected"
+    secret.mkdir()
+    np.save(secret / "light.npy", np.arange(3.0))
+    work = tmp_path / "work"
+    work.mkdir()
+    (work / "out").symlink_to(secret)
+    os.lchown(work / "out", 65534, 65534)  # made by the step: nobody's
+    arr, err = load_npy(work / "out" / "light.npy")
+    assert arr is None and err == "out is a symbolic link, not the folder your code writes light.npy in", err
+    os.unlink(work / "out")
+    (work / "out").symlink_to(secret)  # root's own: followed
+    arr, err = load_npy(work / "out" / "light.npy")
+    assert err == "" and arr is not None and arr.tolist() == [0.0, 1.0, 2.0]
+    arr, err = load_npy(work / "missing" / "light.npy")
+    assert arr is None and err == "light.npy was not written", err
+
 def test_a_students_image_is_not_read_through_a_link(tmp_path):
     from prtgrade import envmaps
     ref = envmaps.write_exr(tmp_path / "ref.exr", np.ones((2, 4, 3), dtype=np.float32))

@@ -31,14 +31,55 @@ class Verdict:
     structural: bool = False  # failed before numbers could be compared
 
 
+class _LinkOnTheWay(Exception):
+    def __init__(self, name: str):
+        super().__init__(name)
+        self.name = name
+
+
+def _open_without_links(path: Path) -> int:
+    """A read-only fd of path, opened folder by folder from / without following a link a
+    step could have made: a link owned by another user than root on the way raises
+    _LinkOnTheWay when the grader is root (the case directory's folders are the student's; a
+    survivor could swap `out/` for a link to a folder of its choosing between two reads).
+    root's own links (a system's /home → /usr/home) are followed, and so is every link where
+    the grader is not root: its steps then run as its own user, and no link could take it
+    anywhere that user cannot already read. The file itself: O_NOFOLLOW (ELOOP on a link)."""
+    parts = Path(os.path.abspath(path)).parts
+    flags = os.O_PATH | os.O_DIRECTORY | os.O_CLOEXEC
+    fd = os.open("/", flags)
+    try:
+        for i, name in enumerate(parts[1:-1]):
+            try:
+                nfd = os.open(name, flags | os.O_NOFOLLOW, dir_fd=fd)
+            except OSError as e:
+                if e.errno not in (errno.ELOOP, errno.ENOTDIR):
+                    raise
+                st = os.lstat(name, dir_fd=fd)
+                if not stat.S_ISLNK(st.st_mode):
+                    raise
+                if os.geteuid() == 0 and st.st_uid != 0:
+                    raise _LinkOnTheWay(name) from None
+                nfd = os.open(os.path.realpath(os.path.join(*parts[:i + 2])), flags)
+            os.close(fd)
+            fd = nfd
+        return os.open(parts[-1], os.O_RDONLY | os.O_NOFOLLOW | os.O_NONBLOCK | os.O_CLOEXEC,
+                       dir_fd=fd)
+    finally:
+        os.close(fd)
+
+
 def read_output(path: Path, limit: int) -> tuple[bytes | None, str]:
     """(the bytes of a file a student's step wrote, "") or (None, why). Opened once, not
-    following a link, and read through that descriptor: a step that left a link (or a survivor
-    that swaps the file for one after the checks, where the fallback has no PID namespace to
-    end it) does not make the grader read a file of its choosing; a FIFO does not block it."""
+    following a link on the way or at the end (_open_without_links), and read through that
+    descriptor: a step that left a link (or a survivor that swaps the file, or a folder on its
+    way, for one after the checks, where the fallback has no PID namespace to end it) does
+    not make the grader read a file of its choosing; a FIFO does not block it."""
     path = Path(path)
     try:
-        fd = os.open(path, os.O_RDONLY | os.O_NOFOLLOW | os.O_NONBLOCK | os.O_CLOEXEC)
+        fd = _open_without_links(path)
+    except _LinkOnTheWay as e:
+        return None, f"{e.name} is a symbolic link, not the folder your code writes {path.name} in"
     except FileNotFoundError:
         return None, f"{path.name} was not written"
     except OSError as e:

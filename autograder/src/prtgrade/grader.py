@@ -138,7 +138,11 @@ def grade_submission(submission: Path, out_dir: Path, *, hidden: bool = False,
                          "write_budget": sandbox.CASE_BUDGET if sandbox.can_budget() else None})
         state = workspace.state_dir(root)
         release_dead_runs(state)
-        scratch = Path(tempfile.mkdtemp(prefix=f"run-{os.getpid()}-", dir=state))
+        # Canonical (no link on its path): compare.read_output refuses a link on the way to a
+        # student's output that root does not own, and an instructor's state directory may
+        # lie behind a link of their own.
+        scratch = Path(os.path.realpath(tempfile.mkdtemp(prefix=f"run-{os.getpid()}-",
+                                                         dir=state)))
         os.chmod(scratch, 0o755)
         try:
             collected = collect(Path(submission), read_allowlist(root), scratch)
