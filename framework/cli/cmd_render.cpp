@@ -1,7 +1,9 @@
 // prtlab render SCENE --prt DIR --out IMAGE: one headless frame of the scene (docs/cli.md).
 //
 // Reads the scene (mesh, envmap, camera, render settings), DIR/light.npy and
-// DIR/transfer_<mode>.npy, renders with the lesson's shader (render/renderer.h) and writes
+// DIR/transfer_<mode>.npy (and the glossy and hybrid arrays it needs, all from one generation
+// of DIR: render/prt_arrays.h load_render_arrays), renders with the lesson's shader
+// (render/renderer.h) and writes
 //   .exr  linear radiance, float RGB (exposure is not applied: the numbers are the radiance)
 //   .png  the tone map of image/tonemap.h with the exposure (--exposure, else the scene's)
 // Same inputs → same bytes. --validate runs under VK_LAYER_KHRONOS_validation and fails
@@ -19,7 +21,6 @@
 #include "core/file_io.h"
 #include "core/limits.h"
 #include "envmap/envmap_convert.h"
-#include "glossy/glossy_arrays.h"
 #include "image/exr_image.h"
 #include "image/png_io.h"
 #include "prtdir/prt_dir.h"
@@ -49,9 +50,8 @@ Shading hybrid_shading_arg(const Args& args) {
   throw UsageError{"--shading: unknown shading '" + m + "' (expected prt, hybrid or lights)"};
 }
 
-void load_hybrid_into(HeadlessRenderer& renderer, const std::string& dir, const Scene& scene,
-                      const Mesh& mesh, const EnvMap& env, int coeffs) {
-  const HybridArrays h = load_hybrid_arrays(dir, coeffs, scene_keys(scene, mesh, env));
+void set_hybrid(HeadlessRenderer& renderer, const HybridArrays& h, const std::string& dir,
+                const Scene& scene, const Mesh& mesh) {
   if (h.residual.empty())
     throw InputError(dir + "/meta.json", "files",
                      "--shading hybrid/lights needs DIR/lights.npy but precompute wrote none (" +
@@ -146,19 +146,19 @@ int run_render(const Context& ctx, const std::vector<std::string>& argv) {
   if (!background_only) {
     const Mesh mesh = build_scene_mesh(scene);
     renderer.set_mesh(mesh);
-    // DIR must be one generation computed for this scene (prtdir/prt_dir.h).
-    const PrtArrays prt = load_prt_arrays(args.get("--prt"), transfer_mode_arg(args, scene),
-                                          mesh.vertex_count(), scene_keys(scene, mesh, env));
-    renderer.set_prt(prt);
-    // Glossy materials only (docs/glossy.md): nothing is read or bound for other scenes.
-    const GlossyRenderArrays g = load_glossy_render_arrays(
-        args.get("--prt"), transfer_mode_arg(args, scene), scene, mesh, prt.coeffs);
+    // Every array from one generation of DIR, computed for this scene (prtdir/prt_dir.h):
+    // diffuse, glossy (glossy materials only, docs/glossy.md) and the hybrid's (--shading).
+    const std::string dir = args.get("--prt");
+    const RenderArrays a =
+        load_render_arrays(dir, transfer_mode_arg(args, scene), scene, mesh,
+                           scene_keys(scene, mesh, env), f.shading != Shading::Prt);
+    renderer.set_prt(a.prt);
+    const GlossyRenderArrays& g = a.glossy;
     if (g.precision == GlossyPrecision::F16)  // bound as binary16 (docs/glossy.md#float16)
       renderer.set_glossy_f16(g.half_matrices, g.row_of_vertex, g.factors, g.bands, g.source);
     else if (!g.empty())
       renderer.set_glossy(g.matrices, g.row_of_vertex, g.factors, g.bands, g.source);
-    if (f.shading != Shading::Prt)
-      load_hybrid_into(renderer, args.get("--prt"), scene, mesh, env, prt.coeffs);
+    if (f.shading != Shading::Prt) set_hybrid(renderer, a.hybrid, dir, scene, mesh);
   }
   const Image img = renderer.render(f);
   // Finite in, finite out: the inputs were checked at load (core/limits.h), so a NaN or Inf

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "cli/command.h"
+#include "render/prt_arrays.h"
 #include "render/renderer.h"
 #include "scene/scene.h"
 #include "transfer/lesson_table.h"
@@ -20,10 +21,11 @@ RendererOptions renderer_options(const Lesson& lesson, bool validate);
 /// --shading prt | hybrid | lights (HybridMode's names; default prt) as the renderer's Shading.
 Shading hybrid_shading_arg(const Args& args);
 
-/// The hybrid's arrays of DIR (render/prt_arrays.h) into the renderer, with the scene's vertex
-/// albedo; InputError naming DIR/meta.json when DIR has no lights (precompute's note).
-void load_hybrid_into(HeadlessRenderer& renderer, const std::string& dir, const Scene& scene,
-                      const Mesh& mesh, const EnvMap& env, int coeffs);
+/// The hybrid's arrays of DIR (render/prt_arrays.h, read with the others) into the renderer,
+/// with the scene's vertex albedo; InputError naming DIR/meta.json when DIR has no lights
+/// (precompute's note).
+void set_hybrid(HeadlessRenderer& renderer, const HybridArrays& h, const std::string& dir,
+                const Scene& scene, const Mesh& mesh);
 
 /// The lesson's light rotation as the renderer and the viewer take it (prt_arrays.h).
 LightRotation lesson_light_rotation(const Lesson& lesson);

@@ -11,8 +11,13 @@
 
 namespace prt {
 
+std::string glossy_transfer_name(const std::string& mode) {
+  return std::string("transfer_glossy_") + (mode == "unshadowed" ? "unshadowed" : "shadowed") +
+         ".npy";
+}
+
 std::string glossy_transfer_file(const std::string& dir, const std::string& mode) {
-  return dir + "/transfer_glossy_" + (mode == "unshadowed" ? "unshadowed" : "shadowed") + ".npy";
+  return dir + "/" + glossy_transfer_name(mode);
 }
 
 GlossyRenderArrays load_glossy_render_arrays(const std::string& dir, const std::string& mode,

@@ -37,7 +37,9 @@ struct GlossyRenderArrays {
   bool empty() const { return matrices.empty(); }
 };
 
-/// The glossy file name precompute writes for a render mode ("interreflected" → shadowed).
+/// The glossy file name precompute writes for a render mode ("interreflected" → shadowed):
+/// "transfer_glossy_shadowed.npy"; glossy_transfer_file is DIR/ that.
+std::string glossy_transfer_name(const std::string& mode);
 std::string glossy_transfer_file(const std::string& dir, const std::string& mode);
 
 /// mesh: build_scene_mesh(scene); coeffs: K of the diffuse arrays (must match).

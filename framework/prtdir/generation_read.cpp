@@ -70,6 +70,31 @@ bool Generation::lists(const std::string& name) const {
   return meta.contains("files") && meta["files"].is_object() && meta["files"].contains(name);
 }
 
+void Generation::verify(const std::string& name) const {
+  const std::string rerun = ": re-run prtlab precompute";
+  const std::string p = path(name);
+  std::error_code ec;
+  if (!lists(name))
+    throw InputError(p, "",
+                     "is not part of the last precompute of " + dir +
+                         " (meta.json does not list it; ask for its mode with --modes)" + rerun);
+  const nlohmann::json& f = meta["files"][name];
+  if (!fs::is_regular_file(p, ec)) {
+    // Present but not a regular file (a FIFO, a device, a directory): read_file refuses it
+    // by its kind, before opening it for reading (a FIFO would block).
+    if (fs::exists(fs::symlink_status(p, ec))) (void)read_file(p);
+    throw InputError(p, "", "is listed in meta.json but missing" + rerun);
+  }
+  if (f.contains("bytes") && f["bytes"].is_number_unsigned() &&
+      fs::file_size(p, ec) != f["bytes"].get<uint64_t>())
+    throw InputError(
+        p, "",
+        "has another size than meta.json records (changed since precompute wrote it)" + rerun);
+  if (file_sha256(p) != f["sha256"].get<std::string>())
+    throw InputError(p, "sha256",
+                     "does not match meta.json (changed since precompute wrote it)" + rerun);
+}
+
 namespace {
 
 /// One reading of DIR: meta.json (its text in *meta_text), then each needed file against it.
@@ -94,28 +119,7 @@ Generation open_generation_once(const std::string& dir, const std::vector<std::s
     throw InputError(meta_path, "", std::string("is not valid JSON (") + e.what() + ")" + rerun);
   }
   check_meta(g.meta, meta_path, rerun);
-  for (const std::string& name : need) {
-    const std::string path = g.path(name);
-    if (!g.lists(name))
-      throw InputError(path, "",
-                       "is not part of the last precompute of " + dir +
-                           " (meta.json does not list it; ask for its mode with --modes)" + rerun);
-    const nlohmann::json& f = g.meta["files"][name];
-    if (!fs::is_regular_file(path, ec)) {
-      // Present but not a regular file (a FIFO, a device, a directory): read_file refuses it
-      // by its kind, before opening it for reading (a FIFO would block).
-      if (fs::exists(fs::symlink_status(path, ec))) (void)read_file(path);
-      throw InputError(path, "", "is listed in meta.json but missing" + rerun);
-    }
-    if (f.contains("bytes") && f["bytes"].is_number_unsigned() &&
-        fs::file_size(path, ec) != f["bytes"].get<uint64_t>())
-      throw InputError(
-          path, "",
-          "has another size than meta.json records (changed since precompute wrote it)" + rerun);
-    if (file_sha256(path) != f["sha256"].get<std::string>())
-      throw InputError(path, "sha256",
-                       "does not match meta.json (changed since precompute wrote it)" + rerun);
-  }
+  for (const std::string& name : need) g.verify(name);
   const SceneKeys have = SceneKeys::from_json(g.meta.value("scene_keys", nlohmann::json::object()));
   auto check = [&](const std::string& want, const std::string& got, const char* key,
                    const char* what) {

@@ -89,6 +89,11 @@ struct Generation {
   std::string meta_text;  ///< meta.json as read (it lists every file's SHA-256)
   std::string path(const std::string& name) const { return dir + "/" + name; }
   bool lists(const std::string& name) const;
+  /// The check open_generation makes of each file it is asked for (listed, present, of the
+  /// listed size and SHA-256), for a file a reader needs only when the generation lists it
+  /// (the hybrid's lights.npy): called inside read_one_generation's read, it is of the same
+  /// generation as the other files. InputError naming the file, as open_generation's.
+  void verify(const std::string& name) const;
   /// DIR/meta.json still reads as it did: nothing was published into DIR since. The files are
   /// verified before they are read, so a publish between the two (or between two files) would
   /// mix generations of the same shapes without a word: a reader calls this after reading its

@@ -21,7 +21,7 @@ add_library(prtlab_render STATIC
   renderer.cpp
 )
 target_link_libraries(prtlab_render
-  PUBLIC prtlab_core prtlab_sh prtlab_envmap prtlab_image prtlab_mesh prtlab_scene prtlab_prtdir prtlab_lights Vulkan::Vulkan
+  PUBLIC prtlab_core prtlab_sh prtlab_envmap prtlab_image prtlab_mesh prtlab_scene prtlab_prtdir prtlab_lights prtlab_glossy Vulkan::Vulkan
   PRIVATE prtlab_precompute glslang::glslang glslang::SPIRV glslang::glslang-default-resource-limits)
 # `VkFooCreateInfo ci{VK_STRUCTURE_TYPE_...}` (sType set, the rest zero) is the Vulkan idiom.
 target_compile_options(prtlab_render PRIVATE -Wno-missing-field-initializers)
@@ -59,3 +59,8 @@ target_compile_options(test_render PRIVATE -Wno-missing-field-initializers)
 prtlab_add_test(test_render_shadow
   SOURCES tests/shadow_test.cpp
   LIBS prtlab_render prtlab_analysis prtlab_lights)
+
+# What render reads from DIR, one generation of it while a writer publishes (no GPU).
+prtlab_add_test(test_render_arrays
+  SOURCES tests/render_arrays_test.cpp
+  LIBS prtlab_render prtlab_glossy)

@@ -5,6 +5,8 @@
 #include "core/error.h"
 #include "core/limits.h"
 #include "core/npy.h"
+#include "glossy/glossy_materials.h"
+#include "glossy/glossy_precompute.h"
 #include "precompute/precompute.h"
 #include "sh/sh.h"
 #include "sh/sh_rotation.h"
@@ -91,6 +93,22 @@ HybridArrays hybrid_arrays_of(const Generation& g, int coeffs) {
   return h;
 }
 
+/// The hybrid's arrays of g, or the empty result with meta.json's note when g lists none.
+HybridArrays hybrid_arrays_in(const Generation& g, int coeffs) {
+  if (!g.lists("lights.npy")) {
+    HybridArrays h;
+    h.note = "no lights extracted";
+    if (g.meta.contains("stages"))
+      for (const auto& st : g.meta["stages"])
+        if (st.value("name", "") == "lights" && st.contains("reason"))
+          h.note = st.value("status", "skipped") + ": " + st.value("reason", h.note);
+    return h;
+  }
+  g.verify("lights.npy");
+  g.verify("light_residual.npy");
+  return hybrid_arrays_of(g, coeffs);
+}
+
 }  // namespace
 
 PrtArrays load_prt_arrays(const std::string& dir, const std::string& mode, size_t expected_vertices,
@@ -101,18 +119,24 @@ PrtArrays load_prt_arrays(const std::string& dir, const std::string& mode, size_
 }
 
 HybridArrays load_hybrid_arrays(const std::string& dir, int coeffs, const SceneKeys& keys) {
-  const Generation listed = open_generation(dir, {}, keys);
-  if (!listed.lists("lights.npy")) {
-    HybridArrays h;
-    h.note = "no lights extracted";
-    if (listed.meta.contains("stages"))
-      for (const auto& st : listed.meta["stages"])
-        if (st.value("name", "") == "lights" && st.contains("reason"))
-          h.note = st.value("status", "skipped") + ": " + st.value("reason", h.note);
-    return h;
-  }
-  return read_one_generation(dir, {"lights.npy", "light_residual.npy"}, keys,
-                             [&](const Generation& g) { return hybrid_arrays_of(g, coeffs); });
+  return read_one_generation(dir, {}, keys,
+                             [&](const Generation& g) { return hybrid_arrays_in(g, coeffs); });
+}
+
+RenderArrays load_render_arrays(const std::string& dir, const std::string& mode, const Scene& scene,
+                                const Mesh& mesh, const SceneKeys& keys, bool hybrid,
+                                const std::function<void()>& after_diffuse) {
+  std::vector<std::string> need = {"light.npy", "transfer_" + mode + ".npy"};
+  if (!glossy_vertices(mesh, glossy_material_mask(scene)).empty())
+    need.insert(need.end(), {"glossy_vertices.npy", glossy_transfer_name(mode)});
+  return read_one_generation(dir, need, keys, [&](const Generation& g) {
+    RenderArrays r;
+    r.prt = prt_arrays_of(g, mode, mesh.vertex_count());
+    if (after_diffuse) after_diffuse();
+    r.glossy = load_glossy_render_arrays(g.dir, mode, scene, mesh, r.prt.coeffs);
+    if (hybrid) r.hybrid = hybrid_arrays_in(g, r.prt.coeffs);
+    return r;
+  });
 }
 
 std::vector<float> rotated_light_f32(const PrtArrays& a, const glm::dmat3& R,

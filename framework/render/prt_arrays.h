@@ -18,6 +18,7 @@
 
 #include <glm/mat3x3.hpp>
 
+#include "glossy/glossy_arrays.h"
 #include "lights/light_extraction.h"
 #include "prtdir/prt_dir.h"
 
@@ -49,6 +50,22 @@ struct HybridArrays {
 /// "skipped: no lights extracted") when the generation lists no lights.npy; InputError for a
 /// bad shape, a residual whose K is not `coeffs`, or a non-finite value.
 HybridArrays load_hybrid_arrays(const std::string& dir, int coeffs, const SceneKeys& keys);
+
+/// Everything `prtlab render` binds, read from ONE generation of DIR (read_one_generation):
+/// the diffuse pair of load_prt_arrays, the glossy arrays of glossy/glossy_arrays.h (scenes with
+/// glossy materials only: DIR/glossy_vertices.npy and transfer_glossy_<mode>.npy, verified as
+/// the others) and, with `hybrid`, the arrays of load_hybrid_arrays. Each loader opened DIR on
+/// its own, so a precompute publishing between two of them gave the renderer arrays of two
+/// generations — of the same shapes, so no check saw it. `after_diffuse` (tests: a publish
+/// there is the race made certain) is called once the diffuse pair is read, on each reading.
+struct RenderArrays {
+  PrtArrays prt;
+  GlossyRenderArrays glossy;  ///< empty without glossy materials
+  HybridArrays hybrid;        ///< empty unless `hybrid` (and then its note when DIR has none)
+};
+RenderArrays load_render_arrays(const std::string& dir, const std::string& mode, const Scene& scene,
+                                const Mesh& mesh, const SceneKeys& keys, bool hybrid,
+                                const std::function<void()>& after_diffuse = {});
 
 /// Check an in-memory pair (tests build analytic ones): shapes, squares, finiteness.
 void validate_prt_arrays(const PrtArrays& a, size_t expected_vertices);
