@@ -9,6 +9,18 @@ namespace prt {
 
 std::string format_number(double v) { return nlohmann::json(v).dump(); }
 
+namespace {
+
+/// A number as the document wrote it, for "got …": nlohmann parses "-0" as the signed integer 0,
+/// which dump() writes "0" — a message "must be >= 0, got 0" quoted what the user did not write.
+/// Parsed non-negative integers are unsigned, so a signed 0 can only have been "-0" (the
+/// readers are given parsed documents; a json(0) built in code would also print "-0").
+std::string written(const nlohmann::json& v) {
+  return v.is_number_integer() && v.get<int64_t>() == 0 ? "-0" : v.dump();
+}
+
+}  // namespace
+
 void JsonReader::fail(const std::string& pointer, const std::string& what) const {
   throw InputError(file_, pointer, what);
 }
@@ -88,7 +100,7 @@ int64_t JsonReader::integer(const json& v, const std::string& pointer, int64_t l
   int64_t i = 0;
   if (v.is_number_unsigned()) {
     uint64_t u = v.get<uint64_t>();
-    if (u > static_cast<uint64_t>(hi)) fail(pointer, range + ", got " + v.dump());
+    if (u > static_cast<uint64_t>(hi)) fail(pointer, range + ", got " + written(v));
     i = static_cast<int64_t>(u);
   } else if (v.is_number_integer()) {
     i = v.get<int64_t>();
@@ -97,16 +109,18 @@ int64_t JsonReader::integer(const json& v, const std::string& pointer, int64_t l
     if (!std::isfinite(d) || d != std::floor(d))
       fail(pointer, "expected an integer, got " + describe(v));
     if (d < static_cast<double>(lo) || d > static_cast<double>(hi))
-      fail(pointer, range + ", got " + v.dump());
+      fail(pointer, range + ", got " + written(v));
     i = static_cast<int64_t>(d);
   }
-  if (i < lo || i > hi) fail(pointer, range + ", got " + v.dump());
+  if (i < lo || i > hi) fail(pointer, range + ", got " + written(v));
   return i;
 }
 
 uint64_t JsonReader::unsigned_integer(const json& v, const std::string& pointer) const {
   if (v.is_number_unsigned()) return v.get<uint64_t>();
-  if (v.is_number_integer()) fail(pointer, "must be >= 0, got " + v.dump());
+  // JSON's -0 is 0 (as -0.0 is, below): only a value below zero is refused.
+  if (v.is_number_integer() && v.get<int64_t>() == 0) return 0;
+  if (v.is_number_integer()) fail(pointer, "must be >= 0, got " + written(v));
   if (v.is_number_float()) {
     double d = v.get<double>();
     // Above 2^53 a double no longer holds every integer: the seed the user typed may be lost.

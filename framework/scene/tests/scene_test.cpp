@@ -2,7 +2,7 @@
 // (scene_build.cpp). Expected values are derived by hand in the comments, never taken from the
 // implementation's output.
 // Long on purpose: the three share one fixture (SceneDir: a temp dir per test for the files) and
-// the bad-field table (Scene/BadFieldTest, 47 cases); scene.h is their one interface.
+// the bad-field table (Scene/BadFieldTest, 48 cases); scene.h is their one interface.
 #include "scene/scene.h"
 
 #include <cmath>
@@ -143,6 +143,15 @@ TEST_F(SceneDir, LightsAutoOrACount) {
   EXPECT_EQ(parse(j).prt.lights, 3);
 }
 
+// JSON's -0 is 0. Before: "seed": -0 was refused with "must be >= 0, got 0" while -0.0 passed.
+TEST_F(SceneDir, MinusZeroSeedIsZero) {
+  json j = full_scene();
+  j["prt"]["seed"] = json::parse("-0");
+  EXPECT_EQ(parse(j).prt.seed, 0u);
+  j["prt"]["seed"] = json::parse("-0.0");
+  EXPECT_EQ(parse(j).prt.seed, 0u);
+}
+
 TEST_F(SceneDir, IntegralFloatsAreIntegers) {
   json j = full_scene();
   j["prt"]["samples"] = 1e6;  // JSON "1e6" is a float; the upper limit itself is allowed
@@ -167,6 +176,9 @@ const BadField kBadFields[] = {
     {"samples_high", "/prt/samples", "1000001", "/prt/samples", "got 1000001"},
     {"bounces_high", "/prt/bounces", "65", "/prt/bounces", "0..64"},
     {"seed_negative", "/prt/seed", "-1", "/prt/seed", ">= 0"},
+    // Before: "-0" (parsed as the signed integer 0) was quoted as "got 0": the value the user
+    // wrote is quoted (a seed of -0 is 0, as -0.0 was: SceneDir.MinusZeroSeedIsZero).
+    {"samples_minus_zero", "/prt/samples", "-0", "/prt/samples", "1..1000000, got -0"},
     {"mode_typo", "/prt/modes/1", R"("shadowd")", "/prt/modes/1",
      R"(unknown transfer mode "shadowd")"},
     {"mode_duplicate", "/prt/modes", R"(["shadowed", "unshadowed", "shadowed"])", "/prt/modes/2",
