@@ -169,8 +169,25 @@ json stages_json(const Scene& s, const Lesson& lesson) {
   return st;
 }
 
+/// The header of DIR/name against meta.json's record of it. meta.json is not hashed: an edited
+/// shape or dtype there (or an array replaced with its sha256) was printed as if it were the
+/// file's. Every file of a generation is a .npy (publish_generation records what it read back).
+void check_listed_header(const Generation& g, const std::string& name) {
+  const NpyArray a = read_npy(g.path(name));
+  const json& f = g.meta["files"][name];
+  auto disagree = [&](const char* field, const std::string& listed, const std::string& header) {
+    throw InputError(g.path("meta.json"), "files/" + name + "/" + field,
+                     "says " + listed + ", but " + g.path(name) + "'s header says " + header +
+                         " (edited since precompute wrote them?): re-run prtlab precompute");
+  };
+  if (f["shape"] != json(a.shape)) disagree("shape", f["shape"].dump(), json(a.shape).dump());
+  if (f["dtype"] != npy_descr(a.type))
+    disagree("dtype", f["dtype"].dump(), json(npy_descr(a.type)).dump());
+}
+
 /// A precompute DIR: its generation checked (prtdir/prt_dir.h) — every listed file present and
-/// of its recorded SHA-256 — and, with a scene, that the arrays were computed for it.
+/// of its recorded SHA-256, its .npy header the shape and dtype meta.json lists — and, with a
+/// scene, that the arrays were computed for it.
 json info_dir(const std::string& path, const std::string& scene_path) {
   SceneKeys expect;
   if (!scene_path.empty()) {
@@ -185,6 +202,7 @@ json info_dir(const std::string& path, const std::string& scene_path) {
   json files = json::array();
   for (const std::string& n : names) {
     const json& f = g.meta["files"][n];
+    check_listed_header(g, n);
     files.push_back(
         {{"name", n}, {"shape", f["shape"]}, {"dtype", f["dtype"]}, {"sha256", f["sha256"]}});
   }

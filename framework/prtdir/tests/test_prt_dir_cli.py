@@ -121,6 +121,29 @@ def test_an_edited_array_or_a_dir_without_meta_is_refused(tmp_path):
     assert p.returncode == 2 and "meta.json" in p.stderr, p.stderr
 
 
+@pytest.mark.parametrize("name,field,value,header", [
+    ("light.npy", "shape", [16, 3], "[9,3]"),
+    ("transfer_unshadowed.npy", "dtype", "<f8", '"<f4"'),
+])
+def test_info_checks_each_header_against_meta_json(tmp_path, name, field, value, header):
+    """meta.json is not hashed: an edited shape or dtype there was printed by `info DIR` as the
+    file's, exit 0 ("valid precompute directory"). The header, read here, is the truth."""
+    out = tmp_path / "prt"
+    precompute(SPHERE, out, "--samples", 64)
+    meta = json.loads((out / "meta.json").read_text())
+    assert meta["files"]["light.npy"]["shape"] == [9, 3]  # order 2: (2+1)^2 rows of RGB
+    assert meta["files"]["transfer_unshadowed.npy"]["dtype"] == "<f4"
+    meta["files"][name][field] = value
+    (out / "meta.json").write_text(json.dumps(meta))
+    p = run("info", out)
+    assert p.returncode == 1, p.stdout + p.stderr
+    assert "valid precompute directory" not in p.stdout
+    err = json.loads(run("info", out, "--json", check=1).stdout)["error"]
+    assert err["file"] == str(out / "meta.json")
+    assert err["field"] == f"files/{name}/{field}"
+    assert str(out / name) in err["what"] and f"header says {header}" in err["what"], err
+
+
 def test_a_kill_at_any_point_leaves_the_old_or_the_new_generation(tmp_path):
     """Generation A, then runs of generation B killed after 0 … 1.5 T seconds (T: B's own run
     time, measured first), at 12 points: DIR must hold A or B, whole, after every kill. (The
