@@ -160,8 +160,7 @@ json info_npy(const std::string& path) {
 /// What `prtlab precompute SCENE` would do now, stage by stage: the precompute driver's own
 /// plan (precompute/plan.h) — with this executable's lesson and the default cache, so a stage
 /// whose result is cached says so.
-json stages_json(const Scene& s, const Lesson& lesson) {
-  const PrecomputeInputs in = load_precompute_inputs(s, lesson);
+json stages_json(const PrecomputeInputs& in) {
   const Plan plan = plan_precompute(in, PrecomputeOptions{});
   json st = json::array();
   for (const StageRecord& r : plan.stages)
@@ -240,14 +239,18 @@ json info_scene(const std::string& path, const Lesson& lesson) {
   j["objects"] = objs;
   j["mesh"] = mesh_json(all);
 
-  EnvMap env = build_scene_envmap(s);
-  j["envmap"] = envmap_json(env);
+  // The envmap is built once, for its facts and for the plan. The facts (min, max, mean, power)
+  // are those of the texels, and the plan's cache keys hash the texels (prtdir scene_keys), so
+  // a procedural map is baked in full. info baked it twice (here and in the plan's inputs):
+  // 2 x 1.2 GB of texels and twice the time for a resolution-4096 cubemap.
+  const PrecomputeInputs in = load_precompute_inputs(s, lesson);
+  j["envmap"] = envmap_json(in.env);
 
   json modes = json::array();
   for (TransferMode m : s.prt.modes) modes.push_back(to_string(m));
   j["prt"] = {{"order", s.prt.order},     {"coeffs", sh_count(s.prt.order)}, {"modes", modes},
               {"samples", s.prt.samples}, {"bounces", s.prt.bounces},        {"seed", s.prt.seed}};
-  j["stages"] = stages_json(s, lesson);
+  j["stages"] = stages_json(in);
   j["camera"] = {{"eye", vec_json(s.camera.eye)}, {"target", vec_json(s.camera.target)},
                  {"up", vec_json(s.camera.up)},   {"fov_deg", s.camera.fov_deg},
                  {"width", s.camera.width},       {"height", s.camera.height}};
