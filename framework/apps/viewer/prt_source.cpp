@@ -43,12 +43,13 @@ bool PrtSource::changed_on_disk() const {
 void PrtSource::load(TransferMode mode) {
   watch(mode);  // first: a bad file is then reported once, not every frame
   const std::string m = to_string(mode);
-  PrtArrays st = load_prt_arrays(prt_dir_, m, mesh_.vertex_count(), keys_);
-  GlossyRenderArrays gl = load_glossy_render_arrays(prt_dir_, m, scene_, mesh_, st.coeffs);
+  // One generation of DIR for the diffuse and glossy arrays (load_render_arrays): read apart,
+  // a publish in between paired one precompute's light with another's glossy matrices.
+  RenderArrays st = load_render_arrays(prt_dir_, m, scene_, mesh_, keys_, /*hybrid=*/false);
   PrtArrays rf =
       ref_dir_.empty() ? PrtArrays{} : load_prt_arrays(ref_dir_, m, mesh_.vertex_count(), keys_);
-  student_ = std::move(st);
-  glossy_ = std::move(gl);
+  student_ = std::move(st.prt);
+  glossy_ = std::move(st.glossy);
   reference_ = std::move(rf);
 }
 
