@@ -28,6 +28,16 @@ missing=()
 for p in "${wanted[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+# A package marked `optional` in the list (ccache) is installed like the others, but its
+# absence does not stop --no-install: the build works without it.
+mapfile -t optional < <(cat "${lists[@]}" | grep -v '^\s*#' | awk '$2 == "optional" {print $1}')
+if ((!install)) && ((${#missing[@]})) && ((${#optional[@]})); then
+  required=()
+  for p in "${missing[@]}"; do
+    [[ " ${optional[*]} " == *" $p "* ]] || required+=("$p")
+  done
+  missing=("${required[@]}")
+fi
 if ((${#missing[@]})) && ((!install)); then
   echo "prtlab: missing Debian packages: ${missing[*]}" >&2
   echo "  install them with: make setup   (or: sudo apt-get install ${missing[*]})" >&2

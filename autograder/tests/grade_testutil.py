@@ -10,7 +10,7 @@ REPO = Path(__file__).resolve().parents[2]
 
 
 def built_binary(name: str) -> Path | None:
-    for d in (os.environ.get("PRTGRADE_BUILD"), str(REPO / ".cache/prtgrade/ref/build"),
+    for d in (os.environ.get("PRTGRADE_BUILD"), str(REPO / ".cache/prtgrade/ref/tree/build"),
               os.environ.get("PRTLAB_BUILD"), str(REPO / "build")):
         if d and (Path(d) / "bin" / name).is_file():
             return Path(d) / "bin" / name

@@ -18,7 +18,7 @@ build prtlab: phony bin/prtlab
 """
 
 
-def fake_configure(src: Path, build: Path, log: list[str]) -> sandbox.StepResult:
+def fake_configure(src: Path, build: Path, log: list[str], extra=None) -> sandbox.StepResult:
     build.mkdir(parents=True, exist_ok=True)
     (build / "build.ninja").write_text(FAKE_NINJA)
     return sandbox.StepResult(["cmake"], 0, "", "", 0.0)

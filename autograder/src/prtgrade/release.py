@@ -49,7 +49,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import cases as cases_mod
-from . import doccheck, tokencheck, workspace
+from . import doccheck, manifest, tokencheck, workspace
 from .expected import SHIPPED_DIR, Expected
 
 # CONTRIBUTING.md is for the course's own developers: adding a part, a mutant or a hint needs
@@ -345,7 +345,7 @@ def _reference_build_dir(root: Path, sha: str, clean_head: bool) -> Path | None:
     if clean_head:
         if os.environ.get("PRTGRADE_REF_BIN") or built_reference(root):
             return None
-        return workspace.state_dir(root) / "ref" / "build"  # workspace.reference_binary's
+        return workspace.reference_build_dir(root)  # workspace.reference_binary's
     return _commit_build_dir(root, sha)
 
 
@@ -527,6 +527,7 @@ def make_release(out: Path, root: Path | None = None, ref: str = "HEAD", *,
             progress.step(5, "expected data skipped (expected_data=False)")
         progress.step(6, "final checks and writing " + str(out))
         refuse_leaks(leaks_in(new, blocks, level, skip=checked))  # what step 5 added
+        manifest.write_release_manifest(new)  # a local grade names the framework edits
         for problem in doccheck.check_tree(new):
             progress.say(f"      warning: {problem}")
         if out.exists():

@@ -1,17 +1,27 @@
 """Trusted trees and builds: compile the framework once, rebuild only the lesson per submission.
 
 Layout under the state directory ($PRTGRADE_STATE, default <repo>/.cache/prtgrade):
-  ref/            0700  trusted build of prtlab-ref from the trusted repo (student can't exec it)
+  ref/            0700  trusted build of prtlab-ref (student can't exec it): ref/tree, a copy of
+                  the trusted tree with reference/, built in ref/tree/build
   expected/       0700  reference outputs, keyed by case and reference binary (expected.py)
   slot-<i>/tree   the trusted tree minus reference/, autograder/, .git and build outputs,
                   with the submission's allowlisted files written over the stubs
   slot-<i>/build.template  the pristine build of `prtlab` from the stubs (root-owned)
-  slot-<i>/build  a fresh copy of the template per submission (same path: CMake caches it),
-                  owned by the sandbox user, where ninja rebuilds only what the student touched;
-                  a tmpfs of the template's size + BUILD_BUDGET where the grader may mount
-                  (sandbox.mount_budget), so the compile's writes have a total limit
+  slot-<i>/tree/build  where the template is built and, per submission, a fresh copy of it
+                  (same path: CMake caches it), owned by the sandbox user, where ninja rebuilds
+                  only what the student touched; a tmpfs of the template's size + BUILD_BUDGET
+                  where the grader may mount (sandbox.mount_budget), so the compile's writes
+                  have a total limit
 The student's compile runs sandboxed (runner.run_untrusted): under bubblewrap it sees its
 slot's tree (read-only) and build (writable) and the system, nothing else.
+
+Compiler cache (trusted builds only). The build sits in tree/build as the repository's own
+sits in build/, so every compile line names the same relative paths (ccache's base_dir
+rewrites the absolute ones): the template's compile is served from the objects `make build`
+put in the repository's cache (<repo>/.cache/ccache, CMakeLists.txt's PRTLAB_CCACHE_DIR),
+seconds instead of a second full framework build. The student's compile never reads or writes
+a cache: CCACHE_DISABLE=1 (ninja), and under bubblewrap the cache is not in its view.
+$PRTGRADE_CCACHE=0 builds without one.
 """
 from __future__ import annotations
 
@@ -26,6 +36,7 @@ from pathlib import Path
 from . import sandbox
 from .runner import run_untrusted
 from .locks import file_lock
+from .manifest import framework_changes
 from .submission import read_allowlist
 
 EXCLUDE_TOP = {"reference", "autograder", ".git", ".venv", "build", "out", "report", ".cache",
@@ -39,6 +50,8 @@ BUILD_BUDGET = 512 << 20  # bytes the student's compile may write on top of the 
 # /proc/self/pagemap) makes cc1plus read until its address space is spent (4.2 GB resident in
 # 9.5 s at 8 GiB: at the trusted builds' 64 GiB one line took the machine's memory).
 STUDENT_BUILD_ADDRESS_SPACE = 2 << 30
+# Bumped when the slot's layout changes: a template of another layout is rebuilt, not reused.
+LAYOUT = "tree/build"
 
 
 def repo_root() -> Path:
@@ -59,8 +72,10 @@ def state_dir(root: Path) -> Path:
     return d
 
 
-def trusted_files(root: Path) -> list[str]:
-    """Repo-relative files of the trusted tree that a student build needs."""
+def trusted_files(root: Path, with_reference: bool = False) -> list[str]:
+    """Repo-relative files of the trusted tree that a student build needs (with_reference:
+    and reference/, for the reference build's copy)."""
+    exclude = EXCLUDE_TOP - {"reference"} if with_reference else EXCLUDE_TOP
     rels: list[str] = []
     if (root / ".git").exists():
         try:
@@ -73,14 +88,14 @@ def trusted_files(root: Path) -> list[str]:
         for dirpath, dirs, files in os.walk(root):
             rel_dir = os.path.relpath(dirpath, root)
             if rel_dir == ".":
-                dirs[:] = [d for d in dirs if d not in EXCLUDE_TOP and not d.startswith("build")]
+                dirs[:] = [d for d in dirs if d not in exclude and not d.startswith("build")]
             dirs[:] = [d for d in dirs if d not in EXCLUDE_ANY]
             for f in files:
                 rels.append(os.path.normpath(os.path.join(rel_dir, f)))
     keep = []
     for r in rels:
         top = r.split("/", 1)[0]
-        if top in EXCLUDE_TOP or top.startswith("build") or any(p in EXCLUDE_ANY for p in r.split("/")):
+        if top in exclude or top.startswith("build") or any(p in EXCLUDE_ANY for p in r.split("/")):
             continue
         if (root / r).is_file():
             keep.append(r)
@@ -108,7 +123,8 @@ def _same(a: Path, b: Path) -> bool:
 
 
 def sync_tree(root: Path, tree: Path, rels: list[str]) -> None:
-    """Make tree an exact copy of root's rels (mtimes preserved, so ninja sees no change)."""
+    """Make tree an exact copy of root's rels (mtimes preserved, so ninja sees no change);
+    tree/build (the slot's build, never a trusted file: EXCLUDE_TOP) is left alone."""
     tree.mkdir(parents=True, exist_ok=True)
     wanted = set(rels)
     for r in rels:
@@ -118,16 +134,69 @@ def sync_tree(root: Path, tree: Path, rels: list[str]) -> None:
             if dst.exists() or dst.is_symlink():
                 dst.unlink()
             shutil.copy2(src, dst)
-    for dirpath, _, files in os.walk(tree):
+    for dirpath, dirs, files in os.walk(tree):
+        if dirpath == str(tree):
+            dirs[:] = [d for d in dirs if d != "build"]
         for f in files:
             rel = os.path.relpath(os.path.join(dirpath, f), tree)
             if rel not in wanted:
                 os.unlink(os.path.join(dirpath, f))
 
 
-def cmake_configure(src: Path, build: Path, log: list[str]) -> sandbox.StepResult:
+def _cmake_cache(build: Path) -> dict[str, str]:
+    """NAME -> value of build/CMakeCache.txt ({} without one)."""
+    out: dict[str, str] = {}
+    try:
+        text = (build / "CMakeCache.txt").read_text(encoding="utf-8", errors="replace")
+    except OSError:
+        return out
+    for line in text.splitlines():
+        if line and line[0] not in "#/" and ":" in line and "=" in line:
+            key, value = line.split("=", 1)
+            out[key.split(":", 1)[0]] = value
+    return out
+
+
+def _compiles_through_cache(build: Path) -> bool:
+    """build was configured with the compiler cache, and the cache holds something."""
+    c = _cmake_cache(build)
+    prog, cache = c.get("PRTLAB_CCACHE_PROGRAM", ""), c.get("PRTLAB_CCACHE_DIR", "")
+    on = c.get("PRTLAB_CCACHE", "OFF").upper() in ("ON", "1", "TRUE", "YES")
+    try:
+        return on and bool(prog) and not prog.endswith("NOTFOUND") and any(Path(cache).iterdir())
+    except OSError:
+        return False
+
+
+def trusted_cache_args(root: Path, build: Path) -> list[str]:
+    """CMake arguments that give a trusted build of a copy of root (the slot template) the
+    repository's compiler cache: root/build's compilers (a compile line that names another
+    compiler misses) and cache directory, and a base_dir that holds both trees. No cache
+    (PRTLAB_CCACHE=OFF) with $PRTGRADE_CCACHE=0, without ccache, when root/build has none, or
+    when the cache is another user's."""
+    repo = _cmake_cache(root / "build")
+    args = [f"-D{k}={repo[k]}" for k in ("CMAKE_C_COMPILER", "CMAKE_CXX_COMPILER") if repo.get(k)]
+    if (os.environ.get("PRTGRADE_CCACHE", "1") == "0" or not shutil.which("ccache") or
+            repo.get("PRTLAB_CCACHE", "ON").upper() in ("OFF", "0", "FALSE", "NO")):
+        return args + ["-DPRTLAB_CCACHE=OFF"]
+    cache = repo.get("PRTLAB_CCACHE_DIR") or str(root / ".cache" / "ccache")
+    try:  # another user's cache (`sudo prtgrade grade` in an instructor's checkout): left alone,
+        if os.stat(cache).st_uid != os.geteuid():  # the directories root made there would
+            return args + ["-DPRTLAB_CCACHE=OFF"]  # stop that user's own builds
+    except FileNotFoundError:
+        pass
+    # base_dir: relative paths for both trees. Never "/": the system headers' -isystem paths
+    # would turn relative too, and differ with the build's depth (a miss on every file).
+    common = os.path.commonpath([str(root.resolve()), str(build.resolve())])
+    base = common if common != "/" else str(root.resolve())
+    return args + [f"-DPRTLAB_CCACHE_DIR={cache}", f"-DPRTLAB_CCACHE_BASEDIR={base}"]
+
+
+def cmake_configure(src: Path, build: Path, log: list[str],
+                    extra: list[str] | None = None) -> sandbox.StepResult:
+    """cmake -S src -B build (Release, Ninja) + extra (-D arguments), trusted."""
     args = ["cmake", "-S", str(src), "-B", str(build), "-G", "Ninja",
-            "-DCMAKE_BUILD_TYPE=Release"]
+            "-DCMAKE_BUILD_TYPE=Release"] + list(extra or [])
     r = sandbox.run_step(args, cwd=src, trusted=True,
                          limits=sandbox.Limits(timeout_s=600, address_space=sandbox.GiB * 64))
     log.append(f"$ {' '.join(args)}\n{r.tail(3000)}")
@@ -194,6 +263,11 @@ class BuildError(Exception):
         self.log = log
 
 
+def reference_build_dir(root: Path) -> Path:
+    """Where reference_binary builds: ref/tree/build (ref/ is 0700)."""
+    return state_dir(root) / "ref" / "tree" / "build"
+
+
 def reference_binary(root: Path) -> Path:
     """prtlab-ref built from the trusted repo (or $PRTGRADE_REF_BIN), in a 0700 directory.
     $PRTGRADE_REF_BIN must come from the same tree as the slot's template: a framework that
@@ -203,11 +277,15 @@ def reference_binary(root: Path) -> Path:
         return Path(env)
     ref = state_dir(root) / "ref"
     sandbox.protect(ref)
-    build = ref / "build"
+    build = reference_build_dir(root)
     log: list[str] = []
     with file_lock(ref / ".lock", what="the reference build"):
+        # A copy of the trusted tree with its build inside, as the slots' (compiler cache).
+        sync_tree(root, build.parent, trusted_files(root, with_reference=True))
+        if (ref / "build").is_dir():  # where it was built before LAYOUT tree/build
+            shutil.rmtree(ref / "build", ignore_errors=True)
         if not (build / "build.ninja").is_file():
-            r = cmake_configure(root, build, log)
+            r = cmake_configure(build.parent, build, log, trusted_cache_args(root, build))
             if not r.ok:
                 raise BuildError("configuring the reference build failed", "\n".join(log))
         r = ninja(build, ["prtlab-ref"], log, trusted=True)
@@ -226,7 +304,7 @@ class Slot:
         self.root = root
         self.dir = state_dir(root) / f"slot-{index}"
         self.tree = self.dir / "tree"
-        self.build = self.dir / "build"
+        self.build = self.tree / "build"  # as build/ in the repository: ccache hits (above)
         self.template = self.dir / "build.template"
         self.rels = trusted_files(root)
         # The template is rebuilt when the framework changes, not the lesson's own files:
@@ -236,8 +314,10 @@ class Slot:
         # changed".
         lesson = set(read_allowlist(root)) if (root / "assignments" / "ALLOWLIST").is_file() \
             else set()
+        self.lesson = lesson
         self.framework_rels = [r for r in self.rels if r not in lesson]
         self.overlaid: list[str] = []
+        self.framework_changes: list[str] = []  # set by prepare() (framework_changes)
 
     def locked(self, blocking: bool = True):
         """Exclusive use of this slot (context manager; locks.Busy when not blocking)."""
@@ -253,7 +333,8 @@ class Slot:
         self.dir.mkdir(parents=True, exist_ok=True)
         sandbox.release_stale_budgets(self.dir)  # a grader killed mid-submission (we hold the lock)
         sync_tree(self.root, self.tree, self.rels)
-        fp = fingerprint(self.root, self.framework_rels)
+        self._warn_framework_changes(say)
+        fp = f"{fingerprint(self.root, self.framework_rels)} {LAYOUT}"
         stamp = self.template / ".prtgrade-fingerprint"
         if stamp.is_file() and stamp.read_text() == fp:
             return
@@ -262,19 +343,29 @@ class Slot:
         t0 = time.monotonic()
         if self.build.exists():
             shutil.rmtree(self.build)
-        first = not (self.template / "build.ninja").is_file()
+        old = self.dir / "build"  # where the build was before LAYOUT tree/build
+        if old.is_dir() and not sandbox.budget_mounts(old):
+            shutil.rmtree(old, ignore_errors=True)
+        # A template of another layout (its CMakeCache names another directory) starts over.
+        made_in = _cmake_cache(self.template).get("CMAKE_CACHEFILE_DIR")
+        first = (not (self.template / "build.ninja").is_file() or
+                 made_in not in (None, str(self.build)))
         say("building the grading copy of the framework (first time only; later grades rebuild "
             "only your files)" if first else
             "rebuilding the grading copy of the framework (the framework changed since the last grade)")
         if not first:
             shutil.copytree(self.template, self.build, symlinks=True)  # incremental rebuild
         if not (self.build / "build.ninja").is_file():
-            r = cmake_configure(self.tree, self.build, log)
+            r = cmake_configure(self.tree, self.build, log,
+                                trusted_cache_args(self.root, self.build))
             if not r.ok:
                 raise BuildError("configuring the framework failed", "\n".join(log))
         watch = NinjaWatch(self.build, "prtlab")
         if watch.todo:
-            say(f"  {watch.todo} build steps, {estimate(watch.todo, self.root)} on this machine")
+            est = f"{estimate(watch.todo, self.root)} on this machine"
+            say(f"  {watch.todo} build steps: {est}, less for what `make build` already compiled "
+                "(compiler cache)" if _compiles_through_cache(self.build) else
+                f"  {watch.todo} build steps, {est}")
         with Progress(say).heartbeat(watch.describe, every_s=HEARTBEAT_S):
             r = ninja(self.build, ["prtlab"], log, trusted=True)
         if not r.ok:
@@ -284,6 +375,21 @@ class Slot:
             shutil.rmtree(self.template)
         os.replace(self.build, self.template)
         stamp.write_text(fp)
+
+    _warned: set[tuple[str, ...]] = set()  # what this process has warned about already
+
+    def _warn_framework_changes(self, say) -> None:
+        """In a student release, say once (per process and set of files) which framework files
+        differ from the release: this grade builds them, the course's grader does not."""
+        self.framework_changes = framework_changes(self.root, self.rels, self.lesson)
+        key = tuple(self.framework_changes)
+        if not key or key in Slot._warned:
+            return
+        Slot._warned.add(key)
+        shown = ", ".join(key[:8]) + (f" and {len(key) - 8} more" if len(key) > 8 else "")
+        say(f"warning: you changed files outside your assignment: {shown}. This grade uses "
+            "them; the course's grader uses the original framework (only the files listed in "
+            "assignments/ALLOWLIST are taken from your submission), so its result may differ.")
 
     def overlay(self, files: dict[str, bytes], incremental: bool = False) -> None:
         """Write the student's files over the stubs (fresh mtimes ⇒ ninja rebuilds them).
