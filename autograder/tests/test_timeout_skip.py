@@ -177,3 +177,15 @@ def test_a_timeout_after_a_case_that_ended_skips_nothing(course):
     assert light["Part 1: constant blue"].passed, light["Part 1: constant blue"].output
     assert not any("skipped" in t.output for t in light.values())
     assert not any("other case" in s for s in stages)
+
+
+def test_a_case_that_runs_long_is_told_while_it_runs(course, monkeypatch):
+    """The first timeout is not silent: every STILL_RUNNING_S the stage lines say the case
+    still runs (before, nothing came until the step's limit)."""
+    from prtgrade import grader
+    monkeypatch.setattr(grader, "STILL_RUNNING_S", 0.5)
+    _, _, _, stages, _ = course("while :; do :; done")
+    still = [s for s in stages if "still running after" in s]
+    assert still and still[0].startswith("Part 1: constant white: still running after"), stages
+    at = stages.index(still[0])
+    assert any("timed out" in s for s in stages[at:]), stages  # told before the timeout's line

@@ -40,6 +40,11 @@ def _planned(rubric) -> list[TestResult]:
     return out
 
 
+# How often a case that still runs is told (grade_submission's still_running): a first
+# timeout is otherwise up to its step's whole limit of silence.
+STILL_RUNNING_S = 20.0
+
+
 class PartTimeouts:
     """The first case of each part whose student step timed out, for one student build.
 
@@ -182,6 +187,24 @@ def grade_submission(submission: Path, out_dir: Path, *, hidden: bool = False,
         timeouts = PartTimeouts()
         told_stage = threading.Lock()
 
+        @contextlib.contextmanager
+        def still_running(name: str):
+            """Says every STILL_RUNNING_S that case `name` still runs: a step may take up to
+            its limit (60–180 s), and a loop that never ends was minutes of silence."""
+            done, start = threading.Event(), time.monotonic()
+
+            def tell() -> None:
+                while not done.wait(STILL_RUNNING_S):
+                    with told_stage:
+                        say(f"{name}: still running after {time.monotonic() - start:.0f} s "
+                            "(a step is stopped at its time limit, 30–180 s)")
+
+            threading.Thread(target=tell, daemon=True).start()
+            try:
+                yield
+            finally:
+                done.set()
+
         def one(i: int) -> None:
             c, t = rubric.cases[i], planned[i]
             skipped = timeouts.skip_message(c.part)
@@ -191,7 +214,7 @@ def grade_submission(submission: Path, out_dir: Path, *, hidden: bool = False,
                 return
             work = scratch / f"{c.number}-{c.slug}"
             work.mkdir(parents=True)
-            with sandbox.budget(work, sandbox.CASE_BUDGET) as mounted:
+            with sandbox.budget(work, sandbox.CASE_BUDGET) as mounted, still_running(t.name):
                 grade_case(c, t, work)
                 if keep and mounted:  # the tmpfs goes: keep a copy on disk
                     shutil.copytree(work, work.with_name(work.name + ".kept"), symlinks=True)
