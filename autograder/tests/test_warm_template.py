@@ -387,3 +387,44 @@ def test_a_release_ships_its_manifest(tmp_path):
     assert "assignments/prt/light_projection.cpp" not in text  # the student's file
     assert manifest.framework_changes(out, workspace.trusted_files(out), set(
         workspace.read_allowlist(out))) == []
+
+
+def test_the_framework_warning_is_in_the_results_too(tmp_path, monkeypatch):
+    """The warning reached only the terminal (stderr): results.json's output (and so
+    report.html) now carries it, where a student looks after the grade."""
+    import contextlib
+    import json
+    from types import SimpleNamespace
+
+    from prtgrade.grader import grade_submission
+
+    class Slot:  # the grading slot, as far as grade_submission uses it: a build that fails
+        def __init__(self, root, index=0):
+            self.tree = tmp_path / "tree"
+            self.student_binary = tmp_path / "prtlab"
+            self.framework_changes = ["framework/a.cpp", "framework/new.cpp"]
+
+        def locked(self):
+            return contextlib.nullcontext()
+
+        def prepare(self, log):
+            pass
+
+        def overlay(self, files, incremental=False):
+            pass
+
+        def build_student(self, log, incremental=False):
+            return SimpleNamespace(ok=False, timed_out=False)
+
+        def restore(self):
+            pass
+
+        def release_build(self):
+            pass
+
+    monkeypatch.setattr(workspace, "Slot", Slot)
+    (tmp_path / "sub").mkdir()
+    grade_submission(tmp_path / "sub", tmp_path / "out", root=REPO, parts=["light"])
+    output = json.loads((tmp_path / "out" / "results.json").read_text())["output"]
+    assert "framework/a.cpp, framework/new.cpp" in output, output
+    assert "the course's grader uses the original framework" in output, output

@@ -167,6 +167,11 @@ def grade_submission(submission: Path, out_dir: Path, *, hidden: bool = False,
             holding.enter_context(slot.locked())
             t0 = time.monotonic()
             slot.prepare(log)
+            if slot.framework_changes:  # a student release graded locally: in the report too
+                notes.append("Warning: this grade built your changes to files outside your "
+                             "assignment (" + ", ".join(slot.framework_changes[:8]) +
+                             (" …" if len(slot.framework_changes) > 8 else "") + "); the "
+                             "course's grader uses the original framework.")
             slot.overlay(collected.files, incremental=incremental)
             build = slot.build_student(log, incremental=incremental)
             run.meta["build_seconds"] = round(time.monotonic() - t0, 1)
