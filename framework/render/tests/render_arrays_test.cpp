@@ -36,6 +36,20 @@ Scene glossy_scene() {
                      "g.json", "");
 }
 
+/// glossy_scene's mesh, its glossy vertices and an empty DIR (`out` in a fresh test folder,
+/// removed at the end of the test, a failed one included).
+struct GlossyDir {
+  explicit GlossyDir(const char* name)
+      : mesh(build_scene_mesh(scene)),
+        glossy(glossy_vertices(mesh, glossy_material_mask(scene))),
+        dir((fresh_test_dir(name) / "out").string()) {}
+  ~GlossyDir() { std::filesystem::remove_all(std::filesystem::path(dir).parent_path()); }
+  Scene scene = glossy_scene();
+  Mesh mesh;
+  std::vector<uint32_t> glossy;
+  std::string dir;
+};
+
 /// Generation i: every value of light.npy, transfer_unshadowed.npy and
 /// transfer_glossy_unshadowed.npy is i, so a reader can tell which generation each came from.
 std::vector<GenerationFile> generation(double i, size_t vertices,
@@ -60,11 +74,12 @@ std::vector<GenerationFile> generation(double i, size_t vertices,
 // arrays (load_glossy_render_arrays, straight from DIR): a publish in between gave the renderer
 // light and transfer of generation i and glossy matrices of generation j, without a word.
 TEST(RenderArrays, DiffuseAndGlossyComeFromOneGeneration) {
-  const Scene scene = glossy_scene();
-  const Mesh mesh = build_scene_mesh(scene);
-  const std::vector<uint32_t> glossy = glossy_vertices(mesh, glossy_material_mask(scene));
+  const GlossyDir t("prtlab_render_arrays");
+  const Scene& scene = t.scene;
+  const Mesh& mesh = t.mesh;
+  const std::vector<uint32_t>& glossy = t.glossy;
+  const std::string& dir = t.dir;
   ASSERT_FALSE(glossy.empty());
-  const std::string dir = (fresh_test_dir("prtlab_render_arrays") / "out").string();
   publish_generation(dir, generation(0, mesh.vertex_count(), glossy), nlohmann::json::object());
   std::atomic<bool> stop{false};
   std::thread writer([&] {
@@ -95,17 +110,17 @@ TEST(RenderArrays, DiffuseAndGlossyComeFromOneGeneration) {
   EXPECT_EQ(refused, 0) << refusal;
   std::printf("%d reads, %d mixed; the two loaders one after the other: %d mixed\n", reads, mixed,
               unprotected_mixed);
-  std::filesystem::remove_all(std::filesystem::path(dir).parent_path());
 }
 
 // The same race made certain: generation 1 is published right after the diffuse pair of
 // generation 0 was read. Before: light and transfer 0, glossy matrices 1. Now the reading sees
 // meta.json changed and reads again: everything from generation 1.
 TEST(RenderArrays, APublishAfterTheDiffuseReadIsNotMixedIn) {
-  const Scene scene = glossy_scene();
-  const Mesh mesh = build_scene_mesh(scene);
-  const std::vector<uint32_t> glossy = glossy_vertices(mesh, glossy_material_mask(scene));
-  const std::string dir = (fresh_test_dir("prtlab_render_arrays_hook") / "out").string();
+  const GlossyDir t("prtlab_render_arrays_hook");
+  const Scene& scene = t.scene;
+  const Mesh& mesh = t.mesh;
+  const std::vector<uint32_t>& glossy = t.glossy;
+  const std::string& dir = t.dir;
   publish_generation(dir, generation(0, mesh.vertex_count(), glossy), nlohmann::json::object());
   int publishes = 0;
   const RenderArrays r = load_render_arrays(dir, "unshadowed", scene, mesh, {}, false, [&] {
@@ -116,16 +131,16 @@ TEST(RenderArrays, APublishAfterTheDiffuseReadIsNotMixedIn) {
   EXPECT_EQ(r.prt.light[0], 1.0);
   EXPECT_EQ(r.prt.transfer[0], 1.0f);
   EXPECT_EQ(r.glossy.matrices[0], 1.0f);
-  std::filesystem::remove_all(std::filesystem::path(dir).parent_path());
 }
 
 // The glossy files are verified as the diffuse ones are: a glossy matrix file changed since the
 // precompute (its SHA-256 no longer meta.json's) is refused, where it was read unchecked.
 TEST(RenderArrays, GlossyFilesAreVerifiedAgainstMetaJson) {
-  const Scene scene = glossy_scene();
-  const Mesh mesh = build_scene_mesh(scene);
-  const std::vector<uint32_t> glossy = glossy_vertices(mesh, glossy_material_mask(scene));
-  const std::string dir = (fresh_test_dir("prtlab_render_arrays_sha") / "out").string();
+  const GlossyDir t("prtlab_render_arrays_sha");
+  const Scene& scene = t.scene;
+  const Mesh& mesh = t.mesh;
+  const std::vector<uint32_t>& glossy = t.glossy;
+  const std::string& dir = t.dir;
   publish_generation(dir, generation(1, mesh.vertex_count(), glossy), nlohmann::json::object());
   const std::vector<float> other(glossy.size(), 2.0f);
   write_npy(dir + "/transfer_glossy_unshadowed.npy", other.data(), {glossy.size(), 1, 1});
@@ -136,16 +151,16 @@ TEST(RenderArrays, GlossyFilesAreVerifiedAgainstMetaJson) {
     EXPECT_EQ(e.file(), dir + "/transfer_glossy_unshadowed.npy") << e.what();
     EXPECT_EQ(e.field(), "sha256") << e.what();
   }
-  std::filesystem::remove_all(std::filesystem::path(dir).parent_path());
 }
 
 // --shading hybrid on a DIR without lights: the empty result with precompute's note (as
 // load_hybrid_arrays gives), from the same reading.
 TEST(RenderArrays, HybridWithoutLightsGivesTheNote) {
-  const Scene scene = glossy_scene();
-  const Mesh mesh = build_scene_mesh(scene);
-  const std::vector<uint32_t> glossy = glossy_vertices(mesh, glossy_material_mask(scene));
-  const std::string dir = (fresh_test_dir("prtlab_render_arrays_hybrid") / "out").string();
+  const GlossyDir t("prtlab_render_arrays_hybrid");
+  const Scene& scene = t.scene;
+  const Mesh& mesh = t.mesh;
+  const std::vector<uint32_t>& glossy = t.glossy;
+  const std::string& dir = t.dir;
   nlohmann::json meta = {
       {"stages", {{{"name", "lights"}, {"status", "skipped"}, {"reason", "none bright"}}}}};
   publish_generation(dir, generation(1, mesh.vertex_count(), glossy), meta);
@@ -153,7 +168,6 @@ TEST(RenderArrays, HybridWithoutLightsGivesTheNote) {
   EXPECT_TRUE(r.hybrid.residual.empty());
   EXPECT_EQ(r.hybrid.note, "skipped: none bright");
   EXPECT_EQ(r.hybrid.note, load_hybrid_arrays(dir, 1, {}).note);
-  std::filesystem::remove_all(std::filesystem::path(dir).parent_path());
 }
 
 }  // namespace
