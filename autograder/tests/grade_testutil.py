@@ -17,6 +17,25 @@ def built_binary(name: str) -> Path | None:
     return None
 
 
+def fake_build(monkeypatch, ninja_file: str, jobs: int | None = None) -> None:
+    """A slot build without a compiler: workspace.cmake_configure writes ninja_file as the
+    build's build.ninja, and workspace.ninja runs the real ninja on it (-j jobs when given)."""
+    from prtgrade import sandbox, workspace
+
+    def configure(src: Path, build: Path, log: list[str], extra=None) -> sandbox.StepResult:
+        build.mkdir(parents=True, exist_ok=True)
+        (build / "build.ninja").write_text(ninja_file)
+        return sandbox.StepResult(["cmake"], 0, "", "", 0.0)
+
+    def ninja(build: Path, targets, log, trusted, **kw) -> sandbox.StepResult:
+        argv = ["ninja", "-C", str(build)] + ([f"-j{jobs}"] if jobs else []) + list(targets)
+        r = subprocess.run(argv, capture_output=True, text=True)
+        return sandbox.StepResult(["ninja"], r.returncode, r.stdout, r.stderr, 0.0)
+
+    monkeypatch.setattr(workspace, "cmake_configure", configure)
+    monkeypatch.setattr(workspace, "ninja", ninja)
+
+
 def has_command(binary: Path | None, command: str) -> bool:
     if binary is None:
         return False

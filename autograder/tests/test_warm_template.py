@@ -22,6 +22,8 @@ import pytest
 
 from prtgrade import manifest, sandbox, workspace
 
+from grade_testutil import fake_build
+
 REPO = Path(__file__).resolve().parents[2]
 needs_tools = pytest.mark.skipif(
     not all(shutil.which(t) for t in ("cmake", "ninja", "ccache", "c++")),
@@ -310,17 +312,6 @@ build prtlab: phony bin/prtlab
 """
 
 
-def fake_configure(src: Path, build: Path, log: list[str], extra=None) -> sandbox.StepResult:
-    build.mkdir(parents=True, exist_ok=True)
-    (build / "build.ninja").write_text(FAKE_NINJA)
-    return sandbox.StepResult(["cmake"], 0, "", "", 0.0)
-
-
-def fake_ninja(build: Path, targets, log, trusted, **kw) -> sandbox.StepResult:
-    r = subprocess.run(["ninja", "-C", str(build), *targets], capture_output=True, text=True)
-    return sandbox.StepResult(["ninja"], r.returncode, r.stdout, r.stderr, 0.0)
-
-
 @pytest.fixture
 def released(tmp_path, monkeypatch):
     """A student release (the small repository with its manifest), no compiler needed."""
@@ -329,8 +320,7 @@ def released(tmp_path, monkeypatch):
     (root / "docs" / "handout.md").write_text("# Handout\n")
     manifest.write_release_manifest(root)
     monkeypatch.setenv("PRTGRADE_STATE", str(tmp_path / "state"))
-    monkeypatch.setattr(workspace, "cmake_configure", fake_configure)
-    monkeypatch.setattr(workspace, "ninja", fake_ninja)
+    fake_build(monkeypatch, FAKE_NINJA)
     monkeypatch.setattr(workspace.Slot, "_warned", set())
     return root
 

@@ -3,10 +3,11 @@ for 4 min 33 s while Slot.prepare built the framework). The configure and the bu
 replaced by a three-step ninja file whose steps sleep, so the test needs no compiler."""
 from __future__ import annotations
 
-import subprocess
 from pathlib import Path
 
-from prtgrade import sandbox, workspace
+from prtgrade import workspace
+
+from grade_testutil import fake_build
 
 STEP_S = 0.3
 FAKE_NINJA = f"""rule slow
@@ -18,25 +19,13 @@ build prtlab: phony bin/prtlab
 """
 
 
-def fake_configure(src: Path, build: Path, log: list[str], extra=None) -> sandbox.StepResult:
-    build.mkdir(parents=True, exist_ok=True)
-    (build / "build.ninja").write_text(FAKE_NINJA)
-    return sandbox.StepResult(["cmake"], 0, "", "", 0.0)
-
-
-def fake_ninja(build: Path, targets, log, trusted, **kw) -> sandbox.StepResult:
-    r = subprocess.run(["ninja", "-C", str(build), "-j1", *targets], capture_output=True, text=True)
-    return sandbox.StepResult(["ninja"], r.returncode, r.stdout, r.stderr, 0.0)
-
-
 def test_first_build_is_announced_with_its_size_and_then_counts(tmp_path, monkeypatch):
     root = tmp_path / "repo"
     (root / "framework").mkdir(parents=True)
     (root / "CMakeLists.txt").write_text("# fake\n")
     (root / "framework" / "x.cpp").write_text("int x;\n")
     monkeypatch.setenv("PRTGRADE_STATE", str(tmp_path / "state"))
-    monkeypatch.setattr(workspace, "cmake_configure", fake_configure)
-    monkeypatch.setattr(workspace, "ninja", fake_ninja)
+    fake_build(monkeypatch, FAKE_NINJA, jobs=1)
     monkeypatch.setattr(workspace, "HEARTBEAT_S", STEP_S / 2)
     lines: list[str] = []
     slot = workspace.Slot(root, 0)
@@ -70,8 +59,7 @@ def test_the_students_own_files_do_not_rebuild_the_template(tmp_path, monkeypatc
     lesson = root / "assignments" / "prt" / "a.cpp"
     lesson.write_text("int a;\n")
     monkeypatch.setenv("PRTGRADE_STATE", str(tmp_path / "state"))
-    monkeypatch.setattr(workspace, "cmake_configure", fake_configure)
-    monkeypatch.setattr(workspace, "ninja", fake_ninja)
+    fake_build(monkeypatch, FAKE_NINJA, jobs=1)
     lines: list[str] = []
     workspace.Slot(root, 0).prepare([], say=lines.append)
     assert "first time only" in lines[0], lines
