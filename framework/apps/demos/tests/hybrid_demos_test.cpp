@@ -4,9 +4,12 @@
 // Checks: the files the gallery links exist; the captions name the synthetic scene; the numbers
 // are sane — the hybrid (k = 1) is closer to the truth than PRT alone (on this scene the sun
 // holds most of the energy: PRT alone smears its shadow), adding the sun lowers the error, and
-// with the renderer the frame time grows with k (each light a depth pass and its taps; the
-// medians of interleaved rounds keep that robust on a loaded machine: +65 ms a light measured
-// on a 150 ms frame at 1280x720).
+// with the renderer there is one well-formed frame time per k. How the frame time grows with k
+// is a figure of the demo, not an assertion: since the taps are paid only near each light's
+// shadow and the maps are drawn once, a light costs a few ms on a 40 ms frame, less than the
+// noise of a loaded machine (CI stop 22 measured k = 1..4: 41 43 44 37 ms), and the brief keeps
+// timings in benchmarks.
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -53,7 +56,7 @@ TEST(HybridDemos, OneShadowFromTheBrightestLightBeatsPrtAlone) {
   }
 }
 
-TEST(HybridDemos, ShadowMapCostGrowsWithTheNumberOfLights) {
+TEST(HybridDemos, ShadowMapCostWritesItsPlotErrorsAndOneFrameTimePerLightCount) {
   const fs::path root = synthetic_root(), out = root / "out";
   const DemoResult r = run_lecture_demo("shadow-map-cost", out.string(), parts_lesson(), root);
   ASSERT_EQ(r.images.size(), 1u);
@@ -70,8 +73,9 @@ TEST(HybridDemos, ShadowMapCostGrowsWithTheNumberOfLights) {
   if (j["frame_ms_hybrid"].is_array()) {
     const auto ms = j["frame_ms_hybrid"].get<std::vector<double>>();
     ASSERT_EQ(ms.size(), 5u);
-    EXPECT_GT(ms[4], ms[0]);
-    EXPECT_GT(ms[4], ms[1]);
+    for (double m : ms) EXPECT_TRUE(std::isfinite(m) && m > 0) << m;
+    const double prt = j["frame_ms_prt"].get<double>();
+    EXPECT_TRUE(std::isfinite(prt) && prt > 0) << prt;
   }
 }
 
