@@ -24,6 +24,7 @@ import os
 import shutil
 import sys
 import tempfile
+import threading
 from pathlib import Path
 
 import numpy as np
@@ -32,6 +33,12 @@ from . import sandbox
 from .compare import MAX_NPY_BYTES, load_npy
 
 CHILD_TIMEOUT_S = 60.0
+# The child needs no process of its user's: one thread (NumPy's OpenBLAS would start one per
+# core), and a process limit above any student step's (sandbox.Limits.nproc, 512). RLIMIT_NPROC
+# counts a uid's processes machine-wide, and every bwrap step is `nobody`: a case running beside
+# (--jobs) that held its 512 made the child fail to start its threads.
+CHILD_ENV = {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+CHILD_NPROC = 4096
 
 def exr_rgb(path: str):
     """[H, W, 3] float32: an EXR file's R, G, B (an RGB or RGBA channel, or three planes).
@@ -103,9 +110,9 @@ def _parse_in_child(data: bytes, name: str) -> np.ndarray:
         sandbox.give_to_sandbox(d)
         argv = [python, "-I", "-c", _CHILD, str(len(dirs)), *map(str, dirs),
                 str(d / "in.exr"), str(d / "out.npy")]
-        r = sandbox.run_step(argv, cwd=d,
+        r = sandbox.run_step(argv, cwd=d, env=dict(CHILD_ENV),
                              limits=sandbox.Limits(timeout_s=CHILD_TIMEOUT_S,
-                                                   file_size=MAX_NPY_BYTES),
+                                                   file_size=MAX_NPY_BYTES, nproc=CHILD_NPROC),
                              view=sandbox.View(rw=[d], ro=_interpreter_dirs() + dirs))
         if not r.ok:
             lines = [ln for ln in r.tail(2000).splitlines() if ln.strip()]
@@ -128,12 +135,26 @@ def _parse_in_child(data: bytes, name: str) -> np.ndarray:
 _PROBE = np.array([[[0.25, 0.5, 2.0]]], dtype=np.float32)
 
 
-@functools.cache
+_PROBE_LOCK = threading.Lock()
+
+
 def child_works() -> str | None:
     """None when a sandboxed child parses a known 1×1 EXR right, else why not (probed once
-    per grader process). The fallback sandbox runs the child as `nobody`, who must be able to
-    run the interpreter and read NumPy and OpenEXR where they are installed: a checkout or an
-    interpreter under a 0700 home directory is out of its reach."""
+    per grader process, under a lock: cases and batch workers run in threads). The fallback
+    sandbox runs the child as `nobody`, who must be able to run the interpreter and read NumPy
+    and OpenEXR where they are installed: a checkout or an interpreter under a 0700 home
+    directory is out of its reach.
+    grade_submission asks before any student step of the grader runs: the answer decides for
+    the whole process whether images are parsed in it, and a student's step running beside the
+    probe (--jobs: one holding the sandbox user's processes, or all the CPU past the child's
+    timeout) made it fail, and every later image, a crafted one included, went to OpenEXR in
+    the grader (test_attacks6.py)."""
+    with _PROBE_LOCK:
+        return _child_works()
+
+
+@functools.cache
+def _child_works() -> str | None:
     from .envmaps import write_exr
 
     with tempfile.TemporaryDirectory(prefix="prtgrade-exr-probe-") as t:

@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import Callable
 
 from . import cases as cases_mod
-from . import report, sandbox, workspace
+from . import exr_child, report, sandbox, workspace
 from .expected import Expected
 from .parts import MODULES
 from .parts.common import TIMEOUT_HINT
@@ -141,6 +141,7 @@ def grade_submission(submission: Path, out_dir: Path, *, hidden: bool = False,
                          "sandbox": sandbox.mechanism(), "sandbox_user": sandbox.sandbox_user(),
                          "network_isolated": sandbox.network_isolated(),
                          "write_budget": sandbox.CASE_BUDGET if sandbox.can_budget() else None})
+        exr_child.child_works()  # decided before any student step runs (see its docstring)
         state = workspace.state_dir(root)
         release_dead_runs(state)
         # Canonical (no link on its path): compare.read_output refuses a link on the way to a

@@ -1,0 +1,177 @@
+"""Sixth round of attacks on the grader, each as a hostile student would try it (fake student
+binaries, as in test_attacks.py). Each test was seen to fail before its fix."""
+from __future__ import annotations
+
+import json
+import os
+import signal
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from prtgrade import cases, envmaps, exr_child, sandbox, shmath
+from prtgrade.grader import grade_submission
+from prtgrade.parts import MODULES
+from prtgrade.results import check_gradescope_schema
+
+needs_root = pytest.mark.skipif(os.geteuid() != 0,
+                                reason="the sandbox only drops privileges as root")
+
+
+def processes_with(token: str) -> list[int]:
+    """PIDs whose environment holds token (the test's own marker)."""
+    pids = []
+    for d in Path("/proc").iterdir():
+        if not d.name.isdigit() or int(d.name) == os.getpid():
+            continue
+        try:
+            if token.encode() in (d / "environ").read_bytes():
+                pids.append(int(d.name))
+        except OSError:
+            continue
+    return pids
+
+
+def kill_leftovers(token: str) -> None:
+    for pid in processes_with(token):
+        try:
+            os.kill(pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+
+
+LIGHT_AND_SHADER_RUBRIC = """
+[meta]
+default_seed = 1
+total = 35
+[parts.light]
+title = "Part 1"
+points = 10
+rtol = 1e-9
+[parts.shader]
+title = "Part 5"
+points = 25
+flip_mean_max = 0.01
+flip_p99_max = 0.05
+psnr_min = 45.0
+[[cases.light]]
+name = "constant"
+envmap = { kind = "constant", rgb = [1.0, 0.5, 0.25] }
+order = 2
+[[cases.shader]]
+name = "torus"
+scene = "torus"
+mode = "unshadowed"
+order = 2
+samples = 16
+envmap = { kind = "constant", rgb = [1.0, 1.0, 1.0] }
+"""
+
+# The fake student binary (Python: it must not fork while the processes are held). `project`
+# (case 1) holds 600 processes of its user for HOLD_S, the rest of the sandbox user's process
+# limit (RLIMIT_NPROC counts a uid's processes machine-wide, and every bwrap step is nobody);
+# `render` (case 2, at once beside it: --jobs 2 as on Gradescope) waits until they are gone
+# and writes a good image.
+FAKE = r"""#!/usr/bin/python3
+import os, shutil, sys, time
+args = sys.argv[1:]
+out = args[args.index("--out") + 1]
+if args[0] == "render":
+    time.sleep(@HOLD@ + 1)
+    shutil.copy(os.path.join(os.path.dirname(sys.argv[0]), "payload.exr"), out)
+    sys.exit(0)
+for _ in range(600):
+    try:
+        if os.fork() == 0:
+            time.sleep(@HOLD@)
+            os._exit(0)
+    except OSError:
+        break
+time.sleep(@HOLD@)
+sys.exit(4)
+"""
+
+
+@needs_root
+@pytest.mark.skipif(not sandbox.uses_bwrap(), reason="the fallback runs each case as its own "
+                    "uid: its steps do not share the parser's process limit")
+def test_a_concurrent_case_cannot_force_in_process_exr_parsing(sandbox_dir, tmp_path,
+                                                                monkeypatch):
+    """exr_child probed, once per grader, whether its sandboxed parser runs, at the first image
+    it parsed, and when not parsed every image of that grader in its own process (root) from
+    then on. A student decided the probe's answer: with --jobs 2 (Gradescope's), one case held
+    the sandbox user's process limit (600 forks as nobody: RLIMIT_NPROC counts the uid's
+    processes machine-wide) while the shader case's first image was parsed: the probe's child
+    could not start its threads (NumPy's OpenBLAS), so every later image, the student's
+    crafted one included, went to OpenEXR in the grader. Now the probe runs before any student
+    step of the grader and the child no longer needs the user's spare processes: nothing is
+    parsed in-process, and the shader case still passes."""
+    exr_child._child_works.cache_clear()
+    in_process = []
+    real_read_exr = envmaps.read_exr
+
+    def spy(path):
+        in_process.append(Path(path).name)
+        return real_read_exr(path)
+
+    monkeypatch.setattr(envmaps, "read_exr", spy)
+    hold_s = 8
+    rubric = tmp_path / "rubric.toml"
+    rubric.write_text(LIGHT_AND_SHADER_RUBRIC)
+    light_case, shader_case = cases.build_rubric(path=rubric).cases
+    exp_root = tmp_path / "expected"
+    (exp_root / light_case.key()).mkdir(parents=True)
+    np.save(exp_root / light_case.key() / "light.npy",
+            shmath.project_latlong(envmaps.image(light_case.params["envmap"]), 2))
+    (exp_root / light_case.key() / ".done").write_text("x")
+    d = exp_root / shader_case.key()
+    (d / "ref").mkdir(parents=True)
+    (d / "ref" / "meta.json").write_text("{}")
+    img = np.linspace(0.1, 2.0, 32 * 32 * 3, dtype=np.float32).reshape(32, 32, 3)
+    envmaps.write_exr(d / "ref.exr", img)
+    (d / ".done").write_text("x")
+    os.chmod(exp_root, 0o700)
+    state = sandbox_dir / "state"
+    state.mkdir()
+    monkeypatch.setenv("PRTGRADE_STATE", str(state))
+    monkeypatch.setenv("PRTGRADE_STEP_TIMEOUT", "30")
+    bins = sandbox_dir / "fake" / "bin"
+    bins.mkdir(parents=True)
+    envmaps.write_exr(bins / "payload.exr", img)
+    os.chmod(bins / "payload.exr", 0o644)
+    exe = bins / "prtlab"
+    exe.write_text(FAKE.replace("@HOLD@", str(hold_s)))
+    exe.chmod(0o755)
+    real_prepare = MODULES["shader"].prepare
+
+    def prepare_once_held(case, work):
+        """The shader case starts once case 1 holds the processes (a student times it so)."""
+        end = time.monotonic() + 20
+        while time.monotonic() < end and _nobody_processes() < 500:
+            time.sleep(0.05)
+        real_prepare(case, work)
+
+    monkeypatch.setattr(MODULES["shader"], "prepare", prepare_once_held)
+    (tmp_path / "empty").mkdir()
+    out = tmp_path / "out"
+    grade_submission(tmp_path / "empty", out, rubric_path=rubric, student_binary=exe,
+                     expected_mode="shipped", expected_dir=exp_root, jobs=2)
+    doc = json.loads((out / "results.json").read_text())
+    assert check_gradescope_schema(doc) == []
+    assert in_process == [], f"parsed in the grader's own process: {in_process}"
+    shader = next(t for t in doc["tests"] if t["name"].startswith("Part 5"))
+    assert shader["score"] == 25, shader["output"]
+
+
+def _nobody_processes() -> int:
+    uid = (sandbox.sandbox_user() or (os.getuid(), 0))[0]
+    n = 0
+    for p in os.listdir("/proc"):
+        if p.isdigit():
+            try:
+                n += os.stat(f"/proc/{p}").st_uid == uid
+            except OSError:
+                pass
+    return n
