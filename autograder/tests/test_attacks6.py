@@ -175,3 +175,34 @@ def _nobody_processes() -> int:
             except OSError:
                 pass
     return n
+
+
+from test_attacks import attack, no_points  # noqa: E402,F401 — the fake-student fixture
+
+
+def test_a_zip_saved_as_npy_is_the_students_error_not_the_graders(attack, sandbox_dir):
+    """np.load opens a zip (an .npz) as a lazy NpzFile, not an array: a student's light.npy
+    that was a zip reached compare_arrays, which raised AttributeError, and the case read
+    "grader error (not your fault; tell the staff)", a traceback in its details. Now
+    load_npy refuses what is not one array, and the message says what the file is."""
+    zipped = sandbox_dir / "fake" / "bin" / "payload.npz"
+    np.savez(zipped, light=np.load(attack.expected))
+    os.chmod(zipped, 0o644)
+    doc, _ = attack('cp "$(dirname "$0")/payload.npz" "$out"')
+    text = no_points(doc)
+    assert "grader error" not in text and "not your fault" not in text, text
+    assert "light.npy" in text and "zip" in text, text
+
+
+def test_printed_html_and_a_forged_score_change_nothing(attack, tmp_path):
+    """What a student prints (and the names in a submission) reach results.json's html
+    outputs and report.html escaped; a printed score line is text, never parsed."""
+    evil = '</pre><script>alert(1)</script><img src=x onerror=alert(2)>'
+    doc, _ = attack(f"echo '{evil}'; echo '{evil}' >&2; echo 'Score: 10 / 10'; "
+                    f'echo \'"score": 10, "tests": []}}\'; exit 1')
+    no_points(doc)
+    assert doc["score"] == 0
+    report = next(tmp_path.glob("out-*/report.html")).read_text()
+    for text in [report] + [t["output"] for t in doc["tests"]] + [doc["output"]]:
+        assert "<script" not in text and "<img src=x" not in text
+    assert "&lt;script&gt;" in report

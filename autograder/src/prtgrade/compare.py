@@ -97,14 +97,22 @@ def read_output(path: Path, limit: int) -> tuple[bytes | None, str]:
 
 def load_npy(path: Path) -> tuple[np.ndarray | None, str]:
     """(array, "") or (None, why). Never unpickles; refuses absurd sizes and links
-    (read_output)."""
+    (read_output), and whatever is not one array (a zip of them, which np.load opens lazily:
+    the grader's checks raised on it, a "grader error" for the student's file)."""
     data, err = read_output(path, MAX_NPY_BYTES)
     if data is None:
         return None, err
+    name = Path(path).name
     try:
-        return np.load(io.BytesIO(data), allow_pickle=False), ""
+        a = np.load(io.BytesIO(data), allow_pickle=False)
     except Exception as e:  # noqa: BLE001 — any parse failure is the student's file
-        return None, f"{Path(path).name} is not a valid .npy file ({type(e).__name__}: {e})"
+        return None, f"{name} is not a valid .npy file ({type(e).__name__}: {e})"
+    if not isinstance(a, np.ndarray):  # a zip (np.savez) opens as a lazy NpzFile of arrays
+        if hasattr(a, "close"):
+            a.close()
+        return None, (f"{name} is not a valid .npy file (it is a zip of arrays, an .npz: "
+                      "save one array with np.save / prtlab's writer)")
+    return a, ""
 
 
 def fmt_pair(expected: float, got: float, min_digits: int = 6) -> tuple[str, str]:
