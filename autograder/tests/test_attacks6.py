@@ -16,6 +16,8 @@ from prtgrade.grader import grade_submission
 from prtgrade.parts import MODULES
 from prtgrade.results import check_gradescope_schema
 
+from test_attacks import attack, no_points  # noqa: F401 — `attack`: the fake-student fixture
+
 needs_root = pytest.mark.skipif(os.geteuid() != 0,
                                 reason="the sandbox only drops privileges as root")
 
@@ -177,28 +179,27 @@ def _nobody_processes() -> int:
     return n
 
 
-from test_attacks import attack, no_points  # noqa: E402,F401 — the fake-student fixture
-
-
-def test_a_zip_saved_as_npy_is_the_students_error_not_the_graders(attack, sandbox_dir):
+def test_a_zip_saved_as_npy_is_the_students_error_not_the_graders(request, sandbox_dir):
     """np.load opens a zip (an .npz) as a lazy NpzFile, not an array: a student's light.npy
     that was a zip reached compare_arrays, which raised AttributeError, and the case read
     "grader error (not your fault; tell the staff)", a traceback in its details. Now
     load_npy refuses what is not one array, and the message says what the file is."""
+    grade = request.getfixturevalue("attack")
     zipped = sandbox_dir / "fake" / "bin" / "payload.npz"
-    np.savez(zipped, light=np.load(attack.expected))
+    np.savez(zipped, light=np.load(grade.expected))
     os.chmod(zipped, 0o644)
-    doc, _ = attack('cp "$(dirname "$0")/payload.npz" "$out"')
+    doc, _ = grade('cp "$(dirname "$0")/payload.npz" "$out"')
     text = no_points(doc)
     assert "grader error" not in text and "not your fault" not in text, text
     assert "light.npy" in text and "zip" in text, text
 
 
-def test_printed_html_and_a_forged_score_change_nothing(attack, tmp_path):
-    """What a student prints (and the names in a submission) reach results.json's html
-    outputs and report.html escaped; a printed score line is text, never parsed."""
+def test_printed_html_and_a_forged_score_change_nothing(request, tmp_path):
+    """What a student prints reaches results.json's html outputs and report.html escaped; a
+    printed score line is text, never parsed."""
+    grade = request.getfixturevalue("attack")
     evil = '</pre><script>alert(1)</script><img src=x onerror=alert(2)>'
-    doc, _ = attack(f"echo '{evil}'; echo '{evil}' >&2; echo 'Score: 10 / 10'; "
+    doc, _ = grade(f"echo '{evil}'; echo '{evil}' >&2; echo 'Score: 10 / 10'; "
                     f'echo \'"score": 10, "tests": []}}\'; exit 1')
     no_points(doc)
     assert doc["score"] == 0
@@ -206,3 +207,36 @@ def test_printed_html_and_a_forged_score_change_nothing(attack, tmp_path):
     for text in [report] + [t["output"] for t in doc["tests"]] + [doc["output"]]:
         assert "<script" not in text and "<img src=x" not in text
     assert "&lt;script&gt;" in report
+
+
+def test_lights_json_is_read_as_an_output_not_through_a_link_or_fifo(tmp_path):
+    """lights.json, the one output the grader read with Path.read_text: past scrub (a process
+    outliving its step where the fallback has no PID namespace swaps it), a FIFO there hung
+    the grading thread for good (open blocks until a writer comes), and a link made the
+    grader (root) read and parse a file of the student's choosing. Now it is read like every
+    other output (compare.read_output: no link followed, no blocking, size-capped)."""
+    import threading
+
+    from prtgrade.parts import lights
+
+    out = tmp_path / "out"
+    out.mkdir()
+    np.save(out / "lights.npy", np.zeros((1, 7)))
+    np.save(out / "residual.npy", np.zeros((4, 3)))
+    os.mkfifo(out / "lights.json")
+    got: list = []
+    t = threading.Thread(target=lambda: got.append(lights._load(out)), daemon=True)
+    t.start()
+    t.join(5)
+    hung = t.is_alive()
+    if hung:  # unblock the reader so the test process can end
+        fd = os.open(out / "lights.json", os.O_WRONLY | os.O_NONBLOCK)
+        os.close(fd)
+        t.join(5)
+    assert not hung, "the grader blocked on a FIFO"
+    assert got and isinstance(got[0], str) and "lights.json" in got[0], got
+    (out / "lights.json").unlink()
+    (tmp_path / "theirs.json").write_text('{"chosen": "by the student"}')
+    (out / "lights.json").symlink_to(tmp_path / "theirs.json")
+    got = lights._load(out)
+    assert isinstance(got, str) and "symbolic link" in got, got

@@ -29,12 +29,13 @@ from pathlib import Path
 import numpy as np
 
 from .. import envmaps, shbasis
-from ..compare import load_npy
+from ..compare import load_npy, read_output
 from ..hints import Hint
 from ..runner import GraderError
 from .common import run_checked, write_env
 
 LUMA = np.array([0.2126, 0.7152, 0.0722])  # Rec. 709, as lights/cone_texels.h
+MAX_JSON_BYTES = 4 << 20  # lights.json: a few fields per light
 SUN_FRACTION_MIN = 0.08  # every sun of a case: ≥ this fraction of the map's energy (threshold 5 %)
 # The reference and the NumPy derivation differ by float64 summation order only (≲ n·ε ≈ 1e-12
 # for n ≤ 10⁵ texels): 1e-9 keeps a 1000× margin and still tells any real mistake (≥ 1e-3).
@@ -119,9 +120,12 @@ def _load(out: Path):
     res, why = load_npy(out / "residual.npy")
     if res is None:
         return f"residual.npy: {why}"
+    data, why = read_output(out / "lights.json", MAX_JSON_BYTES)  # no link, FIFO, or flood
+    if data is None:
+        return f"lights.json: {why}"
     try:
-        meta = json.loads((out / "lights.json").read_text())
-    except (OSError, ValueError) as e:
+        meta = json.loads(data)
+    except ValueError as e:
         return f"lights.json: {e}"
     if lights.ndim != 2 or lights.shape[1] != 7:
         return f"lights.npy has shape {lights.shape}, expected [k, 7]"
