@@ -240,3 +240,61 @@ def test_lights_json_is_read_as_an_output_not_through_a_link_or_fifo(tmp_path):
     (out / "lights.json").symlink_to(tmp_path / "theirs.json")
     got = lights._load(out)
     assert isinstance(got, str) and "symbolic link" in got, got
+
+
+# `hold`: 600 forks (as many as its user may have), a marker, then it waits; `work`: an
+# ordinary step that forks a few programs.
+HOLDER = r"""#!/bin/sh
+case "$1" in
+  hold) exec python3 -c '
+import os, time
+for _ in range(600):
+    try:
+        if os.fork() == 0:
+            time.sleep(6)
+            os._exit(0)
+    except OSError:
+        break
+open("held", "w").close()
+time.sleep(6)' ;;
+  work) ls > listing && cat listing > out.txt && echo worked ;;
+esac
+"""
+
+
+@needs_root
+def test_one_case_holding_its_process_limit_does_not_fail_another_students(sandbox_dir):
+    """RLIMIT_NPROC counts a uid's processes machine-wide, and under bubblewrap every student
+    step ran as `nobody`: in a batch graded with --parallel (or cases with --jobs), one step
+    that held its 512 processes made every other student's steps running then fail to fork
+    ("Cannot fork": a case lost for someone else's code). Now each case directory's steps
+    run as a uid of its own under bubblewrap too (sandbox_identity), as under the fallback."""
+    import threading
+
+    from prtgrade.runner import Binary
+
+    if sandbox.sandbox_user() is None:
+        pytest.skip("the steps drop to a sandbox user only when the grader is root")
+    bins = sandbox_dir / "bin"
+    bins.mkdir()
+    (bins / "prtlab").write_text(HOLDER)
+    (bins / "prtlab").chmod(0o755)
+    one, two = sandbox_dir / "1-a", sandbox_dir / "2-b"  # two students' cases, at once
+    for d in (one, two):
+        d.mkdir()
+    a = Binary(bins / "prtlab", trusted=False, lesson="student")
+    b = Binary(bins / "prtlab", trusted=False, lesson="student")
+    t = threading.Thread(target=lambda: a.run("hold", [], one, timeout_s=20))
+    t.start()
+    try:
+        for _ in range(400):
+            if (one / "held").exists():
+                break
+            time.sleep(0.05)
+        assert (one / "held").exists(), "the holder did not start"
+        r = b.run("work", [], two, timeout_s=20)
+    finally:
+        t.join()
+        for d in (one, two):
+            sandbox.take_back(d)
+    assert r.ok and "worked" in r.stdout, r.describe() + "\n" + r.tail()

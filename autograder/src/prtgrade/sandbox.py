@@ -12,7 +12,7 @@ grader process (`mechanism()`, recorded in results.json's output and the report'
                 the view must be reachable by it (the state directory is 0755);
   unshare       the fallback where bwrap cannot run: `unshare -n -i -p` (+ a private /tmp,
                 /var/tmp, /dev/shm, /run/lock with `-m` as root), setpriv to nobody as
-                root (a case's steps: to its own uid, sandbox_identity), prlimit. The step then sees the whole file system its user may read;
+                root, prlimit. The step then sees the whole file system its user may read;
                 in its own PID namespace nothing outlives it (a setsid() daemon included),
                 where unshare may make one (else a setsid() process escapes the group kill).
 
@@ -38,10 +38,12 @@ What a step gets under bwrap (docs/instructor-guide.md, "Safety"):
   * a seccomp filter (no_userns_filter, the fallback too): no new user namespace, so no
     mount of its own (a tmpfs of half the RAM outside every budget, before);
   * rlimits (prlimit): RLIMIT_AS, RLIMIT_FSIZE (largest file, stdout/stderr included),
-    RLIMIT_NPROC when it runs as nobody (that user's processes machine-wide), no core files;
+    RLIMIT_NPROC when it runs as nobody (that uid's processes machine-wide), no core files;
   * a clean environment (only what the step lists, plus PATH/HOME/LANG) and a wall-clock
     timeout; on expiry bwrap is killed and the namespace with it.
 Captured output is truncated to Limits.keep_output bytes for the report.
+"nobody" above: a case's steps run as a uid of that case's own (sandbox_identity), under every
+mechanism where the grader drops privileges; nobody runs the rest (the compile, the EXR parser).
 
 This module chooses the mechanism and runs a step (run_step); beside it, one concept each:
   sandbox_budget     the budget tmpfs's mount mechanics (mount, find, release);
@@ -218,7 +220,7 @@ def bwrap_command(argv: list[str], cwd: Path, view: View, limits: Limits, mech: 
                   info_fd: int | None = None, seccomp_fd: int | None = None) -> list[str]:
     """The full command line of a step under mech ("bwrap" or "bwrap-userns"); seccomp_fd:
     an fd holding no_userns_filter()."""
-    user = sandbox_user()
+    user = step_user(cwd)
     cmd: list[str] = []
     if mech == "bwrap-userns" and user is not None:
         cmd += _drop_prefix(user, bounding=False)  # root without CAP_SYS_ADMIN: drop first
@@ -409,23 +411,26 @@ def network_isolated() -> bool:
 
 
 def step_user(cwd: Path) -> tuple[int, int] | None:
-    """Whom an untrusted step in cwd runs as: under the fallback the identity of the case
-    directory it lies in (sandbox_identity), else sandbox_user()."""
+    """Whom an untrusted step in cwd runs as: the identity of the case directory it lies in
+    (sandbox_identity), else sandbox_user(). Under bubblewrap too: RLIMIT_NPROC counts a uid's
+    processes machine-wide, and while every step was `nobody` one that held its 512 made the
+    steps of every other case running then (another student's, with --parallel) fail to fork."""
     user = sandbox_user()
-    if user is not None and not uses_bwrap():
+    if user is not None:
         return IDENTITIES.lookup(cwd) or user
     return user
 
 
 def give_to_sandbox(path: Path, own_identity: bool = False) -> None:
     """Make path (recursively) owned by the sandbox user, so steps can write there.
-    own_identity (a case's directory): under the fallback path gets a uid of its own until
-    take_back(path) and becomes 0700, so that cases running at once cannot reach each other
-    (under bwrap none sees another's directory anyway). Inside a claimed directory, its uid."""
+    own_identity (a case's directory): path gets a uid of its own until take_back(path) and
+    becomes 0700, so that cases running at once cannot reach each other under the fallback,
+    nor take each other's processes (RLIMIT_NPROC is per uid) under either mechanism. Inside a
+    claimed directory, its uid."""
     user = sandbox_user()
     if user is None:
         return
-    if own_identity and not uses_bwrap():
+    if own_identity:
         user = IDENTITIES.claim(path)
         os.chmod(path, 0o700)
     uid, gid = step_user(path) or user

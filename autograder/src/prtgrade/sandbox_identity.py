@@ -1,6 +1,9 @@
-"""Per-case identities for the fallback: the steps of each running case run as a uid of their own.
+"""Per-case identities: the steps of each running case run as a uid of their own.
 
-Under bubblewrap a case step sees only its own case directory. The fallback (unshare) shows a
+Under bubblewrap a case step sees only its own case directory, but RLIMIT_NPROC counts a uid's
+processes machine-wide: while every step was `nobody`, one that held its 512 processes made
+the steps of every other case running then (another student's, in a batch with --parallel)
+fail to fork, so bubblewrap's steps run as their case's uid too. The fallback (unshare) shows a
 step every folder its user may enter, and every step ran as `nobody`: with --jobs, case 2 read
 case 1's hidden input and output and wrote into its directory while case 1 ran (a finished
 case's directory became root's 0700, a running one stayed open). Here a case directory gets,
