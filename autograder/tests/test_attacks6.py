@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import secrets
 import signal
 import time
 from pathlib import Path
@@ -298,3 +299,26 @@ def test_one_case_holding_its_process_limit_does_not_fail_another_students(sandb
         for d in (one, two):
             sandbox.take_back(d)
     assert r.ok and "worked" in r.stdout, r.describe() + "\n" + r.tail()
+
+
+@needs_root
+def test_a_survivor_dies_with_its_step_where_the_fallback_has_no_pid_namespace(request,
+                                                                               monkeypatch):
+    """Where unshare may not make a PID namespace (a container that refuses it), a fallback
+    step's double-forked setsid() process outlived its step, its case and the submission: it
+    could swap the case's outputs while the grader read them, fill the host's /tmp and
+    /dev/shm, and watch the next submission. Each case's steps run as a uid of their own,
+    so after a step every process of that uid is killed (kill(-1) as it)."""
+    grade = request.getfixturevalue("attack")
+    if sandbox.sandbox_user() is None or not sandbox.unshare_works():
+        pytest.skip("needs a root grader that drops privileges and unshare")
+    monkeypatch.setattr(sandbox, "mechanism", lambda: "unshare")
+    monkeypatch.setattr(sandbox, "_pid_ns_flags", lambda: [])
+    token = f"prtgrade-survivor-{secrets.token_hex(4)}"
+    try:
+        doc, _ = grade(f'(TOKEN={token} setsid sh -c "while :; do sleep 1; done # {token}" '
+                       f'</dev/null >/dev/null 2>&1 &) ; sleep 0.5; exit 4')
+        no_points(doc)
+        assert processes_with(token) == [], "a process of the step outlived it"
+    finally:
+        kill_leftovers(token)

@@ -615,6 +615,20 @@ def _wait_namespace_gone(pid: int, timeout: float = 10.0) -> None:
         time.sleep(0.01)
 
 
+def kill_uid(user: tuple[int, int]) -> None:
+    """SIGKILL every process of a case's uid: kill(-1) as that uid, which the kernel sends to
+    all of them in one pass of its task list (a process forking meanwhile included). After
+    each fallback step of a case (whose steps never overlap): where unshare may not make a
+    PID namespace, a double-forked setsid() process outlived its step and the submission."""
+    try:
+        subprocess.run(["setpriv", f"--reuid={user[0]}", f"--regid={user[1]}", "--clear-groups",
+                        "--", "/bin/sh", "-c", "kill -9 -1 2>/dev/null; exit 0"],
+                       timeout=20, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                       stderr=subprocess.DEVNULL, close_fds=True)
+    except (OSError, subprocess.SubprocessError):
+        pass
+
+
 def _memfd(name: str, data: bytes) -> int:
     """A read-only fd at the start of `data` (a memfd: nothing on disk)."""
     fd = os.memfd_create(name, os.MFD_CLOEXEC)
@@ -636,6 +650,7 @@ def run_step(argv: list[str], cwd: Path, limits: Limits | None = None,
     full_env = clean_env(env, home=str(cwd))
     info_r = info_w = seccomp_fd = None
     fallback = False
+    case_uid: tuple[int, int] | None = None  # the fallback's case identity: reaped after it
     if trusted:
         cmd = list(argv)
     elif uses_bwrap() and not network:
@@ -650,6 +665,8 @@ def run_step(argv: list[str], cwd: Path, limits: Limits | None = None,
         user = step_user(cwd)
         if user is not None and not shutil.which("setpriv"):
             raise RuntimeError("setpriv(1) is needed to drop privileges (util-linux)")
+        if user is not None and user != sandbox_user():
+            case_uid = user
         isolate = not network and unshare_works()
         keep = tmp_keeps(cwd, argv) if isolate and private_tmp_works() else None
         cmd, fallback = wrap_command(argv, limits, user, isolate, keep)
@@ -691,6 +708,8 @@ def run_step(argv: list[str], cwd: Path, limits: Limits | None = None,
                     pass
             if ns_pid is not None:
                 _wait_namespace_gone(ns_pid)
+            if case_uid is not None:
+                kill_uid(case_uid)
         seconds = time.monotonic() - start
         rc = proc.returncode
         sig = ""
