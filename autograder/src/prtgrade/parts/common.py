@@ -184,9 +184,12 @@ def render_vertex_colours(binary, colours: np.ndarray, mode: str, work: Path, na
     if not r.ok or not out.is_file():
         return None
     try:
-        return envmaps.read_output_exr(out)
+        img = envmaps.read_output_exr(out)
     except Exception:  # noqa: BLE001 — no picture, nothing else lost
         return None
+    # The student's binary chose the size: one larger than asked for cost the grader 1.4 GB
+    # and 11 s of heat map and tone maps at 4096² (test_attacks6.py).
+    return img if img.shape == (size[1], size[0], 3) else None
 
 
 def error_heatmap(got: np.ndarray, ref: np.ndarray) -> tuple[np.ndarray, float]:
