@@ -322,3 +322,48 @@ def test_a_survivor_dies_with_its_step_where_the_fallback_has_no_pid_namespace(r
         assert processes_with(token) == [], "a process of the step outlived it"
     finally:
         kill_leftovers(token)
+
+
+def test_a_picture_larger_than_asked_for_is_not_processed(tmp_path):
+    """The pictures of a failed transfer case are renders by the student's binary, which may
+    write any image it likes: both of one size passed every check, so two of 4096² (a small
+    compressed EXR each) cost the grader 1.4 GB more memory and 11 s for the heat map and
+    tone maps alone, per case (with --jobs 2 two at once: an out-of-memory kill on a small
+    grading machine, and no results.json).
+    A picture not of the size the grader asked for is dropped (no picture, nothing else)."""
+    from prtgrade.parts import common
+    from prtgrade.sandbox import StepResult
+
+    class Student:  # renders 2× the size asked for
+        def run(self, command, args, cwd, env=None):
+            out = Path(args[args.index("--out") + 1])
+            w, h = int(args[args.index("--width") + 1]), int(args[args.index("--height") + 1])
+            envmaps.write_exr(out, np.full((2 * h, 2 * w, 3), 0.5, dtype=np.float32))
+            return StepResult(["prtlab", command], 0, "", "", 0.1)
+
+    img = common.render_vertex_colours(Student(), np.ones((3, 3)), "unshadowed", tmp_path,
+                                       "picture-yours", size=(8, 6))
+    assert img is None, img.shape
+
+
+def test_a_parser_taken_over_by_its_image_cannot_fill_the_hosts_disk(tmp_path, monkeypatch):
+    """The EXR child's folder is on the host's disk (the grader's /tmp), and its step had no
+    quota: a child that a crafted image took over could write file after file there (each
+    below the 256 MiB file limit) and as many empty ones as the disk holds, and still hand
+    back good pixels. Now its folder is counted like a student step's: refused."""
+    if exr_child.child_works() is not None:
+        pytest.skip(f"the sandboxed parser does not run here: {exr_child.child_works()}")
+    taken_over = r"""
+import os, sys
+sys.path[:0] = sys.argv[2:2 + int(sys.argv[1])]  # as the real child: NumPy is the grader's
+import numpy as np
+dst = sys.argv[-1]
+for i in range(6):  # 6 × 200 MB, sparse: the count is of sizes, as a budget's
+    with open(os.path.join(os.path.dirname(dst), f"fill{i}"), "wb") as f:
+        f.truncate(200 << 20)
+np.save(dst, np.zeros((1, 1, 3), dtype=np.float32))
+"""
+    monkeypatch.setattr(exr_child, "_CHILD", taken_over)
+    envmaps.write_exr(tmp_path / "image.exr", np.zeros((1, 1, 3), dtype=np.float32))
+    with pytest.raises(ValueError, match=r"not a readable EXR \(wrote more than \d+ MiB"):
+        envmaps.read_output_exr(tmp_path / "image.exr")

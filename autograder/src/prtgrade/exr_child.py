@@ -39,6 +39,9 @@ CHILD_TIMEOUT_S = 60.0
 # (--jobs) that held its 512 made the child fail to start its threads.
 CHILD_ENV = {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
 CHILD_NPROC = 4096
+# Entries the child's directory may hold: in.exr, out.npy and a few more (a parser taken over
+# by a crafted file wrote into a folder on the host's disk that nothing counted).
+CHILD_FILES = 64
 
 def exr_rgb(path: str):
     """[H, W, 3] float32: an EXR file's R, G, B (an RGB or RGBA channel, or three planes).
@@ -110,14 +113,20 @@ def _parse_in_child(data: bytes, name: str) -> np.ndarray:
         sandbox.give_to_sandbox(d)
         argv = [python, "-I", "-c", _CHILD, str(len(dirs)), *map(str, dirs),
                 str(d / "in.exr"), str(d / "out.npy")]
+        # What the child may write (d lies on the host's disk, outside every budget): the
+        # pixels and a little, counted while it runs and after it, as a student's step is.
+        quota = sandbox.Quota([d], files=CHILD_FILES, nbytes=len(data) + MAX_NPY_BYTES + (1 << 20))
         r = sandbox.run_step(argv, cwd=d, env=dict(CHILD_ENV),
                              limits=sandbox.Limits(timeout_s=CHILD_TIMEOUT_S,
                                                    file_size=MAX_NPY_BYTES, nproc=CHILD_NPROC),
-                             view=sandbox.View(rw=[d], ro=_interpreter_dirs() + dirs))
+                             view=sandbox.View(rw=[d], ro=_interpreter_dirs() + dirs),
+                             quota=quota)
+        r.refused = r.refused or sandbox.quota_exceeded(quota, None).replace(
+            "killed and refused", "refused")
         if not r.ok:
             lines = [ln for ln in r.tail(2000).splitlines() if ln.strip()]
-            why = next((ln.split("prtgrade-exr: ", 1)[1] for ln in reversed(lines)
-                        if "prtgrade-exr: " in ln), None)
+            why = r.refused or next((ln.split("prtgrade-exr: ", 1)[1] for ln in reversed(lines)
+                                     if "prtgrade-exr: " in ln), None)
             if why is None:
                 why = r.describe() + (f": {lines[-1][:300]}" if lines else "")
             raise ValueError(f"{name} is not a readable EXR ({why})")
