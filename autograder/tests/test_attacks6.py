@@ -367,3 +367,19 @@ np.save(dst, np.zeros((1, 1, 3), dtype=np.float32))
     envmaps.write_exr(tmp_path / "image.exr", np.zeros((1, 1, 3), dtype=np.float32))
     with pytest.raises(ValueError, match=r"not a readable EXR \(wrote more than \d+ MiB"):
         envmaps.read_output_exr(tmp_path / "image.exr")
+
+
+def test_terminal_escapes_in_a_steps_output_do_not_reach_the_terminal(request):
+    """A step's stdout and stderr reach the instructor's terminal (`prtgrade grade -v` of a
+    batch prints each failed case's feedback) as they were: escape sequences could erase
+    the real lines and print a forged "[PASS]" one, set the window title or (OSC 52, in some
+    terminals) the clipboard. Control characters other than newline and tab now come back as
+    U+FFFD, a carriage return as a newline."""
+    grade = request.getfixturevalue("attack")
+    doc, run = grade(r"printf 'progress 1\rprogress 2\r\n\033[1A\033[2K[PASS] 10.00/10.00 "
+                     r"forged\033]52;c;ZXZpbA==\007\000\n' >&2; exit 1")
+    no_points(doc)
+    text = "\n".join(t.output for t in run.tests)
+    assert "forged" in text and "progress 2" in text, text
+    assert not any(c in text for c in "\x1b\x07\x00\r"), repr(text)
+

@@ -58,6 +58,7 @@ from __future__ import annotations
 import json
 import os
 import pwd
+import re
 import resource
 import select
 import shutil
@@ -568,13 +569,24 @@ def private_tmp_prefix(keep: list[str]) -> list[str]:
 # Running a step
 # ---------------------------------------------------------------------------------------------
 
+# C0 and C1 control characters but tab and newline: a step's output reaches terminals (the
+# instructor's, `prtgrade grade -v`), where ESC sequences could erase lines and print forged
+# ones, set the title or the clipboard (OSC 52).
+_CONTROL = re.compile(r"[\x00-\x08\x0b-\x1f\x7f-\x9f]")
+
+
+def printable(text: str) -> str:
+    """text with CR LF and lone CR as newlines, other control characters but tab as U+FFFD."""
+    return _CONTROL.sub("\ufffd", text.replace("\r\n", "\n").replace("\r", "\n"))
+
+
 def _read_capped(path: Path, cap: int) -> str:
     size = path.stat().st_size
     with open(path, "rb") as f:
         if size > cap:
             f.seek(size - cap)
         data = f.read(cap)
-    text = data.decode("utf-8", errors="replace")
+    text = printable(data.decode("utf-8", errors="replace"))
     return ("[… output truncated …]\n" + text) if size > cap else text
 
 
