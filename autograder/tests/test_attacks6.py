@@ -383,3 +383,18 @@ def test_terminal_escapes_in_a_steps_output_do_not_reach_the_terminal(request):
     assert "forged" in text and "progress 2" in text, text
     assert not any(c in text for c in "\x1b\x07\x00\r"), repr(text)
 
+
+def test_a_planted_name_that_is_no_text_still_gives_results(request, tmp_path):
+    """A step's planted link is named in its feedback. A name that is not UTF-8 (the byte
+    0xff) came back from os.walk as a lone surrogate: results.json escaped it, but writing
+    report.html raised UnicodeEncodeError and the whole submission was replaced by "could not
+    write the results" (every case failed). An escape sequence in a name reached the
+    terminal as well. Names are printable now."""
+    grade = request.getfixturevalue("attack")
+    doc, run = grade("ln -s /etc/passwd \"$(printf '\\377\\033[2K')\"; exit 1")
+    no_points(doc)
+    text = "\n".join(t.output for t in run.tests)
+    assert "could not write the results" not in doc["output"] + text, doc["output"]
+    assert "symbolic links" in text and "\x1b" not in text, repr(text)
+    report = next(tmp_path.glob("out-*/report.html")).read_text()
+    assert "symbolic links" in report

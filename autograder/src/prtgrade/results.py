@@ -200,11 +200,25 @@ class RunResult:
         }
 
 
+def _valid_text(obj: Any) -> Any:
+    """obj with every string valid Unicode: a name that is not UTF-8 (a student's file, from
+    os.walk) holds lone surrogates, which JSON parsers other than Python's refuse."""
+    if isinstance(obj, str):
+        return obj.encode("utf-8", "replace").decode("utf-8")
+    if isinstance(obj, dict):
+        return {_valid_text(k): _valid_text(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_valid_text(v) for v in obj]
+    return obj
+
+
 def _atomic_write(path: Path, text: str) -> None:
+    """path holds text, UTF-8 (a lone surrogate as "?": writing report.html raised on one,
+    and the whole submission became "could not write the results")."""
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
     try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
+        with os.fdopen(fd, "w", encoding="utf-8", errors="replace") as f:
             f.write(text)
         os.replace(tmp, path)
     except BaseException:
@@ -215,7 +229,8 @@ def _atomic_write(path: Path, text: str) -> None:
 def write_results(run: RunResult, out_dir: Path) -> Path:
     """DIR/results.json, atomically. Returns its path."""
     path = Path(out_dir) / "results.json"
-    _atomic_write(path, json.dumps(run.to_gradescope(), indent=2, allow_nan=False) + "\n")
+    _atomic_write(path, json.dumps(_valid_text(run.to_gradescope()), indent=2,
+                                   allow_nan=False) + "\n")
     return path
 
 

@@ -8,6 +8,7 @@ so the grader never reads through something a student planted. Neither follows a
 from __future__ import annotations
 
 import os
+import re
 import stat
 from pathlib import Path
 
@@ -103,7 +104,16 @@ def scrub(path: Path) -> list[str]:
             if name in dirs:
                 dirs.remove(name)
             removed.append(os.path.relpath(p, path))
-    return sorted(removed)
+    # Shown in the feedback and on terminals: a name may hold any byte but / and NUL.
+    return sorted(_printable(r) for r in removed)
+
+
+_CONTROL = re.compile(r"[\x00-\x1f\x7f-\x9f]")
+
+
+def _printable(name: str) -> str:
+    """A file name for display: control characters as U+FFFD, bytes that are not UTF-8 as ?."""
+    return _CONTROL.sub("\ufffd", name.encode("utf-8", "replace").decode("utf-8"))
 
 
 def dir_size(path: Path) -> int:
