@@ -111,6 +111,9 @@ def test_a_concurrent_case_cannot_force_in_process_exr_parsing(sandbox_dir, tmp_
     crafted one included, went to OpenEXR in the grader. Now the probe runs before any student
     step of the grader and the child no longer needs the user's spare processes: nothing is
     parsed in-process, and the shader case still passes."""
+    why = exr_child._child_works.__wrapped__()  # uncached: the grade must probe for itself
+    if why is not None:
+        pytest.skip(f"the sandboxed parser does not run here: {why}")
     exr_child._child_works.cache_clear()
     in_process = []
     real_read_exr = envmaps.read_exr
