@@ -401,3 +401,18 @@ def test_a_planted_name_that_is_no_text_still_gives_results(request, tmp_path):
     assert "symbolic links" in text and "\x1b" not in text, repr(text)
     report = next(tmp_path.glob("out-*/report.html")).read_text()
     assert "symbolic links" in report
+
+
+def test_a_lights_json_nested_too_deep_is_the_students_error(tmp_path):
+    """json.loads raises RecursionError (not ValueError) on 100 000 nested brackets: the case
+    read "grader error (not your fault; tell the staff)". Now lights.json is named as not
+    valid JSON."""
+    from prtgrade.parts import lights
+
+    out = tmp_path / "out"
+    out.mkdir()
+    np.save(out / "lights.npy", np.zeros((1, 7)))
+    np.save(out / "residual.npy", np.zeros((4, 3)))
+    (out / "lights.json").write_text("[" * 100_000)
+    got = lights._load(out)
+    assert isinstance(got, str) and "lights.json is not valid JSON" in got, got

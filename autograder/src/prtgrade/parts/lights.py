@@ -125,8 +125,8 @@ def _load(out: Path):
         return f"lights.json: {why}"
     try:
         meta = json.loads(data)
-    except ValueError as e:
-        return f"lights.json: {e}"
+    except (ValueError, RecursionError) as e:  # RecursionError: brackets nested too deep
+        return f"lights.json is not valid JSON ({type(e).__name__}: {e})"
     if lights.ndim != 2 or lights.shape[1] != 7:
         return f"lights.npy has shape {lights.shape}, expected [k, 7]"
     if res.ndim != 2 or res.shape[1] != 3:
