@@ -68,6 +68,19 @@ def test_zip_layout(tmp_path):
     assert 'chmod 700 "$SRC"\n' not in setup and 'chmod 711 "$SRC"' in setup
 
 
+def test_run_autograder_ends_the_grade_inside_the_time_limit():
+    """run_autograder ran `timeout 2400` on an assignment whose Gradescope limit is 600 s by
+    default: Gradescope killed the grade first and the student got "The grader failed" with
+    0. Its limit is now the assignment's (--time-limit) and the grade's --deadline ends the
+    grade with results.json written TIME_MARGIN_S before it."""
+    run = gradescope.scripts(False, 1)["run_autograder"]
+    assert "timeout 600 " in run and "--deadline 540" in run
+    run = gradescope.scripts(False, 1, time_limit_s=2400)["run_autograder"]
+    assert "timeout 2400 " in run and "--deadline 2340" in run
+    with pytest.raises(ValueError, match="leaves nothing to grade in"):
+        gradescope.scripts(False, 1, time_limit_s=60)
+
+
 def test_run_autograder_reports_a_misplaced_source(tmp_path):
     script = tmp_path / "run_autograder"
     script.write_text(gradescope.scripts(False, 1)["run_autograder"])

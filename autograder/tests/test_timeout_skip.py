@@ -2,6 +2,8 @@
 first case of a part times out, the part's other cases are failed as skipped without running
 (grader.PartTimeouts), the other parts are graded as usual, results.json keeps its shape, and
 the progress callbacks say so as it happens. A slow step that finishes in time skips nothing.
+And the whole grade has a deadline (grade_submission's deadline_s, Gradescope's time limit less
+a margin): past it, steps are cut and cases not run, and results.json is still written.
 
 Fake students are shell scripts (grade_testutil) and the expected data is NumPy's: no C++."""
 from __future__ import annotations
@@ -86,7 +88,7 @@ def course(sandbox_dir, tmp_path, monkeypatch):
         (d / ".done").write_text("x")
     monkeypatch.setenv("PRTGRADE_STEP_TIMEOUT", str(TIMEOUT_S))
 
-    def grade(project_body: str, jobs: int = 1):
+    def grade(project_body: str, jobs: int = 1, deadline_s: float | None = None):
         exe = sub / "prtlab"
         # the light case is told apart by its envmap's pixel values: the rubric's slug is not
         # in the argv, so the script answers by the case directory's name instead
@@ -102,7 +104,8 @@ def course(sandbox_dir, tmp_path, monkeypatch):
         t0 = time.monotonic()
         run = grade_submission(tmp_path / "empty", out, rubric_path=rubric, student_binary=exe,
                                expected_mode="shipped", expected_dir=exp, jobs=jobs,
-                               on_stage=stages.append, on_case=lambda t: told.append(t.name))
+                               on_stage=stages.append, on_case=lambda t: told.append(t.name),
+                               deadline_s=deadline_s)
         seconds = time.monotonic() - t0
         doc = json.loads((out / "results.json").read_text())
         assert check_gradescope_schema(doc) == []
@@ -189,3 +192,30 @@ def test_a_case_that_runs_long_is_told_while_it_runs(course, monkeypatch):
     assert still and still[0].startswith("Part 1: constant white: still running after"), stages
     at = stages.index(still[0])
     assert any("timed out" in s for s in stages[at:]), stages  # told before the timeout's line
+
+
+def test_the_grade_ends_by_its_deadline_and_keeps_what_passed(course, monkeypatch):
+    """Nothing bounded the whole grade, only each step: Gradescope's own time limit (600 s by
+    default) killed a grade of slow steps, each under its limit, and results.json said "The
+    grader failed" with 0, the cases that had passed lost. Now the first case (instant) keeps
+    its points, the hanging second is cut at the deadline and says so, and the rest are not
+    run; the grade ends in time and results.json is whole."""
+    from prtgrade import grader
+
+    monkeypatch.setenv("PRTGRADE_STEP_TIMEOUT", "60")  # each step far under its own limit
+    monkeypatch.setattr(grader, "DEADLINE_MIN_CASE_S", 0.5)
+    body = ('if [ "$(basename "$PWD" | cut -d- -f2-)" = light-constant-white ]; then ' + CORRECT +
+            '; else while :; do :; done; fi')
+    doc, run, seconds, _, told = course(body, deadline_s=6)
+    assert seconds < 6 + 4, f"{seconds:.1f} s for a deadline of 6 s"
+    white, orange, blue = [t for t in run.tests if t.part == "light"]
+    (gloss,) = [t for t in run.tests if t.part == "glossy"]
+    assert white.passed, white.output
+    assert orange.output.startswith("not graded: this case was stopped before it finished"), \
+        orange.output
+    for t in (blue, gloss):
+        assert t.output.startswith("not graded: this case was not run"), t.output
+        assert t.details == {"deadline_s": 6}
+    assert not any(t.passed for t in (orange, blue, gloss))
+    assert doc["score"] == pytest.approx(3) and len(doc["tests"]) == 4
+    assert told == [t.name for t in run.tests]

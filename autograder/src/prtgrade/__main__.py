@@ -35,8 +35,11 @@ def _cmd_grade(a) -> int:
 
     parts = a.parts.split(",") if a.parts else None
     rubric = cases.build_rubric(hidden=a.hidden, seed=a.seed, path=_rubric_path(a), parts=parts)
+    if a.deadline is not None and not a.deadline > 0:
+        print(f"--deadline: {a.deadline} is not a positive number of seconds", file=sys.stderr)
+        return 2
     kw = dict(hidden=a.hidden, seed=a.seed, jobs=a.jobs, parts=parts, keep=a.keep,
-              rubric_path=_rubric_path(a))
+              rubric_path=_rubric_path(a), deadline_s=a.deadline)
     binary = Path(a.binary) if a.binary else None
     out = Path(a.out)
     try:
@@ -178,7 +181,12 @@ def _cmd_release(a) -> int:
 def _cmd_gradescope(a) -> int:
     from .gradescope import make_gradescope_zip
 
-    make_gradescope_zip(Path(a.out), hidden=a.hidden, seed=a.seed)
+    try:
+        make_gradescope_zip(Path(a.out), hidden=a.hidden, seed=a.seed,
+                            time_limit_s=a.time_limit)
+    except ValueError as e:
+        print(f"--time-limit: {e}", file=sys.stderr)
+        return 2
     return 0
 
 
@@ -209,6 +217,10 @@ def main(argv: list[str] | None = None) -> int:
                    help="add the hidden cases (fixed and random): use it when grading for marks")
     g.add_argument("--seed", type=int, default=None, help="seed of the hidden cases")
     g.add_argument("--jobs", type=int, default=1, help="cases run at once within a submission")
+    g.add_argument("--deadline", type=float, default=None, metavar="SECONDS",
+                   help="the most one submission's grade may take, build included: steps are "
+                        "cut and cases not run past it, and results.json is written in time "
+                        "(Gradescope's run_autograder: its time limit less 60 s)")
     g.add_argument("--parallel", type=int, default=1,
                    help="submissions graded at once, each in its own build slot")
     g.add_argument("--parts", default="",
@@ -254,6 +266,9 @@ def main(argv: list[str] | None = None) -> int:
     z.add_argument("out")
     z.add_argument("--hidden", action="store_true")
     z.add_argument("--seed", type=int, default=None)
+    z.add_argument("--time-limit", type=int, default=600, metavar="SECONDS",
+                   help="the assignment's time limit on Gradescope (default 600, Gradescope's "
+                        "own): the grade ends and writes results.json 60 s before it")
     z.set_defaults(fn=_cmd_gradescope)
     e = sub.add_parser("export", help="the gradebook as a CSV for Canvas or Moodle")
     e.add_argument("gradebook", help="a grading folder (its summary.json)")

@@ -44,6 +44,22 @@ def _planned(rubric) -> list[TestResult]:
 # timeout is otherwise up to its step's whole limit of silence.
 STILL_RUNNING_S = 20.0
 
+# A case is not started with less than this left of the grade's deadline (deadline_s): its
+# steps would be cut at once and it would fail for the clock, not for its code.
+DEADLINE_MIN_CASE_S = 5.0
+
+
+def deadline_message(deadline_s: float, started: bool) -> str:
+    """The output of a case the grade's time limit (grade_submission's deadline_s) cut short
+    (started) or left no time to run."""
+    what = ("was stopped before it finished" if started else "was not run")
+    return (f"not graded: this case {what}: the whole grade has {deadline_s:.0f} s "
+            "(--deadline; on Gradescope the autograder's time limit, less the time to write "
+            "the results) and the build and the cases before it used them. Each case on its "
+            "own stays under its step's limit, but together they ran long: look for slow "
+            "code (every sample against every texel, a debug build's loops, needless "
+            "allocations in a loop) and grade again.")
+
 
 class PartTimeouts:
     """The first case of each part whose student step timed out, for one student build.
@@ -116,7 +132,8 @@ def grade_submission(submission: Path, out_dir: Path, *, hidden: bool = False,
                      student_binary: Path | None = None, incremental: bool = False,
                      slot_index: int = 0,
                      on_stage: Callable[[str], None] | None = None,
-                     on_case: Callable[[TestResult], None] | None = None) -> RunResult:
+                     on_case: Callable[[TestResult], None] | None = None,
+                     deadline_s: float | None = None) -> RunResult:
     """student_binary: grade an already built prtlab instead of building the submission
     (instructor debugging and the grader's own tests); expected_dir: where shipped expected
     data lives (default <root>/autograder/expected); incremental: reuse the previous build
@@ -124,7 +141,11 @@ def grade_submission(submission: Path, out_dir: Path, *, hidden: bool = False,
     (batch.py gives each parallel worker its own; a slot in use by another grader is waited
     for, never shared); on_stage(text): told what starts (the build, the cases);
     on_case(test): called once per case as it finishes, one call at a time (from the
-    worker threads)."""
+    worker threads); deadline_s: seconds the whole grade may take from this call (the build
+    included): a student step's limit is cut to what is left, a case with less than
+    DEADLINE_MIN_CASE_S left is not run, and both fail with deadline_message, so results.json
+    is written before an outer limit (Gradescope's) kills the grader and loses every case."""
+    deadline = None if deadline_s is None else time.monotonic() + deadline_s
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     run = RunResult()
@@ -186,7 +207,7 @@ def grade_submission(submission: Path, out_dir: Path, *, hidden: bool = False,
                             run.meta)
             run.output = "\n".join(notes + [run.output])
             return run
-        student = Binary(binary, trusted=False, lesson="student")
+        student = Binary(binary, trusted=False, lesson="student", deadline=deadline)
         expected = Expected(root, expected_mode, expected_dir)
         run.meta["expected"] = expected.mode
 
@@ -213,6 +234,11 @@ def grade_submission(submission: Path, out_dir: Path, *, hidden: bool = False,
 
         def one(i: int) -> None:
             c, t = rubric.cases[i], planned[i]
+            if deadline is not None and deadline_s is not None and \
+                    time.monotonic() > deadline - DEADLINE_MIN_CASE_S:
+                t.score, t.ok, t.output = 0.0, False, deadline_message(deadline_s, False)
+                t.details = {"deadline_s": deadline_s}
+                return
             skipped = timeouts.skip_message(c.part)
             if skipped:
                 t.score, t.ok, t.output = 0.0, False, skipped
@@ -238,6 +264,11 @@ def grade_submission(submission: Path, out_dir: Path, *, hidden: bool = False,
                                                      exp_dir, work)
                 t.score, t.ok = (c.points if ok else 0.0), bool(ok)
                 t.output, t.details = msg, det
+                if not ok and deadline is not None and deadline_s is not None and \
+                        time.monotonic() >= deadline - 1.0:  # cut by the grade's clock
+                    t.output = deadline_message(deadline_s, True) + "\n\n" + msg
+                    t.details = {**(det or {}), "deadline_s": deadline_s}
+                    return
                 timed = timeouts.record(c.part, c.name, case_student.calls) if not ok else None
                 if ok:
                     timeouts.finished(c.part)

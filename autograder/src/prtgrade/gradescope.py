@@ -113,7 +113,10 @@ fail() {  # no Python needed: a valid results.json naming the grader's fault
 [ -f "$SRC/assignments/ALLOWLIST" ] || fail "no prtlab repository in $SRC (was the zip unpacked there?)"
 [ -x "$PY" ] || fail "no Python at $PY (did setup.sh run?)"
 cd "$SRC" || fail "cannot enter $SRC"
-PRTGRADE_ROOT="$SRC" timeout 2400 "$PY" -m prtgrade grade "$SUB" --out "$RES" @HIDDEN@ --seed @SEED@ --jobs 2
+# @LIMIT@ s: the assignment's time limit on Gradescope (prtgrade gradescope --time-limit).
+# --deadline ends the grade and writes results.json TIME_MARGIN_S before it; `timeout` is
+# the backstop (Gradescope's kill would lose every case, the ones that passed included).
+PRTGRADE_ROOT="$SRC" timeout @LIMIT@ "$PY" -m prtgrade grade "$SUB" --out "$RES" @HIDDEN@ --seed @SEED@ --jobs 2 --deadline @DEADLINE@
 [ -s "$RES/results.json" ] || fail "the grader crashed before writing results"
 exit 0
 """
@@ -126,10 +129,22 @@ def _add(zf: zipfile.ZipFile, arcname: str, data: bytes, executable: bool = Fals
     zf.writestr(info, data)
 
 
-def scripts(hidden: bool, seed: int) -> dict[str, str]:
-    """setup.sh and run_autograder for these grading options."""
+# Gradescope's default time limit for an autograder run (the assignment's settings raise it),
+# and what run_autograder keeps of it for writing the results once the grade's deadline is
+# reached (a step cut at the deadline ends within a second; the report takes a few).
+TIME_LIMIT_S = 600
+TIME_MARGIN_S = 60
+
+
+def scripts(hidden: bool, seed: int, time_limit_s: int = TIME_LIMIT_S) -> dict[str, str]:
+    """setup.sh and run_autograder for these grading options; time_limit_s: the assignment's
+    time limit on Gradescope (more than TIME_MARGIN_S)."""
+    if time_limit_s <= TIME_MARGIN_S:
+        raise ValueError(f"a time limit of {time_limit_s} s leaves nothing to grade in: give "
+                         f"more than {TIME_MARGIN_S} s (the assignment's setting on Gradescope)")
     subst = {"@CHECK_BASE@": CHECK_BASE.strip(), "@HIDDEN@": "--hidden" if hidden else "",
-             "@SEED@": str(seed)}
+             "@SEED@": str(seed), "@LIMIT@": str(time_limit_s),
+             "@DEADLINE@": str(time_limit_s - TIME_MARGIN_S)}
     out = {}
     for name, text in (("setup.sh", SETUP_SH), ("run_autograder", RUN_AUTOGRADER)):
         for k, v in subst.items():
@@ -146,7 +161,7 @@ def zip_files(root: Path) -> list[str]:
 
 
 def make_gradescope_zip(out: Path, hidden: bool = False, seed: int | None = None,
-                        root: Path | None = None) -> Path:
+                        root: Path | None = None, time_limit_s: int = TIME_LIMIT_S) -> Path:
     root = Path(root or workspace.repo_root()).resolve()
     from .cases import build_rubric
 
@@ -154,7 +169,7 @@ def make_gradescope_zip(out: Path, hidden: bool = False, seed: int | None = None
     out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
     with zipfile.ZipFile(out, "w") as zf:
-        for name, text in scripts(hidden, seed).items():
+        for name, text in scripts(hidden, seed, time_limit_s).items():
             _add(zf, name, text.encode(), executable=True)
         for rel in zip_files(root):
             if rel in ("setup.sh", "run_autograder"):

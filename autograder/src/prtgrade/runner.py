@@ -5,6 +5,7 @@ from __future__ import annotations
 import dataclasses
 import os
 import shutil
+import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -104,6 +105,9 @@ class Binary:
     trusted: bool
     lesson: str  # "reference" or "student"
     calls: list[sandbox.StepResult] = field(default_factory=list)
+    # time.monotonic() by which the whole grade must end (grader.grade_submission's
+    # deadline_s): an untrusted step's limit is cut to what is left of it.
+    deadline: float | None = None
 
     def for_case(self) -> Binary:
         """The same program with its own, empty calls list: the steps of one case alone
@@ -122,6 +126,8 @@ class Binary:
         timeout = timeout_s or STEP_TIMEOUT_S.get(command, 120)
         if not self.trusted and os.environ.get("PRTGRADE_STEP_TIMEOUT"):
             timeout = float(os.environ["PRTGRADE_STEP_TIMEOUT"])  # tests: hang cases
+        if not self.trusted and self.deadline is not None:
+            timeout = max(1.0, min(timeout, self.deadline - time.monotonic()))
         limits = sandbox.Limits(timeout_s=timeout)
         env = {**(env or {}), "PRTLAB_CACHE": str(cache)}
         if os.environ.get("PRTGRADE_LP_THREADS"):
