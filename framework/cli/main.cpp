@@ -1,6 +1,7 @@
 // prtlab — command-line entry point shared by `prtlab` (student lesson) and `prtlab-ref`.
 // Compiled into each executable with its lesson library (prtlab_add_cli); the lesson is the
-// value parts_lesson() returns, handed to every command (cli/command.h, Context).
+// value parts_lesson() returns, each part guarded (transfer/lesson_guard.h: an exception that
+// leaves it names the part), handed to every command (cli/command.h, Context).
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -10,6 +11,7 @@
 
 #include "cli/commands.h"
 #include "core/error.h"
+#include "transfer/lesson_guard.h"
 #include "transfer/lesson_table.h"
 
 namespace {
@@ -24,7 +26,7 @@ void print_help(const char* argv0, const prt::Lesson& lesson) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const prt::Lesson lesson = prt::parts_lesson();
+  const prt::Lesson lesson = prt::guard_parts(prt::parts_lesson());
   const prt::cli::Context ctx{lesson};
   const char* argv0 = "prtlab";
   if (argc > 0) {
@@ -61,6 +63,10 @@ int main(int argc, char** argv) {
     } catch (const prt::NumericError& e) {
       std::fprintf(stderr, "%s %s: numerical error: %s\n", argv0, c.name, e.what());
       return xs::kNonFinite;
+    } catch (const prt::LessonError& e) {
+      // the lesson's code threw (exit 3 as before, but named: not a bug of the framework)
+      std::fprintf(stderr, "%s %s: error in the lesson's code: %s\n", argv0, c.name, e.what());
+      return xs::kInternal;
     } catch (const std::bad_alloc&) {
       std::fprintf(stderr, "%s %s: internal error: out of memory (std::bad_alloc)\n", argv0,
                    c.name);

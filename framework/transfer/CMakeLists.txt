@@ -20,6 +20,7 @@ add_library(prtlab_transfer STATIC
   hit_store.cpp
   brute_force.cpp
   cache.cpp
+  lesson_guard.cpp
 )
 target_link_libraries(prtlab_transfer PUBLIC
   prtlab_lesson_api prtlab_core prtlab_sh prtlab_sampling prtlab_envmap prtlab_mesh prtlab_scene

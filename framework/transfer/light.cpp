@@ -19,7 +19,8 @@ std::vector<double> compute_light(const Lesson& lesson, const EnvMap& env, int o
     if (!std::isfinite(out[i]))
       throw NumericError("light", "coefficient " + std::to_string(i / 3) + ", channel " +
                                       kChannel[i % 3] + " is " +
-                                      (std::isnan(out[i]) ? "NaN" : "Inf"));
+                                      (std::isnan(out[i]) ? "NaN" : "Inf") +
+                                      " (written by the lesson's project_light)");
   return out;
 }
 

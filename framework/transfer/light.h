@@ -13,7 +13,8 @@
 namespace prt {
 
 /// lesson.project_light into a zeroed array, then NumericError("light", "coefficient K,
-/// channel C is NaN|Inf") on the first non-finite value.
+/// channel C is NaN|Inf (written by the lesson's project_light)") on the first non-finite
+/// value: the stage name alone did not tell a student which of their functions it was.
 std::vector<double> compute_light(const Lesson& lesson, const EnvMap& env, int order);
 
 }  // namespace prt

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -12,7 +13,9 @@
 #include "sampling/sample_set.h"
 #include "transfer/hit_store.h"
 #include "transfer/lesson.h"
+#include "transfer/lesson_guard.h"
 #include "transfer/lesson_table.h"
+#include "transfer/light.h"
 #include "transfer/light_rotation.h"
 #include "transfer/transfer_solver.h"
 #include "visibility/visibility.h"
@@ -244,6 +247,54 @@ TEST(LightRotation, ALessonThatChangesBand0IsWarnedOnce) {
   EXPECT_NE(err.find("band 0 does not rotate"), std::string::npos) << err;
   EXPECT_EQ(err.find("band 0", err.find("band 0") + 1), std::string::npos) << "twice: " << err;
   for (size_t i = 0; i < in.size(); ++i) EXPECT_EQ(out[i], in[i]) << i;
+}
+
+// Found by the student5 walk-through of a release: a project_light reading y.at(coeffs) made
+// `prtlab project` print "internal error: vector::_M_range_check: ..." (exit 3, "a bug in
+// prtlab"), naming no function. Guarded, it names the part, the lesson and the exception.
+TEST(LessonGuard, AnExceptionLeavingAPartNamesThePart) {
+  Lesson fake;
+  fake.name = "student";
+  fake.project_light = [](const EnvMap&, int, double*) {
+    std::vector<double> y(9);
+    (void)y.at(9);
+  };
+  fake.transfer_unshadowed = [](const TransferVertex&, const SampleSet&, double*) {
+    throw NumericError("transfer_unshadowed", "vertex 3, coefficient 1 is NaN");
+  };
+  const Lesson guarded = guard_parts(fake);
+  try {
+    const EnvMap env = EnvMap::latlong(2, 1, std::vector<float>(6, 1.0f), "test");
+    guarded.project_light(env, 2, nullptr);
+    FAIL() << "no exception";
+  } catch (const LessonError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("project_light (the student lesson's code) threw std::out_of_range: "),
+              std::string::npos)
+        << what;
+    EXPECT_NE(what.find("_M_range_check"), std::string::npos) << what;
+  }
+  // prt's own errors already say what is wrong: they pass unchanged
+  EXPECT_THROW(guarded.transfer_unshadowed(TransferVertex{}, SampleSet{}, nullptr), NumericError);
+  EXPECT_FALSE(guarded.transfer_bounce);  // an empty part stays empty (require_part names it)
+}
+
+// The student5 walk-through: a NaN of project_light read "light: coefficient 0, channel R is
+// NaN", the stage's name, not the student's function's.
+TEST(LightStage, ANonFiniteLightNamesProjectLight) {
+  Lesson fake;
+  fake.name = "student";
+  fake.project_light = [](const EnvMap&, int, double* out) { out[4] = std::nan(""); };
+  const EnvMap env = EnvMap::latlong(2, 1, std::vector<float>(6, 1.0f), "test");
+  try {
+    compute_light(fake, env, 2);
+    FAIL() << "no exception";
+  } catch (const NumericError& e) {
+    EXPECT_NE(std::string(e.what()).find("coefficient 1, channel G is NaN (written by the "
+                                         "lesson's project_light)"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import re
 import shutil
 from pathlib import Path
 
@@ -36,11 +37,26 @@ TIMEOUT_HINT = ("the reference solution takes a few seconds at most on this case
                 "repeated far more often than the formula needs (e.g. recursion over bounces)")
 
 
+# An exception that left a lesson part, as cli/main.cpp prints it (transfer/lesson_guard.h).
+LESSON_THREW = re.compile(r"error in the lesson's code: (\w+) \(the \w+ lesson's code\) threw "
+                          r"(.+?)(?:: |\n|$)", re.M)
+
+
+def lesson_threw_hint(out: str) -> str:
+    """The hint for an exit 3 whose output says a lesson part threw; "" otherwise."""
+    m = LESSON_THREW.search(out)
+    if not m:
+        return ""
+    return (f"your {m.group(1)} threw {m.group(2)} (an index past the end with .at(), a size "
+            f"that is negative or huge, a throw of your own): this exit 3 is your code's, not a "
+            f"bug of the framework — the line above gives the exception's message")
+
+
 def step_message(command: str, r: StepResult) -> str:
     msg = f"`prtlab {command}` {r.describe()}"
     tail = r.tail(1200)
     out = r.tail(100_000)
-    hint = next((h for key, h in STEP_HINTS if key in out), "")
+    hint = next((h for key, h in STEP_HINTS if key in out), "") or lesson_threw_hint(out)
     if r.timed_out and not hint:
         hint = TIMEOUT_HINT
     return (msg + (f"\n--- its output (last lines) ---\n{tail}" if tail else "") +

@@ -1,0 +1,65 @@
+"""Part 1 mistakes as a student of a release makes them, each named in Part 1's own terms.
+
+Found by the student5 walk-through of a release: Part 1 has no BRDF and no samples, but a light
+off by 1/π or π was explained with the transfer's ρ/π and Monte Carlo weights."""
+import math
+
+import numpy as np
+
+from prtgrade import hints
+from prtgrade.parts import light
+
+RNG = np.random.default_rng(5)
+EXP = RNG.normal(size=(9, 3))
+
+
+def _hint(got):
+    hs = hints.diagnose(got, EXP, scales=light.SCALES, alternatives=light.exp_alternatives(EXP))
+    assert len(hs) == 1, hs
+    return hs[0].text
+
+
+def test_a_light_divided_by_pi_is_not_blamed_on_the_transfer():
+    text = _hint(EXP / math.pi)
+    assert "1/π" in text and "Part 1" in text and "applied twice" not in text
+
+
+def test_a_light_times_pi_names_no_brdf_of_the_light():
+    text = _hint(EXP * math.pi)
+    assert "π× too large" in text and "Lambertian BRDF ρ/π is missing" not in text
+
+
+def test_scales_that_speak_of_samples_speak_of_texels_in_part1():
+    for s in (4 * math.pi, 0.5, 2.0):
+        text = _hint(EXP * s)
+        assert "4π/N" not in text and "hemisphere weight" not in text, (s, text)
+
+
+def test_the_condon_shortley_phase_removed_is_named():
+    """A student who evaluates Y_k without the (−1)^m phase (or "fixes" eval_sh's) negates every
+    odd-m coefficient; before, the only hint was the generic 'direction permuted or mirrored'."""
+    K = EXP.shape[0]
+    m = np.array([k - int(math.isqrt(k)) * (int(math.isqrt(k)) + 1) for k in range(K)])
+    got = EXP * np.where(m % 2 == 0, 1.0, -1.0)[:, None]
+    text = _hint(got)
+    assert "Condon" in text and "(−1)^m" in text
+
+
+def test_an_exception_of_the_students_code_is_named_as_theirs():
+    """A project_light that reads y.at(coeffs): the grader said 'exit status 3: an internal error
+    in prtlab (a failed assertion or out of memory)' and the output 'internal error:
+    vector::_M_range_check…' (the student5 walk-through). The framework now names the part
+    (transfer/lesson_guard.h) and the grader says the exit 3 is the student's code's."""
+    from prtgrade.parts import common
+    from prtgrade.sandbox import StepResult
+
+    err = ("prtlab project: error in the lesson's code: project_light (the student lesson's code) "
+           "threw std::out_of_range: vector::_M_range_check: __n (which is 9) >= this->size() "
+           "(which is 9)")
+    msg = common.step_message("project", StepResult(["prtlab"], 3, "", err, 0.1))
+    assert "Hint: your project_light threw" in msg and "not a bug of the framework" in msg, msg
+    assert "your project_light threw std::out_of_range (" in msg, msg
+    bare = "prtlab project: error in the lesson's code: project_light (the student lesson's code) " \
+           "threw an exception that is not a std::exception"
+    msg = common.step_message("project", StepResult(["prtlab"], 3, "", bare, 0.1))
+    assert "threw an exception that is not a std::exception (" in msg, msg
