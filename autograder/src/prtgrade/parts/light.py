@@ -43,10 +43,25 @@ def _text(key: str) -> str:
     return TEXTS[key]
 
 
-# Part 1 has no samples: a 1/(4π) result is the average of L·Y_k over the sphere.
-SCALES = {1 / (4 * math.pi): "1/(4π)× too small: that is the average of L·Y_k over the sphere "
-                             "(the sum divided by the total solid angle 4π), not the integral "
-                             "∫ L Y_k dω = Σ L·Y_k·ΔΩ — do not divide by 4π"}
+# Part 1 has no samples and no BRDF: every factor of GENERIC_SCALES that speaks of ρ/π, 4π/N
+# or a hemisphere weight is told here in the projection's own terms (a light off by 1/π used
+# to read "1/π applied twice (ρ/π is already in the transfer)"). A 1/(4π) result is the
+# average of L·Y_k over the sphere.
+SCALES = {
+    1 / (4 * math.pi): "1/(4π)× too small: that is the average of L·Y_k over the sphere (the sum "
+                       "divided by the total solid angle 4π), not the integral ∫ L Y_k dω = "
+                       "Σ L·Y_k·ΔΩ — do not divide by 4π",
+    1 / math.pi: "1/π× too small: the light L has no 1/π — Part 1 is the plain integral "
+                 "Σ L·Y_k·ΔΩ; the BRDF's ρ/π belongs to the transfer (Parts 2–4)",
+    math.pi: "π× too large: the light L has no factor π (no cosine integral, no BRDF in Part 1): "
+             "L_k = Σ L·Y_k·ΔΩ",
+    4 * math.pi: "4π× too large: a factor 4π too many — the solid angles ΔΩ already sum to 4π, "
+                 "multiply by each texel's ΔΩ and by nothing else",
+    0.5: "2× too small: half of the integral is missing (a factor 1/2, or every texel's ΔΩ "
+         "halved, or only half of the texels summed)",
+    2.0: "2× too large: a factor 2 too many (every texel counted twice, or ΔΩ doubled)",
+    -1.0: "the sign is flipped: L_k = +Σ L·Y_k·ΔΩ (radiance and solid angles are ≥ 0)",
+}
 LAYOUT_TEXT = ("your coefficients are laid out channel-major, out[c*K + k]: the layout is "
                "out[k*3 + c] (row k = coefficient, column c = R, G, B)")
 
@@ -54,6 +69,22 @@ LAYOUT_TEXT = ("your coefficients are laid out channel-major, out[c*K + k]: the 
 M_REVERSED_TEXT = ("within each band your coefficients are in reverse m order (coefficient "
                    "l(l+1) + m holds the one of −m): the index is k = l(l+1) + m with m from −l "
                    "to l, the order in which eval_sh fills y — use y[k] for out[k*3 + c]")
+
+
+PHASE_TEXT = ("every coefficient with odd m has the wrong sign: the Condon–Shortley phase (−1)^m "
+              "is removed (or applied twice). The basis is eval_sh's, CS phase included — use "
+              "y[k] as it comes, with no sign of your own (negating x and y of the direction "
+              "does the same)")
+
+
+def odd_m_negated(exp: np.ndarray) -> np.ndarray:
+    """What a basis without the Condon–Shortley phase gives: Y_lm·(−1)^m, so exp's rows with odd
+    m negated (k = l(l+1) + m). It is also a 180° turn about +Z, the saved alternative
+    "axes:-x-yz": the phase is the likelier mistake and is tried first."""
+    K = exp.shape[0]
+    ls = np.floor(np.sqrt(np.arange(K) + 0.5)).astype(int)
+    m = np.arange(K) - ls * (ls + 1)
+    return exp * np.where(m % 2 == 0, 1.0, -1.0).reshape((K,) + (1,) * (exp.ndim - 1))
 
 
 def m_reversed(exp: np.ndarray) -> np.ndarray:
@@ -68,6 +99,14 @@ def channel_major(exp: np.ndarray) -> np.ndarray:
     """What out[c*K + k] = L_{k,c} reads as when taken as [K, 3] row-major: exp.T's entries in
     exp's shape."""
     return np.ascontiguousarray(exp.T).reshape(exp.shape)
+
+
+def exp_alternatives(exp: np.ndarray) -> list[tuple[str, np.ndarray, str]]:
+    """The alternatives built from the expected light alone (no shmath: they work in a release),
+    tried before the saved ones."""
+    return [("layout", channel_major(exp), LAYOUT_TEXT),
+            ("m-reversed", m_reversed(exp), M_REVERSED_TEXT),
+            ("odd-m-negated", odd_m_negated(exp), PHASE_TEXT)]
 
 
 def prepare(case, d: Path) -> None:
@@ -118,10 +157,10 @@ def grade(case, part, student, exp_dir: Path, work: Path):
                        labels=LABELS, load_error=err)
     hs = []
     if not v.ok and not v.structural:
-        alts = [(k, a, _text(k)) for k, a in hints.load_alternatives(exp_dir).items()]
-        alts.append(("layout", channel_major(exp), LAYOUT_TEXT))  # from exp alone: no shmath
-        alts.append(("m-reversed", m_reversed(exp), M_REVERSED_TEXT))
-        hs = hints.diagnose(got, exp, scales=SCALES, alternatives=alts)
+        # axes:-x-yz is odd_m_negated's array: one hint, the phase's
+        alts = [(k, a, _text(k)) for k, a in hints.load_alternatives(exp_dir).items()
+                if k != "axes:-x-yz"]
+        hs = hints.diagnose(got, exp, scales=SCALES, alternatives=exp_alternatives(exp) + alts)
         if not hs and v.metrics.get("rel_err", 1) < 1e-4:
             hs = [hints.Hint("float32", "close but not within 1e-9: accumulate the sum in double "
                                         "(float32 sums drift by ~1e-7)")]
