@@ -8,6 +8,8 @@ each signature):
   unshadowed ≈ band 1 doubled, rest 0     ⇒ no max(0, n·ω) clamp (hints.no_clamp_pattern)
   unshadowed ≈ even bands doubled, odd 0  ⇒ |n·ω| (hints.abs_cosine_pattern)
   unshadowed ≈ 2× but not exactly         ⇒ samples below the horizon mirrored up, weight 4π/N
+  unshadowed ≈ bands ×(2, 1.5, 0, …)      ⇒ the cosine dropped, the horizon kept
+                                            (cosine_hints.no_cosine_pattern)
   shadowed ≈ unshadowed − shadowed        ⇒ visibility test inverted (exact: same samples)
   shadowed ≈ unshadowed                   ⇒ visibility ignored
   interreflected = Σ_b c_b B_b            ⇒ the bounce's weight (c_b = s^b), the direct light
@@ -23,7 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import hints, scenes
+from .. import cosine_hints, hints, scenes
 from ..compare import compare_arrays, load_npy
 from .common import (copy_files, details, load_expected, message, run_checked, shaded_pictures,
                      write_env)
@@ -127,7 +129,9 @@ def _load(d: Path, name: str) -> np.ndarray | None:
 def _unshadowed_hints(got, exp, scales) -> list[hints.Hint]:
     alts = [("no-clamp", hints.no_clamp_pattern(exp), TEXTS["no-clamp"], hints.PATTERN_MATCH),
             ("abs-cosine", hints.abs_cosine_pattern(exp), TEXTS["abs-cosine"],
-             hints.PATTERN_MATCH)]
+             hints.PATTERN_MATCH),
+            ("no-cosine", cosine_hints.no_cosine_pattern(exp), cosine_hints.NO_COSINE_TEXT,
+             cosine_hints.NO_COSINE_MATCH)]
     hs = hints.diagnose(got, exp, scales=scales, alternatives=alts)
     if not hs:
         s = hints.near_scale(got, exp, 2.0, MIRRORED_SCALE_TOL)
