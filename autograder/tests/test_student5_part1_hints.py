@@ -6,7 +6,6 @@ import math
 
 import numpy as np
 
-from prtgrade import hints
 from prtgrade.parts import light
 
 RNG = np.random.default_rng(5)
@@ -14,7 +13,7 @@ EXP = RNG.normal(size=(9, 3))
 
 
 def _hint(got):
-    hs = hints.diagnose(got, EXP, scales=light.SCALES, alternatives=light.exp_alternatives(EXP))
+    hs = light.light_hints(got, EXP, {})
     assert len(hs) == 1, hs
     return hs[0].text
 
@@ -63,3 +62,28 @@ def test_an_exception_of_the_students_code_is_named_as_theirs():
            "threw an exception that is not a std::exception"
     msg = common.step_message("project", StepResult(["prtlab"], 3, "", bare, 0.1))
     assert "threw an exception that is not a std::exception (" in msg, msg
+
+
+def test_a_light_accumulated_in_float_is_not_called_a_constant_factor():
+    """A float accumulator: 1.5e-6 off, and nearly a pure scale (0.999999). make grade said
+    'exactly 0.999999 × the expected one everywhere: a constant factor is wrong' (the student5
+    walk-through), pointing at the weights instead of at the float."""
+    got = (EXP * (1 - 1.2e-6)).astype(np.float32).astype(np.float64)
+    hs = light.light_hints(got, EXP, {})
+    assert [h.key for h in hs] == ["float32"], hs
+    assert "double" in hs[0].text
+
+
+def test_a_loop_that_stops_before_the_last_band_is_named():
+    """for (k = 0; k < order * order; ++k): the last band is all zero, the rest right. make grade
+    gave only the worst entry (the student5 walk-through)."""
+    exp = RNG.normal(size=(16, 3))  # order 3
+    got = exp.copy()
+    got[9:] = 0.0
+    hs = light.light_hints(got, exp, {})
+    assert [h.key for h in hs] == ["bands-missing"], hs
+    assert "k < 9" in hs[0].text and "(order+1)² = 16" in hs[0].text
+    right_but_band1_wrong = exp.copy()
+    right_but_band1_wrong[1:4] *= 2
+    right_but_band1_wrong[9:] = 0.0
+    assert light.bands_missing_hint(right_but_band1_wrong, exp) is None

@@ -109,6 +109,44 @@ def exp_alternatives(exp: np.ndarray) -> list[tuple[str, np.ndarray, str]]:
             ("odd-m-negated", odd_m_negated(exp), PHASE_TEXT)]
 
 
+# A float32 accumulator leaves ~1e-7–1e-6 relative: nearly a pure scale (0.999999×), which
+# the scale hint would call "a constant factor is wrong". Below this, the result is the right
+# sum computed imprecisely.
+PRECISION_LIMIT = 1e-4
+FLOAT32_TEXT = ("close but not within 1e-9: accumulate the sum in double (float32 sums drift by "
+                "~1e-7 and more), and write constants in full")
+
+
+def bands_missing_hint(got: np.ndarray, exp: np.ndarray) -> hints.Hint | None:
+    """The hint for a loop over k that stops at a band boundary l0² < (order+1)²: got's rows
+    from l0² on all zero while exp's are not, the rows before it right (within ALT_MATCH)."""
+    K = exp.shape[0]
+    nonzero = np.flatnonzero(np.any(got != 0, axis=tuple(range(1, got.ndim))))
+    k0 = int(nonzero[-1]) + 1 if nonzero.size else 0
+    l0 = math.isqrt(k0)
+    if k0 == 0 or k0 >= K or l0 * l0 != k0 or not np.any(exp[k0:] != 0):
+        return None
+    if not hints.matches(got[:k0], exp[:k0]):
+        return None
+    return hints.Hint("bands-missing",
+                      f"your coefficients from k = {k0} on are all 0 and the ones before are "
+                      f"right: the loop over k stops early (k < {k0}, band {l0} and up missing); "
+                      f"it must cover k < sh_count(order) = (order+1)² = {K}")
+
+
+def light_hints(got: np.ndarray, exp: np.ndarray, saved: dict[str, np.ndarray]) -> list[hints.Hint]:
+    """The hints for a wrong light got (compared and not structural) against exp, with the
+    case's saved alternatives saved (hints.load_alternatives)."""
+    truncated = bands_missing_hint(got, exp)
+    if truncated:
+        return [truncated]
+    if hints.rel_err(got, exp) < PRECISION_LIMIT:
+        return [hints.Hint("float32", FLOAT32_TEXT)]
+    # axes:-x-yz is odd_m_negated's array: one hint, the phase's
+    alts = [(k, a, _text(k)) for k, a in saved.items() if k != "axes:-x-yz"]
+    return hints.diagnose(got, exp, scales=SCALES, alternatives=exp_alternatives(exp) + alts)
+
+
 def prepare(case, d: Path) -> None:
     write_env(case.params, d)
 
@@ -157,11 +195,5 @@ def grade(case, part, student, exp_dir: Path, work: Path):
                        labels=LABELS, load_error=err)
     hs = []
     if not v.ok and not v.structural:
-        # axes:-x-yz is odd_m_negated's array: one hint, the phase's
-        alts = [(k, a, _text(k)) for k, a in hints.load_alternatives(exp_dir).items()
-                if k != "axes:-x-yz"]
-        hs = hints.diagnose(got, exp, scales=SCALES, alternatives=exp_alternatives(exp) + alts)
-        if not hs and v.metrics.get("rel_err", 1) < 1e-4:
-            hs = [hints.Hint("float32", "close but not within 1e-9: accumulate the sum in double "
-                                        "(float32 sums drift by ~1e-7)")]
+        hs = light_hints(got, exp, hints.load_alternatives(exp_dir))
     return v.ok, message(v, hs), details(v, hs)
