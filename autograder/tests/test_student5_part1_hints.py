@@ -87,3 +87,14 @@ def test_a_loop_that_stops_before_the_last_band_is_named():
     right_but_band1_wrong[1:4] *= 2
     right_but_band1_wrong[9:] = 0.0
     assert light.bands_missing_hint(right_but_band1_wrong, exp) is None
+
+
+def test_a_negated_direction_is_one_hint_naming_it_first():
+    """On '1 + Y_1,0' a negated direction matched five saved axis alternatives: five hints
+    (the student5 walk-through). Now one, the negation first."""
+    saved = {"axes:xy-z": EXP * 2, "axes:x-y-z": EXP * 2, "axes:-x-y-z": EXP * 2,
+             "axes:yx-z": EXP * 2}
+    hs = light.light_hints(EXP * 2, EXP, saved)
+    assert len(hs) == 1 and hs[0].key == "axes:-x-y-z", hs
+    assert hs[0].text.startswith("your result equals the projection with the direction negated")
+    assert "(xy-z)" in hs[0].text and "(yx-z)" in hs[0].text

@@ -35,6 +35,10 @@ TEXTS = {
 
 
 def _text(key: str) -> str:
+    if key == NEGATED:
+        return ("your result equals the projection with the direction negated, (-x-y-z): "
+                "EnvTexel::dir already points towards the light (where the radiance comes from) — pass "
+                "it to eval_sh as it is")
     if key.startswith("axes:"):
         axes = key[len("axes:"):]
         return (f"your result equals the projection with the direction's components taken as "
@@ -144,7 +148,25 @@ def light_hints(got: np.ndarray, exp: np.ndarray, saved: dict[str, np.ndarray]) 
         return [hints.Hint("float32", FLOAT32_TEXT)]
     # axes:-x-yz is odd_m_negated's array: one hint, the phase's
     alts = [(k, a, _text(k)) for k, a in saved.items() if k != "axes:-x-yz"]
-    return hints.diagnose(got, exp, scales=SCALES, alternatives=exp_alternatives(exp) + alts)
+    return merge_axes(hints.diagnose(got, exp, scales=SCALES,
+                                     alternatives=exp_alternatives(exp) + alts))
+
+
+NEGATED = "axes:-x-y-z"
+
+
+def merge_axes(hs: list[hints.Hint]) -> list[hints.Hint]:
+    """One hint for every direction mapping that matched: on a light symmetric about an axis
+    several give the same array (a negated direction read as five hints on '1 + Y_1,0' in the
+    student5 walk-through). The negated direction, the likeliest, is named first."""
+    axes = sorted((h for h in hs if h.key.startswith("axes:")), key=lambda h: h.key != NEGATED)
+    if len(axes) <= 1:
+        return hs
+    names = [f"({h.key[len('axes:'):]})" for h in axes]
+    first = axes[0]
+    text = (first.text.replace(names[0], f"{names[0]} — or, the same on this light, "
+                                         f"{', '.join(names[1:])}", 1))
+    return [h for h in hs if not h.key.startswith("axes:")] + [hints.Hint(first.key, text)]
 
 
 def prepare(case, d: Path) -> None:
