@@ -217,5 +217,6 @@ def grade(case, part, student, exp_dir: Path, work: Path):
                        labels=LABELS, load_error=err)
     hs = []
     if not v.ok and not v.structural:
+        assert got is not None  # compare_arrays calls a file that did not load structural
         hs = light_hints(got, exp, hints.load_alternatives(exp_dir))
     return v.ok, message(v, hs), details(v, hs)
