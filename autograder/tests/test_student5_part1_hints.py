@@ -98,3 +98,17 @@ def test_a_negated_direction_is_one_hint_naming_it_first():
     assert len(hs) == 1 and hs[0].key == "axes:-x-y-z", hs
     assert hs[0].text.startswith("your result equals the projection with the direction negated")
     assert "(xy-z)" in hs[0].text and "(yx-z)" in hs[0].text
+
+
+def test_a_shader_error_names_the_students_path_not_the_grading_copys():
+    """A GLSL syntax error read '/…/.cache/prtgrade/slot-0/tree/assignments/shaders/
+    prt_diffuse.glsl:21: error: …' in make grade (the student5 walk-through): the path of the
+    grader's copy, not the file the student edits."""
+    from prtgrade.parts import common
+    from prtgrade.sandbox import StepResult
+
+    err = ("prtlab render: error: /tmp/x/.cache/prtgrade/slot-0/tree/assignments/shaders/"
+           "prt_diffuse.glsl:21: error: '' :  syntax error, unexpected RETURN")
+    msg = common.step_message("render", StepResult(["prtlab"], 2, "", err, 0.1))
+    assert "prtlab render: error: assignments/shaders/prt_diffuse.glsl:21: error:" in msg, msg
+    assert "slot-0" not in msg

@@ -52,9 +52,14 @@ def lesson_threw_hint(out: str) -> str:
             f"bug of the framework — the line above gives the exception's message")
 
 
+# The grading copy's root in a step's output (workspace.Slot.tree: <state>/slot-N/tree/): a
+# student edits assignments/…, so paths are shown relative to it.
+SLOT_TREE = re.compile(r"(?:/[^\s:'\"]*)?/slot-\d+/tree/")
+
+
 def step_message(command: str, r: StepResult) -> str:
     msg = f"`prtlab {command}` {r.describe()}"
-    tail = r.tail(1200)
+    tail = SLOT_TREE.sub("", r.tail(1200))
     out = r.tail(100_000)
     hint = next((h for key, h in STEP_HINTS if key in out), "") or lesson_threw_hint(out)
     if r.timed_out and not hint:
