@@ -112,3 +112,16 @@ def test_a_shader_error_names_the_students_path_not_the_grading_copys():
     msg = common.step_message("render", StepResult(["prtlab"], 2, "", err, 0.1))
     assert "prtlab render: error: assignments/shaders/prt_diffuse.glsl:21: error:" in msg, msg
     assert "slot-0" not in msg
+
+
+def test_a_write_past_the_end_of_the_light_is_named_as_theirs():
+    """k <= coeffs wrote past out's end and scored full marks (the student5 walk-through); the
+    framework's guard now stops it (transfer/light.cpp) and the grader names the mistake."""
+    from prtgrade.parts import common
+    from prtgrade.sandbox import StepResult
+
+    err = ("prtlab project: error in the lesson's code: project_light (the student lesson's code) "
+           "wrote past the end of out: out[27] changed, and out has 27 entries (out[k*3 + c] with "
+           "k < (order+1)² = 9, c < 3)")
+    msg = common.step_message("project", StepResult(["prtlab"], 3, "", err, 0.1))
+    assert "Hint: your project_light writes past the end of its output array" in msg, msg

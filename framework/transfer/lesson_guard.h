@@ -22,6 +22,9 @@ class LessonError : public std::runtime_error {
  public:
   LessonError(const std::string& part, const std::string& lesson, const std::string& type,
               const std::string& what);
+  /// Any other mistake of the lesson's code the framework caught (a write past the end of an
+  /// output array: transfer/light.cpp), the message naming the part first.
+  explicit LessonError(const std::string& message) : std::runtime_error(message) {}
 };
 
 /// `lesson` with each provided part wrapped: an exception leaving the part becomes a

@@ -15,6 +15,8 @@ namespace prt {
 /// lesson.project_light into a zeroed array, then NumericError("light", "coefficient K,
 /// channel C is NaN|Inf (written by the lesson's project_light)") on the first non-finite
 /// value: the stage name alone did not tell a student which of their functions it was.
+/// A write past the end of the (order+1)²·3 entries (a loop one k or one band too far) lands
+/// in a guard instead of the heap and throws LessonError naming the entry.
 std::vector<double> compute_light(const Lesson& lesson, const EnvMap& env, int order);
 
 }  // namespace prt

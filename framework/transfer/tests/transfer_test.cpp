@@ -297,5 +297,29 @@ TEST(LightStage, ANonFiniteLightNamesProjectLight) {
   }
 }
 
+// The student5 walk-through: a project_light looping k <= coeffs wrote 3 doubles past the end of
+// its out array (heap memory) and scored full marks. The guard names the first entry written.
+TEST(LightStage, AWritePastTheEndOfOutIsNamed) {
+  Lesson fake;
+  fake.name = "student";
+  fake.project_light = [](const EnvMap&, int order, double* out) {
+    const int coeffs = (order + 1) * (order + 1);
+    for (int k = 0; k <= coeffs; ++k)
+      for (int c = 0; c < 3; ++c) out[k * 3 + c] += 1.0;
+  };
+  const EnvMap env = EnvMap::latlong(2, 1, std::vector<float>(6, 1.0f), "test");
+  try {
+    compute_light(fake, env, 2);
+    FAIL() << "no exception";
+  } catch (const LessonError& e) {
+    EXPECT_NE(std::string(e.what()).find("project_light (the student lesson's code) wrote past "
+                                         "the end of out: out[27] changed, and out has 27 entries"),
+              std::string::npos)
+        << e.what();
+  }
+  fake.project_light = [](const EnvMap&, int, double* out) { out[26] = 1.0; };  // the last one
+  EXPECT_EQ(compute_light(fake, env, 2).size(), 27u);
+}
+
 }  // namespace
 }  // namespace prt

@@ -42,8 +42,18 @@ LESSON_THREW = re.compile(r"error in the lesson's code: (\w+) \(the \w+ lesson's
                           r"(.+?)(?:: |\n|$)", re.M)
 
 
+LESSON_WROTE_PAST = re.compile(r"error in the lesson's code: (\w+) \(the \w+ lesson's code\) wrote "
+                               r"past the end")
+
+
 def lesson_threw_hint(out: str) -> str:
-    """The hint for an exit 3 whose output says a lesson part threw; "" otherwise."""
+    """The hint for an exit 3 whose output says a lesson part threw, or wrote past the end of
+    its output (transfer/light.cpp's guard); "" otherwise."""
+    w = LESSON_WROTE_PAST.search(out)
+    if w:
+        return (f"your {w.group(1)} writes past the end of its output array (a loop one k or one "
+                f"band too far: k < (order+1)², not ≤): this exit 3 is your code's, not a bug of "
+                f"the framework — the line above names the first entry written")
     m = LESSON_THREW.search(out)
     if not m:
         return ""
