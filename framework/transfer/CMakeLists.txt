@@ -21,6 +21,7 @@ add_library(prtlab_transfer STATIC
   brute_force.cpp
   cache.cpp
   lesson_guard.cpp
+  out_guard.cpp
 )
 target_link_libraries(prtlab_transfer PUBLIC
   prtlab_lesson_api prtlab_core prtlab_sh prtlab_sampling prtlab_envmap prtlab_mesh prtlab_scene

@@ -321,5 +321,39 @@ TEST(LightStage, AWritePastTheEndOfOutIsNamed) {
   EXPECT_EQ(compute_light(fake, env, 2).size(), 27u);
 }
 
+// The student5 walk-through: transfer_unshadowed looping k <= samples.coeffs wrote into the next
+// vertex's row (its coefficient 0 about doubled, a race between threads, and past the array at
+// the last vertex). Each vertex's row is guarded now; a part that stays in its row is unchanged.
+TEST(TransferSolver, AWritePastAVertexsRowIsNamed) {
+  const Mesh mesh = make_open_box_with_object(2.0, 4, 0.5, 8, 4);
+  const size_t nv = mesh.vertex_count();
+  const SampleSet samples = make_sample_set(1, 64, 3);
+  const TransferSolver solver(mesh, std::vector<double>(nv, 0.5), samples, nullptr);
+  Lesson fake;
+  fake.name = "student";
+  fake.transfer_unshadowed = [](const TransferVertex& v, const SampleSet& s, double* out) {
+    for (int k = 0; k < s.coeffs; ++k) out[k] = static_cast<double>(v.index * 10 + k);
+  };
+  const std::vector<double> ok = solver.unshadowed(fake);
+  ASSERT_EQ(ok.size(), nv * 4);
+  EXPECT_EQ(ok[3 * 4 + 2], 32.0);
+  fake.transfer_unshadowed = [](const TransferVertex& v, const SampleSet& s, double* out) {
+    for (int k = 0; k <= s.coeffs; ++k) out[k] += 1.0;
+  };
+  try {
+    solver.unshadowed(fake);
+    FAIL() << "no exception";
+  } catch (const LessonError& e) {
+    EXPECT_NE(std::string(e.what()).find("transfer_unshadowed (the student lesson's code) wrote "
+                                         "past the end of out at vertex "),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find(": out[4] changed, and out has 4 entries (out[k] with "
+                                         "k < samples.coeffs = 4)"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace prt
