@@ -9,6 +9,7 @@
 //   LIGHT.npy     [K', 3] float64 with K' ≥ (N+1)² (DIR/light.npy)
 //   --out OUT.npy [Vg, (N+1)², 3] float64: L'_{g,j,c} = Σ_k M_g[j][k] L[k][c]
 //   --order N     use the leading (N+1)² block (default: all of K)
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -22,6 +23,7 @@
 #include "glossy/glossy_transfer.h"
 #include "sh/sh.h"
 #include "transfer/lesson_table.h"
+#include "transfer/out_guard.h"
 
 namespace prt::cli {
 namespace {
@@ -57,11 +59,15 @@ int run_glossy_apply(const Context& ctx, const std::vector<std::string>& argv) {
   const Lesson& les = ctx.lesson;
   require_part(les, les.glossy_apply, "glossy_apply");
   std::vector<double> out(vg * kc * 3, 0.0);
+  GuardedOut row(kc * 3);  // a write past out[coeffs*3 - 1] is named (transfer/out_guard.h)
   for (size_t g = 0; g < vg; ++g) {
     double* o = &out[g * kc * 3];
     // The lesson takes a dense [coeffs, coeffs] matrix: the leading block at this order.
     les.glossy_apply(leading_block(&M[g * K * K], static_cast<int>(K), static_cast<int>(kc)).data(),
-                     static_cast<int>(kc), light.data(), o);
+                     static_cast<int>(kc), light.data(), row.reset());
+    row.check("glossy_apply", les.name, " at vertex " + std::to_string(g),
+              "out[j*3 + c] with j < coeffs = " + std::to_string(kc) + ", c < 3");
+    std::copy(row.cdata(), row.cdata() + kc * 3, o);
     for (size_t i = 0; i < kc * 3; ++i)
       if (!std::isfinite(o[i]))
         throw NumericError("glossy_apply", "vertex " + std::to_string(g) + ", coefficient " +

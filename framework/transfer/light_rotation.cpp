@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "sh/sh.h"
 #include "sh/sh_rotation.h"
+#include "transfer/out_guard.h"
 
 namespace prt {
 namespace {
@@ -39,10 +40,14 @@ std::string rotate_light_rgb(const Lesson& lesson, const glm::dmat3& R, int orde
   ShRotation(R, order).apply_rgb(src.data(), out);
   if (!lesson.rotate_sh_bands12 || order < 1) return "framework";
   const size_t k12 = std::min<size_t>(rows, 9);  // an order-1 light has only band 1
+  GuardedOut rotated(9);  // a write past out[8] is named, not a smashed stack (out_guard.h)
   for (size_t c = 0; c < 3; ++c) {
-    double in9[9] = {0}, out9[9] = {0};
+    double in9[9] = {0};
+    double* out9 = rotated.reset();
     for (size_t k = 0; k < k12; ++k) in9[k] = src[k * 3 + c];
     lesson.rotate_sh_bands12(R, in9, out9);
+    rotated.check("rotate_sh_bands12", lesson.name, "",
+                  "out[k] with k < 9: bands 0-2, out[l*l + l + m]");
     warn_if_band0_changed(in9, out9);
     for (size_t k = 1; k < k12; ++k) {
       if (!std::isfinite(out9[k]))

@@ -355,5 +355,24 @@ TEST(TransferSolver, AWritePastAVertexsRowIsNamed) {
   }
 }
 
+// Part 6 the same way: out[9] written (a band loop one k too far) was a write past a stack array.
+TEST(LightRotation, AWritePastOut8IsNamed) {
+  Lesson lesson;
+  lesson.name = "student";
+  lesson.rotate_sh_bands12 = [](const glm::dmat3&, const double* in, double* out) {
+    for (int k = 0; k <= 9; ++k) out[k] = k < 9 ? in[k] : 0.0;
+  };
+  std::vector<double> in(9 * 3, 0.5), out(9 * 3);
+  try {
+    rotate_light_rgb(lesson, glm::dmat3(1.0), 2, in.data(), out.data());
+    FAIL() << "no exception";
+  } catch (const LessonError& e) {
+    EXPECT_NE(std::string(e.what()).find("rotate_sh_bands12 (the student lesson's code) wrote past "
+                                         "the end of out: out[9] changed, and out has 9 entries"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace prt
