@@ -33,4 +33,11 @@ void GuardedOut::check(const std::string& part, const std::string& lesson, const
                         std::to_string(n_) + " entries (" + layout + ")");
 }
 
+void keep_vertex_row(const GuardedOut& row, const char* part, const std::string& lesson, size_t v,
+                     double* dst) {
+  row.check(part, lesson, " at vertex " + std::to_string(v),
+            "out[k] with k < samples.coeffs = " + std::to_string(row.size()));
+  std::copy(row.cdata(), row.cdata() + row.size(), dst);
+}
+
 }  // namespace prt

@@ -32,4 +32,9 @@ class GuardedOut {
   std::vector<double> buf_;
 };
 
+/// Parts 2–4: the checked row of vertex v (layout "out[k] with k < samples.coeffs = n") copied
+/// to dst, its row of the transfer array.
+void keep_vertex_row(const GuardedOut& row, const char* part, const std::string& lesson, size_t v,
+                     double* dst);
+
 }  // namespace prt

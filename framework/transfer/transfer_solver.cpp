@@ -229,19 +229,6 @@ size_t TransferSolver::batch_rays_embree(size_t b, size_t e, EmbreeRay* rays) co
   return emit_rays(d, order, rays, slot.data());
 }
 
-namespace {
-
-/// The lesson's row of vertex v, written into its guarded scratch row (transfer/out_guard.h: a
-/// write past coeffs is named instead of landing in vertex v+1's row), copied to dst.
-void keep_row(const GuardedOut& row, const char* part, const std::string& lesson, size_t v,
-              double* dst) {
-  row.check(part, lesson, " at vertex " + std::to_string(v),
-            "out[k] with k < samples.coeffs = " + std::to_string(row.size()));
-  std::copy(row.cdata(), row.cdata() + row.size(), dst);
-}
-
-}  // namespace
-
 std::vector<double> TransferSolver::unshadowed(const Lesson& lesson) const {
   require_part(lesson, lesson.transfer_unshadowed, "transfer_unshadowed");
   const size_t nv = vertex_count(), nc = static_cast<size_t>(coeffs());
@@ -251,7 +238,7 @@ std::vector<double> TransferSolver::unshadowed(const Lesson& lesson) const {
     GuardedOut row(nc);
     for (size_t v = b; v < e; ++v) {
       lesson.transfer_unshadowed(vertex(v), samples_, row.reset());
-      keep_row(row, "transfer_unshadowed", lesson.name, v, &out[v * nc]);
+      keep_vertex_row(row, "transfer_unshadowed", lesson.name, v, &out[v * nc]);
     }
     check_finite("transfer_unshadowed", &out[b * nc], (e - b) * nc, coeffs(), b);
     progress.add(e - b);
@@ -342,7 +329,7 @@ std::vector<double> TransferSolver::shadowed(const Lesson& lesson, bool keep_hit
       for (size_t v = b; v < e; ++v) {
         const VertexVisibility vis{occ + (v - b) * ns, nullptr};
         lesson.transfer_shadowed(vertex(v), samples_, vis, row.reset());
-        keep_row(row, "transfer_shadowed", lesson.name, v, &out[v * nc]);
+        keep_vertex_row(row, "transfer_shadowed", lesson.name, v, &out[v * nc]);
       }
       check_finite("transfer_shadowed", &out[b * nc], (e - b) * nc, coeffs(), b);
       traced += n_rays;
@@ -390,7 +377,7 @@ std::vector<double> TransferSolver::bounce(const Lesson& lesson, const std::vect
         }
         VertexVisibility vis{occluded.data(), hits.data()};
         lesson.transfer_bounce(vertex(v), samples_, vis, field, row.reset());
-        keep_row(row, "transfer_bounce", lesson.name, v, &out[v * nc]);
+        keep_vertex_row(row, "transfer_bounce", lesson.name, v, &out[v * nc]);
         for (uint32_t r = r0; r < r1; ++r) {
           const uint32_t i = block.sample(r);
           occluded[i] = 0;
