@@ -316,3 +316,27 @@ def test_names_from_bases_are_sanitised_and_distinct():
     assert batch.submission_names([Path("a"), Path("b"), Path("c")], ["s 1", "s 1", "x/y"]) == \
         ["s_1", "s_1-2", "x_y"]
     assert gradebook.cases_label(True, 9) == "hidden seed 9"
+
+
+def test_a_name_that_is_a_formula_stays_text_in_every_csv(tmp_path):
+    """A student's Gradescope name or upload name went into summary.csv and the Canvas/Moodle
+    exports as it was: `=HYPERLINK(...)` or `@SUM(...)` became a live formula in the
+    instructor's spreadsheet (CSV injection). Text cells that a spreadsheet reads as a formula
+    now start with an apostrophe; numbers (a late penalty too) stay numbers."""
+    from prtgrade.csvcell import text_cell
+
+    evil = '=HYPERLINK("http://x.example/?"&A1,"grade")'
+    row = {"name": "@SUM(A1:A9)", "submission": "+cmd|' /C calc'!A0", "status": "graded",
+           "note": "-2+3", "score": 7, "max_score": 10, "core": 7, "bonus": 0,
+           "late_penalty": 3, "sid": "s1", "student": evil, "email": "\t=1+1@example.edu",
+           "parts": {}}
+    cells = gradebook.csv_row(row, [])
+    assert cells["name"] == "'@SUM(A1:A9)" and cells["submission"].startswith("'+")
+    assert cells["note"] == "'-2+3" and cells["student"] == "'" + evil
+    assert cells["email"].startswith("'\t") and cells["sid"] == "s1"
+    assert (cells["score"], cells["late_penalty"]) == ("7", "3")
+    for fmt in ("canvas", "moodle", "csv"):
+        for line in csv.reader(lms.export_csv([row], fmt, "=PRT").splitlines()):
+            for cell in line:
+                assert not cell.startswith(("=", "+", "-", "@", "\t", "\r")), (fmt, line)
+    assert text_cell("-1.5") == "'-1.5" and text_cell(None) == "" and text_cell("Ada") == "Ada"

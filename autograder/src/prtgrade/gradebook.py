@@ -28,6 +28,7 @@ import math
 from pathlib import Path
 from typing import Any
 
+from .csvcell import text_cell
 from .locks import file_lock
 from .results import RunResult, _atomic_write, fmt_points
 from .rubric_check import PART_ORDER
@@ -162,7 +163,7 @@ class Gradebook:
 
 
 def csv_row(r: dict[str, Any], cols: list[str]) -> dict[str, str]:
-    out = {k: ("" if r.get(k) is None else str(r.get(k, ""))) for k in SUMMARY_FIELDS}
+    out = {k: text_cell(r.get(k, "")) for k in SUMMARY_FIELDS}  # the numbers are set below
     if r.get("status") == "pending":
         for k in ("score", "max_score", "core", "bonus", "late_penalty"):
             out[k] = ""

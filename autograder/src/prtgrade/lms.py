@@ -31,6 +31,7 @@ from pathlib import Path
 from typing import Any
 
 from . import late
+from .csvcell import text_cell
 from .results import _atomic_write, fmt_points
 
 METADATA = "submission_metadata.yml"
@@ -190,19 +191,21 @@ def export_csv(rows: list[dict[str, Any]], fmt: str, column: str) -> str:
                           "export (grade --gradescope-export) so rows carry their sid")
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
+    t = text_cell  # the students' names, IDs and e-mails: never a formula
     if fmt == "canvas":
-        w.writerow(["Student", "ID", "SIS User ID", "SIS Login ID", "Section", column])
+        w.writerow(["Student", "ID", "SIS User ID", "SIS Login ID", "Section", t(column)])
         for x in lines:
-            w.writerow([x["student"], "", x["sid"], x["email"], "", x["score"]])
+            w.writerow([t(x["student"]), "", t(x["sid"]), t(x["email"]), "", x["score"]])
     elif fmt == "moodle":
-        w.writerow(["ID number", "Email address", "Full name", column])
+        w.writerow(["ID number", "Email address", "Full name", t(column)])
         for x in lines:
-            w.writerow([x["sid"], x["email"], x["student"], x["score"]])
+            w.writerow([t(x["sid"]), t(x["email"]), t(x["student"]), x["score"]])
     elif fmt == "csv":
         keys = ["sid", "student", "email", "name", "score", "core", "bonus", "late_penalty"]
         w.writerow(keys)
         for x in lines:
-            w.writerow([x[k] for k in keys])
+            w.writerow([t(x[k]) if k in ("sid", "student", "email", "name") else x[k]
+                        for k in keys])
     else:
         raise ExportError(f"unknown format {fmt!r} (expected one of: {', '.join(FORMATS)})")
     return buf.getvalue()

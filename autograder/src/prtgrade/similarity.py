@@ -32,6 +32,7 @@ from typing import Any
 import numpy as np
 
 from . import workspace
+from .csvcell import text_cell
 from .results import _atomic_write
 
 NOISE, GUARANTEE = 25, 30  # copydetect's defaults (characters of normalised code)
@@ -156,7 +157,8 @@ def write_report(rep: Report, texts, stubs, out: Path, top: int) -> None:
     w.writerow(["rank", "a", "b", "score", "a_in_b", "b_in_a", "files"])
     for i, p in enumerate(rep.pairs, 1):
         files = "; ".join(f"{Path(f).name} {x:.2f}/{y:.2f}" for f, (x, y) in p.files.items())
-        w.writerow([i, p.a, p.b, f"{p.score:.3f}", f"{p.a_in_b:.3f}", f"{p.b_in_a:.3f}", files])
+        w.writerow([i, text_cell(p.a), text_cell(p.b), f"{p.score:.3f}", f"{p.a_in_b:.3f}",
+                    f"{p.b_in_a:.3f}", text_cell(files)])
     _atomic_write(out / "similarity.csv", buf.getvalue())
     rows = "".join(f"<tr><td>{i}</td><td class=l><a href='#p{i}'>{html.escape(p.a)} ~ "
                    f"{html.escape(p.b)}</a></td><td>{p.score:.2f}</td><td>{p.a_in_b:.2f}</td>"
