@@ -37,7 +37,9 @@ def test_prtlab_exit_statuses_are_described(tmp_path):
     """docs/cli.md#exit-status: 3 internal error, 4 a TODO, 5 NaN/Inf produced."""
     said = {code: py(f"raise SystemExit({code})", tmp_path).describe() for code in (2, 3, 4, 5)}
     assert said[2] == "exit status 2"
-    assert "internal error" in said[3] and "TODO" in said[4] and "NaN or Inf" in said[5]
+    assert "error inside prtlab" in said[3] and "TODO" in said[4] and "NaN or Inf" in said[5]
+    # an exit 3 is often the lesson's (a .at() past the end, a write past out): not "a bug"
+    assert "the lesson's code" in said[3]
 
 
 def test_file_size_limit(sandbox_dir):

@@ -154,7 +154,9 @@ class StepResult:
             return ("exit status 5: a stage produced NaN or Inf (the message names the stage and "
                     "the first bad value)")
         if self.returncode == 3:
-            return "exit status 3: an internal error in prtlab (a failed assertion or out of memory)"
+            return ("exit status 3: an error inside prtlab (a failed assertion, out of memory, or "
+                    "the lesson's code: an exception or a write past its output, which the "
+                    "output names)")
         return f"exit status {self.returncode}"
 
     def tail(self, n: int = 1500) -> str:
