@@ -99,7 +99,10 @@ def make_class(out: Path, count: int) -> dict[str, dict]:
         shutil.copytree(REPO / "assignments", d,
                         ignore=shutil.ignore_patterns("scenes", "README.md", "CMakeLists.txt"))
         expect[f"stub-{i:02d}"] = {"kind": "zero", "fails": ["*"]}
-    for i in range(count - len(expect)):
+    # At least two reference rows, whatever --count: with 41 mutants, 4 hostile and 3 zero
+    # rows a class of 50 has 2 left, and a few more mutants would leave none (the class then
+    # grows past --count; the figures are per submission).
+    for i in range(max(2, count - len(expect))):
         mutants.as_submission(REPO, subs / f"reference-{i:02d}")
         expect[f"reference-{i:02d}"] = {"kind": "reference", "fails": []}
     return expect
