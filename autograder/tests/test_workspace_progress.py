@@ -100,3 +100,38 @@ def test_a_real_build_tree_counts_its_real_steps():
                 if not {".cache", "build", "build-asan", ".venv"} & set(p.relative_to(repo).parts)
                 and re.search(r"^\s*file\s*\(\s*GLOB[^)]*CONFIGURE_DEPENDS", p.read_text(), re.M)]
     assert not globbing, f"CONFIGURE_DEPENDS globs break NinjaWatch's step count: {globbing}"
+
+
+GENERATOR = """import sys
+n = int(open("spec.txt").read())
+text = ("rule touch\\n  command = touch $out\\nrule regen\\n  command = python3 gen.py\\n"
+        "  generator = 1\\nbuild build.ninja: regen spec.txt\\n")
+text += "".join(f"build o{i}: touch\\n" for i in range(n))
+text += "build prtlab: touch " + " ".join(f"o{i}" for i in range(n)) + "\\n"
+open("build.ninja", "w").write(text)
+"""
+
+
+def test_a_changed_build_file_is_counted_after_it_is_regenerated(tmp_path):
+    """After a framework CMakeLists.txt edit, the dry run that sizes the grading copy's build
+    saw one step, the generator's ("Re-running CMake"), and said "1 build steps, under a
+    minute" for a build of 138 s (seen by the student helper). A trusted watch now brings
+    build.ninja up to date first and counts the steps after; an untrusted one never runs the
+    generator."""
+    import os
+    import subprocess
+    import time
+
+    from prtgrade.release import NinjaWatch
+
+    b = tmp_path / "build"
+    b.mkdir()
+    (b / "gen.py").write_text(GENERATOR)
+    (b / "spec.txt").write_text("1\n")
+    subprocess.run(["python3", "gen.py"], cwd=b, check=True)
+    subprocess.run(["ninja", "-C", str(b), "prtlab"], check=True, capture_output=True)
+    (b / "spec.txt").write_text("7\n")  # out of date: 6 new objects (o0 is built) + the link
+    later = time.time() + 2
+    os.utime(b / "spec.txt", (later, later))
+    assert NinjaWatch(b, "prtlab").todo == 1  # the generator alone: what was reported
+    assert NinjaWatch(b, "prtlab", regenerate=True).todo == 7

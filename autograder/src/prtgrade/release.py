@@ -246,16 +246,29 @@ class NinjaWatch:
     lines ninja appends to .ninja_log as each one finishes (workspace.ninja captures ninja's
     own output until it exits)."""
 
-    def __init__(self, build: Path | None, target: str = "prtlab-ref"):
+    def __init__(self, build: Path | None, target: str = "prtlab-ref",
+                 regenerate: bool = False):
+        """regenerate (trusted builds only: it runs the build's generator, CMake, outside any
+        sandbox): when build.ninja itself is out of date (a CMakeLists.txt changed), a dry
+        run can count only that one step, "Re-running CMake" — a framework edit read "1 build
+        steps, under a minute" and took 138 s. Then build.ninja is brought up to date first
+        (`ninja build.ninja`) and the steps counted after."""
         self.log = build / ".ninja_log" if build else None
         self.target = target
         self.todo: int | None = None
         if build and (build / "build.ninja").is_file():
-            r = subprocess.run(["ninja", "-C", str(build), "-n", target], capture_output=True,
-                               text=True, timeout=120)
-            steps = re.findall(r"(?m)^\[\d+/(\d+)\]", r.stdout)
+            if regenerate and "no work to do" not in self._dry_run(build, "build.ninja"):
+                subprocess.run(["ninja", "-C", str(build), "build.ninja"], capture_output=True,
+                               text=True, timeout=600)
+            out = self._dry_run(build, target)
+            steps = re.findall(r"(?m)^\[\d+/(\d+)\]", out)
             self.todo = int(steps[-1]) if steps else 0
         self.start = self._lines()
+
+    @staticmethod
+    def _dry_run(build: Path, target: str) -> str:
+        return subprocess.run(["ninja", "-C", str(build), "-n", target], capture_output=True,
+                              text=True, timeout=120).stdout
 
     def _lines(self) -> int:
         if self.log is None:

@@ -360,7 +360,7 @@ class Slot:
                                 trusted_cache_args(self.root, self.build))
             if not r.ok:
                 raise BuildError("configuring the framework failed", "\n".join(log))
-        watch = NinjaWatch(self.build, "prtlab")
+        watch = NinjaWatch(self.build, "prtlab", regenerate=True)  # the trusted template
         if watch.todo:
             est = f"{estimate(watch.todo, self.root)} on this machine"
             say(f"  {watch.todo} build steps: {est}, less for what `make build` already compiled "
