@@ -171,8 +171,9 @@ json stages_json(const PrecomputeInputs& in) {
 /// The header of DIR/name against meta.json's record of it. meta.json is not hashed: an edited
 /// shape or dtype there (or an array replaced with its sha256) was printed as if it were the
 /// file's. Every file of a generation is a .npy (publish_generation records what it read back).
+/// The header alone (read_npy_info): open_generation has just read the whole file for its hash.
 void check_listed_header(const Generation& g, const std::string& name) {
-  const NpyArray a = read_npy(g.path(name));
+  const NpyInfo a = read_npy_info(g.path(name));
   const json& f = g.meta["files"][name];
   auto disagree = [&](const char* field, const std::string& listed, const std::string& header) {
     throw InputError(g.path("meta.json"), "files/" + name + "/" + field,

@@ -5,6 +5,7 @@ add_library(prtlab_core STATIC
   file_io.cpp
   half.cpp
   npy.cpp
+  npy_read.cpp
   parallel.cpp
   progress.cpp
   content_hash.cpp

@@ -33,22 +33,56 @@ struct Fd {
   }
 };
 
-}  // namespace
-
-std::string read_file(const std::string& path) {
+/// path opened for reading, a regular file (the checks of file_io.h), its size in *size.
+void open_regular(const std::string& path, Fd& f, uint64_t* size) {
   struct stat st;
   if (::stat(path.c_str(), &st) != 0)
     throw InputError(path, "", "cannot open: " + errno_text(errno));
   if (!S_ISREG(st.st_mode))
     throw InputError(path, "", kind_of(st.st_mode) + ", not a regular file");
-  Fd f;
   f.fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
   if (f.fd < 0) throw InputError(path, "", "cannot open: " + errno_text(errno));
   if (::fstat(f.fd, &st) != 0) throw InputError(path, "", "cannot stat: " + errno_text(errno));
   if (!S_ISREG(st.st_mode))
     throw InputError(path, "", kind_of(st.st_mode) + ", not a regular file");
+  *size = static_cast<uint64_t>(st.st_size);
+}
+
+}  // namespace
+
+uint64_t regular_file_size(const std::string& path) {
+  Fd f;
+  uint64_t size = 0;
+  open_regular(path, f, &size);
+  return size;
+}
+
+void read_file_at(const std::string& path, uint64_t offset, void* dst, size_t n) {
+  Fd f;
+  uint64_t size = 0;
+  open_regular(path, f, &size);
+  auto* out = static_cast<char*>(dst);
+  size_t have = 0;
+  while (have < n) {
+    const ssize_t r = ::pread(f.fd, out + have, n - have, static_cast<off_t>(offset + have));
+    if (r < 0) {
+      if (errno == EINTR) continue;
+      throw InputError(path, "", "read failed: " + errno_text(errno));
+    }
+    if (r == 0)
+      throw InputError(path, "",
+                       "truncated: " + std::to_string(offset + have) +
+                           " bytes, expected at least " + std::to_string(offset + n));
+    have += static_cast<size_t>(r);
+  }
+}
+
+std::string read_file(const std::string& path) {
+  Fd f;
+  uint64_t size = 0;
+  open_regular(path, f, &size);
   std::string out;
-  out.resize(static_cast<size_t>(st.st_size));
+  out.resize(static_cast<size_t>(size));
   size_t have = 0;
   for (;;) {
     if (have == out.size()) out.resize(out.size() + 65536);  // the file grew (or /proc-like)

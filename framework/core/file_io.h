@@ -17,12 +17,19 @@
 // directories are created.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <string>
 
 namespace prt {
 /// The whole file (see above). InputError(path, "", "cannot open: <strerror>") if it cannot be
 /// read, or naming the kind of file if it is not a regular one.
 std::string read_file(const std::string& path);
+/// The size of a regular file (the same checks and errors as read_file).
+uint64_t regular_file_size(const std::string& path);
+/// Exactly n bytes at offset into dst (the checks of read_file): for reading a header, then a
+/// payload straight into its buffer. InputError(path, "", "truncated: …") if the file ends first.
+void read_file_at(const std::string& path, uint64_t offset, void* dst, size_t n);
 void write_file_atomic(const std::string& path, const std::string& bytes);
 /// InputError(path, "", …) unless path is absent or a regular file (after symlinks): the
 /// check write_file_atomic makes, for commands that want to fail before their work.

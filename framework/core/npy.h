@@ -46,6 +46,21 @@ void write_npy(const std::string& path, const uint8_t* data, const std::vector<s
 /// and nothing is written.
 void write_npy_f16(const std::string& path, const float* data, const std::vector<size_t>& shape);
 
+/// Bytes of one element of t (2, 4, 8 or 1).
+size_t npy_item_size(NpyType t);
+
+/// A .npy file's header: what read_npy checks, without reading the payload.
+struct NpyInfo {
+  NpyType type = NpyType::F64;
+  std::vector<size_t> shape;
+  size_t data_offset = 0;    ///< where the payload starts
+  size_t payload_bytes = 0;  ///< = the file's size − data_offset (checked)
+};
+/// Headers are read in a first kNpyPrefixBytes; one longer than kNpyMaxHeaderBytes is refused
+/// (numpy's own writer makes < 100 bytes, its reader refuses > 10 000 by default).
+constexpr size_t kNpyPrefixBytes = 4096, kNpyMaxHeaderBytes = 1 << 20;
+NpyInfo read_npy_info(const std::string& path);
+/// The whole array: read_npy_info, then the payload read into `bytes` (in memory once).
 NpyArray read_npy(const std::string& path);
 
 /// Every value finite and |x| ≤ bound (core/limits.h: kMaxArrayMagnitude for light and

@@ -117,3 +117,58 @@ TEST(Npy, HeaderIsParsedAsADict) {
                 .find("bad dimension"),
             std::string::npos);
 }
+
+namespace {
+// A v2.0 .npy (4-byte header length): headers longer than 64 KiB, which v1.0 cannot hold.
+std::string raw_npy_v2(const std::string& dict, size_t pad, const std::string& payload) {
+  std::string h = dict + std::string(pad, ' ');
+  while ((12 + h.size() + 1) % 64) h += ' ';
+  h += '\n';
+  std::string out("\x93NUMPY\x02\x00", 8);
+  for (int i = 0; i < 4; ++i) out += char((h.size() >> (8 * i)) & 0xff);
+  return out + h + payload;
+}
+}  // namespace
+
+// read_npy_info reads the header alone and checks what read_npy checks: `prtlab info DIR` used
+// it to compare headers with meta.json after hashing each file, and read every file twice,
+// whole. A header past the first kNpyPrefixBytes is read in full; one past kNpyMaxHeaderBytes
+// is refused by name instead of being allocated.
+TEST(Npy, TheHeaderAloneIsReadAndCheckedLikeTheWholeFile) {
+  const std::string p = testing::TempDir() + "/info.npy";
+  const double d[6] = {1, 2, 3, 4, 5, 6};
+  prt::write_npy(p, d, {3, 2});
+  const prt::NpyInfo i = prt::read_npy_info(p);
+  EXPECT_EQ(i.type, prt::NpyType::F64);
+  EXPECT_EQ(i.shape, (std::vector<size_t>{3, 2}));
+  EXPECT_EQ(i.payload_bytes, 48u);
+  EXPECT_EQ(i.data_offset % 64, 0u);  // write_npy pads the header to 64 bytes
+
+  const std::string dict = "{'descr': '<f4', 'fortran_order': False, 'shape': (2,), }";
+  const std::string two("\x00\x00\x80\x3f\x00\x00\x00\x40", 8);  // 1.0f, 2.0f
+  write_raw_file(p, raw_npy_v2(dict, 10000, two));               // past the 4096 bytes read first
+  const prt::NpyArray a = prt::read_npy(p);
+  EXPECT_EQ(a.to_f32(), (std::vector<float>{1.0f, 2.0f}));
+  EXPECT_EQ(prt::read_npy_info(p).shape, (std::vector<size_t>{2}));
+
+  write_raw_file(p, raw_npy(dict, two.substr(0, 6)));  // a truncated payload: both refuse
+  for (auto read : {+[](const std::string& q) { prt::read_npy_info(q); },
+                    +[](const std::string& q) { prt::read_npy(q); }}) {
+    try {
+      read(p);
+      ADD_FAILURE() << "a truncated payload was accepted";
+    } catch (const prt::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("payload has 6 bytes, the shape needs 8"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+
+  write_raw_file(p, raw_npy_v2(dict, size_t(2) << 20, two));  // a 2 MiB header
+  try {
+    prt::read_npy_info(p);
+    ADD_FAILURE() << "a 2 MiB header was accepted";
+  } catch (const prt::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("is refused"), std::string::npos) << e.what();
+  }
+}
