@@ -32,18 +32,26 @@ std::vector<std::string_view> tokens(std::string_view line) {
   return out;
 }
 
-/// Calls f(line_number, tokens) for every non-empty, non-comment line.
+/// Calls f(line_number, tokens) for every non-empty, non-comment line. Lines end at "\n", "\r"
+/// or "\r\n", as tinyobjloader's safeGetline splits them: a file with classic-Mac "\r" endings
+/// is one line to a "\n" split, and its vertices and faces would reach tinyobjloader unchecked.
 template <typename F>
 void for_each_line(const std::string& text, F&& f) {
   size_t line_no = 0, b = 0;
   while (b <= text.size()) {
-    size_t e = text.find('\n', b);
+    size_t e = text.find_first_of("\r\n", b);
     if (e == std::string::npos) e = text.size();
     ++line_no;
     const std::vector<std::string_view> t = tokens(std::string_view(text).substr(b, e - b));
     if (!t.empty() && t[0][0] != '#') f(line_no, t);
-    b = e + 1;
+    b = e + (e + 1 < text.size() && text[e] == '\r' && text[e + 1] == '\n' ? 2 : 1);
   }
+}
+
+/// Whether tok is a decimal number as tinyobjloader's parser reads it (sign, digits, '.',
+/// exponent): strtod also takes hex ("0x10", "0x1p3"), which tinyobjloader reads as 0.
+bool is_decimal_token(const std::string& tok) {
+  return tok.find_first_not_of("0123456789+-.eE") == std::string::npos;
 }
 
 /// What tinyobjloader does not check (it reads `v nan 0 0` as 0, maps an index that overflows
@@ -79,7 +87,7 @@ void prescan_obj(const std::string& path, const std::string& text) {
         const std::string tok(t[k]);
         char* end = nullptr;
         const double x = std::strtod(tok.c_str(), &end);
-        if (end == tok.c_str() || *end != '\0' || !std::isfinite(x))
+        if (end == tok.c_str() || *end != '\0' || !std::isfinite(x) || !is_decimal_token(tok))
           throw InputError(path, field,
                            at(line) + "coordinate '" + quoted(tok) + "' is not a finite number");
         if (is_v && std::fabs(x) > kMaxCoordinateMagnitude)

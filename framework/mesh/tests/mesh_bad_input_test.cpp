@@ -218,6 +218,48 @@ TEST(ObjBadInput, FaceIndicesOutOfRange) {
   EXPECT_NO_THROW(load_obj(write_obj("rel.obj", base + "f -3 -2 -1\n")));
 }
 
+// Lines ending in a lone "\r" (classic Mac): tinyobjloader splits them, the checks split only
+// at "\n", so the whole file was one unchecked line: `v nan 0 5` loaded as (0, 0, 5) (exit 0),
+// the index 99999999999999999999 was misread, a 200,000-corner face hung (> 100 s).
+TEST(ObjBadInput, CarriageReturnLineEndingsAreCheckedToo) {
+  Failure f = failure_of(
+      [&] { load_obj(write_obj("cr_nan.obj", "v 0 0 0\rv nan 0 5\rv 0 1 0\rf 1 2 3\r")); });
+  EXPECT_EQ(f.field, "v 2");
+  EXPECT_EQ(f.reason, "line 2: coordinate 'nan' is not a finite number");
+  f = failure_of([&] {
+    load_obj(write_obj("cr_idx.obj", "v 0 0 0\r\nv 1 0 0\rv 0 1 0\nf 1 2 99999999999999999999\r"));
+  });
+  EXPECT_EQ(f.field, "face 1");
+  EXPECT_NE(f.reason.find("line 4: position index"), std::string::npos) << f.reason;
+  std::string text;
+  const int n = 200000;
+  for (int i = 0; i < n; ++i)
+    text += "v " + std::to_string(i % 2) + " " + std::to_string(i % 3) + " 0\r";
+  text += "f";
+  for (int i = 1; i <= n; ++i) text += " " + std::to_string(i);
+  f = failure_of([&] { load_obj(write_obj("cr_corners.obj", text + "\r")); });
+  EXPECT_EQ(f.field, "face 1");
+  EXPECT_NE(f.reason.find("200000 corners"), std::string::npos) << f.reason;
+  EXPECT_LT(f.seconds, 10.0);
+  EXPECT_EQ(
+      load_obj(write_obj("cr_ok.obj", "v 0 0 0\rv 1 0 0\rv 0 1 0\rf 1 2 3\r")).triangle_count(),
+      1u);
+}
+
+// strtod reads hex ("0x10" = 16, "0x1p3" = 8) where tinyobjloader reads 0: the check passed a
+// coordinate that then loaded as 0, silently.
+TEST(ObjBadInput, HexCoordinatesAreRefused) {
+  for (const char* bad : {"0x10", "0x1p3", "-0X2"}) {
+    const Failure f = failure_of([&] {
+      load_obj(write_obj("hex.obj", std::string("v 0 0 0\nv ") + bad + " 0 5\nv 0 1 0\nf 1 2 3\n"));
+    });
+    EXPECT_EQ(f.field, "v 2") << bad;
+    EXPECT_EQ(f.reason, std::string("line 2: coordinate '") + bad + "' is not a finite number");
+  }
+  EXPECT_NO_THROW(
+      load_obj(write_obj("dec.obj", "v 0 0 0\nv +1.5E+0 -.0 5e-1\nv 0 1 0\nf 1 2 3\n")));
+}
+
 // Issue 12: one 200,000-corner face hung tinyobjloader's triangulation (quadratic: 4,000
 // corners 0.9 s, 16,000 corners 12.6 s measured). The limit is an option.
 TEST(ObjBadInput, PolygonWithTooManyCorners) {
