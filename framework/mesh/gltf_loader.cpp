@@ -11,8 +11,10 @@
 // ourselves, checking each byte range against the loaded buffer.
 #include "mesh/gltf_loader.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <limits>
@@ -244,6 +246,16 @@ glm::dmat4 GltfReader::local_matrix(int n) const {
     glm::dmat4 m;
     for (int c = 0; c < 4; ++c)
       for (int r = 0; r < 4; ++r) m[c][r] = node.matrix[4 * size_t(c) + size_t(r)];  // column-major
+    // [glTF §3.7.2.1]: decomposable to T · R · S, so the bottom row is (0, 0, 0, 1); a matrix
+    // written row-major has its translation there, and x, y, z of M·p would drop it.
+    constexpr double kRowTol = 1e-6;
+    if (std::abs(m[0][3]) > kRowTol || std::abs(m[1][3]) > kRowTol || std::abs(m[2][3]) > kRowTol ||
+        std::abs(m[3][3] - 1.0) > kRowTol) {
+      char row[160];
+      std::snprintf(row, sizeof row, "(%g, %g, %g, %g)", m[0][3], m[1][3], m[2][3], m[3][3]);
+      fail(f + ".matrix", std::string("the bottom row must be (0, 0, 0, 1), got ") + row +
+                              " (glTF matrices are column-major: written row-major?)");
+    }
     return m;
   }
   glm::dmat4 t(1.0), r(1.0), s(1.0);
@@ -252,9 +264,12 @@ glm::dmat4 GltfReader::local_matrix(int n) const {
   if (!node.rotation.empty()) {
     // glTF stores (x, y, z, w); glm::dquat's constructor takes (w, x, y, z).
     glm::dquat q(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]);
-    const double len = glm::length(q);
-    if (!(len > 0.0)) fail(f + ".rotation", "zero quaternion");
-    r = glm::mat4_cast(q / len);
+    // Scaled by the largest component first: |q|² of (1e200, 0, 0, 1e200) overflows (q / Inf
+    // = 0, and mat4_cast(0) is the identity) and that of 1e-200 components underflows to 0.
+    const double big = std::max({std::abs(q.w), std::abs(q.x), std::abs(q.y), std::abs(q.z)});
+    if (!(big > 0.0)) fail(f + ".rotation", "zero quaternion");
+    q = q / big;
+    r = glm::mat4_cast(q / glm::length(q));
   }
   if (!node.scale.empty()) {
     s[0][0] = node.scale[0];

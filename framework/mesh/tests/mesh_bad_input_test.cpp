@@ -146,6 +146,39 @@ TEST(GltfBadInput, BufferUriNamingAFifo) {
   EXPECT_NE(f.reason.find("not a regular file"), std::string::npos) << f.reason;
 }
 
+// A quaternion is normalised by its largest component first: (1e200, 0, 0, 1e200) overflowed
+// its length to Inf, q / Inf was 0 and mat4_cast(0) the identity, so the 90° rotation about X
+// was dropped (exit 0); (1e-200, 0, 0, 1e-200) underflowed and was called "zero quaternion".
+TEST(GltfBadInput, QuaternionsOfAnyScaleRotate) {
+  for (double k : {1e200, 1.0, 1e-200}) {
+    GltfWriter w;
+    w.add_mesh(nlohmann::json::array(
+        {{{"attributes", {{"POSITION", w.add_vec3({0, 0, 0, 1, 0, 0, 0, 1, 0})}}}}}));
+    w.set_scene({w.add_node({{"mesh", 0}, {"rotation", {k, 0, 0, k}}})});
+    const Mesh m = load_gltf(w.write_embedded(tmp("quat.gltf")));
+    // 90° about X: (0, 1, 0) → (0, 0, 1).
+    EXPECT_NEAR(m.positions[2].y, 0.0, 1e-6) << k;
+    EXPECT_NEAR(m.positions[2].z, 1.0, 1e-6) << k;
+  }
+}
+
+// [glTF §3.7.2.1]: a node matrix must be decomposable to T · R · S, so its bottom row is
+// (0, 0, 0, 1). A matrix written row-major (translation in the bottom row) loaded with its
+// translation silently dropped: prtlab reads x, y, z of M·p and ignores w.
+TEST(GltfBadInput, NodeMatrixMustBeAffine) {
+  GltfWriter w;
+  w.add_mesh(nlohmann::json::array(
+      {{{"attributes", {{"POSITION", w.add_vec3({0, 0, 0, 1, 0, 0, 0, 1, 0})}}}}}));
+  const nlohmann::json row_major = {1, 0, 0, 5, /**/ 0, 1, 0, 0, /**/ 0, 0, 1, 0, /**/ 0, 0, 0, 1};
+  w.set_scene({w.add_node({{"mesh", 0}, {"matrix", row_major}})});
+  const std::string p = w.write_embedded(tmp("row_major.gltf"));
+  const Failure f = failure_of([&] { load_gltf(p); });
+  EXPECT_EQ(f.file, p);
+  EXPECT_EQ(f.field, "nodes[0].matrix");
+  EXPECT_NE(f.reason.find("bottom row must be (0, 0, 0, 1), got (5, 0, 0, 1)"), std::string::npos)
+      << f.reason;
+}
+
 // ---- OBJ
 
 std::string write_obj(const std::string& name, const std::string& text) {
