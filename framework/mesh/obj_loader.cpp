@@ -1,5 +1,6 @@
 #include "mesh/obj_loader.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -54,12 +55,26 @@ bool is_decimal_token(const std::string& tok) {
   return tok.find_first_not_of("0123456789+-.eE") == std::string::npos;
 }
 
+/// One `f` line as the prescan read it: its number, line and corners (positions, 0-based; kept
+/// only for polygons of 5 corners or more, the ones ear clipping can fail on).
+struct ObjFace {
+  size_t face_no, line, corners;
+  std::vector<uint32_t> positions;
+};
+
 /// What tinyobjloader does not check (it reads `v nan 0 0` as 0, maps an index that overflows
 /// an int to some other vertex, and triangulates a polygon in time quadratic in its corners):
 /// every v / vn coordinate a finite number (v also within kMaxCoordinateMagnitude), every face
 /// index an integer naming an existing element, every polygon within Limit::FaceCorners.
-/// Checked on the text before tinyobjloader sees it.
-void prescan_obj(const std::string& path, const std::string& text) {
+/// Checked on the text before tinyobjloader sees it. Returns the faces (see ObjFace).
+std::vector<ObjFace> prescan_obj(const std::string& path, const std::string& text) {
+  // tinyobjloader reads a line up to a NUL byte, and "v 1 2\0 3" as (1, 2, 0): no OBJ has one.
+  if (const size_t nul = text.find('\0'); nul != std::string::npos)
+    throw InputError(path, "",
+                     "line " +
+                         std::to_string(1 + std::count(text.begin(), text.begin() + nul, '\n')) +
+                         ": a NUL byte (binary data, not OBJ text)");
+  std::vector<ObjFace> faces;
   size_t total[3] = {0, 0, 0};  // v, vt, vn in the whole file
   for_each_line(text, [&](size_t, const std::vector<std::string_view>& t) {
     if (t[0] == "v")
@@ -104,6 +119,7 @@ void prescan_obj(const std::string& path, const std::string& text) {
     }
     if (t[0] != "f") return;
     const std::string field = "face " + std::to_string(++face_no);
+    faces.push_back({face_no, line, t.size() - 1, {}});
     if (t.size() - 1 > max_corners)
       throw InputError(path, field,
                        at(line) + "polygon with " + std::to_string(t.size() - 1) + " corners; " +
@@ -133,9 +149,45 @@ void prescan_obj(const std::string& path, const std::string& text) {
                                             : "vn") +
                                (i < 0 ? ", " + std::to_string(before) + " before this face" : "") +
                                ")");
+        if (part == 0 && t.size() - 1 >= 5)
+          faces.back().positions.push_back(uint32_t(i > 0 ? i - 1 : int64_t(before) + i));
       }
     }
   });
+  return faces;
+}
+
+/// tinyobjloader's ear clipping gives up on a polygon it cannot cut (non-planar, or
+/// self-intersecting where it projects it) and drops the rest of it without a word: a polygon
+/// of k corners must come back as k − 2 triangles of its own corners, in file order.
+void check_triangulation(const std::string& path, const std::vector<ObjFace>& faces,
+                         const std::vector<tinyobj::index_t>& corners) {
+  const size_t triangles = corners.size() / 3;
+  size_t t = 0;
+  for (const ObjFace& f : faces) {
+    if (f.corners < 3) continue;
+    const size_t want = f.corners - 2;
+    if (f.corners <= 4) {  // a triangle, or a quad split along a diagonal: never dropped
+      t += want;
+      continue;
+    }
+    std::vector<uint32_t> sorted = f.positions;
+    std::sort(sorted.begin(), sorted.end());
+    auto own = [&](int v) { return std::binary_search(sorted.begin(), sorted.end(), uint32_t(v)); };
+    size_t got = 0;
+    while (got < want && t < triangles && own(corners[3 * t].vertex_index) &&
+           own(corners[3 * t + 1].vertex_index) && own(corners[3 * t + 2].vertex_index)) {
+      ++got;
+      ++t;
+    }
+    if (got < want)
+      throw InputError(path, "face " + std::to_string(f.face_no),
+                       "line " + std::to_string(f.line) + ": the polygon of " +
+                           std::to_string(f.corners) + " corners triangulates into " +
+                           std::to_string(got) + " triangles, not " + std::to_string(want) +
+                           " (non-planar or self-intersecting: part of it would be lost); "
+                           "triangulate it in the exporter");
+  }
 }
 
 std::string trim_lines(const std::string& s) {
@@ -148,7 +200,7 @@ std::string trim_lines(const std::string& s) {
 
 Mesh load_obj(const std::string& path, std::vector<std::string>* warnings) {
   const std::string text = read_file(path);  // InputError if missing, unreadable or not a file
-  prescan_obj(path, text);
+  const std::vector<ObjFace> faces = prescan_obj(path, text);
   tinyobj::ObjReaderConfig config;
   config.triangulate = true;
   config.vertex_color = false;
@@ -207,6 +259,7 @@ Mesh load_obj(const std::string& path, std::vector<std::string>* warnings) {
     emit_mesh_warning(warnings, path,
                       std::to_string(skipped) + " faces with fewer than 3 corners skipped");
   if (corners.empty()) throw InputError(path, "f", "empty mesh: the file has no faces");
+  check_triangulation(path, faces, corners);
 
   // Consistent normals: every corner names one, and each named one is finite and non-zero.
   size_t with_normal = 0;

@@ -2,6 +2,7 @@
 // must be an InputError naming the file and the field, before the size it declares is
 // allocated. Files are written here (tests/gltf_writer.h, OBJ text).
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <string>
@@ -291,6 +292,48 @@ TEST(ObjBadInput, HexCoordinatesAreRefused) {
   }
   EXPECT_NO_THROW(
       load_obj(write_obj("dec.obj", "v 0 0 0\nv +1.5E+0 -.0 5e-1\nv 0 1 0\nf 1 2 3\n")));
+}
+
+// tinyobjloader reads a line up to a NUL byte: "v 0 1\0 3" was (0, 1, 0), and loaded.
+TEST(ObjBadInput, NulByteIsRefused) {
+  const std::string p =
+      write_obj("nul.obj", std::string("v 0 0 0\nv 1 0 0\nv 0 1", 23) + " 3\nf 1 2 3\n");
+  const Failure f = failure_of([&] { load_obj(p); });
+  EXPECT_EQ(f.file, p);
+  EXPECT_EQ(f.reason, "line 3: a NUL byte (binary data, not OBJ text)");
+}
+
+// tinyobjloader's ear clipping gives up on a polygon it cannot cut and drops the rest of it:
+// this non-planar hexagon (found by the fuzz corpus, tools/fuzz/fuzz_structured.py) came back
+// as 2 triangles, not 4, and loaded without a word. Planar polygons, convex or not and in any
+// plane, still triangulate whole.
+TEST(ObjBadInput, PolygonsTriangulationCannotCutAreRefused) {
+  const std::string verts =
+      "v 5.702 3.523 -6.425\nv 5.733 -4.189 -5.312\nv -9.709 -8.915 -0.557\n"
+      "v 7.138 7.844 -1.124\nv 0.531 -0.453 -5.59\nv -6.436 8.631 6.503\n"
+      "v 5.295 -2.421 -4.097\nv -7.807 -6.701 -3.492\nv 1.096 -7.825 8.52\n"
+      "v 9.758 2.884 2.593\n";
+  const std::string p = write_obj("nonplanar.obj", verts + "f 7 5 10 1 2 6\n");
+  const Failure f = failure_of([&] { load_obj(p); });
+  EXPECT_EQ(f.file, p);
+  EXPECT_EQ(f.field, "face 1");
+  EXPECT_NE(f.reason.find("line 11: the polygon of 6 corners triangulates into"), std::string::npos)
+      << f.reason;
+  std::string star, tilted;  // a concave 10-pointed star in z = 0; a 40-gon in a tilted plane
+  for (int n : {10, 40})
+    for (int i = 0; i < n; ++i) {
+      const double a = 6.283185307179586 * i / n, r = i % 2 ? 0.4 : 1.0;
+      const double x = r * std::cos(a), y = r * std::sin(a);
+      if (n == 10) star += "v " + std::to_string(x) + " " + std::to_string(y) + " 0\n";
+      if (n == 40)
+        tilted += "v " + std::to_string(x) + " " + std::to_string(0.6 * y) + " " +
+                  std::to_string(0.8 * y + 0.3 * x) + "\n";
+    }
+  star += "f 1 2 3 4 5 6 7 8 9 10\n";
+  tilted += "f";
+  for (int i = 1; i <= 40; ++i) tilted += " " + std::to_string(i);
+  EXPECT_EQ(load_obj(write_obj("star.obj", star)).triangle_count(), 8u);
+  EXPECT_EQ(load_obj(write_obj("tilted.obj", tilted + "\n")).triangle_count(), 38u);
 }
 
 // Issue 12: one 200,000-corner face hung tinyobjloader's triangulation (quadratic: 4,000
