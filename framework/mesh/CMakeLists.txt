@@ -2,6 +2,7 @@
 add_library(prtlab_mesh STATIC
   mesh.cpp
   gltf_accessor.cpp
+  gltf_uri.cpp
   gltf_loader.cpp
   obj_loader.cpp
   procedural_mesh.cpp

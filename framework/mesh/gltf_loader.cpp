@@ -32,6 +32,7 @@
 #include "core/json_parse.h"
 #include "core/limits.h"
 #include "mesh/gltf_accessor.h"
+#include "mesh/gltf_uri.h"
 #include "mesh/mesh_warning.h"
 
 namespace prt {
@@ -91,6 +92,12 @@ std::string glb_json_chunk(const std::string& path, const std::string& bytes,
   return json;
 }
 
+std::string format_weight(double w) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", w);
+  return buf;
+}
+
 std::string percent_decode(const std::string& s) {
   std::string out;
   for (size_t i = 0; i < s.size(); ++i) {
@@ -141,7 +148,14 @@ void precheck_json(const std::string& path, const std::string& json_text, bool b
     if (!b["uri"].is_string())
       throw InputError(path, idx("buffers", i) + ".uri", "must be a string");
     const std::string uri = b["uri"].get<std::string>();
-    if (uri.rfind("data:", 0) == 0) continue;
+    if (uri.rfind("data:", 0) == 0) {
+      const int64_t length = b.contains("byteLength") && b["byteLength"].is_number_unsigned() &&
+                                     b["byteLength"].get<uint64_t>() <= uint64_t(INT64_MAX)
+                                 ? int64_t(b["byteLength"].get<uint64_t>())
+                                 : -1;
+      gltf::check_data_uri(path, idx("buffers", i) + ".uri", uri, length);
+      continue;
+    }
     const std::filesystem::path file = std::filesystem::path(base_dir) / percent_decode(uri);
     std::error_code ec;
     const auto st = std::filesystem::status(file, ec);  // follows symlinks
@@ -412,8 +426,24 @@ void GltfReader::add_mesh(int mi, const glm::dmat4& world, int node_index, Mesh&
          ": world transform is singular (zero scale?); " + idx("meshes", mi) + " skipped");
     return;
   }
-  for (size_t pi = 0; pi < model_.meshes[mi].primitives.size(); ++pi)
-    read_primitive(mi, int(pi), world, out);
+  // Morph targets are not applied: with a non-zero weight (the node's, else the mesh's) the
+  // shape in the file is not the one its base POSITION describes [glTF §3.7.2.2].
+  const tinygltf::Mesh& mesh = model_.meshes[mi];
+  const std::vector<double>& weights = node_index >= 0 && !model_.nodes[node_index].weights.empty()
+                                           ? model_.nodes[node_index].weights
+                                           : mesh.weights;
+  for (size_t k = 0; k < weights.size(); ++k)
+    if (weights[k] != 0.0)
+      for (const tinygltf::Primitive& p : mesh.primitives)
+        if (k < p.targets.size())
+          fail((node_index >= 0 && !model_.nodes[node_index].weights.empty()
+                    ? idx("nodes", node_index)
+                    : idx("meshes", mi)) +
+                   ".weights",
+               "morph target " + std::to_string(k) + " has weight " + format_weight(weights[k]) +
+                   ", and prtlab does not apply morph targets: bake them into the mesh in the "
+                   "exporter");
+  for (size_t pi = 0; pi < mesh.primitives.size(); ++pi) read_primitive(mi, int(pi), world, out);
 }
 
 // Before any accessor is read: the vertices and triangles of every instance, from the declared
@@ -565,8 +595,11 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* warnings) {
     while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
     return s;
   };
-  if (!warn.empty()) emit_mesh_warning(warnings, path, "tinygltf: " + trim(warn));
-  if (!ok) throw InputError(path, "", "tinygltf: " + trim(err.empty() ? "load failed" : err));
+  if (!warn.empty())
+    emit_mesh_warning(warnings, path, "tinygltf: " + gltf::shorten_data_uris(trim(warn)));
+  if (!ok)
+    throw InputError(
+        path, "", "tinygltf: " + gltf::shorten_data_uris(trim(err.empty() ? "load failed" : err)));
 
   uint64_t file_bytes = json.size();
   for (const tinygltf::Buffer& b : model.buffers) file_bytes += b.data.size();

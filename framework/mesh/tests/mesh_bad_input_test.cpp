@@ -180,6 +180,57 @@ TEST(GltfBadInput, NodeMatrixMustBeAffine) {
       << f.reason;
 }
 
+// tinygltf quoted a failing data URI whole: a 1 MB embedded buffer whose byteLength is off by
+// one was a 1.4 MB error line ("Failed to decode 'uri' : data:…"). Now the URI's form and
+// decoded length are checked first, and quoted by its first 40 characters.
+TEST(GltfBadInput, DataUrisAreCheckedAndNotEchoedWhole) {
+  GltfWriter w;
+  std::vector<float> xyz(3 * 87382, 0.0f);  // 1 MB of positions
+  xyz[3] = 1, xyz[7] = 1;
+  w.single({{"attributes", {{"POSITION", w.add_vec3(xyz)}}}});
+  nlohmann::json doc = w.with_buffer("data:application/octet-stream;base64," + base64(w.bin));
+  doc["buffers"][0]["byteLength"] = w.bin.size() + 1;
+  const std::string p = tmp("uri_length.gltf");
+  write_bytes(p, doc.dump());
+  Failure f = failure_of([&] { load_gltf(p); });
+  EXPECT_EQ(f.file, p);
+  EXPECT_EQ(f.field, "buffers[0].uri");
+  EXPECT_LT(f.reason.size(), 200u) << f.reason.substr(0, 200);
+  EXPECT_NE(f.reason.find("holds 1048584 bytes, byteLength says 1048585"), std::string::npos)
+      << f.reason.substr(0, 200);
+  for (const char* bad : {"data:application/octet-stream;base64,AAA!", "data:text/csv;base64,AAAA",
+                          "data:application/octet-stream;base64AAAA"}) {
+    doc["buffers"][0]["uri"] = bad;
+    write_bytes(p, doc.dump());
+    f = failure_of([&] { load_gltf(p); });
+    EXPECT_EQ(f.field, "buffers[0].uri") << bad << ": " << f.reason;
+  }
+}
+
+// [glTF §3.7.2.2] A morph target with a non-zero weight changes the shape; prtlab does not
+// apply them, and loaded the base POSITION as if it were the mesh (exit 0). Zero weights are
+// the base shape and load.
+TEST(GltfBadInput, MorphTargetsWithWeightsAreRefused) {
+  for (const double weight : {0.5, 0.0}) {
+    GltfWriter w;
+    const int pa = w.add_vec3({0, 0, 0, 1, 0, 0, 0, 1, 0});
+    const int ta = w.add_vec3({0, 0, 5, 0, 0, 5, 0, 0, 5});
+    w.j["meshes"].push_back(
+        {{"primitives", {{{"attributes", {{"POSITION", pa}}}, {"targets", {{{"POSITION", ta}}}}}}},
+         {"weights", {weight}}});
+    w.set_scene({w.add_node({{"mesh", 0}})});
+    const std::string p = w.write_embedded(tmp("morph.gltf"));
+    const Failure f = failure_of([&] { load_gltf(p); });
+    if (weight == 0.0) {
+      EXPECT_EQ(f.reason, "<loaded>");
+      continue;
+    }
+    EXPECT_EQ(f.file, p);
+    EXPECT_EQ(f.field, "meshes[0].weights");
+    EXPECT_NE(f.reason.find("morph target 0 has weight 0.5"), std::string::npos) << f.reason;
+  }
+}
+
 // ---- OBJ
 
 std::string write_obj(const std::string& name, const std::string& text) {
