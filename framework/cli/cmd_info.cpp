@@ -299,7 +299,7 @@ int run_info(const Context& ctx, const std::vector<std::string>& argv) {
                   {"valid", false},
                   {"error", {{"file", e.file()}, {"field", e.field()}, {"what", e.reason()}}},
                   {"message", e.what()}};
-      std::printf("%s\n", err.dump(2).c_str());
+      std::printf("%s\n", err.dump(2, ' ', false, json::error_handler_t::replace).c_str());
     }
     std::fprintf(stderr, "prtlab info: invalid: %s\n", e.what());
     return 1;
@@ -307,7 +307,7 @@ int run_info(const Context& ctx, const std::vector<std::string>& argv) {
   j["file"] = path;
   j["valid"] = true;
   if (args.has("--json"))
-    std::printf("%s\n", j.dump(2).c_str());
+    std::printf("%s\n", j.dump(2, ' ', false, json::error_handler_t::replace).c_str());
   else
     print_info_text(path, j);
   return 0;

@@ -16,7 +16,7 @@ std::string num(const json& v) {
     std::snprintf(buf, sizeof buf, "%.6g", v.get<double>());
     return buf;
   }
-  return v.dump();
+  return v.dump(-1, ' ', false, json::error_handler_t::replace);  // a Latin-1 file name
 }
 
 std::string vec_text(const json& v) {

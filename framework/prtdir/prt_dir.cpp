@@ -225,7 +225,10 @@ void publish_generation(const std::string& dir_arg, const std::vector<Generation
     }
     meta["format"] = kPrtDirFormat;
     meta["files"] = listed;
-    write_file_atomic((staging / "meta.json").string(), meta.dump(2) + "\n");
+    // Strings that are not UTF-8 (a Latin-1 scene path) as U+FFFD: dump would throw after
+    // the whole precompute (type_error.316, exit 3).
+    write_file_atomic((staging / "meta.json").string(),
+                      meta.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
     fsync_path((staging / "meta.json").string(), false);
     carry_over(dir, staging, listed_files(dir));
     fsync_path(staging.string(), true);

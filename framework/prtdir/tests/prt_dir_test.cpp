@@ -69,6 +69,15 @@ TEST_F(PrtDir, PublishesAndOpensAGeneration) {
   EXPECT_EQ(read_npy(g.path("light.npy")).to_f64(), (std::vector<double>{1, 2, 3}));
 }
 
+// A scene path that is not UTF-8 (a Latin-1 file name, "sc\xff.json") went into meta.json
+// and nlohmann's dump threw type_error.316 after the whole precompute: exit 3, nothing written.
+// Such bytes are written as U+FFFD; the generation publishes and opens.
+TEST_F(PrtDir, MetaWithBytesThatAreNotUtf8Publishes) {
+  publish_generation(dir_, {array_file("light.npy", {1})}, {{"scene", "sc\xff.json"}});
+  const Generation g = open_generation(dir_, {"light.npy"});
+  EXPECT_EQ(g.meta["scene"], "sc\xef\xbf\xbd.json");
+}
+
 TEST_F(PrtDir, AFailedPublishLeavesTheOldGenerationWhole) {
   publish_generation(dir_, {array_file("light.npy", {1}), array_file("transfer_a.npy", {2})}, {});
   const std::string light = read("light.npy"), meta = read("meta.json");
