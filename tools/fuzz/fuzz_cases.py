@@ -48,6 +48,7 @@ class Case:
     needs_render: bool = False         # only with a build that has the Vulkan renderer
     env: dict = field(default_factory=dict)
     check: Callable[[int], str] | None = None  # after the run: "" or what is wrong
+    stdout_to: str | None = None       # the run's stdout is written here (for check)
 
 
 def info_case(name, path, **kw) -> Case:
@@ -329,6 +330,8 @@ def named_cases(work: Path) -> list[Case]:
     (d / "meta.json").write_text(json.dumps({"format": 2, "files": {}}))
     cases.append(info_case("npy/meta_json_format_number", d, expect_code=1,
                            expect_text=("meta.json", "format")))
+    from fuzz_structured import named_cases_garbage3
+    cases += named_cases_garbage3(w)
     return cases
 
 
@@ -864,6 +867,12 @@ GENERATORS: dict[str, Callable[[Path, random.Random, int], list[Case]]] = {
     "out": gen_out,
     # "prt_dir": gen_prt_dir — precompute DIRs (issue 12 item 4), when meta.json lists them
 }
+
+
+# Generators with an oracle (accepted files are checked for being read as written).
+from fuzz_structured import STRUCTURED  # noqa: E402  (it imports Case and helpers from here)
+
+GENERATORS.update(STRUCTURED)
 
 
 def random_cases(work: Path, seed: int, per_class: int, classes=None) -> list[Case]:

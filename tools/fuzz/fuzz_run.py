@@ -120,6 +120,8 @@ def run_case(binary: Path, case: Case, timeout: float, mem_mb: int, sanitized: b
         p = subprocess.run([str(binary), *case.argv], capture_output=True, text=True, errors="replace",
                            timeout=timeout, env=env, preexec_fn=preexec, stdin=subprocess.DEVNULL)
         code, stderr = p.returncode, p.stderr
+        if case.stdout_to:
+            Path(case.stdout_to).write_text(p.stdout)
     except subprocess.TimeoutExpired as e:
         code = None
         stderr = (e.stderr.decode(errors="replace") if isinstance(e.stderr, bytes) else (e.stderr or ""))
