@@ -13,11 +13,36 @@ static std::string join(const std::string& file, const std::string& field,
   return s + ": " + what;
 }
 
+/// s with every run of more than 512 characters without a space cut to its first 64 (at a UTF-8
+/// character boundary) and its length: a scene key, name or path of a million characters was
+/// echoed whole, twice (in the JSON pointer and in the message). Real paths stay whole.
+static std::string shorten_runs(std::string s) {
+  constexpr size_t kLongRun = 512, kKept = 64;
+  std::string out;
+  size_t at = 0;
+  while (at < s.size()) {
+    const size_t b = s.find_first_not_of(' ', at);
+    out.append(s, at, (b == std::string::npos ? s.size() : b) - at);
+    if (b == std::string::npos) break;
+    size_t e = s.find(' ', b);
+    if (e == std::string::npos) e = s.size();
+    if (e - b <= kLongRun) {
+      out.append(s, b, e - b);
+    } else {
+      size_t keep = kKept;
+      while (keep > 0 && (static_cast<unsigned char>(s[b + keep]) & 0xC0) == 0x80) --keep;
+      out.append(s, b, keep).append("… (" + std::to_string(e - b) + " characters)");
+    }
+    at = e;
+  }
+  return out;
+}
+
 InputError::InputError(std::string file, std::string field, std::string what)
-    : std::runtime_error(join(file, field, what)),
+    : std::runtime_error(join(file, shorten_runs(field), shorten_runs(what))),
       file_(std::move(file)),
-      field_(std::move(field)),
-      reason_(std::move(what)) {}
+      field_(shorten_runs(std::move(field))),
+      reason_(shorten_runs(std::move(what))) {}
 
 NumericError::NumericError(std::string stage, std::string where)
     : std::runtime_error(stage + ": " + where) {}

@@ -411,6 +411,41 @@ TEST(Transform, NormalsByInverseTranspose) {
 
 // A key given twice: nlohmann keeps the last value, so "samples": 16 … "samples": 4096 ran
 // 4096 samples and a second "objects" array replaced the first, both with exit 0 and no word.
+// A key, name or path of a million characters was echoed whole in the message, twice when it
+// was also the pointer (2 MB for an unknown key). Runs past 512 characters are cut to 64 and
+// their length (core/error.cpp); names of ordinary length are quoted whole.
+TEST_F(SceneDir, MillionCharacterNamesAreShortenedInMessages) {
+  const std::string big(1000000, 'k'), accent = std::string(63, 'a') + "\xc3\xa9" + big;
+  for (
+      const auto& [text, field] : std::vector<std::pair<std::string, std::string>>{
+          {R"({"envmap": {"procedural": "sky"}, "objects": [{"primitive": "sphere"}], ")" + big +
+               R"(": 1})",
+           "/" + big.substr(0, 64) + "… (1000001 characters)"},
+          {R"({"envmap": {"procedural": "sky"}, "objects": [{"primitive": "sphere", "material": ")" +
+               accent + R"("}]})",
+           "/objects/0/material"},
+          {R"({"envmap": {"procedural": "sky"}, "objects": [{"mesh": ")" + big + R"(.obj"}]})",
+           "/objects/0/mesh"}}) {
+    try {
+      load_scene(write("long.json", text));
+      ADD_FAILURE() << "accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field().substr(0, 40), field.substr(0, 40));
+      EXPECT_LT(std::string(e.what()).size(), 1000u) << std::string(e.what()).substr(0, 300);
+      EXPECT_NE(e.reason().find(" characters)"), std::string::npos) << e.reason().substr(0, 300);
+      EXPECT_TRUE(nlohmann::json(e.reason()).dump().size() > 0);  // cut at a UTF-8 boundary
+    }
+  }
+  try {
+    load_scene(write("short.json", R"({"envmap": {"procedural": "sky"}, "objects": [{"primitive":
+        "sphere"}], "colour": 1})"));
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "/colour");
+    EXPECT_NE(e.reason().find("unknown key \"colour\""), std::string::npos) << e.reason();
+  }
+}
+
 TEST_F(SceneDir, DuplicateKeysNameTheSecondOne) {
   auto refused = [&](const std::string& text, const std::string& field) {
     const std::string path = write("dup.json", text);
