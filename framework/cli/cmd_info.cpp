@@ -233,7 +233,7 @@ json info_scene(const std::string& path, const Lesson& lesson) {
     oj["source"] = o.mesh.empty() ? "primitive:" + o.primitive : o.mesh;
     oj["material"] = s.materials[static_cast<size_t>(o.material)].name;
     objs.push_back(oj);
-    all.append(m);
+    append_object_mesh(s, i, m, all);  // the scene's vertex limit, before the next object
   }
   all.source = path;
   j["objects"] = objs;

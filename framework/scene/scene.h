@@ -151,6 +151,10 @@ Mesh build_object_mesh(const Scene& scene, size_t i, std::vector<std::string>* w
 /// All objects flattened into one world-space mesh (vertex_material set), validated; vertices
 /// in object order, so vertex v of the result is stable for a given scene file.
 Mesh build_scene_mesh(const Scene& scene, std::vector<std::string>* warnings = nullptr);
+/// all += m (object i's mesh), after checking the scene's total against Limit::MeshVertices
+/// (InputError naming the object): what build_scene_mesh does per object, for a caller that
+/// builds the objects itself (info), so that it stops at the limit as precompute does.
+void append_object_mesh(const Scene& scene, size_t i, const Mesh& m, Mesh& all);
 /// The scene's environment map, loaded or generated.
 EnvMap build_scene_envmap(const Scene& scene);
 /// ρ of each vertex of build_scene_mesh(scene) (its material's albedo): what the transfer is

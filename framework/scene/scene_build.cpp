@@ -51,21 +51,22 @@ std::vector<double> vertex_albedo(const Scene& scene, const Mesh& mesh) {
   return albedo;
 }
 
+void append_object_mesh(const Scene& scene, size_t i, const Mesh& m, Mesh& all) {
+  const uint64_t total = all.positions.size() + m.positions.size();
+  if (total > limit_value(Limit::MeshVertices))
+    throw InputError(scene.path, scene.objects[i].pointer,
+                     "the scene reaches " + std::to_string(total) + " vertices with this object; " +
+                         limit_note(Limit::MeshVertices));
+  all.append(m);
+}
+
 Mesh build_scene_mesh(const Scene& scene, std::vector<std::string>* warnings) {
   Mesh all;
   all.source = scene.path.empty() ? "scene" : scene.path;
   // The scene's total against Limit::MeshVertices (core/limits.h), which is also far below
   // the 2^32 − 1 vertices a uint32 index buffer addresses.
-  const uint64_t max_vertices = limit_value(Limit::MeshVertices);
-  for (size_t i = 0; i < scene.objects.size(); ++i) {
-    Mesh m = build_object_mesh(scene, i, warnings);
-    const uint64_t total = all.positions.size() + m.positions.size();
-    if (total > max_vertices)
-      throw InputError(scene.path, scene.objects[i].pointer,
-                       "the scene reaches " + std::to_string(total) +
-                           " vertices with this object; " + limit_note(Limit::MeshVertices));
-    all.append(m);
-  }
+  for (size_t i = 0; i < scene.objects.size(); ++i)
+    append_object_mesh(scene, i, build_object_mesh(scene, i, warnings), all);
   all.source = scene.path.empty() ? "scene" : scene.path;
   validate_mesh(all);
   return all;

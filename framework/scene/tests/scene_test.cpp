@@ -5,6 +5,7 @@
 // the bad-field table (Scene/BadFieldTest, 48 cases); scene.h is their one interface.
 #include "scene/scene.h"
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -513,6 +514,23 @@ TEST(SceneBuild, TranslatedSphereBounds) {
   EXPECT_EQ(all.vertex_material.front(), 1u);
   EXPECT_EQ(all.vertex_material.back(), 0u);
   EXPECT_EQ(all.triangle_count(), sphere.triangle_count() + 2);
+}
+
+// A scene of many small objects: Mesh::append reserved the exact new size, so each object
+// copied every index before it (quadratic): 1,000 spheres took 55 s in `prtlab info`, 2,000
+// took 351 s. 1,500 spheres of 561 vertices are well under a second now.
+TEST(SceneBuild, ManyObjectsBuildInLinearTime) {
+  json j = {{"envmap", {{"procedural", "sky"}}}, {"objects", json::array()}};
+  for (int i = 0; i < 1500; ++i)
+    j["objects"].push_back(
+        {{"primitive", "sphere"}, {"params", {{"segments", 32}, {"rings", 16}}}});
+  const Scene s = parse_scene(j, "many.json", "");
+  const auto t0 = std::chrono::steady_clock::now();
+  const Mesh all = build_scene_mesh(s);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(all.vertex_count(), 1500 * build_object_mesh(s, 0).vertex_count());
+  EXPECT_LT(seconds, 10.0);  // linear: ~0.2 s here; quadratic: minutes
 }
 
 // Coordinates pushed past ±1e16 by the transform (each part within its own bound): the scene's
