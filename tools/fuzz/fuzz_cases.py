@@ -870,7 +870,7 @@ GENERATORS: dict[str, Callable[[Path, random.Random, int], list[Case]]] = {
 
 
 # Generators with an oracle (accepted files are checked for being read as written).
-from fuzz_structured import STRUCTURED  # noqa: E402  (it imports Case and helpers from here)
+from fuzz_structured import STRUCTURED  # (it imports Case and helpers from here)
 
 GENERATORS.update(STRUCTURED)
 

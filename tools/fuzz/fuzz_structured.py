@@ -27,9 +27,8 @@ import random
 import re
 from pathlib import Path
 
-import numpy as np
-
 import fuzz_files as ff
+import numpy as np
 from fuzz_cases import Case, _pick, dump_json, sphere_scene
 
 DECIMAL = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?\Z")
