@@ -10,6 +10,7 @@
 #include <memory>
 #include <set>
 #include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <openssl/evp.h>
@@ -192,6 +193,21 @@ std::string check_generation_dir(const std::string& dir_arg) {
                            "); precompute replaces DIR whole: give a directory of its own, "
                            "e.g. --out prt");
   }
+  // Where the staging directory will be made (DIR's parent, or the nearest part of it that
+  // exists), probed with a directory made and removed: an unwritable place (a read-only
+  // filesystem, /sys, a directory without write permission) failed only at publish, after all
+  // of the precompute's work.
+  fs::path at = dir.parent_path();
+  while (!at.empty() && !fs::exists(at, ec) && at != at.parent_path()) at = at.parent_path();
+  if (!fs::is_directory(at, ec))
+    throw InputError(dir_arg, "", at.string() + " is not a directory: DIR cannot be made there");
+  const fs::path probe =
+      at / ("." + dir.filename().string() + ".probe-" + std::to_string(::getpid()));
+  if (::mkdir(probe.c_str(), 0700) != 0)
+    throw InputError(dir_arg, "",
+                     "cannot create a directory in " + at.string() + " (" + std::strerror(errno) +
+                         "): precompute would fail after all its work");
+  ::rmdir(probe.c_str());
   return dir.string();
 }
 

@@ -78,6 +78,25 @@ TEST_F(PrtDir, MetaWithBytesThatAreNotUtf8Publishes) {
   EXPECT_EQ(g.meta["scene"], "sc\xef\xbf\xbd.json");
 }
 
+// A DIR where no directory can be made (/proc here; a read-only filesystem, or no write
+// permission, for a user) was found only at publish, after the whole precompute: now
+// check_generation_dir, which precompute calls before any work, refuses it.
+TEST_F(PrtDir, AnUnwritablePlaceIsRefusedBeforeAnyWork) {
+  for (const std::string dir : {"/proc/prtlab_no_such/out", "/proc/out"}) {
+    try {
+      check_generation_dir(dir);
+      ADD_FAILURE() << "accepted " << dir;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), dir);
+      EXPECT_NE(e.reason().find("cannot create a directory in /proc"), std::string::npos)
+          << e.reason();
+    }
+  }
+  EXPECT_NO_THROW(check_generation_dir(dir_ + "/deeper/still"));
+  EXPECT_FALSE(fs::exists(dir_ + "/deeper"));  // the probe leaves nothing behind
+  for (const auto& e : fs::directory_iterator(root_)) ADD_FAILURE() << "left: " << e.path();
+}
+
 TEST_F(PrtDir, AFailedPublishLeavesTheOldGenerationWhole) {
   publish_generation(dir_, {array_file("light.npy", {1}), array_file("transfer_a.npy", {2})}, {});
   const std::string light = read("light.npy"), meta = read("meta.json");
