@@ -348,7 +348,7 @@ TEST(ObjBadInput, HexCoordinatesAreRefused) {
 // tinyobjloader reads a line up to a NUL byte: "v 0 1\0 3" was (0, 1, 0), and loaded.
 TEST(ObjBadInput, NulByteIsRefused) {
   const std::string p =
-      write_obj("nul.obj", std::string("v 0 0 0\nv 1 0 0\nv 0 1", 23) + " 3\nf 1 2 3\n");
+      write_obj("nul.obj", std::string("v 0 0 0\nv 1 0 0\nv 0 1") + '\0' + " 3\nf 1 2 3\n");
   const Failure f = failure_of([&] { load_obj(p); });
   EXPECT_EQ(f.file, p);
   EXPECT_EQ(f.reason, "line 3: a NUL byte (binary data, not OBJ text)");
