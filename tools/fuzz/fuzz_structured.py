@@ -415,16 +415,16 @@ def named_cases_garbage3(w: Path) -> list[Case]:
                            expect_text=("buffers[0].uri", "byteLength says")))
     # Scenes of many objects: Mesh::append copied every index per object (1,000 spheres: 55 s
     # in info); info built every object before the scene's vertex limit (1,000 spheres of 2M
-    # vertices in a 100 KB file: 8.4 GB and > 120 s, here with the limit lowered to 4M).
+    # vertices in a 100 KB file: 8.4 GB and > 120 s; here 500k-vertex spheres, the limit 1M).
     base = sphere_scene(w)
     base["objects"] = [{"primitive": "sphere", "params": {"segments": 32, "rings": 16}}] * 1000
     p = w / "spheres_1000.json"
     p.write_text(json.dumps(base))
     cases.append(info_case("scene/objects_1000_spheres", p, expect_code=0, max_seconds=20))
-    base["objects"] = [{"primitive": "sphere", "params": {"segments": 2000, "rings": 1000}}] * 1000
-    p = w / "spheres_1000_of_2M_vertices.json"
+    base["objects"] = [{"primitive": "sphere", "params": {"segments": 1000, "rings": 500}}] * 1000
+    p = w / "spheres_1000_of_500k_vertices.json"
     p.write_text(json.dumps(base))
     cases.append(info_case("scene/objects_past_the_vertex_limit", p, expect_code=1,
-                           expect_text=("/objects/2", "PRTLAB_MAX_VERTICES"), max_seconds=60,
-                           env={"PRTLAB_MAX_VERTICES": "4000000"}))
+                           expect_text=("/objects/1", "PRTLAB_MAX_VERTICES"), max_seconds=60,
+                           env={"PRTLAB_MAX_VERTICES": "1000000"}))
     return cases
