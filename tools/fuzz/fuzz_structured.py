@@ -425,6 +425,6 @@ def named_cases_garbage3(w: Path) -> list[Case]:
     p = w / "spheres_1000_of_500k_vertices.json"
     p.write_text(json.dumps(base))
     cases.append(info_case("scene/objects_past_the_vertex_limit", p, expect_code=1,
-                           expect_text=("/objects/1", "PRTLAB_MAX_VERTICES"), max_seconds=60,
+                           expect_text=("/objects/2", "PRTLAB_MAX_VERTICES"), max_seconds=60,
                            env={"PRTLAB_MAX_VERTICES": "1000000"}))
     return cases
