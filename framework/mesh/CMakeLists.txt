@@ -14,4 +14,5 @@ target_link_libraries(prtlab_mesh
 prtlab_add_test(test_mesh
   SOURCES tests/mesh_test.cpp tests/gltf_loader_test.cpp tests/obj_loader_test.cpp
           tests/procedural_mesh_test.cpp tests/mesh_assets_test.cpp tests/mesh_bad_input_test.cpp
+          tests/obj_bad_input_test.cpp
   LIBS prtlab_mesh nlohmann_json::nlohmann_json)
