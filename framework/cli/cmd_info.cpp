@@ -234,7 +234,7 @@ json info_scene(const std::string& path, const Lesson& lesson) {
     oj["source"] = o.mesh.empty() ? "primitive:" + o.primitive : o.mesh;
     oj["material"] = s.materials[static_cast<size_t>(o.material)].name;
     objs.push_back(oj);
-    all.append(m);
+    append_object_mesh(s, i, m, all);  // the scene's vertex limit, before the next object
   }
   all.source = path;
   j["objects"] = objs;
@@ -300,7 +300,7 @@ int run_info(const Context& ctx, const std::vector<std::string>& argv) {
                   {"valid", false},
                   {"error", {{"file", e.file()}, {"field", e.field()}, {"what", e.reason()}}},
                   {"message", e.what()}};
-      std::printf("%s\n", err.dump(2).c_str());
+      std::printf("%s\n", err.dump(2, ' ', false, json::error_handler_t::replace).c_str());
     }
     std::fprintf(stderr, "prtlab info: invalid: %s\n", e.what());
     return 1;
@@ -308,7 +308,7 @@ int run_info(const Context& ctx, const std::vector<std::string>& argv) {
   j["file"] = path;
   j["valid"] = true;
   if (args.has("--json"))
-    std::printf("%s\n", j.dump(2).c_str());
+    std::printf("%s\n", j.dump(2, ' ', false, json::error_handler_t::replace).c_str());
   else
     print_info_text(path, j);
   return 0;

@@ -11,8 +11,10 @@
 // ourselves, checking each byte range against the loaded buffer.
 #include "mesh/gltf_loader.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <limits>
@@ -30,6 +32,7 @@
 #include "core/json_parse.h"
 #include "core/limits.h"
 #include "mesh/gltf_accessor.h"
+#include "mesh/gltf_uri.h"
 #include "mesh/mesh_warning.h"
 
 namespace prt {
@@ -89,6 +92,12 @@ std::string glb_json_chunk(const std::string& path, const std::string& bytes,
   return json;
 }
 
+std::string format_weight(double w) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", w);
+  return buf;
+}
+
 std::string percent_decode(const std::string& s) {
   std::string out;
   for (size_t i = 0; i < s.size(); ++i) {
@@ -139,7 +148,14 @@ void precheck_json(const std::string& path, const std::string& json_text, bool b
     if (!b["uri"].is_string())
       throw InputError(path, idx("buffers", i) + ".uri", "must be a string");
     const std::string uri = b["uri"].get<std::string>();
-    if (uri.rfind("data:", 0) == 0) continue;
+    if (uri.rfind("data:", 0) == 0) {
+      const int64_t length = b.contains("byteLength") && b["byteLength"].is_number_unsigned() &&
+                                     b["byteLength"].get<uint64_t>() <= uint64_t(INT64_MAX)
+                                 ? int64_t(b["byteLength"].get<uint64_t>())
+                                 : -1;
+      gltf::check_data_uri(path, idx("buffers", i) + ".uri", uri, length);
+      continue;
+    }
     const std::filesystem::path file = std::filesystem::path(base_dir) / percent_decode(uri);
     std::error_code ec;
     const auto st = std::filesystem::status(file, ec);  // follows symlinks
@@ -244,6 +260,16 @@ glm::dmat4 GltfReader::local_matrix(int n) const {
     glm::dmat4 m;
     for (int c = 0; c < 4; ++c)
       for (int r = 0; r < 4; ++r) m[c][r] = node.matrix[4 * size_t(c) + size_t(r)];  // column-major
+    // [glTF §3.7.2.1]: decomposable to T · R · S, so the bottom row is (0, 0, 0, 1); a matrix
+    // written row-major has its translation there, and x, y, z of M·p would drop it.
+    constexpr double kRowTol = 1e-6;
+    if (std::abs(m[0][3]) > kRowTol || std::abs(m[1][3]) > kRowTol || std::abs(m[2][3]) > kRowTol ||
+        std::abs(m[3][3] - 1.0) > kRowTol) {
+      char row[160];
+      std::snprintf(row, sizeof row, "(%g, %g, %g, %g)", m[0][3], m[1][3], m[2][3], m[3][3]);
+      fail(f + ".matrix", std::string("the bottom row must be (0, 0, 0, 1), got ") + row +
+                              " (glTF matrices are column-major: written row-major?)");
+    }
     return m;
   }
   glm::dmat4 t(1.0), r(1.0), s(1.0);
@@ -252,9 +278,12 @@ glm::dmat4 GltfReader::local_matrix(int n) const {
   if (!node.rotation.empty()) {
     // glTF stores (x, y, z, w); glm::dquat's constructor takes (w, x, y, z).
     glm::dquat q(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]);
-    const double len = glm::length(q);
-    if (!(len > 0.0)) fail(f + ".rotation", "zero quaternion");
-    r = glm::mat4_cast(q / len);
+    // Scaled by the largest component first: |q|² of (1e200, 0, 0, 1e200) overflows (q / Inf
+    // = 0, and mat4_cast(0) is the identity) and that of 1e-200 components underflows to 0.
+    const double big = std::max({std::abs(q.w), std::abs(q.x), std::abs(q.y), std::abs(q.z)});
+    if (!(big > 0.0)) fail(f + ".rotation", "zero quaternion");
+    q = q / big;
+    r = glm::mat4_cast(q / glm::length(q));
   }
   if (!node.scale.empty()) {
     s[0][0] = node.scale[0];
@@ -397,8 +426,24 @@ void GltfReader::add_mesh(int mi, const glm::dmat4& world, int node_index, Mesh&
          ": world transform is singular (zero scale?); " + idx("meshes", mi) + " skipped");
     return;
   }
-  for (size_t pi = 0; pi < model_.meshes[mi].primitives.size(); ++pi)
-    read_primitive(mi, int(pi), world, out);
+  // Morph targets are not applied: with a non-zero weight (the node's, else the mesh's) the
+  // shape in the file is not the one its base POSITION describes [glTF §3.7.2.2].
+  const tinygltf::Mesh& mesh = model_.meshes[mi];
+  const std::vector<double>& weights = node_index >= 0 && !model_.nodes[node_index].weights.empty()
+                                           ? model_.nodes[node_index].weights
+                                           : mesh.weights;
+  for (size_t k = 0; k < weights.size(); ++k)
+    if (weights[k] != 0.0)
+      for (const tinygltf::Primitive& p : mesh.primitives)
+        if (k < p.targets.size())
+          fail((node_index >= 0 && !model_.nodes[node_index].weights.empty()
+                    ? idx("nodes", node_index)
+                    : idx("meshes", mi)) +
+                   ".weights",
+               "morph target " + std::to_string(k) + " has weight " + format_weight(weights[k]) +
+                   ", and prtlab does not apply morph targets: bake them into the mesh in the "
+                   "exporter");
+  for (size_t pi = 0; pi < mesh.primitives.size(); ++pi) read_primitive(mi, int(pi), world, out);
 }
 
 // Before any accessor is read: the vertices and triangles of every instance, from the declared
@@ -550,8 +595,11 @@ Mesh load_gltf(const std::string& path, std::vector<std::string>* warnings) {
     while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
     return s;
   };
-  if (!warn.empty()) emit_mesh_warning(warnings, path, "tinygltf: " + trim(warn));
-  if (!ok) throw InputError(path, "", "tinygltf: " + trim(err.empty() ? "load failed" : err));
+  if (!warn.empty())
+    emit_mesh_warning(warnings, path, "tinygltf: " + gltf::shorten_data_uris(trim(warn)));
+  if (!ok)
+    throw InputError(
+        path, "", "tinygltf: " + gltf::shorten_data_uris(trim(err.empty() ? "load failed" : err)));
 
   uint64_t file_bytes = json.size();
   for (const tinygltf::Buffer& b : model.buffers) file_bytes += b.data.size();

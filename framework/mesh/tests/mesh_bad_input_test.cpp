@@ -1,7 +1,8 @@
-// Mesh files that once crashed, exhausted memory or were silently misread (issue 12). Each
+// glTF files that once crashed, exhausted memory or were silently misread (issue 12). Each
 // must be an InputError naming the file and the field, before the size it declares is
-// allocated. Files are written here (tests/gltf_writer.h, OBJ text).
+// allocated. Files are written here (tests/gltf_writer.h); OBJ: obj_bad_input_test.cpp.
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <string>
@@ -15,33 +16,14 @@
 #include "mesh/gltf_loader.h"
 #include "mesh/mesh.h"
 #include "mesh/obj_loader.h"
+#include "mesh/tests/bad_mesh.h"
 #include "mesh/tests/gltf_writer.h"
 
 namespace prt {
 namespace {
 
 using namespace testing_gltf;
-
-std::string tmp(const std::string& name) { return ::testing::TempDir() + "/bad_mesh_" + name; }
-
-struct Failure {
-  std::string file, field, reason;
-  double seconds = 0;
-};
-
-template <typename F>
-Failure failure_of(F&& load) {
-  const auto t0 = std::chrono::steady_clock::now();
-  Failure f;
-  try {
-    load();
-    f.reason = "<loaded>";
-  } catch (const InputError& e) {
-    f = {e.file(), e.field(), e.reason()};
-  }
-  f.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return f;
-}
+using namespace testing_bad_mesh;
 
 // ---- glTF
 
@@ -146,96 +128,88 @@ TEST(GltfBadInput, BufferUriNamingAFifo) {
   EXPECT_NE(f.reason.find("not a regular file"), std::string::npos) << f.reason;
 }
 
-// ---- OBJ
-
-std::string write_obj(const std::string& name, const std::string& text) {
-  const std::string p = tmp(name);
-  std::ofstream(p, std::ios::binary) << text;
-  return p;
-}
-
-// Issue 12: tinyobjloader reads `v nan 0 0` and `v inf 0 0` as 0.
-TEST(ObjBadInput, NanAndInfCoordinates) {
-  for (const char* bad : {"nan", "inf", "-inf", "NaN", "1e999", "abc"}) {
-    const std::string p =
-        write_obj("nan.obj", std::string("v 0 0 0\nv ") + bad + " 0 0\nv 0 1 0\nf 1 2 3\n");
-    const Failure f = failure_of([&] { load_obj(p); });
-    EXPECT_EQ(f.file, p);
-    EXPECT_EQ(f.field, "v 2") << bad;
-    EXPECT_EQ(f.reason, std::string("line 2: coordinate '") + bad + "' is not a finite number");
+// A quaternion is normalised by its largest component first: (1e200, 0, 0, 1e200) overflowed
+// its length to Inf, q / Inf was 0 and mat4_cast(0) the identity, so the 90° rotation about X
+// was dropped (exit 0); (1e-200, 0, 0, 1e-200) underflowed and was called "zero quaternion".
+TEST(GltfBadInput, QuaternionsOfAnyScaleRotate) {
+  for (double k : {1e200, 1.0, 1e-200}) {
+    GltfWriter w;
+    w.add_mesh(nlohmann::json::array(
+        {{{"attributes", {{"POSITION", w.add_vec3({0, 0, 0, 1, 0, 0, 0, 1, 0})}}}}}));
+    w.set_scene({w.add_node({{"mesh", 0}, {"rotation", {k, 0, 0, k}}})});
+    const Mesh m = load_gltf(w.write_embedded(tmp("quat.gltf")));
+    // 90° about X: (0, 1, 0) → (0, 0, 1).
+    EXPECT_NEAR(m.positions[2].y, 0.0, 1e-6) << k;
+    EXPECT_NEAR(m.positions[2].z, 1.0, 1e-6) << k;
   }
-  const std::string p =
-      write_obj("nanvn.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nvn nan 0 1\nf 1//1 2//2 3//1\n");
-  EXPECT_EQ(failure_of([&] { load_obj(p); }).field, "vn 2");
-  const std::string huge = write_obj("huge.obj", "v 0 0 0\nv 2e16 0 0\nv 0 1 0\nf 1 2 3\n");
-  EXPECT_NE(failure_of([&] { load_obj(huge); }).reason.find("exceeds 1e+16"), std::string::npos);
 }
 
-// A mesh none of whose triangles has area (collinear or repeated corners) has no surface and no
-// normals: before, it loaded with a warning, every vertex got the +Y fallback normal, and
-// precompute went on (exit 0). A mesh with some such triangles still loads (counted, warned).
-TEST(ObjBadInput, EveryTriangleZeroAreaIsRefused) {
-  for (const char* text : {"v 0 0 0\nv 1 1 1\nv 2 2 2\nf 1 2 3\n",              // collinear
-                           "v 0 0 0\nv 0 0 0\nv 0 0 0\nf 1 2 3\n",              // one point
-                           "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 1 1\nf 2 2 3\n"}) {  // repeated
-    const std::string p = write_obj("flat.obj", text);
-    const Failure f = failure_of([&] { load_obj(p); });
-    EXPECT_EQ(f.file, p) << text;
-    EXPECT_EQ(f.field, "indices") << text << f.reason;
-    EXPECT_NE(f.reason.find("zero area"), std::string::npos) << f.reason;
-  }
-  std::vector<std::string> warnings;
-  EXPECT_EQ(
-      load_obj(write_obj("half.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 1 2\n"), &warnings)
-          .triangle_count(),
-      2u);
-  ASSERT_EQ(warnings.size(), 1u);
-  EXPECT_NE(warnings[0].find("1 zero-area triangles (kept)"), std::string::npos) << warnings[0];
+// [glTF §3.7.2.1]: a node matrix must be decomposable to T · R · S, so its bottom row is
+// (0, 0, 0, 1). A matrix written row-major (translation in the bottom row) loaded with its
+// translation silently dropped: prtlab reads x, y, z of M·p and ignores w.
+TEST(GltfBadInput, NodeMatrixMustBeAffine) {
+  GltfWriter w;
+  w.add_mesh(nlohmann::json::array(
+      {{{"attributes", {{"POSITION", w.add_vec3({0, 0, 0, 1, 0, 0, 0, 1, 0})}}}}}));
+  const nlohmann::json row_major = {1, 0, 0, 5, /**/ 0, 1, 0, 0, /**/ 0, 0, 1, 0, /**/ 0, 0, 0, 1};
+  w.set_scene({w.add_node({{"mesh", 0}, {"matrix", row_major}})});
+  const std::string p = w.write_embedded(tmp("row_major.gltf"));
+  const Failure f = failure_of([&] { load_gltf(p); });
+  EXPECT_EQ(f.file, p);
+  EXPECT_EQ(f.field, "nodes[0].matrix");
+  EXPECT_NE(f.reason.find("bottom row must be (0, 0, 0, 1), got (5, 0, 0, 1)"), std::string::npos)
+      << f.reason;
 }
 
-// A coordinate of a million digits was echoed whole (a 1 MB error message).
-TEST(ObjBadInput, LongTokensAreShortenedInMessages) {
-  const std::string p = write_obj(
-      "long.obj", "v " + std::string(1000000, '1') + "x 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
-  const Failure f = failure_of([&] { load_obj(p); });
-  EXPECT_EQ(f.field, "v 1");
+// tinygltf quoted a failing data URI whole: a 1 MB embedded buffer whose byteLength is off by
+// one was a 1.4 MB error line ("Failed to decode 'uri' : data:…"). Now the URI's form and
+// decoded length are checked first, and quoted by its first 40 characters.
+TEST(GltfBadInput, DataUrisAreCheckedAndNotEchoedWhole) {
+  GltfWriter w;
+  std::vector<float> xyz(3 * 87382, 0.0f);  // 1 MB of positions
+  xyz[3] = 1, xyz[7] = 1;
+  w.single({{"attributes", {{"POSITION", w.add_vec3(xyz)}}}});
+  nlohmann::json doc = w.with_buffer("data:application/octet-stream;base64," + base64(w.bin));
+  doc["buffers"][0]["byteLength"] = w.bin.size() + 1;
+  const std::string p = tmp("uri_length.gltf");
+  write_bytes(p, doc.dump());
+  Failure f = failure_of([&] { load_gltf(p); });
+  EXPECT_EQ(f.file, p);
+  EXPECT_EQ(f.field, "buffers[0].uri");
   EXPECT_LT(f.reason.size(), 200u) << f.reason.substr(0, 200);
-  EXPECT_NE(f.reason.find("(1000001 characters)"), std::string::npos) << f.reason.substr(0, 200);
+  EXPECT_NE(f.reason.find("holds 1048584 bytes, byteLength says 1048585"), std::string::npos)
+      << f.reason.substr(0, 200);
+  for (const char* bad : {"data:application/octet-stream;base64,AAA!", "data:text/csv;base64,AAAA",
+                          "data:application/octet-stream;base64AAAA"}) {
+    doc["buffers"][0]["uri"] = bad;
+    write_bytes(p, doc.dump());
+    f = failure_of([&] { load_gltf(p); });
+    EXPECT_EQ(f.field, "buffers[0].uri") << bad << ": " << f.reason;
+  }
 }
 
-// Issue 12: the face index 99999999999999999999 was accepted (it overflows an int).
-TEST(ObjBadInput, FaceIndicesOutOfRange) {
-  const std::string base = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
-  for (const char* face : {"f 1 2 99999999999999999999", "f 1 2 -99999999999999999999", "f 1 2 0",
-                           "f 1 2 4", "f 1 2 -4", "f 1 2 x", "f 1/1 2 3", "f 1//9 2 3"}) {
-    const std::string p = write_obj("idx.obj", base + face + "\n");
-    const Failure f = failure_of([&] { load_obj(p); });
-    EXPECT_EQ(f.file, p) << face;
-    EXPECT_EQ(f.field, "face 1") << face << ": " << f.reason;
-    EXPECT_NE(f.reason.find("out of range"), std::string::npos) << face << ": " << f.reason;
+// [glTF §3.7.2.2] A morph target with a non-zero weight changes the shape; prtlab does not
+// apply them, and loaded the base POSITION as if it were the mesh (exit 0). Zero weights are
+// the base shape and load.
+TEST(GltfBadInput, MorphTargetsWithWeightsAreRefused) {
+  for (const double weight : {0.5, 0.0}) {
+    GltfWriter w;
+    const int pa = w.add_vec3({0, 0, 0, 1, 0, 0, 0, 1, 0});
+    const int ta = w.add_vec3({0, 0, 5, 0, 0, 5, 0, 0, 5});
+    w.j["meshes"].push_back(
+        {{"primitives", {{{"attributes", {{"POSITION", pa}}}, {"targets", {{{"POSITION", ta}}}}}}},
+         {"weights", {weight}}});
+    w.set_scene({w.add_node({{"mesh", 0}})});
+    const std::string p = w.write_embedded(tmp("morph.gltf"));
+    const Failure f = failure_of([&] { load_gltf(p); });
+    if (weight == 0.0) {
+      EXPECT_EQ(f.reason, "<loaded>");
+      continue;
+    }
+    EXPECT_EQ(f.file, p);
+    EXPECT_EQ(f.field, "meshes[0].weights");
+    EXPECT_NE(f.reason.find("morph target 0 has weight 0.5"), std::string::npos) << f.reason;
   }
-  // Relative indices are fine, and count back from the vertices defined so far.
-  EXPECT_NO_THROW(load_obj(write_obj("rel.obj", base + "f -3 -2 -1\n")));
-}
-
-// Issue 12: one 200,000-corner face hung tinyobjloader's triangulation (quadratic: 4,000
-// corners 0.9 s, 16,000 corners 12.6 s measured). The limit is an option.
-TEST(ObjBadInput, PolygonWithTooManyCorners) {
-  std::string text;
-  const int n = 200000;
-  for (int i = 0; i < n; ++i) {
-    const double a = 6.283185307179586 * i / n;
-    text += "v " + std::to_string(std::cos(a)) + " " + std::to_string(std::sin(a)) + " 0\n";
-  }
-  text += "f";
-  for (int i = 1; i <= n; ++i) text += " " + std::to_string(i);
-  const std::string p = write_obj("corners.obj", text + "\n");
-  const Failure f = failure_of([&] { load_obj(p); });
-  EXPECT_EQ(f.field, "face 1");
-  EXPECT_EQ(f.reason,
-            "line 200001: polygon with 200000 corners; the limit is 4096; "
-            "PRTLAB_MAX_FACE_CORNERS raises it");
-  EXPECT_LT(f.seconds, 10.0);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 // the bad-field table (Scene/BadFieldTest, 48 cases); scene.h is their one interface.
 #include "scene/scene.h"
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -411,6 +412,41 @@ TEST(Transform, NormalsByInverseTranspose) {
 
 // A key given twice: nlohmann keeps the last value, so "samples": 16 … "samples": 4096 ran
 // 4096 samples and a second "objects" array replaced the first, both with exit 0 and no word.
+// A key, name or path of a million characters was echoed whole in the message, twice when it
+// was also the pointer (2 MB for an unknown key). Runs past 512 characters are cut to 64 and
+// their length (core/error.cpp); names of ordinary length are quoted whole.
+TEST_F(SceneDir, MillionCharacterNamesAreShortenedInMessages) {
+  const std::string big(1000000, 'k'), accent = std::string(63, 'a') + "\xc3\xa9" + big;
+  for (
+      const auto& [text, field] : std::vector<std::pair<std::string, std::string>>{
+          {R"({"envmap": {"procedural": "sky"}, "objects": [{"primitive": "sphere"}], ")" + big +
+               R"(": 1})",
+           "/" + big.substr(0, 64) + "… (1000001 characters)"},
+          {R"({"envmap": {"procedural": "sky"}, "objects": [{"primitive": "sphere", "material": ")" +
+               accent + R"("}]})",
+           "/objects/0/material"},
+          {R"({"envmap": {"procedural": "sky"}, "objects": [{"mesh": ")" + big + R"(.obj"}]})",
+           "/objects/0/mesh"}}) {
+    try {
+      load_scene(write("long.json", text));
+      ADD_FAILURE() << "accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.field().substr(0, 40), field.substr(0, 40));
+      EXPECT_LT(std::string(e.what()).size(), 1000u) << std::string(e.what()).substr(0, 300);
+      EXPECT_NE(e.reason().find(" characters)"), std::string::npos) << e.reason().substr(0, 300);
+      EXPECT_TRUE(nlohmann::json(e.reason()).dump().size() > 0);  // cut at a UTF-8 boundary
+    }
+  }
+  try {
+    load_scene(write("short.json", R"({"envmap": {"procedural": "sky"}, "objects": [{"primitive":
+        "sphere"}], "colour": 1})"));
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "/colour");
+    EXPECT_NE(e.reason().find("unknown key \"colour\""), std::string::npos) << e.reason();
+  }
+}
+
 TEST_F(SceneDir, DuplicateKeysNameTheSecondOne) {
   auto refused = [&](const std::string& text, const std::string& field) {
     const std::string path = write("dup.json", text);
@@ -478,6 +514,23 @@ TEST(SceneBuild, TranslatedSphereBounds) {
   EXPECT_EQ(all.vertex_material.front(), 1u);
   EXPECT_EQ(all.vertex_material.back(), 0u);
   EXPECT_EQ(all.triangle_count(), sphere.triangle_count() + 2);
+}
+
+// A scene of many small objects: Mesh::append reserved the exact new size, so each object
+// copied every index before it (quadratic): 1,000 spheres took 55 s in `prtlab info`, 2,000
+// took 351 s. 1,500 spheres of 561 vertices are well under a second now.
+TEST(SceneBuild, ManyObjectsBuildInLinearTime) {
+  json j = {{"envmap", {{"procedural", "sky"}}}, {"objects", json::array()}};
+  for (int i = 0; i < 1500; ++i)
+    j["objects"].push_back(
+        {{"primitive", "sphere"}, {"params", {{"segments", 32}, {"rings", 16}}}});
+  const Scene s = parse_scene(j, "many.json", "");
+  const auto t0 = std::chrono::steady_clock::now();
+  const Mesh all = build_scene_mesh(s);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(all.vertex_count(), 1500 * build_object_mesh(s, 0).vertex_count());
+  EXPECT_LT(seconds, 10.0);  // linear: ~0.2 s here; quadratic: minutes
 }
 
 // Coordinates pushed past ±1e16 by the transform (each part within its own bound): the scene's
