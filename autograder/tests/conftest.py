@@ -29,3 +29,10 @@ def sandbox_dir():
     sandbox.give_to_sandbox(d)
     yield d
     shutil.rmtree(d, ignore_errors=True)
+
+
+def pytest_configure(config):
+    config.addinivalue_line(
+        "markers", "container: rerun as a container's root (Docker's capabilities: no "
+        "CAP_SYS_ADMIN, no CAP_SYS_PTRACE; the sandbox is bwrap-userns there) by "
+        "test_sandbox.py::test_as_a_containers_root when the tests run as a full root")

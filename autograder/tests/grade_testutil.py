@@ -61,3 +61,15 @@ order = 2
 
 # The first line of a fake student binary: sets $out to the value of its --out argument.
 OUT_ARG = 'while [ $# -gt 0 ]; do [ "$1" = --out ] && out=$2; shift; done\n'
+
+
+def forced(kind: str):
+    """A stand-in for sandbox.mechanism() that a test forces: kind "bwrap" is bubblewrap as it
+    runs here (`bwrap`, or `bwrap-userns` for root without CAP_SYS_ADMIN: a container), so
+    that a container's grader is tested with the command line it grades with; "unshare" the
+    fallback. (A literal "bwrap" there made every such test fail with "bwrap: Creating new
+    namespace failed".)"""
+    from prtgrade import sandbox
+
+    mech = sandbox.mechanism() if kind == "bwrap" and sandbox.uses_bwrap() else kind
+    return lambda: mech

@@ -27,7 +27,7 @@ from prtgrade.grader import grade_submission
 from prtgrade.results import check_gradescope_schema
 from prtgrade.submission import collect, read_allowlist
 
-from grade_testutil import ONE_CASE_RUBRIC, OUT_ARG, REPO
+from grade_testutil import ONE_CASE_RUBRIC, OUT_ARG, REPO, forced
 
 # PRTGRADE_ATTACKS_UNSKIPPED=1 runs every attack even where the protection is missing, to see
 # it fail (with PRTGRADE_SANDBOX=unshare PRTGRADE_NO_BUDGET=1: the protection off).
@@ -116,6 +116,7 @@ def no_points(doc) -> str:
     return "\n".join([doc["output"]] + [t["output"] for t in doc["tests"]])
 
 
+@pytest.mark.container
 def test_a_correct_answer_still_passes(attack):
     doc, run = attack('cp "$(dirname "$0")/payload.npy" "$out"')
     assert doc["score"] == 10, doc["tests"][0]["output"]
@@ -180,11 +181,12 @@ def each_sandbox(request, monkeypatch):
         pytest.skip(f"bubblewrap cannot create namespaces here (mechanism: {sandbox.mechanism()})")
     if request.param == "unshare" and not (sandbox.unshare_works() or UNSKIPPED):
         pytest.skip("the fallback has no namespaces here")
-    monkeypatch.setattr(sandbox, "mechanism", lambda: request.param)
+    monkeypatch.setattr(sandbox, "mechanism", forced(request.param))
     return request.param
 
 
 @needs_root
+@pytest.mark.container
 def test_double_fork_setsid_escapee_dies_with_its_step(attack, each_sandbox):
     """A double-forked setsid() process outlived its grading and read the next student's
     source; now nothing of a step exists once the step has returned (the fallback: its own
@@ -249,6 +251,7 @@ def test_a_flood_of_empty_files_hits_the_inode_limit(attack, where):
 
 @needs_root
 @pytest.mark.parametrize("mech", ["bwrap", "unshare"])
+@pytest.mark.container
 def test_write_to_run_lock_does_not_persist(attack, monkeypatch, mech):
     """16 MiB written to /run/lock persisted on the host (a channel to the next step or
     submission, too); /run is not there for a bwrap step, and the fallback's /run/lock is a
@@ -257,7 +260,7 @@ def test_write_to_run_lock_does_not_persist(attack, monkeypatch, mech):
         pytest.skip(f"bubblewrap cannot create namespaces here (mechanism: {sandbox.mechanism()})")
     if mech == "unshare" and not (sandbox.private_tmp_works() or UNSKIPPED):
         pytest.skip("the fallback has no mount namespace here (no CAP_SYS_ADMIN)")
-    monkeypatch.setattr(sandbox, "mechanism", lambda: mech)
+    monkeypatch.setattr(sandbox, "mechanism", forced(mech))
     name = f"prtgrade-attack-{secrets.token_hex(4)}"
     try:
         doc, _ = attack(f'head -c 16777216 /dev/zero > /run/lock/{name} && echo WROTE >&2; exit 4')
@@ -271,6 +274,7 @@ def test_write_to_run_lock_does_not_persist(attack, monkeypatch, mech):
 
 @needs_root
 @needs_bwrap
+@pytest.mark.container
 def test_read_of_another_slots_tree(attack):
     """The escapee read the next student's source in slot-0/tree; a step sees no other slot."""
     f = attack.state / "slot-1" / "tree" / "assignments" / "prt" / "light_projection.cpp"
@@ -321,7 +325,7 @@ def no_mount_rights(request, monkeypatch):
     if request.param == "bwrap" and not sandbox.uses_bwrap():
         pytest.skip(f"bubblewrap cannot create namespaces here (mechanism: {sandbox.mechanism()})")
     monkeypatch.setattr(sandbox, "can_budget", lambda: False)
-    monkeypatch.setattr(sandbox, "mechanism", lambda: request.param)
+    monkeypatch.setattr(sandbox, "mechanism", forced(request.param))
     return request.param
 
 
@@ -335,6 +339,7 @@ def most_files_made(text: str) -> int:
 
 @needs_root
 @pytest.mark.parametrize("where", ["d", "/tmp/flood"])
+@pytest.mark.container
 def test_a_flood_of_empty_files_without_mount_rights(attack, no_mount_rights, where):
     """Without a budget tmpfs a case directory was measured in bytes only, after the step, and
     /tmp was a tmpfs without an inode limit: a shell loop made 65 536 empty files there (a
@@ -342,6 +347,11 @@ def test_a_flood_of_empty_files_without_mount_rights(attack, no_mount_rights, wh
     kernel memory each, millions before the 180 s timeout). Now the step's directory and its
     private /tmp are counted while it runs and it is killed past sandbox.CASE_INODES files;
     the fallback's private /tmp (mounted by its own namespace) is a tmpfs of that many."""
+    if (no_mount_rights == "unshare" and where.startswith("/tmp") and not UNSKIPPED
+            and not sandbox.private_tmp_works()):
+        pytest.skip("the fallback without CAP_SYS_ADMIN (a container's root where bubblewrap "
+                    "cannot run) has no private /tmp: the host's is not counted (documented in "
+                    "docs/instructor-guide.md, Safety)")
     n = 4 * sandbox.CASE_INODES
     doc, _ = attack(FLOOD.format(d=where, n=n))
     text = no_points(doc)
@@ -486,6 +496,7 @@ order = 2
 
 
 @needs_root
+@pytest.mark.container
 def test_a_later_step_cannot_read_an_earlier_cases_directory(sandbox_dir, tmp_path, monkeypatch,
                                                              each_sandbox):
     """Under the fallback a case's directory (the sandbox user's) stayed readable until the

@@ -9,6 +9,8 @@ import pytest
 from prtgrade import sandbox
 from prtgrade.sandbox import Limits, run_step
 
+from grade_testutil import forced
+
 PY = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable  # nobody cannot enter /root (pyenv)
 
 
@@ -16,6 +18,7 @@ def py(code, cwd, **kw):
     return run_step([PY, "-c", code], cwd=cwd, **kw)
 
 
+@pytest.mark.container
 def test_ok_and_output(sandbox_dir):
     r = py("print('hello')", sandbox_dir)
     assert r.ok and r.stdout.strip() == "hello"
@@ -33,9 +36,11 @@ def test_abort_is_reported(sandbox_dir):
     assert r.signal_name == "SIGABRT" and "abort" in r.describe()
 
 
-def test_prtlab_exit_statuses_are_described(tmp_path):
+@pytest.mark.container
+def test_prtlab_exit_statuses_are_described(sandbox_dir):
     """docs/cli.md#exit-status: 3 internal error, 4 a TODO, 5 NaN/Inf produced."""
-    said = {code: py(f"raise SystemExit({code})", tmp_path).describe() for code in (2, 3, 4, 5)}
+    said = {code: py(f"raise SystemExit({code})", sandbox_dir).describe()
+            for code in (2, 3, 4, 5)}
     assert said[2] == "exit status 2"
     assert "error inside prtlab" in said[3] and "TODO" in said[4] and "NaN or Inf" in said[5]
     # an exit 3 is often the lesson's (a .at() past the end, a write past out): not "a bug"
@@ -67,6 +72,7 @@ def test_memory_limit(sandbox_dir):
 
 
 @pytest.mark.skipif(os.geteuid() != 0, reason="privilege drop needs root")
+@pytest.mark.container
 def test_drops_to_nobody_and_no_network(sandbox_dir):
     tmp_path = sandbox_dir
     r = py("import os, socket\nprint(os.getuid())\n"
@@ -80,6 +86,7 @@ def test_drops_to_nobody_and_no_network(sandbox_dir):
 
 
 @pytest.mark.skipif(os.geteuid() != 0, reason="privilege drop needs root")
+@pytest.mark.container
 def test_protected_dir_is_unreadable(sandbox_dir):
     tmp_path = sandbox_dir
     secret = tmp_path / "expected"
@@ -94,6 +101,7 @@ def test_protected_dir_is_unreadable(sandbox_dir):
 
 
 @pytest.mark.skipif(os.geteuid() != 0, reason="privilege drop needs root")
+@pytest.mark.container
 def test_cannot_write_trusted_tree(sandbox_dir, tmp_path):
     trusted = sandbox_dir / "tree"
     trusted.mkdir()
@@ -301,6 +309,7 @@ def _sysv_ids(kind: str) -> set[str]:
 
 @pytest.mark.skipif(not shutil.which("ipcmk"), reason="ipcmk (util-linux) missing")
 @pytest.mark.parametrize("mech", ["bwrap", "unshare"])
+@pytest.mark.container
 def test_sysv_ipc_objects_die_with_the_step(sandbox_dir, monkeypatch, mech):
     """A SysV shared memory segment outlives the process that made it (until IPC_RMID): the
     fallback's step made one of 1 GiB that stayed on the host after the step (memory up to
@@ -310,7 +319,7 @@ def test_sysv_ipc_objects_die_with_the_step(sandbox_dir, monkeypatch, mech):
         pytest.skip(f"bubblewrap cannot create namespaces here (mechanism: {sandbox.mechanism()})")
     if mech == "unshare" and not sandbox.unshare_works():
         pytest.skip("this machine refuses namespaces to the fallback too")
-    monkeypatch.setattr(sandbox, "mechanism", lambda: mech)
+    monkeypatch.setattr(sandbox, "mechanism", forced(mech))
     before = {k: _sysv_ids(k) for k in ("shm", "sem", "msg")}
     r = run_step(["sh", "-c", "ipcmk -M 1073741824 && ipcmk -S 1 && ipcmk -Q"], cwd=sandbox_dir)
     try:
@@ -328,6 +337,7 @@ NEST_TMPFS = ('unshare -Urm sh -c "mount -t tmpfs x /tmp && head -c 104857600 /d
 
 
 @pytest.mark.parametrize("mech", ["bwrap", "unshare"])
+@pytest.mark.container
 def test_a_step_cannot_make_a_user_namespace(sandbox_dir, monkeypatch, mech):
     """`unshare -Urm` gave a step (as nobody, with a budget) its own user and mount namespace,
     where it mounted a tmpfs of half the machine's RAM and 3 million inodes outside every
@@ -340,7 +350,7 @@ def test_a_step_cannot_make_a_user_namespace(sandbox_dir, monkeypatch, mech):
         pytest.skip("no seccomp filter for this architecture")
     if mech == "bwrap" and not sandbox.uses_bwrap():
         pytest.skip(f"bubblewrap cannot create namespaces here (mechanism: {sandbox.mechanism()})")
-    monkeypatch.setattr(sandbox, "mechanism", lambda: mech)
+    monkeypatch.setattr(sandbox, "mechanism", forced(mech))
     r = run_step(["sh", "-c", NEST_TMPFS + "; /usr/bin/python3 -c 'import threading, os; "
                   "t = threading.Thread(target=print, args=(\"thread-ok\",)); t.start(); t.join(); "
                   "os.waitpid(os.fork() or os._exit(0), 0) if False else print(\"fork-ok\" if "
@@ -368,3 +378,38 @@ def test_the_quota_counts_at_once_when_the_disk_says_it_may_be_over(tmp_path, mo
     assert "created more than 100 files" in gauge.check()
     gauge = sandbox_quota.Gauge(sandbox.Quota([tmp_path], files=1000), None)
     assert gauge.check() == ""  # 150 files: within the quota, whatever the gauge said
+
+
+# Docker's default capabilities (moby, oci/caps/defaults.go): a container's root has no
+# CAP_SYS_ADMIN (so no mount, no bwrap as root: the sandbox is bwrap-userns) and no
+# CAP_SYS_PTRACE (so it cannot look into a step's /proc/PID/root).
+DOCKER_CAPS = ("chown", "dac_override", "fowner", "fsetid", "kill", "setgid", "setuid", "setpcap",
+               "net_bind_service", "net_raw", "sys_chroot", "mknod", "audit_write", "setfcap")
+AS_A_CONTAINERS_ROOT = ["setpriv", "--bounding-set=-all," + ",".join("+" + c for c in DOCKER_CAPS),
+                        "--inh-caps=-all", "--"]
+
+
+@pytest.mark.skipif(not shutil.which("setpriv"), reason="setpriv (util-linux) missing")
+def test_as_a_containers_root():
+    """The tests marked `container` once more, as a Docker container's root: run as a full
+    root (bwrap), they never saw bwrap-userns, the mechanism of a container's grader. As such
+    a root, 12 of test_sandbox.py/test_attacks.py failed: each forced a literal "bwrap" (which
+    needs CAP_SYS_ADMIN) or gave the step a folder nobody cannot reach; and a flood of empty
+    files in the step's /tmp went uncounted (65 536 made: without CAP_SYS_PTRACE the grader
+    cannot statvfs the step's private tmpfs; it is a folder of the counted directory now)."""
+    if os.geteuid() != 0 or sandbox.mechanism() != "bwrap":
+        pytest.skip(f"needs a full root grader to simulate a container's (mechanism here: "
+                    f"{sandbox.mechanism()}; as a container's root these tests run directly)")
+    probe = subprocess.run(AS_A_CONTAINERS_ROOT + [sys.executable, "-c", "from prtgrade import "
+                           "sandbox; print(sandbox.mechanism(), sandbox.can_budget())"],
+                           capture_output=True, text=True, timeout=60)
+    if probe.stdout.split() != ["bwrap-userns", "False"]:
+        pytest.skip(f"a container's root gets no bwrap-userns here: {probe.stdout}{probe.stderr}"
+                    " (user namespaces refused?)")
+    here = Path(__file__).parent
+    r = subprocess.run(AS_A_CONTAINERS_ROOT + [
+        sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-m", "container",
+        "-k", "not unshare", str(here / "test_sandbox.py"), str(here / "test_attacks.py")],
+        capture_output=True, text=True, timeout=600, cwd=here.parents[1])
+    tail = (r.stdout + r.stderr)[-6000:]
+    assert r.returncode == 0 and " passed" in r.stdout and "skipped" not in r.stdout, tail

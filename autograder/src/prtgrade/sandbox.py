@@ -55,6 +55,7 @@ Their public names are importable from here too.
 """
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 import pwd
@@ -110,12 +111,14 @@ class Limits:
 @dataclass
 class View:
     """What a bwrap step sees besides the system: host paths bound at the same absolute paths,
-    read-only (`ro`) or writable (`rw`). `tmp`: a host directory (inside a budget) bound as
+    read-only (`ro`) or writable (`rw`). `tmp`: a host directory (inside a budget, or inside the
+    counted directory where the grader cannot count a private tmpfs: counted_tmp()) bound as
     /tmp; None gives a private tmpfs of Limits.tmp_bytes."""
 
     ro: list[Path] = field(default_factory=list)
     rw: list[Path] = field(default_factory=list)
     tmp: Path | None = None
+    tmp_always: bool = False  # bind tmp even where a view path lies under the host's /tmp
 
 
 @dataclass
@@ -239,7 +242,8 @@ def bwrap_command(argv: list[str], cwd: Path, view: View, limits: Limits, mech: 
     paths = [Path(p) for p in view.ro + view.rw]
     # /tmp first. A view path under the host's /tmp (tests, a state dir in /tmp) is bound
     # inside a private tmpfs; otherwise the step's /tmp is view.tmp, inside its budget.
-    if view.tmp is not None and not any(p.parts[:2] == ("/", "tmp") for p in paths):
+    if view.tmp is not None and (view.tmp_always
+                                 or not any(p.parts[:2] == ("/", "tmp") for p in paths)):
         cmd += ["--bind", str(view.tmp), "/tmp"]
     else:
         cmd += ["--perms", "1777", "--size", str(limits.tmp_bytes), "--tmpfs", "/tmp"]
@@ -289,6 +293,87 @@ def _bwrap_works(mech: str) -> bool:
                       ) and (d / "ok").is_file()
     finally:
         shutil.rmtree(d, ignore_errors=True)
+
+
+@lru_cache(maxsize=1)
+def private_tmp_visible() -> bool:
+    """Whether this grader can count a bubblewrap step's private /tmp (a statvfs through
+    /proc/PID/root, which needs CAP_SYS_PTRACE over a step of another uid: a Docker
+    container's root lacks it). Probed once, with a step that sleeps; False where bubblewrap
+    does not run. Where it is False, run_step gives a counted step a /tmp inside its counted
+    directory instead (counted_tmp)."""
+    if not uses_bwrap():
+        return False
+    d = Path(tempfile.mkdtemp(prefix="prtgrade-probe-"))
+    info_r, info_w = os.pipe()
+    proc = None
+    try:
+        os.chmod(d, 0o777)
+        cmd = bwrap_command(["/bin/sh", "-c", f": > {d}/up; exec sleep 20"], d, View(rw=[d]),
+                            Limits(timeout_s=20), mechanism(), info_fd=info_w)
+        proc = subprocess.Popen(cmd, cwd=d, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                                stderr=subprocess.DEVNULL, pass_fds=(info_w,),
+                                start_new_session=True)
+        os.close(info_w)
+        info_w = None
+        pid = _read_child_pid(info_r, 10.0)
+        info_r = None
+        end = time.monotonic() + 10.0  # until its mounts are made (the info comes first)
+        while pid is not None and not (d / "up").exists() and time.monotonic() < end:
+            time.sleep(0.005)
+        if pid is None or not (d / "up").exists():
+            return False
+        try:
+            return (os.stat(f"/proc/{pid}/root/tmp").st_dev != os.stat("/tmp").st_dev
+                    and os.statvfs(f"/proc/{pid}/root/tmp").f_files > 0)
+        except OSError:
+            return False
+    except OSError:
+        return False
+    finally:
+        for fd in (info_r, info_w):
+            if fd is not None:
+                os.close(fd)
+        if proc is not None:
+            try:
+                os.killpg(proc.pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+            proc.wait()
+        shutil.rmtree(d, ignore_errors=True)
+
+
+def counted_tmp(view: View, quota: Quota | None, cwd: Path) -> Path | None:
+    """The folder a bubblewrap step gets as /tmp inside its counted directory (quota.dirs[0],
+    one of its writable paths), made empty-or-kept and owned by the step's user; None where
+    its private tmpfs is counted (private_tmp_visible) or nothing is counted. Without it, a
+    Docker root's step made 65 536 empty files in its /tmp, uncounted (no CAP_SYS_PTRACE to
+    read that tmpfs's statvfs; bwrap's --tmpfs has no inode limit)."""
+    if (view.tmp is not None or quota is None or not quota.dirs
+            or Path(quota.dirs[0]) not in [Path(p) for p in view.rw] or private_tmp_visible()):
+        return None
+    tmp = Path(quota.dirs[0]) / TMP_NAME
+    try:
+        os.mkdir(tmp, 0o700)
+    except FileExistsError:
+        if not os.path.isdir(tmp) or os.path.islink(tmp):  # never chown through a link
+            os.unlink(tmp)
+            os.mkdir(tmp, 0o700)
+    user = step_user(cwd)
+    if user is not None:
+        os.chown(tmp, user[0], user[1], follow_symlinks=False)
+    os.chmod(tmp, 0o700)  # a folder, not a link (above); nothing of a step runs now
+    return tmp
+
+
+def _remove_counted_tmp(tmp: Path) -> None:
+    """What a step left in its counted /tmp, gone (flattened first: a chain of 2100 folders
+    made shutil.rmtree raise RecursionError)."""
+    if os.path.islink(tmp):
+        os.unlink(tmp)
+        return
+    flatten(tmp)
+    shutil.rmtree(tmp, ignore_errors=True)
 
 
 @lru_cache(maxsize=1)
@@ -663,12 +748,16 @@ def run_step(argv: list[str], cwd: Path, limits: Limits | None = None,
     cwd = Path(cwd)
     full_env = clean_env(env, home=str(cwd))
     info_r = info_w = seccomp_fd = None
+    own_tmp: Path | None = None  # counted_tmp(): removed after the step
     fallback = False
     case_uid: tuple[int, int] | None = None  # the fallback's case identity: reaped after it
     if trusted:
         cmd = list(argv)
     elif uses_bwrap() and not network:
         view = view or View(rw=[cwd])
+        own_tmp = counted_tmp(view, quota, cwd)
+        if own_tmp is not None:
+            view = dataclasses.replace(view, tmp=own_tmp, tmp_always=True)
         info_r, info_w = os.pipe()
         filt = step_filter()
         if filt is not None:
@@ -699,6 +788,8 @@ def run_step(argv: list[str], cwd: Path, limits: Limits | None = None,
                 for fd in (info_r, info_w, seccomp_fd):
                     if fd is not None:
                         os.close(fd)
+                if own_tmp is not None:
+                    _remove_counted_tmp(own_tmp)
                 return StepResult(list(argv), 127, "", f"could not start: {e}", 0.0)
             if seccomp_fd is not None:
                 os.close(seccomp_fd)
@@ -724,6 +815,8 @@ def run_step(argv: list[str], cwd: Path, limits: Limits | None = None,
                 _wait_namespace_gone(ns_pid)
             if case_uid is not None:
                 kill_uid(case_uid)
+            if own_tmp is not None:
+                _remove_counted_tmp(own_tmp)
         seconds = time.monotonic() - start
         rc = proc.returncode
         sig = ""
