@@ -398,7 +398,7 @@ def test_as_a_containers_root():
     files in the step's /tmp went uncounted (65 536 made: without CAP_SYS_PTRACE the grader
     cannot statvfs the step's private tmpfs; it is a folder of the counted directory now)."""
     if os.geteuid() != 0 or sandbox.mechanism() != "bwrap":
-        pytest.skip(f"needs a full root grader to simulate a container's (mechanism here: "
+        pytest.skip(f"needs a full root grader to simulate a container's root (mechanism here: "
                     f"{sandbox.mechanism()}; as a container's root these tests run directly)")
     probe = subprocess.run(AS_A_CONTAINERS_ROOT + [sys.executable, "-c", "from prtgrade import "
                            "sandbox; print(sandbox.mechanism(), sandbox.can_budget())"],

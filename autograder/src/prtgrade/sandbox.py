@@ -35,6 +35,9 @@ What a step gets under bwrap (docs/instructor-guide.md, "Safety"):
     under the host's /tmp); without mount rights /tmp is such a private tmpfs, and it and the
     case directory are counted while the step runs (Quota, every WATCH_S: killed once past
     CASE_INODES files or CASE_BUDGET bytes) and once more after it (runner.run_untrusted);
+    a grader that cannot see into the step's namespace to count that tmpfs (a Docker root:
+    no CAP_SYS_PTRACE, private_tmp_visible) gives it a /tmp inside the case directory
+    instead (counted_tmp);
   * a seccomp filter (no_userns_filter, the fallback too): no new user namespace, so no
     mount of its own (a tmpfs of half the RAM outside every budget, before);
   * rlimits (prlimit): RLIMIT_AS, RLIMIT_FSIZE (largest file, stdout/stderr included),
