@@ -401,11 +401,13 @@ def test_as_a_containers_root():
         pytest.skip(f"needs a full root grader to simulate a container's root (mechanism here: "
                     f"{sandbox.mechanism()}; as a container's root these tests run directly)")
     probe = subprocess.run(AS_A_CONTAINERS_ROOT + [sys.executable, "-c", "from prtgrade import "
-                           "sandbox; print(sandbox.mechanism(), sandbox.can_budget())"],
+                           "sandbox; print(sandbox.mechanism(), sandbox.can_budget(), "
+                           "sandbox.private_tmp_visible())"],
                            capture_output=True, text=True, timeout=60)
-    if probe.stdout.split() != ["bwrap-userns", "False"]:
+    if probe.stdout.split()[:2] != ["bwrap-userns", "False"]:
         pytest.skip(f"a container's root gets no bwrap-userns here: {probe.stdout}{probe.stderr}"
                     " (user namespaces refused?)")
+    assert probe.stdout.split()[2] == "False", probe.stdout  # no CAP_SYS_PTRACE: counted_tmp
     here = Path(__file__).parent
     r = subprocess.run(AS_A_CONTAINERS_ROOT + [
         sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-m", "container",
@@ -413,3 +415,23 @@ def test_as_a_containers_root():
         capture_output=True, text=True, timeout=600, cwd=here.parents[1])
     tail = (r.stdout + r.stderr)[-6000:]
     assert r.returncode == 0 and " passed" in r.stdout and "skipped" not in r.stdout, tail
+
+
+def test_a_tmp_the_grader_cannot_see_into_is_counted(sandbox_dir, monkeypatch):
+    """Where the grader cannot statvfs a step's private tmpfs (no CAP_SYS_ADMIN's budget and
+    no CAP_SYS_PTRACE: a Docker root), the step's /tmp is a folder of its counted directory:
+    300 files made in /tmp pass a quota of 100 and are refused; the folder is gone after.
+    (Uncounted, a shell loop made 65 536 there.)"""
+    if not sandbox.uses_bwrap():
+        pytest.skip(f"bubblewrap cannot create namespaces here (mechanism: {sandbox.mechanism()})")
+    from prtgrade import sandbox_quota
+
+    monkeypatch.setattr(sandbox_quota, "private_tmp_usage", lambda pid: (0, 0))  # blind, as there
+    monkeypatch.setattr(sandbox, "private_tmp_visible", lambda: False)
+    quota = sandbox.Quota([sandbox_dir], files=100)
+    r = run_step(["sh", "-c", "i=0; while [ $i -lt 300 ]; do : > /tmp/f$i; i=$((i+1)); done; "
+                  "sleep 2; ls /tmp | wc -l"], cwd=sandbox_dir, quota=quota)
+    assert "created more than 100 files" in r.refused, r.describe() + r.tail()
+    assert not (sandbox_dir / sandbox.TMP_NAME).exists()
+    r = run_step(["sh", "-c", "echo x > /tmp/a && cat /tmp/a"], cwd=sandbox_dir, quota=quota)
+    assert r.ok and r.stdout.strip() == "x", r.describe() + r.tail()
