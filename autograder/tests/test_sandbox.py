@@ -435,3 +435,21 @@ def test_a_tmp_the_grader_cannot_see_into_is_counted(sandbox_dir, monkeypatch):
     assert not (sandbox_dir / sandbox.TMP_NAME).exists()
     r = run_step(["sh", "-c", "echo x > /tmp/a && cat /tmp/a"], cwd=sandbox_dir, quota=quota)
     assert r.ok and r.stdout.strip() == "x", r.describe() + r.tail()
+
+
+@pytest.mark.container
+def test_a_view_the_step_cannot_reach_is_the_graders_fault(tmp_path):
+    """Under bwrap-userns as root (a container) the step binds its view as its own user: with
+    the case under a folder that user may not search (pytest's 0700 /tmp/pytest-of-root, a
+    checkout in /root), bwrap said "Can't find source path …: Permission denied" and exited 1:
+    read as the student's exit status, every step of every student failed. It is a
+    ViewUnreachable (a grader error: not your fault) naming the folder now."""
+    if os.geteuid() != 0 or sandbox.mechanism() != "bwrap-userns":
+        pytest.skip(f"only bwrap-userns as root binds as the step's user (here: "
+                    f"{sandbox.mechanism()}; test_as_a_containers_root runs it as such a root)")
+    work = tmp_path / "case"
+    work.mkdir()
+    sandbox.give_to_sandbox(work)
+    locked = next(p for p in reversed(work.parents) if p.stat().st_mode & 0o001 == 0)
+    with pytest.raises(sandbox.ViewUnreachable, match=f"cannot reach {work}: {locked} "):
+        py("print('hello')", work)

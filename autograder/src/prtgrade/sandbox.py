@@ -225,6 +225,44 @@ def step_filter() -> bytes | None:
     return filt
 
 
+class ViewUnreachable(ValueError):
+    """A view path that a bwrap-userns step's user cannot reach: the grader's set-up, never the
+    student's fault (bwrap failed with "Can't find source path …: Permission denied", read as
+    the student's exit status 1 in every step)."""
+
+
+def _unreachable(path: Path, user: tuple[int, int]) -> str:
+    """The first folder on the way to path that user may not search (mode bits; a folder with
+    an ACL is taken as searchable), or ""."""
+    for d in reversed(Path(os.path.realpath(path)).parents):
+        try:
+            st = os.stat(d)
+        except OSError:
+            return str(d)
+        try:
+            if "system.posix_acl_access" in os.listxattr(d):
+                continue
+        except OSError:
+            pass  # no extended attributes here: the mode bits say it
+        bit = (0o100 if st.st_uid == user[0] else 0o010 if st.st_gid == user[1] else 0o001)
+        if not st.st_mode & bit:
+            return f"{d} (mode {st.st_mode & 0o7777:04o}, owner uid {st.st_uid})"
+    return ""
+
+
+def check_view(view: View, cwd: Path, user: tuple[int, int]) -> None:
+    """ViewUnreachable unless user (a bwrap-userns step's, who binds the view itself) may
+    reach every view path and cwd."""
+    for p in [cwd, *view.ro, *view.rw] + ([view.tmp] if view.tmp is not None else []):
+        bad = _unreachable(Path(p), user)
+        if bad:
+            raise ViewUnreachable(
+                f"the sandbox user (uid {user[0]}) cannot reach {p}: {bad} is not searchable "
+                "by it. Under bwrap-userns (root without CAP_SYS_ADMIN: a container) the step "
+                "binds its view as that user: make the folders on the way traversable "
+                "(chmod o+x) or put the state elsewhere ($PRTGRADE_STATE)")
+
+
 def bwrap_command(argv: list[str], cwd: Path, view: View, limits: Limits, mech: str,
                   info_fd: int | None = None, seccomp_fd: int | None = None) -> list[str]:
     """The full command line of a step under mech ("bwrap" or "bwrap-userns"); seccomp_fd:
@@ -758,6 +796,9 @@ def run_step(argv: list[str], cwd: Path, limits: Limits | None = None,
         cmd = list(argv)
     elif uses_bwrap() and not network:
         view = view or View(rw=[cwd])
+        user = step_user(cwd)
+        if mechanism() == "bwrap-userns" and user is not None:
+            check_view(view, cwd, user)
         own_tmp = counted_tmp(view, quota, cwd)
         if own_tmp is not None:
             view = dataclasses.replace(view, tmp=own_tmp, tmp_always=True)
