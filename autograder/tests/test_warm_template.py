@@ -105,10 +105,16 @@ def snapshot(d: Path) -> dict[str, tuple[int, int]]:
 
 
 @pytest.fixture(scope="module")
-def warm(tmp_path_factory):
+def warm():
     """A small repository after `make build`, its slot prepared (the template built); the
-    tests that build the student's code restore the slot."""
-    root = small_repo(tmp_path_factory.mktemp("warm") / "repo")
+    tests that build the student's code restore the slot. In a 0755 folder, not pytest's
+    (under a 0700 /tmp/pytest-of-root): a container's root binds the view as the step's user."""
+    import shutil
+    import tempfile
+
+    top = Path(tempfile.mkdtemp(prefix="prtgrade-warm-"))
+    os.chmod(top, 0o755)
+    root = small_repo(top / "repo")
     with pytest.MonkeyPatch.context() as mp:
         mp.setenv("PRTGRADE_STATE", str(root / ".cache" / "prtgrade"))
         mp.delenv("PRTGRADE_CCACHE", raising=False)
@@ -119,6 +125,7 @@ def warm(tmp_path_factory):
         log: list[str] = []
         slot.prepare(log, say=lambda line: None)
         yield root, slot, (before, stats(root)), log
+    shutil.rmtree(top, ignore_errors=True)
 
 
 # --- the template is served from make build's cache ------------------------------------------
