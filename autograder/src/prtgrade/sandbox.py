@@ -346,18 +346,20 @@ def private_tmp_visible() -> bool:
     if not uses_bwrap():
         return False
     d = Path(tempfile.mkdtemp(prefix="prtgrade-probe-"))
-    info_r, info_w = os.pipe()
+    pipe = os.pipe()
+    info_r: int | None = pipe[0]
+    info_w: int | None = pipe[1]
     proc = None
     try:
         os.chmod(d, 0o777)
         cmd = bwrap_command(["/bin/sh", "-c", f": > {d}/up; exec sleep 20"], d, View(rw=[d]),
                             Limits(timeout_s=20), mechanism(), info_fd=info_w)
         proc = subprocess.Popen(cmd, cwd=d, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                                stderr=subprocess.DEVNULL, pass_fds=(info_w,),
+                                stderr=subprocess.DEVNULL, pass_fds=pipe[1:],
                                 start_new_session=True)
-        os.close(info_w)
+        os.close(pipe[1])
         info_w = None
-        pid = _read_child_pid(info_r, 10.0)
+        pid = _read_child_pid(pipe[0], 10.0)
         info_r = None
         end = time.monotonic() + 10.0  # until its mounts are made (the info comes first)
         while pid is not None and not (d / "up").exists() and time.monotonic() < end:
