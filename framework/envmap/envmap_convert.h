@@ -24,7 +24,8 @@
 
 namespace prt {
 
-/// L(ω) for a unit direction ω, linear RGB.
+/// L(ω) for a unit direction ω, linear RGB. The bakes call it from several threads at once
+/// (core/parallel.h, rows in parallel): it must not write shared state.
 using RadianceFn = std::function<glm::dvec3(const glm::dvec3&)>;
 
 /// `fn` baked into a cubemap with face_res² texels per face (ss×ss weighted sub-samples per

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <numbers>
 #include <vector>
 
@@ -111,6 +112,37 @@ TEST(EnvmapConvert, ColoredFacesLandOnTheRightSide) {
   EXPECT_NEAR(ll.pixels()[3 * (16 * 64 + 48) + 1], 0.0, 1e-6);
   EXPECT_NEAR(ll.pixels()[3 * (16 * 64 + 16)], 0.0, 1e-6);
   EXPECT_NEAR(ll.pixels()[3 * (16 * 64 + 16) + 2], 1.0, 1e-6);
+}
+
+}  // namespace
+}  // namespace prt
+
+namespace prt {
+namespace {
+
+// The bakes run rows in parallel: the texels must not depend on the thread count (each texel is
+// its own sum). One thread against four, bit for bit, both layouts.
+TEST(EnvmapConvert, BakesAreTheSameOnAnyNumberOfThreads) {
+  const RadianceFn fn = disc(glm::dvec3(0.3, 0.8, -0.5), 7.0);
+  auto bake_both = [&](const char* threads) {
+    setenv("PRTLAB_THREADS", threads, 1);
+    std::vector<EnvMap> m;
+    m.push_back(bake_latlong(96, 48, 3, fn, "test"));
+    m.push_back(bake_cubemap(24, 3, fn, "test"));
+    unsetenv("PRTLAB_THREADS");
+    return m;
+  };
+  const std::vector<EnvMap> one = bake_both("1"), four = bake_both("4");
+  for (size_t k = 0; k < one.size(); ++k) {
+    ASSERT_EQ(one[k].texel_count(), four[k].texel_count());
+    size_t lit = 0;
+    for (size_t i = 0; i < one[k].texel_count(); ++i) {
+      const glm::dvec3 a = one[k].texel(i).radiance, b = four[k].texel(i).radiance;
+      ASSERT_TRUE(a == b) << "map " << k << ", texel " << i;
+      lit += a.x > 0;
+    }
+    EXPECT_GT(lit, 0u) << "map " << k << " never saw the light";
+  }
 }
 
 }  // namespace
