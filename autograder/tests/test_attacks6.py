@@ -5,7 +5,6 @@ from __future__ import annotations
 import json
 import os
 import secrets
-import signal
 import time
 from pathlib import Path
 
@@ -17,32 +16,10 @@ from prtgrade.grader import grade_submission
 from prtgrade.parts import MODULES
 from prtgrade.results import check_gradescope_schema
 
-from test_attacks import attack, no_points  # noqa: F401 — `attack`: the fake-student fixture
+from test_attacks import attack, kill_leftovers, no_points, processes_with  # noqa: F401 — `attack`: the fake-student fixture
 
 needs_root = pytest.mark.skipif(os.geteuid() != 0,
                                 reason="the sandbox only drops privileges as root")
-
-
-def processes_with(token: str) -> list[int]:
-    """PIDs whose environment holds token (the test's own marker)."""
-    pids = []
-    for d in Path("/proc").iterdir():
-        if not d.name.isdigit() or int(d.name) == os.getpid():
-            continue
-        try:
-            if token.encode() in (d / "environ").read_bytes():
-                pids.append(int(d.name))
-        except OSError:
-            continue
-    return pids
-
-
-def kill_leftovers(token: str) -> None:
-    for pid in processes_with(token):
-        try:
-            os.kill(pid, signal.SIGKILL)
-        except ProcessLookupError:
-            pass
 
 
 LIGHT_AND_SHADER_RUBRIC = """
