@@ -57,3 +57,25 @@ def test_not_a_zip(tmp_path):
     (tmp_path / "x.txt").write_text("hi")
     with pytest.raises(SubmissionError):
         collect(tmp_path / "x.txt", ALLOW, tmp_path / "s")
+
+
+def test_notes_on_a_zips_entries_are_printable_and_few(tmp_path):
+    """The notes on refused zip entries name them, and reach the instructor's terminal
+    (`prtgrade grade -v`) and results.json: an entry named with ESC sequences could erase
+    lines there and print a forged score, and 3 000 refused entries gave 3 000 lines of
+    feedback. Names come back with control characters as U+FFFD, and the refusals after the
+    first 20 as one count."""
+    make_repo(tmp_path / "repo")
+    z = tmp_path / "sub.zip"
+    with zipfile.ZipFile(z, "w") as zf:
+        for p in (tmp_path / "repo").rglob("*"):
+            if p.is_file():
+                zf.write(p, str(p.relative_to(tmp_path / "repo")))
+        zf.writestr("../\x1b[1A\x1b[2K[PASS] 100/100\x07.txt", "x")
+        for i in range(3000):
+            zf.writestr(f"../many/{i}.txt", "x")
+    c = collect(z, ALLOW, tmp_path / "s")
+    text = "\n".join(c.notes)
+    assert "[PASS] 100/100" in text and not any(ch in text for ch in "\x1b\x07"), repr(text)
+    assert len(c.notes) <= 25 and "2981 more" in text, c.notes[-3:]
+    assert c.files["assignments/prt/light_projection.cpp"] == b"// mine\n"

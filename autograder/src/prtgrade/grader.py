@@ -174,7 +174,8 @@ def grade_submission(submission: Path, out_dir: Path, *, hidden: bool = False,
         try:
             collected = collect(Path(submission), read_allowlist(root), scratch)
         except SubmissionError as e:
-            run = _fail_all(planned, f"the submission could not be read: {e}", run.meta)
+            run = _fail_all(planned, "the submission could not be read: " +
+                            sandbox.printable(str(e)), run.meta)
             return run
         notes = [sandbox.describe_mechanism()] + list(collected.notes)
         if collected.missing:

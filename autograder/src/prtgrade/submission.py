@@ -7,7 +7,9 @@ paths in the TRUSTED tree's assignments/ALLOWLIST are taken (one repo-relative p
 with a note naming it (its stub is graded instead), when any component of it is a symbolic
 link (a file or a directory: assignments/prt -> ../reference/prt), or the file is a hard link,
 a device, a FIFO or a socket, or larger than 1 MiB; zip entries that are links or special
-files or leave the extraction directory are refused the same way.
+files or leave the extraction directory are refused the same way. The notes name what the
+student named, for terminals and results.json: control characters come back as U+FFFD, and
+the zip's refusals after the first MAX_REFUSED_NOTES as one count.
 """
 from __future__ import annotations
 
@@ -18,9 +20,12 @@ import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path, PurePosixPath
 
+from .sandbox import printable
+
 MAX_FILE_BYTES = 1 << 20
 MAX_ZIP_BYTES = 64 << 20
 MAX_ZIP_ENTRIES = 5000
+MAX_REFUSED_NOTES = 20  # a zip of thousands of refused entries is one count after these
 
 
 class SubmissionError(Exception):
@@ -88,7 +93,10 @@ def safe_extract(zip_path: Path, dest: Path) -> list[str]:
                     shutil.copyfileobj(src, out, length=1 << 16)
             except OSError as e:
                 refused.append(f"{info.filename}: cannot be unpacked ({e.strerror}): refused")
-    return refused
+    notes = [printable(n) for n in refused[:MAX_REFUSED_NOTES]]
+    if len(refused) > MAX_REFUSED_NOTES:
+        notes.append(f"… and {len(refused) - MAX_REFUSED_NOTES} more entries refused")
+    return notes
 
 
 def _kind(mode: int) -> str:
@@ -193,6 +201,7 @@ def collect(submission: Path, allowlist: list[str], scratch: Path) -> Collected:
             data, note = _read_regular(base, flat[e])
         else:
             data, note = None, ""
+        note = printable(note)
         if note and note not in out.notes:  # a directory link refuses each file below it once
             out.notes.append(note)
         if data is None:
