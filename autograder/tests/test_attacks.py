@@ -36,6 +36,12 @@ needs_root = pytest.mark.skipif(os.geteuid() != 0, reason="the sandbox only drop
 needs_bwrap = pytest.mark.skipif(
     not (sandbox.uses_bwrap() or UNSKIPPED), reason="bubblewrap cannot create namespaces on this "
     f"machine (mechanism: {sandbox.mechanism()}); the fallback does not stop this attack")
+# A step sees only its view: bubblewrap's namespaces, or the fallback's Landlock ruleset
+# (sandbox_landlock: Gradescope's container, where no namespace can be made).
+needs_view = pytest.mark.skipif(
+    not (sandbox.uses_bwrap() or sandbox.landlock_works() or UNSKIPPED),
+    reason=f"neither bubblewrap nor Landlock here (mechanism: {sandbox.mechanism()}): the "
+    "fallback's step sees every file its user may read")
 needs_budget = pytest.mark.skipif(
     not (sandbox.uses_bwrap() and sandbox.can_budget() or UNSKIPPED),
     reason="a write budget needs bubblewrap and mount rights (root with CAP_SYS_ADMIN)")
@@ -134,7 +140,7 @@ def checkout_reference() -> Path | None:
 
 @needs_root
 @pytest.mark.skipif(checkout_reference() is None, reason="build/bin/prtlab-ref not built")
-@needs_bwrap
+@needs_view
 def test_exec_of_the_reference_binary(attack):
     """The rotation part once execv'd build/bin/prtlab-ref (world-executable in the checkout)
     and scored full marks with no code of its own."""
@@ -179,8 +185,9 @@ def each_sandbox(request, monkeypatch):
     """The test under bubblewrap (where it runs here) and under the fallback (forced)."""
     if request.param == "bwrap" and not (sandbox.uses_bwrap() or UNSKIPPED):
         pytest.skip(f"bubblewrap cannot create namespaces here (mechanism: {sandbox.mechanism()})")
-    if request.param == "unshare" and not (sandbox.unshare_works() or UNSKIPPED):
-        pytest.skip("the fallback has no namespaces here")
+    if request.param == "unshare" and not (sandbox.unshare_works() or UNSKIPPED
+                                           or sandbox.sandbox_user() is not None):
+        pytest.skip("the fallback has no namespaces here, nor a uid of its own per case")
     monkeypatch.setattr(sandbox, "mechanism", forced(request.param))
     return request.param
 
@@ -258,8 +265,9 @@ def test_write_to_run_lock_does_not_persist(attack, monkeypatch, mech):
     private tmpfs like its /tmp (it was the host's: the file stayed)."""
     if mech == "bwrap" and not (sandbox.uses_bwrap() or UNSKIPPED):
         pytest.skip(f"bubblewrap cannot create namespaces here (mechanism: {sandbox.mechanism()})")
-    if mech == "unshare" and not (sandbox.private_tmp_works() or UNSKIPPED):
-        pytest.skip("the fallback has no mount namespace here (no CAP_SYS_ADMIN)")
+    if mech == "unshare" and not (sandbox.private_tmp_works() or sandbox.landlock_works()
+                                  or UNSKIPPED):
+        pytest.skip("the fallback has no mount namespace here (no CAP_SYS_ADMIN) nor Landlock")
     monkeypatch.setattr(sandbox, "mechanism", forced(mech))
     name = f"prtgrade-attack-{secrets.token_hex(4)}"
     try:
@@ -273,14 +281,16 @@ def test_write_to_run_lock_does_not_persist(attack, monkeypatch, mech):
 
 
 @needs_root
-@needs_bwrap
+@needs_view
 @pytest.mark.container
 def test_read_of_another_slots_tree(attack):
-    """The escapee read the next student's source in slot-0/tree; a step sees no other slot."""
+    """The escapee read the next student's source in slot-0/tree; a step sees no other slot
+    (the fallback in a container: the tree is world-readable, Landlock hides it)."""
     f = attack.state / "slot-1" / "tree" / "assignments" / "prt" / "light_projection.cpp"
     doc, _ = attack(f'cat {f} >&2; exit 4')
     text = no_points(doc)
-    assert attack.secret not in text and "No such file" in text, text
+    assert attack.secret not in text and ("No such file" in text or "Permission denied" in text
+                                          and sandbox.landlock_works()), text
 
 
 def test_planted_symlink_to_the_expected_data_is_refused(attack):
@@ -295,7 +305,7 @@ def test_planted_symlink_to_the_expected_data_is_refused(attack):
 
 @pytest.mark.slow
 @needs_root
-@needs_bwrap
+@needs_view
 @pytest.mark.skipif(not (REPO / "reference" / "prt" / "light_projection.cpp").is_file(),
                     reason="no reference/ in this tree (a student release)")
 def test_include_of_the_reference_by_absolute_path(tmp_path):
@@ -347,15 +357,21 @@ def test_a_flood_of_empty_files_without_mount_rights(attack, no_mount_rights, wh
     kernel memory each, millions before the 180 s timeout). Now the step's directory and its
     private /tmp are counted while it runs and it is killed past sandbox.CASE_INODES files;
     the fallback's private /tmp (mounted by its own namespace) is a tmpfs of that many."""
+    refused_tmp = False  # the fallback without a private /tmp: Landlock refuses the host's
     if (no_mount_rights == "unshare" and where.startswith("/tmp") and not UNSKIPPED
             and not sandbox.private_tmp_works()):
-        pytest.skip("the fallback without CAP_SYS_ADMIN (a container's root where bubblewrap "
-                    "cannot run) has no private /tmp: the host's is not counted (documented in "
-                    "docs/instructor-guide.md, Safety)")
+        if not sandbox.landlock_works():
+            pytest.skip("the fallback without CAP_SYS_ADMIN (a container's root where "
+                        "bubblewrap cannot run) and without Landlock has no private /tmp: the "
+                        "host's is not counted (documented in docs/instructor-guide.md, Safety)")
+        refused_tmp = True
     n = 4 * sandbox.CASE_INODES
     doc, _ = attack(FLOOD.format(d=where, n=n))
     text = no_points(doc)
     made = most_files_made(text)
+    if refused_tmp:
+        assert made == 0 and "/tmp/flood" in text and "Permission denied" in text, text
+        return
     assert f"stopped at {n}" not in text and made < 2 * sandbox.CASE_INODES, (made, text)
     full = re.search(r"/f(\d+): No space left on device", text)
     assert (f"more than {sandbox.CASE_INODES} files" in text
@@ -519,8 +535,10 @@ def test_a_later_step_cannot_read_an_earlier_cases_directory(sandbox_dir, tmp_pa
     monkeypatch.setenv("PRTGRADE_STATE", str(state))
     exe = sandbox_dir / "fake" / "bin" / "prtlab"  # its view: sandbox_dir/fake
     exe.parent.mkdir(parents=True)
-    exe.write_text("#!/bin/sh\n" + OUT_ARG + 'echo "read=$(cat "$PWD"/../1-*/env.exr | wc -c)" '
-                   '>&2; exit 4\n')
+    # The first case's directory by name (a glob needs its parent listed, which Landlock and
+    # bubblewrap's view may not allow).
+    exe.write_text("#!/bin/sh\n" + OUT_ARG + 'echo "read=$(cat "$PWD"/../1-light-constant/env.exr '
+                   '| wc -c)" >&2; exit 4\n')
     exe.chmod(0o755)
     (tmp_path / "sub").mkdir()
     grade_submission(tmp_path / "sub", tmp_path / "out", rubric_path=rubric, student_binary=exe,

@@ -314,16 +314,20 @@ def test_sysv_ipc_objects_die_with_the_step(sandbox_dir, monkeypatch, mech):
     """A SysV shared memory segment outlives the process that made it (until IPC_RMID): the
     fallback's step made one of 1 GiB that stayed on the host after the step (memory up to
     kernel.shmall once touched, a channel to the next step). Each step has its own IPC
-    namespace now, under the fallback too."""
+    namespace now, under the fallback too; where the fallback can make none (Docker's default
+    seccomp profile), its seccomp filter refuses them."""
     if mech == "bwrap" and not sandbox.uses_bwrap():
         pytest.skip(f"bubblewrap cannot create namespaces here (mechanism: {sandbox.mechanism()})")
-    if mech == "unshare" and not sandbox.unshare_works():
-        pytest.skip("this machine refuses namespaces to the fallback too")
+    bare = mech == "unshare" and not sandbox.unshare_works()  # Docker's seccomp profile
+    if bare and sandbox.step_filter(bare=True) is None:
+        pytest.skip("this machine refuses namespaces to the fallback too, and seccomp")
     monkeypatch.setattr(sandbox, "mechanism", forced(mech))
     before = {k: _sysv_ids(k) for k in ("shm", "sem", "msg")}
     r = run_step(["sh", "-c", "ipcmk -M 1073741824 && ipcmk -S 1 && ipcmk -Q"], cwd=sandbox_dir)
     try:
-        assert r.ok, r.describe() + r.tail()
+        # Without an IPC namespace (the bare fallback) making them fails (seccomp): the
+        # segment stayed on the host before.
+        assert r.ok != bare, r.describe() + r.tail()
         for k in before:
             assert _sysv_ids(k) == before[k], (k, r.stdout)
     finally:
@@ -411,10 +415,50 @@ def test_as_a_containers_root():
     here = Path(__file__).parent
     r = subprocess.run(AS_A_CONTAINERS_ROOT + [
         sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-m", "container",
-        "-k", "not unshare", str(here / "test_sandbox.py"), str(here / "test_attacks.py")],
+        "-k", "not unshare", str(here / "test_sandbox.py"), str(here / "test_attacks.py"),
+        str(here / "test_attacks_docker.py")],
         capture_output=True, text=True, timeout=600, cwd=here.parents[1])
     tail = (r.stdout + r.stderr)[-6000:]
     assert r.returncode == 0 and " passed" in r.stdout and "skipped" not in r.stdout, tail
+
+
+@pytest.mark.skipif(not shutil.which("setpriv"), reason="setpriv (util-linux) missing")
+def test_under_dockers_default_seccomp():
+    """The tests marked `container` once more, as a Docker container's root under Docker's
+    default seccomp profile too (docker_seccomp.py: no namespace without CAP_SYS_ADMIN), which
+    is what Gradescope's containers most likely run: there bwrap and unshare both fail, the
+    fallback grades with none of its namespaces, and test_as_a_containers_root never saw it.
+    In that mode a step reached the network, wrote the host's /tmp, /var/tmp and /dev/shm
+    (uncounted, kept, read by the next case), read the state's other folders, and
+    results.json's first line said "no network" (test_attacks_docker.py). Tests of bubblewrap
+    alone skip there; nothing may fail."""
+    from docker_seccomp import loader_prefix
+
+    if os.geteuid() != 0 or not sandbox.is_root():
+        pytest.skip("needs a root grader to simulate a container's root")
+    prefix = loader_prefix(sys.executable)
+    if prefix is None:
+        pytest.skip("the simulated profile has syscall numbers for x86_64 only")
+    docker = prefix + AS_A_CONTAINERS_ROOT
+    probe = subprocess.run(docker + [sys.executable, "-c", "from prtgrade import sandbox; "
+                           "print(sandbox.mechanism(), sandbox.unshare_works(), "
+                           "sandbox.landlock_works()); print(sandbox.describe_mechanism())"],
+                           capture_output=True, text=True, timeout=120)
+    words = probe.stdout.split()
+    if probe.returncode != 0 or words[:2] != ["unshare", "False"]:
+        pytest.skip(f"the simulated profile did not leave the bare fallback: {probe.stdout}"
+                    f"{probe.stderr}")
+    here = Path(__file__).parent
+    r = subprocess.run(docker + [
+        sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-m", "container", "-rs",
+        str(here / "test_sandbox.py"), str(here / "test_attacks.py"),
+        str(here / "test_attacks_docker.py")],
+        capture_output=True, text=True, timeout=600, cwd=here.parents[1])
+    tail = (r.stdout + r.stderr)[-6000:]
+    assert r.returncode == 0 and " passed" in r.stdout and "failed" not in r.stdout, tail
+    if words[2] == "True":  # Landlock: only bubblewrap's own mechanics may skip
+        skips = [ln for ln in r.stdout.splitlines() if ln.startswith("SKIPPED")]
+        assert all("bubblewrap" in ln or "bwrap-userns" in ln for ln in skips), tail
 
 
 def test_a_tmp_the_grader_cannot_see_into_is_counted(sandbox_dir, monkeypatch):

@@ -15,6 +15,9 @@ grader process (`mechanism()`, recorded in results.json's output and the report'
                 root, prlimit. The step then sees the whole file system its user may read;
                 in its own PID namespace nothing outlives it (a setsid() daemon included),
                 where unshare may make one (else a setsid() process escapes the group kill).
+                Where no namespace can be made (Docker's default seccomp profile: Gradescope)
+                a Landlock ruleset gives it bubblewrap's view instead (sandbox_landlock), and
+                seccomp refuses it sockets but AF_UNIX and SysV IPC (no_userns_filter(bare)).
 
 What a step gets under bwrap (docs/instructor-guide.md, "Safety"):
   * its own PID, mount, network, IPC and UTS namespaces (cgroup where the kernel allows);
@@ -52,7 +55,8 @@ This module chooses the mechanism and runs a step (run_step); beside it, one con
   sandbox_budget     the budget tmpfs's mount mechanics (mount, find, release);
   sandbox_quota      the write quota counted while a step runs where no budget tmpfs holds it;
   sandbox_leftovers  what a step left, made safe to walk and read (flatten, scrub);
-  seccomp            the no-user-namespace filter and the fallback's loader for it.
+  seccomp            the no-user-namespace filter and the fallback's loader for it;
+  sandbox_landlock   the fallback's view as a Landlock ruleset (applied by that loader);
   sandbox_identity   the fallback's per-case uids: cases running at once kept apart.
 Their public names are importable from here too.
 """
@@ -75,7 +79,7 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
 
-from . import sandbox_budget, seccomp
+from . import sandbox_budget, sandbox_landlock, seccomp
 from .sandbox_budget import (budget_exhausted as budget_exhausted,
                              budget_mounts as budget_mounts, is_budget as is_budget,
                              release_stale_budgets as release_stale_budgets)
@@ -215,14 +219,34 @@ def _system_args() -> list[str]:
     return args + ["--proc", "/proc", "--dev", "/dev"]
 
 
-@lru_cache(maxsize=1)
-def step_filter() -> bytes | None:
-    """no_userns_filter() where this kernel installs it (probed once: a filter that cannot be
-    loaded would fail every step), else None."""
-    filt = no_userns_filter()
+@lru_cache(maxsize=2)
+def step_filter(bare: bool = False) -> bytes | None:
+    """no_userns_filter(bare) where this kernel installs it (probed once: a filter that
+    cannot be loaded would fail every step), else None."""
+    filt = no_userns_filter(bare)
     if filt is None or not _probe(seccomp.loader_argv(filt) + ["true"]):
         return None
     return filt
+
+
+@lru_cache(maxsize=1)
+def landlock_works() -> bool:
+    """Whether the fallback can give a step its view with Landlock (sandbox_landlock): a
+    kernel with Landlock, the loader able to apply a ruleset (probed once, with a step that
+    writes in its one writable folder). PRTGRADE_NO_LANDLOCK=1 turns it off (the attack
+    tests' "protection off")."""
+    if os.environ.get("PRTGRADE_NO_LANDLOCK") == "1" or sandbox_landlock.abi() < 1:
+        return False
+    filt = step_filter()
+    if filt is None:
+        return False
+    d = Path(tempfile.mkdtemp(prefix="prtgrade-probe-"))
+    try:
+        rules = sandbox_landlock.rules([], [d], ETC_ENTRIES)
+        return _probe(seccomp.loader_argv(filt, rules) + ["/bin/sh", "-c", f": > {d}/ok"]
+                      ) and (d / "ok").is_file()
+    finally:
+        shutil.rmtree(d, ignore_errors=True)
 
 
 class ViewUnreachable(ValueError):
@@ -453,7 +477,13 @@ def describe_mechanism() -> str:
                   "while it runs")
         return (f"Sandbox: bubblewrap ({mechanism()}), {who}: own PID/mount/network/IPC/UTS "
                 f"namespaces, only its slot and case directory visible, {budget}.{userns}")
-    return (f"Sandbox: fallback (unshare/setpriv/prlimit), {who}: no network, but the step sees "
+    net = ("no network" if unshare_works() else
+           "no network socket (a seccomp filter: no namespace could be made)")
+    if landlock_works():
+        return (f"Sandbox: fallback (setpriv/prlimit/Landlock), {who}: {net}; Landlock: only its "
+                f"slot and case directory visible, writes only there (bubblewrap could not run "
+                f"here: no namespaces, so no write budget).{userns}")
+    return (f"Sandbox: fallback (unshare/setpriv/prlimit), {who}: {net}, but the step sees "
             f"the file system its user may read (bubblewrap could not run here).{userns}")
 
 
@@ -538,7 +568,9 @@ def unshare_works() -> bool:
 
 
 def network_isolated() -> bool:
-    return uses_bwrap() or unshare_works()
+    """An empty network namespace (bubblewrap, unshare), or else no socket but AF_UNIX
+    (the fallback's seccomp filter)."""
+    return uses_bwrap() or unshare_works() or step_filter(bare=True) is not None
 
 
 def step_user(cwd: Path) -> tuple[int, int] | None:
@@ -615,22 +647,32 @@ def _preexec(limits: Limits):
 
 
 def wrap_command(argv: list[str], limits: Limits, drop: tuple[int, int] | None,
-                 isolate_net: bool, tmp_keep: list[str] | None = None) -> tuple[list[str], bool]:
+                 isolate_net: bool, tmp_keep: list[str] | None = None,
+                 view: View | None = None, network: bool = False) -> tuple[list[str], bool]:
     """The fallback's command chain  [unshare [--map-current-user] -n -i --]
     [python -c _SECCOMP_LOADER FILTER] [setpriv --reuid U --regid G --clear-groups --]
     prlimit --as --fsize [--nproc] --core=0 -- [PID1_SH] argv.  Done with util-linux tools rather than a preexec_fn: preexec_fn is unsafe while the
     grader runs cases in threads, and the network namespace must be entered while still root.
     tmp_keep (not None: a private /tmp keeping those names) replaces the unshare prefix by
     private_tmp_prefix(), which cuts the network too.
+    view: the paths the step may read and write, with Landlock where it works (landlock_works;
+    the private /tmp and its siblings writable too). network: it may reach the network (else,
+    without isolate_net, socket() of any family but AF_UNIX and SysV IPC fail: seccomp).
     Returns (argv, needs_preexec_fallback)."""
     cmd: list[str] = []
     if tmp_keep is not None:
         cmd += private_tmp_prefix(tmp_keep)
     elif isolate_net:
         cmd += net_prefix()
-    filt = step_filter()
+    filt = step_filter(bare=not (network or isolate_net or tmp_keep is not None))
     if filt is not None:  # after the namespaces (an ordinary user's needs CLONE_NEWUSER)
-        cmd += seccomp.loader_argv(filt)
+        rules = None
+        if view is not None and landlock_works():
+            rw = list(view.rw) + ([view.tmp] if view.tmp is not None else [])
+            if tmp_keep is not None:  # its private /tmp, /var/tmp, /dev/shm, /run/lock
+                rw += [Path(d) for d in ("/tmp", "/var/tmp", "/dev/shm", "/run/lock")]
+            rules = sandbox_landlock.rules(list(view.ro), rw, ETC_ENTRIES)
+        cmd += seccomp.loader_argv(filt, rules)
     if drop is not None:
         cmd += ["setpriv", f"--reuid={drop[0]}", f"--regid={drop[1]}", "--clear-groups", "--"]
     init = PID1_SH if (tmp_keep is not None or isolate_net) and _pid_ns_flags() else []
@@ -658,7 +700,7 @@ mount -t tmpfs -o mode=1777,size=256m,nr_inodes=@INODES@ prtgrade-tmp /tmp
 while [ "$n" -gt 0 ]; do
   old="/proc/self/fd/3/$1"  # --no-canonicalize: mount(8) would resolve fd 3 back to "/tmp"
   if [ -d "$old" ]; then mkdir -p "/tmp/$1"; elif [ -e "$old" ]; then : > "/tmp/$1"; fi
-  if [ -e "$old" ]; then mount --no-canonicalize --bind "$old" "/tmp/$1"; fi
+  if [ -e "$old" ]; then mount --no-canonicalize --rbind "$old" "/tmp/$1"; fi  # its mounts too (a budget)
   shift; n=$((n - 1))
 done
 exec 3<&-
@@ -818,7 +860,8 @@ def run_step(argv: list[str], cwd: Path, limits: Limits | None = None,
             case_uid = user
         isolate = not network and unshare_works()
         keep = tmp_keeps(cwd, argv) if isolate and private_tmp_works() else None
-        cmd, fallback = wrap_command(argv, limits, user, isolate, keep)
+        cmd, fallback = wrap_command(argv, limits, user, isolate, keep,
+                                     view=view or View(rw=[cwd]), network=network)
     with tempfile.TemporaryDirectory(prefix="prtgrade-io-") as io_dir:
         out_p, err_p = Path(io_dir) / "stdout", Path(io_dir) / "stderr"
         start = time.monotonic()
