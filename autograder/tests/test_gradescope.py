@@ -57,7 +57,7 @@ def test_zip_layout(tmp_path):
         assert (zf.getinfo("run_autograder").external_attr >> 16) & 0o111
         run = zf.read("run_autograder").decode()
         setup = zf.read("setup.sh").decode()
-    assert "--hidden" in run and "--seed 7" in run and "/autograder/submission" in run
+    assert "--hidden" in run and "PRTGRADE_SEED=7 " in run and "/autograder/submission" in run
     assert "SRC=${PRTGRADE_SOURCE:-/autograder/source}" in run
     # The repository is the zip's root: Gradescope unpacks it into /autograder/source.
     assert "assignments/ALLOWLIST" in names and "tools/bootstrap.sh" in names

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
 
@@ -28,11 +29,22 @@ def _cmd_check_rubric(a) -> int:
     return 0
 
 
+def seed_argument(seed: int | None) -> int | None:
+    """--seed, else $PRTGRADE_SEED (run_autograder's: a command line is readable by every uid
+    through /proc where the fallback has no PID namespace, root's environment is not), else
+    None (the rubric's default)."""
+    if seed is not None:
+        return seed
+    env = os.environ.get("PRTGRADE_SEED", "").strip()
+    return int(env) if env else None
+
+
 def _cmd_grade(a) -> int:
     from . import cases, gradebook, late, lms
     from .batch import grade_batch, rewrite
     from .grader import grade_submission
 
+    a.seed = seed_argument(a.seed)
     parts = a.parts.split(",") if a.parts else None
     rubric = cases.build_rubric(hidden=a.hidden, seed=a.seed, path=_rubric_path(a), parts=parts)
     if a.deadline is not None and not a.deadline > 0:

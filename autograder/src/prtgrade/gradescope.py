@@ -116,7 +116,9 @@ cd "$SRC" || fail "cannot enter $SRC"
 # @LIMIT@ s: the assignment's time limit on Gradescope (prtgrade gradescope --time-limit).
 # --deadline ends the grade and writes results.json TIME_MARGIN_S before it; `timeout` is
 # the backstop (Gradescope's kill would lose every case, the ones that passed included).
-PRTGRADE_ROOT="$SRC" timeout @LIMIT@ "$PY" -m prtgrade grade "$SUB" --out "$RES" @HIDDEN@ --seed @SEED@ --jobs 2 --deadline @DEADLINE@
+# The seed in the environment, not on the command line: without a PID namespace (Docker's
+# default seccomp profile) every student step can read every command line in /proc.
+PRTGRADE_ROOT="$SRC" PRTGRADE_SEED=@SEED@ timeout @LIMIT@ "$PY" -m prtgrade grade "$SUB" --out "$RES" @HIDDEN@ --jobs 2 --deadline @DEADLINE@
 [ -s "$RES/results.json" ] || fail "the grader crashed before writing results"
 exit 0
 """
