@@ -282,6 +282,7 @@ def test_one_case_holding_its_process_limit_does_not_fail_another_students(sandb
 
 
 @needs_root
+@pytest.mark.container
 def test_a_survivor_dies_with_its_step_where_the_fallback_has_no_pid_namespace(request,
                                                                                monkeypatch):
     """Where unshare may not make a PID namespace (a container that refuses it), a fallback
@@ -290,8 +291,8 @@ def test_a_survivor_dies_with_its_step_where_the_fallback_has_no_pid_namespace(r
     /dev/shm, and watch the next submission. Each case's steps run as a uid of their own,
     so after a step every process of that uid is killed (kill(-1) as it)."""
     grade = request.getfixturevalue("attack")
-    if sandbox.sandbox_user() is None or not sandbox.unshare_works():
-        pytest.skip("needs a root grader that drops privileges and unshare")
+    if sandbox.sandbox_user() is None:  # without unshare (Docker's seccomp profile) as is
+        pytest.skip("needs a root grader that drops privileges")
     monkeypatch.setattr(sandbox, "mechanism", lambda: "unshare")
     monkeypatch.setattr(sandbox, "_pid_ns_flags", lambda: [])
     token = f"prtgrade-survivor-{secrets.token_hex(4)}"

@@ -452,7 +452,7 @@ def test_under_dockers_default_seccomp():
     r = subprocess.run(docker + [
         sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-m", "container", "-rs",
         str(here / "test_sandbox.py"), str(here / "test_attacks.py"),
-        str(here / "test_attacks_docker.py")],
+        str(here / "test_attacks_docker.py"), str(here / "test_attacks6.py")],
         capture_output=True, text=True, timeout=600, cwd=here.parents[1])
     tail = (r.stdout + r.stderr)[-6000:]
     assert r.returncode == 0 and " passed" in r.stdout and "failed" not in r.stdout, tail
