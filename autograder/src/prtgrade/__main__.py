@@ -227,7 +227,8 @@ def main(argv: list[str] | None = None) -> int:
     g.add_argument("--out", required=True)
     g.add_argument("--hidden", action="store_true",
                    help="add the hidden cases (fixed and random): use it when grading for marks")
-    g.add_argument("--seed", type=int, default=None, help="seed of the hidden cases")
+    g.add_argument("--seed", type=int, default=None,
+                   help="seed of the hidden cases (default: $PRTGRADE_SEED, else the rubric's)")
     g.add_argument("--jobs", type=int, default=1, help="cases run at once within a submission")
     g.add_argument("--deadline", type=float, default=None, metavar="SECONDS",
                    help="the most one submission's grade may take, build included: steps are "
