@@ -422,6 +422,43 @@ def test_as_a_containers_root():
     assert r.returncode == 0 and " passed" in r.stdout and "skipped" not in r.stdout, tail
 
 
+SIMULATED_PROFILE_PROBE = r"""
+import ctypes, errno, os, threading
+libc = ctypes.CDLL(None, use_errno=True)
+def err(nr, *args):
+    r = libc.syscall(nr, *args)
+    return 0 if r >= 0 else ctypes.get_errno()
+t = threading.Thread(target=lambda: None); t.start(); t.join()
+pid = os.fork()
+if pid == 0:
+    os._exit(7)
+print("fork", os.waitstatus_to_exitcode(os.waitpid(pid, 0)[1]))
+print("unshare", err(272, ctypes.c_ulong(0x10000000)))  # CLONE_NEWUSER
+print("setns", err(308, -1, 0), "keyctl", err(250, 0), "bpf", err(321, 0, None, 0))
+print("clone3", err(435, None, ctypes.c_size_t(0)))
+print("umount2", err(166, b"/", 0))  # as a full root EBUSY or EINVAL
+"""
+
+
+def test_the_simulated_docker_profile_refuses_what_docker_does():
+    """docker_seccomp's filter, against Docker's documented default: threads and fork work;
+    unshare, setns, keyctl, bpf and umount2 fail with EPERM, clone3 with ENOSYS (so that glibc
+    falls back to clone). Unfiltered, a full root got 0, EBADF, EINVAL... there."""
+    from docker_seccomp import loader_prefix
+
+    prefix = loader_prefix(sys.executable)
+    if prefix is None or os.geteuid() != 0:
+        pytest.skip("the simulated profile is x86_64's, loaded as root")
+    r = subprocess.run(prefix + [sys.executable, "-I", "-c", SIMULATED_PROFILE_PROBE],
+                       capture_output=True, text=True, timeout=60)
+    import errno
+
+    got = dict(zip(r.stdout.split()[::2], map(int, r.stdout.split()[1::2])))
+    assert got == {"fork": 7, "unshare": errno.EPERM, "setns": errno.EPERM,
+                   "keyctl": errno.EPERM, "bpf": errno.EPERM, "clone3": errno.ENOSYS,
+                   "umount2": errno.EPERM}, r.stdout + r.stderr
+
+
 @pytest.mark.skipif(not shutil.which("setpriv"), reason="setpriv (util-linux) missing")
 def test_under_dockers_default_seccomp():
     """The tests marked `container` once more, as a Docker container's root under Docker's
