@@ -72,6 +72,20 @@ def test_stubs_score_zero(tmp_path):
     assert all("not implemented" in t.output for t in light), light[0].output
 
 
+@pytest.mark.parametrize("seed", [1, 3])
+def test_stubs_score_zero_on_hidden_transfer_cases(tmp_path, seed):
+    """Seeds 1 and 3 drew a lone sphere for a hidden shadowed or interreflected case: convex,
+    so no ray is blocked and nothing bounces, and the stub's interreflection (its bounce-0
+    input passed through) was exact there: 3.33 of 10 points for an untouched stub."""
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    run = grade_submission(empty, tmp_path / "out", jobs=2, hidden=True, seed=seed,
+                           parts=["shadowed", "interreflected"])
+    no_grader_errors(run)
+    assert any("hidden" in t.tags for t in run.tests)
+    assert run.score == 0, [t.name for t in run.tests if t.passed]
+
+
 @pytest.mark.parametrize("mutant", MUTANTS, ids=[m.name for m in MUTANTS])
 def test_mutant_is_caught(mutant, tmp_path):
     sub = mutants.as_submission(REPO, tmp_path / "sub", mutant)

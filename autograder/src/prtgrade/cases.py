@@ -103,6 +103,16 @@ def split_points(points: float, n: int) -> list[float]:
     cents = round(points * 100)
     base, extra = divmod(cents, n)
     return [(base + (i < extra)) / 100 for i in range(n)]
+# The scenes a hidden transfer case draws from. A lone sphere is convex: no ray from its surface
+# above the horizon hits it again, so its shadowed transfer is the unshadowed one and it has no
+# interreflection. Drawn for shadowed or interreflected, it gave free points: the stub's bounce
+# (bounce-0 input passed through) and an unshadowed loop submitted as Part 3 are exact there.
+# Unshadowed gets the scenes whose unshadowed transfer needs no occluder (one object each).
+HIDDEN_SCENES = {"unshadowed": ("sphere", "torus"),
+                 "shadowed": ("torus", "sphere-on-plane", "open-box"),
+                 "interreflected": ("torus", "sphere-on-plane", "open-box")}
+
+
 def hidden_cases(part: str, count: int, seed: int) -> list[Case]:
     """Random lights and rotations drawn from (seed, part): reproducible, unseen by students."""
     rng = np.random.default_rng([seed, PART_ORDER.index(part)])
@@ -131,9 +141,8 @@ def hidden_cases(part: str, count: int, seed: int) -> list[Case]:
             n = len(suns["suns"])
             name = f"hidden: {n} random sun{'s' if n > 1 else ''} #{i + 1}"
         elif part in ("unshadowed", "shadowed", "interreflected"):
-            scene = ["sphere", "torus", "sphere-on-plane", "open-box"][int(rng.integers(0, 4))]
-            if part == "unshadowed":
-                scene = "torus" if scene in ("sphere-on-plane", "open-box") else scene
+            scenes = HIDDEN_SCENES[part]
+            scene = scenes[int(rng.integers(0, len(scenes)))]
             p = {"scene": scene, "order": int(rng.choice([2, 3])), "samples": 196,
                  "seed": int(rng.integers(1, 1000))}
             if part == "interreflected":
