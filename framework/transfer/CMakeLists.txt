@@ -32,7 +32,7 @@ target_compile_definitions(prtlab_transfer PRIVATE PRTLAB_SOURCE_DIR="${PROJECT_
 # A lesson library: the given part sources plus a table generated from lesson_table.cpp.in
 # (parts_lesson(), designated initialisers naming this library's prt::parts functions) and the
 # GLSL of SHADERS embedded as it is at build time (lesson_builtin_shaders(): the fallback of a
-# binary copied out of its tree). The renderer reads the lesson's GLSL at run time from
+# binary copied out of its tree), in a block that the precompute cache's keys leave out. The renderer reads the lesson's GLSL at run time from
 # <bin>/../share/prtlab/shaders/<name> (render/shader_library.h): in the build tree a link to
 # SHADERS made here, so a save there hot-reloads; `cmake --install` copies the files there.
 # It links the lesson API only, and lesson-check-<name> links every object of it alone against
@@ -58,7 +58,13 @@ function(prtlab_add_lesson lib)
       list(APPEND shaders ${L_SHADERS}/${f})
     endif()
   endforeach()
-  prtlab_embed_files(${gen}/lesson_shaders.cpp lesson_builtin_shaders FILES ${shaders})
+  # One fixed-size block in its own section, left out of the executable's identity
+  # (core/executable_identity.h), so a shader-only edit keeps the precompute cache.
+  prtlab_embed_files(${gen}/lesson_shaders.cpp lesson_builtin_shaders FILES ${shaders}
+                     BLOCK_SIZE ${PRTLAB_LESSON_GLSL_BLOCK_SIZE}
+                     SECTION ${PRTLAB_LESSON_GLSL_SECTION})
+  # No debug info for it (a debug build's would hold a copy of the text, outside the block).
+  set_source_files_properties(${gen}/lesson_shaders.cpp PROPERTIES COMPILE_OPTIONS -g0)
   set(share ${CMAKE_BINARY_DIR}/share/prtlab/shaders)
   file(MAKE_DIRECTORY ${share})
   file(CREATE_LINK ${L_SHADERS} ${share}/${L_NAME} SYMBOLIC)

@@ -6,6 +6,7 @@
 
 #include "core/content_hash.h"
 #include "core/error.h"
+#include "core/executable_identity.h"
 #include "core/executable_path.h"
 #include "core/file_io.h"
 
@@ -18,7 +19,8 @@ namespace prt {
 const std::string& executable_hash() {
   static const std::string hash = [] {
     try {
-      return ContentHash().add(read_file("/proc/self/exe")).hex();
+      // Every byte but the build-id and the lesson's embedded GLSL (core/executable_identity.h).
+      return executable_identity_hash(read_file("/proc/self/exe"));
     } catch (const InputError&) {
       // No /proc (not Linux): nothing identifies the binary, so nothing may be reused.
       return std::string("unknown-executable");

@@ -6,9 +6,13 @@
 //   light     the envmap's layout, size and texels + order + the executable
 //   transfer  positions, normals, indices, per-vertex albedo + order, samples, seed
 //             (+ bounces and the bounce-0 input for interreflected) + the executable
-// "The executable" is a hash of /proc/self/exe: rebuilding prtlab after editing student code
-// changes it, so a stale result is never served. Entries are written atomically; an entry
-// that cannot be read back (truncated, wrong shape) counts as a miss and is rewritten.
+// "The executable" is its identity (core/executable_identity.h): a hash of every byte of
+// /proc/self/exe but the build-id note and the lesson's embedded GLSL (the renderer's fallback,
+// which no precompute result depends on). Rebuilding prtlab after editing C++ — a part of the
+// lesson or the framework — changes other bytes and so every key: a stale result is never
+// served. Rebuilding after editing only a lesson shader (assignments/shaders/) changes only
+// those left-out bytes: every entry stays valid. Entries are written atomically; an entry that
+// cannot be read back (truncated, wrong shape) counts as a miss and is rewritten.
 #pragma once
 
 #include <string>
@@ -21,7 +25,8 @@
 
 namespace prt {
 
-/// ContentHash hex of the running executable's bytes (computed once per process).
+/// executable_identity_hash of the running executable's bytes (computed once per process);
+/// "unknown-executable" where /proc/self/exe cannot be read.
 const std::string& executable_hash();
 
 /// $PRTLAB_CACHE if set and non-empty; else, for a binary in its build tree,
