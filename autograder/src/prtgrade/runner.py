@@ -21,9 +21,11 @@ class GraderError(Exception):
 
 def binary_view(binary: Path) -> list[Path]:
     """What a student binary must read besides its case directory: its build directory (the
-    parent of bin/) and the source tree that build was configured from (CMake bakes the
-    shader directories into the binary): for a slot's build, the slot's tree. A binary given
-    with --binary brings its own build and source trees (instructor debugging only)."""
+    parent of bin/) and the source tree that build was configured from (its
+    share/prtlab/shaders/<lesson> links into the tree's shader directory): for a slot's build,
+    the slot's tree. A binary given with --binary brings its own build and source trees
+    (instructor debugging only); one copied out of its build (no CMakeCache.txt beside bin/)
+    reads the lesson GLSL embedded in it and needs neither."""
     binary = Path(binary).resolve()
     build = binary.parent.parent if binary.parent.name == "bin" else binary.parent
     view = [build]
@@ -33,27 +35,9 @@ def binary_view(binary: Path) -> list[Path]:
         for line in cache.read_text(errors="replace").splitlines():
             if line.startswith("CMAKE_HOME_DIRECTORY:"):
                 src = Path(line.split("=", 1)[1].strip())
-    else:  # a binary copied out of its build: the lesson's shader directory it was built with
-        src = _baked_source_root(binary)
     if src is not None and src.is_dir() and src not in view:
         view.append(src)
     return view
-
-
-def _baked_source_root(binary: Path) -> Path | None:
-    """The source tree whose <root>/{assignments,reference}/shaders path the binary holds (as
-    PRTLAB_LESSON_SHADER_DIR, a C string), when it names a directory with framework/ in it."""
-    import re
-
-    try:
-        data = binary.read_bytes()
-    except OSError:
-        return None
-    for m in re.finditer(rb"(/[\x21-\x7e]{1,4000}?)/(?:assignments|reference)/shaders\x00", data):
-        root = Path(m.group(1).decode(errors="replace"))
-        if (root / "framework").is_dir():
-            return root
-    return None
 
 
 def run_untrusted(argv: list[str], cwd: Path, limits: sandbox.Limits, env: dict[str, str],
