@@ -3,7 +3,7 @@
 // Every accessor takes the value and its JSON pointer (RFC 6901: "/objects/1/material") and
 // throws InputError(file, pointer, what) on a wrong type or range, quoting the bad value:
 //   scenes/demo.json: /prt/order: expected an integer, got string "2"
-//   scenes/demo.json: /camera/fov_deg: must be in (0, 180), got 180
+//   scenes/demo.json: /camera/fov_deg: must be in [0.1, 179] degrees, got 180 (...)
 // check_keys() rejects keys a schema does not know, so that a typo ("sampels") is an error
 // instead of a silently ignored setting. Used by scene_json.cpp; small enough to reuse.
 #pragma once

@@ -31,6 +31,14 @@ constexpr int64_t kMaxImageSize = 8192;
 constexpr int64_t kMaxEnvResolution = 4096;  // make_procedural_envmap's limit
 constexpr double kMaxExposureStops = 64;
 constexpr double kMinScale = 1e-12, kMaxScale = 1e12;  // transform/scale, per component
+// camera/fov_deg. Below 0.1° a pixel of an 8192-line image spans less than 2.2e-7 of the
+// distance to the target, two float32 ulps: neighbouring pixels see the same float positions
+// (and fov 1e-300 became tan(0) = 0 in float, an infinite projection, every pixel NaN). Near 180°
+// the float half-angle rounds to π/2 and the tangent's sign can flip; 179° keeps clear of it.
+constexpr double kMinFovDeg = 0.1, kMaxFovDeg = 179;
+// Euler angles (transform/rotate_deg, render/light_rotation_deg): one turn either way reaches
+// every rotation; an angle of 1e300° is a typo (doubles there are 1e284° apart), not a rotation.
+constexpr double kMaxAngleDeg = 360;
 
 /// The material an object without "material" gets (created on demand when not defined).
 constexpr const char* kDefaultMaterial = "default";
@@ -50,6 +58,8 @@ class SceneParser {
   glm::dmat4 parse_transform(const json& j, const std::string& ptr) const;
   void parse_prt(const json& j, const std::string& ptr, PrtSettings& prt) const;
   void parse_camera(const json& j, const std::string& ptr, Camera& cam) const;
+  /// XYZ Euler angles in degrees, each within ±kMaxAngleDeg.
+  glm::dvec3 angles(const json& v, const std::string& ptr) const;
   void parse_render(const json& j, const std::string& ptr, RenderSettings& rs) const;
   std::map<std::string, double> parse_params(const json& j, const std::string& ptr) const;
 
@@ -182,7 +192,7 @@ glm::dmat4 SceneParser::parse_transform(const json& j, const std::string& ptr) c
                 "must be within ±" + format_limit(kMaxCoordinateMagnitude) + ", got " +
                     format_number(t[c]));
   }
-  if (const json* v = JsonReader::find(j, "rotate_deg")) rot = r_.vec3(*v, ptr + "/rotate_deg");
+  if (const json* v = JsonReader::find(j, "rotate_deg")) rot = angles(*v, ptr + "/rotate_deg");
   if (const json* v = JsonReader::find(j, "scale")) {
     const std::string sp = ptr + "/scale";
     if (v->is_number())
@@ -321,6 +331,15 @@ void SceneParser::parse_prt(const json& j, const std::string& ptr, PrtSettings& 
   }
 }
 
+glm::dvec3 SceneParser::angles(const json& v, const std::string& ptr) const {
+  const glm::dvec3 a = r_.vec3(v, ptr);
+  for (int c = 0; c < 3; ++c)
+    if (!(std::fabs(a[c]) <= kMaxAngleDeg))
+      r_.fail(JsonReader::child(ptr, static_cast<size_t>(c)),
+              "must be within ±360 degrees, got " + format_number(a[c]));
+  return a;
+}
+
 void SceneParser::parse_camera(const json& j, const std::string& ptr, Camera& cam) const {
   r_.check_object(j, ptr, {"eye", "target", "up", "fov_deg", "width", "height"});
   // Bounded like mesh coordinates (core/limits.h): the camera's float matrices stay finite.
@@ -338,8 +357,9 @@ void SceneParser::parse_camera(const json& j, const std::string& ptr, Camera& ca
   if (const json* v = JsonReader::find(j, "up")) cam.up = point(*v, ptr + "/up");
   if (const json* v = JsonReader::find(j, "fov_deg")) {
     cam.fov_deg = r_.number(*v, ptr + "/fov_deg");
-    if (!(cam.fov_deg > 0 && cam.fov_deg < 180))
-      r_.fail(ptr + "/fov_deg", "must be in (0, 180), got " + v->dump());
+    if (!(cam.fov_deg >= kMinFovDeg && cam.fov_deg <= kMaxFovDeg))
+      r_.fail(ptr + "/fov_deg", "must be in [0.1, 179] degrees, got " + v->dump() +
+                                    " (the vertical field of view; 40 is a usual lens)");
   }
   if (const json* v = JsonReader::find(j, "width"))
     cam.width = static_cast<int>(r_.integer(*v, ptr + "/width", 1, kMaxImageSize));
@@ -367,7 +387,7 @@ void SceneParser::parse_render(const json& j, const std::string& ptr, RenderSett
       r_.fail(ptr + "/exposure", "must be in [-64, 64] stops, got " + v->dump());
   }
   if (const json* v = JsonReader::find(j, "light_rotation_deg"))
-    rs.light_rotation_deg = r_.vec3(*v, ptr + "/light_rotation_deg");
+    rs.light_rotation_deg = angles(*v, ptr + "/light_rotation_deg");
 }
 
 Scene SceneParser::parse(const json& j) {
