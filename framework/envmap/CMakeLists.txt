@@ -21,5 +21,5 @@ target_link_libraries(prtlab_envmap PUBLIC prtlab_envmap_texels prtlab_core prtl
 prtlab_add_test(test_envmap
   SOURCES tests/cube_faces_test.cpp tests/texel_weights_test.cpp tests/envmap_test.cpp
           tests/exr_io_test.cpp tests/exr_bad_input_test.cpp tests/envmap_convert_test.cpp
-          tests/procedural_envmap_test.cpp
+          tests/procedural_envmap_test.cpp tests/exr_multipart_test.cpp
   LIBS prtlab_envmap OpenEXR::OpenEXR)

@@ -18,6 +18,8 @@
 #include <ImfHeader.h>
 #include <ImfIO.h>
 #include <ImfInputFile.h>
+#include <ImfInputPart.h>
+#include <ImfMultiPartInputFile.h>
 #include <ImfOutputFile.h>
 #include <ImfVersion.h>
 #include <openexr.h>
@@ -71,11 +73,12 @@ class MemoryIStream : public Imf::IStream {
 
 /// Decode all pixels with Imf::InputFile into img (float RGB) or grey (float Y), the data
 /// window's min corner as origin. Only for codecs OpenEXRCore 3.1 cannot decode.
-void imf_decode(const std::string& path, const std::string& bytes,
+void imf_decode(const std::string& path, const std::string& bytes, int part,
                 const std::vector<std::string>& names, Image& img, std::vector<float>& grey) {
   try {
     MemoryIStream stream(bytes, path);
-    Imf::InputFile file(stream);
+    Imf::MultiPartInputFile parts(stream);  // a single-part file is its part 0
+    Imf::InputPart file(parts, part);
     const Imath::Box2i dw = file.header().dataWindow();
     const size_t w = size_t(img.width);
     Imf::FrameBuffer fb;
@@ -146,6 +149,8 @@ class CoreFile {
   CoreFile& operator=(const CoreFile&) = delete;
 
   exr_context_t ctx() const { return ctxt_; }
+  /// The part decode() reads (choose_part's).
+  void set_part(int part) { part_ = part; }
   /// The library's message for rv (its own detailed one when it gave one), then forgotten.
   std::string message(exr_result_t rv) {
     std::string m = stream_.error.empty() ? exr_get_default_error_message(rv) : stream_.error;
@@ -159,13 +164,13 @@ class CoreFile {
   /// Decode one chunk with the channel pointers set by `bind` (called after (re)initialising).
   template <typename Bind>
   void decode(const exr_chunk_info_t& chunk, const std::string& field, Bind&& bind) {
-    exr_result_t rv = decoder_live_ ? exr_decoding_update(ctxt_, 0, &chunk, &decoder_)
-                                    : exr_decoding_initialize(ctxt_, 0, &chunk, &decoder_);
+    exr_result_t rv = decoder_live_ ? exr_decoding_update(ctxt_, part_, &chunk, &decoder_)
+                                    : exr_decoding_initialize(ctxt_, part_, &chunk, &decoder_);
     check(rv, field, "cannot decode");
     if (!decoder_live_) decoder_live_ = true;
     bind(decoder_);  // the routines depend on the bound pointers: choose them per chunk
-    check(exr_decoding_choose_default_routines(ctxt_, 0, &decoder_), field, "cannot decode");
-    check(exr_decoding_run(ctxt_, 0, &decoder_), field, "truncated or corrupt");
+    check(exr_decoding_choose_default_routines(ctxt_, part_, &decoder_), field, "cannot decode");
+    check(exr_decoding_run(ctxt_, part_, &decoder_), field, "truncated or corrupt");
   }
 
  private:
@@ -174,6 +179,7 @@ class CoreFile {
   exr_context_t ctxt_ = nullptr;
   exr_decode_pipeline_t decoder_ = EXR_DECODE_PIPELINE_INITIALIZER;
   bool decoder_live_ = false;
+  int part_ = 0;
 };
 
 /// How many times its stored size one chunk can expand to under each codec (exr_image.h).
@@ -223,6 +229,44 @@ const exr_attr_chlist_entry_t* find_channel(const exr_attr_chlist_t* channels, c
   return nullptr;
 }
 
+/// R, G and B, or Y alone: the channels read_exr can read.
+bool readable_channels(const exr_attr_chlist_t* ch) {
+  const bool rgb = find_channel(ch, "R") && find_channel(ch, "G") && find_channel(ch, "B");
+  const bool any = find_channel(ch, "R") || find_channel(ch, "G") || find_channel(ch, "B");
+  return rgb || (!any && find_channel(ch, "Y"));
+}
+
+/// The part to read: 0 in a single-part file (whose missing channels read_exr names). A
+/// multi-part file (EXR 2.0: render passes, stereo views) is read when exactly one part has
+/// readable channels; with none or several the error lists every part, since reading part 0
+/// regardless gave "channel R: missing (file has channels: Z)" for a file whose part 1 was RGB.
+int choose_part(CoreFile& file, const std::string& path) {
+  int count = 0;
+  file.check(exr_get_count(file.ctx(), &count), "parts", "unreadable");
+  if (count <= 1) return 0;
+  std::string listing;
+  std::vector<int> readable;
+  for (int p = 0; p < count; ++p) {
+    const char* name = nullptr;
+    const exr_attr_chlist_t* ch = nullptr;
+    file.check(exr_get_name(file.ctx(), p, &name), "part " + std::to_string(p), "unreadable");
+    file.check(exr_get_channels(file.ctx(), p, &ch), "part " + std::to_string(p) + " channels",
+               "unreadable");
+    listing += (p ? "; " : "") + std::to_string(p) + " \"" + (name ? name : "") +
+               "\": " + channel_names(ch);
+    if (readable_channels(ch)) readable.push_back(p);
+  }
+  if (readable.size() == 1) return readable[0];
+  const std::string parts =
+      "multi-part file (" + std::to_string(count) + " parts: " + listing + "): ";
+  if (readable.empty())
+    throw InputError(path, "parts", parts + "no part has channels R, G, B (or Y alone)");
+  throw InputError(path, "parts",
+                   parts + std::to_string(readable.size()) +
+                       " parts have R, G, B (or Y): which one is the environment map is "
+                       "ambiguous; save that part alone (exrmultipart -separate)");
+}
+
 /// "line 17" / "tile (2, 3)": where a chunk sits, for messages.
 std::string chunk_field(const exr_chunk_info_t& c, bool tiled) {
   return tiled ? "pixel data, tile (" + std::to_string(c.start_x) + ", " +
@@ -238,16 +282,18 @@ Image read_exr(const std::string& path, ExrReadInfo* info) {
     throw InputError(path, "", "not an OpenEXR file (no EXR magic number)");
   CoreFile file(path, bytes);
   exr_context_t ctx = file.ctx();
+  const int part = choose_part(file, path);
+  file.set_part(part);
 
   exr_storage_t storage;
-  file.check(exr_get_storage(ctx, 0, &storage), "type", "unreadable");
+  file.check(exr_get_storage(ctx, part, &storage), "type", "unreadable");
   if (storage != EXR_STORAGE_SCANLINE && storage != EXR_STORAGE_TILED)
     throw InputError(path, "type",
                      "deep images are not supported (expected a flat scanline or "
                      "tiled image)");
   const bool tiled = storage == EXR_STORAGE_TILED;
   const exr_attr_chlist_t* channels = nullptr;
-  file.check(exr_get_channels(ctx, 0, &channels), "channels", "unreadable");
+  file.check(exr_get_channels(ctx, part, &channels), "channels", "unreadable");
   const bool has_r = find_channel(channels, "R"), has_g = find_channel(channels, "G"),
              has_b = find_channel(channels, "B"), has_y = find_channel(channels, "Y");
   std::vector<std::string> read_names;
@@ -277,7 +323,7 @@ Image read_exr(const std::string& path, ExrReadInfo* info) {
   // Sizes before any allocation: the data window against the pixel limit, then every chunk's
   // claimed (decompressed) size against the bytes the file stores for it.
   exr_attr_box2i_t dw;
-  file.check(exr_get_data_window(ctx, 0, &dw), "dataWindow", "unreadable");
+  file.check(exr_get_data_window(ctx, part, &dw), "dataWindow", "unreadable");
   const int64_t w = int64_t(dw.max.x) - dw.min.x + 1, h = int64_t(dw.max.y) - dw.min.y + 1;
   if (w <= 0 || h <= 0)
     throw InputError(path, "dataWindow",
@@ -287,11 +333,11 @@ Image read_exr(const std::string& path, ExrReadInfo* info) {
                      std::to_string(w) + " x " + std::to_string(h) + " pixels; " +
                          limit_note(Limit::ImagePixels));
   exr_compression_t compression;
-  file.check(exr_get_compression(ctx, 0, &compression), "compression", "unreadable");
+  file.check(exr_get_compression(ctx, part, &compression), "compression", "unreadable");
   // The offset table has one 8-byte entry per chunk: a file cannot hold more chunks than that
   // (a 1 x 2^27 window of 1-line chunks would otherwise list 134M of them here).
   int32_t chunk_count = 0;
-  file.check(exr_get_chunk_count(ctx, 0, &chunk_count), "chunkCount", "unreadable");
+  file.check(exr_get_chunk_count(ctx, part, &chunk_count), "chunkCount", "unreadable");
   if (chunk_count <= 0 || uint64_t(chunk_count) * 8 > bytes.size())
     throw InputError(path, "dataWindow",
                      std::to_string(w) + " x " + std::to_string(h) + " pixels make " +
@@ -303,8 +349,8 @@ Image read_exr(const std::string& path, ExrReadInfo* info) {
   int32_t tile_w = 0, tile_h = 0;
   if (tiled) {
     int32_t tw = 0, th = 0, lw = 0, lh = 0;
-    file.check(exr_get_tile_sizes(ctx, 0, 0, 0, &tw, &th), "tiles", "unreadable");
-    file.check(exr_get_level_sizes(ctx, 0, 0, 0, &lw, &lh), "tiles", "unreadable");
+    file.check(exr_get_tile_sizes(ctx, part, 0, 0, &tw, &th), "tiles", "unreadable");
+    file.check(exr_get_level_sizes(ctx, part, 0, 0, &lw, &lh), "tiles", "unreadable");
     if (tw <= 0 || th <= 0) throw InputError(path, "tiles", "tile size must be positive");
     if (lw != w || lh != h)
       throw InputError(path, "tiles",
@@ -315,7 +361,7 @@ Image read_exr(const std::string& path, ExrReadInfo* info) {
     for (int32_t ty = 0; ty < (lh + th - 1) / th; ++ty)
       for (int32_t tx = 0; tx < (lw + tw - 1) / tw; ++tx) {
         exr_chunk_info_t c;
-        file.check(exr_read_tile_chunk_info(ctx, 0, tx, ty, 0, 0, &c),
+        file.check(exr_read_tile_chunk_info(ctx, part, tx, ty, 0, 0, &c),
                    "pixel data, tile (" + std::to_string(tx) + ", " + std::to_string(ty) + ")",
                    "missing or corrupt chunk");
         if (c.start_x != tx || c.start_y != ty || int64_t(tx) * tw + c.width > w ||
@@ -327,10 +373,10 @@ Image read_exr(const std::string& path, ExrReadInfo* info) {
       }
   } else {
     int32_t lines = 0;
-    file.check(exr_get_scanlines_per_chunk(ctx, 0, &lines), "compression", "unreadable");
+    file.check(exr_get_scanlines_per_chunk(ctx, part, &lines), "compression", "unreadable");
     for (int64_t y = dw.min.y; y <= dw.max.y; y += lines) {
       exr_chunk_info_t c;
-      file.check(exr_read_scanline_chunk_info(ctx, 0, int(y), &c),
+      file.check(exr_read_scanline_chunk_info(ctx, part, int(y), &c),
                  "pixel data, line " + std::to_string(y), "missing or corrupt chunk");
       chunks.push_back(c);
     }
@@ -360,7 +406,7 @@ Image read_exr(const std::string& path, ExrReadInfo* info) {
     // A texel Imf leaves unwritten stays NaN, which validation refuses, instead of 0.
     std::fill(img.rgb.begin(), img.rgb.end(), std::numeric_limits<float>::quiet_NaN());
     std::fill(grey.begin(), grey.end(), std::numeric_limits<float>::quiet_NaN());
-    imf_decode(path, bytes, read_names, img, grey);
+    imf_decode(path, bytes, part, read_names, img, grey);
   }
   for (const exr_chunk_info_t& c : chunks) {
     if (dwa) break;
@@ -401,6 +447,7 @@ Image read_exr(const std::string& path, ExrReadInfo* info) {
     info->had_half = had_half;
     info->data_min_x = dw.min.x;
     info->data_min_y = dw.min.y;
+    info->part = part;
   }
   return img;
 }

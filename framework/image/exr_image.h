@@ -25,7 +25,10 @@
 // The image is the file's data window, addressed with its min corner as origin (files whose
 // data window does not start at (0, 0) read correctly). The display window is ignored.
 // Channels: R, G, B (A and any others ignored), or Y alone (grey, copied to R = G = B).
-// Scanline and tiled (level 0) files are read; deep files are refused.
+// Scanline and tiled (level 0) files are read; deep files are refused. A multi-part file is read
+// when exactly one part has those channels (that part); with none or several it is refused,
+// every part listed: "sky.exr: parts: multi-part file (2 parts: 0 "depth": Z; 1 "normal": N.X,
+// N.Y, N.Z): no part has channels R, G, B (or Y alone)".
 //
 // Every failure is an InputError naming the file and, where there is one, the field:
 //   "sky.exr: channel B: missing (file has channels: G, R)"
@@ -49,6 +52,7 @@ struct ExrReadInfo {
   std::string channels;                ///< the channels read, e.g. "RGB" or "Y"
   bool had_half = false;               ///< any channel stored as HALF
   int data_min_x = 0, data_min_y = 0;  ///< the data window's min corner
+  int part = 0;                        ///< the part read (multi-part files: see above)
 };
 
 /// The file's data window as linear RGB. info (optional) tells what was in the file.
