@@ -68,3 +68,52 @@ def no_cosine_pattern(exp_unshadowed: np.ndarray) -> np.ndarray | None:
     Y = shbasis.sh_eval(order, n / length[:, None])
     band = np.floor(np.sqrt(np.arange(e.shape[1]) + 0.5)).astype(int)
     return rho_pi[:, None] * H[band][None, :] * Y
+
+
+# Part 3 (shadowed) without the cosine: (ρ/π)(4π/N) Σ_{n·ω_i > 0, V_i = 1} Y_k(ω_i). Where a
+# shadow ray is blocked the sum depends on which samples were, which no expected array holds
+# (every one carries the cosine, and 1/(n·ω) is no polynomial to expand it in). At a vertex
+# where no ray is blocked, though, the shadowed transfer is the unshadowed one (the same samples,
+# every V_i = 1: equal to float32 round-off), and so is the mistake: no_cosine_pattern there.
+# So the evidence is the vertices that see their whole hemisphere: on them the student's result
+# must be the pattern (NO_COSINE_MATCH) and far closer to it than to the expected.
+UNBLOCKED_AGREE = 1e-5  # |S − U| per vertex over max |U|: float32 round-off of one sum
+# Vertices needed: 8 and a twentieth keep a hint from resting on a handful of them. The public
+# cases have 18 of 195 (sphere on a plane: the sphere's top, 9 %) and 80 of 128 (torus).
+UNBLOCKED_MIN, UNBLOCKED_FRACTION = 8, 0.05
+SHADOWED_NO_COSINE_TEXT = (
+    "on the {m} vertices that no shadow ray is blocked from (there shadowed = unshadowed), "
+    "bands 0 and 1 are too large (band 0 about 2×, band 1 about 1.5×) and band 2 vanishes: "
+    "the cosine factor max(0, n·ω) is missing — you skip the blocked samples and those below "
+    "the horizon but add Y_k(ω_i) unweighted. Multiply each sample by n·ω_i, as in Part 2")
+
+
+def unblocked_vertices(exp_shadowed: np.ndarray, exp_unshadowed: np.ndarray) -> np.ndarray:
+    """The vertices whose shadowed transfer is their unshadowed one (no ray blocked)."""
+    s = np.asarray(exp_shadowed, dtype=np.float64)
+    u = np.asarray(exp_unshadowed, dtype=np.float64)
+    scale = float(np.abs(u).max(initial=0.0)) or 1.0
+    return np.abs(s - u).max(axis=1) <= UNBLOCKED_AGREE * scale
+
+
+def shadowed_no_cosine(got: np.ndarray, exp_shadowed: np.ndarray,
+                       exp_unshadowed: np.ndarray) -> str | None:
+    """The hint's text when got is the shadowed transfer without its cosine on the unblocked
+    vertices (see above); None otherwise or with too few of them."""
+    g = np.asarray(got, dtype=np.float64)
+    e = np.asarray(exp_shadowed, dtype=np.float64)
+    if g.shape != e.shape or g.ndim != 2 or np.shape(exp_unshadowed) != e.shape:
+        return None
+    free = unblocked_vertices(e, exp_unshadowed)
+    m = int(free.sum())
+    if m < max(UNBLOCKED_MIN, UNBLOCKED_FRACTION * len(e)):
+        return None
+    pattern = no_cosine_pattern(np.asarray(exp_unshadowed, dtype=np.float64)[free])
+    if pattern is None or not np.all(np.isfinite(g[free])):
+        return None
+    scale = float(np.abs(pattern).max(initial=0.0))
+    err_alt = float(np.abs(g[free] - pattern).max()) / scale if scale > 0 else math.inf
+    err_exp = float(np.abs(g[free] - e[free]).max()) / scale if scale > 0 else math.inf
+    if err_alt <= NO_COSINE_MATCH and err_alt < 0.5 * err_exp:
+        return SHADOWED_NO_COSINE_TEXT.format(m=m)
+    return None

@@ -12,6 +12,8 @@ each signature):
                                             (cosine_hints.no_cosine_pattern)
   shadowed ≈ unshadowed − shadowed        ⇒ visibility test inverted (exact: same samples)
   shadowed ≈ unshadowed                   ⇒ visibility ignored
+  shadowed ≈ bands ×(2, 1.5, 0, …) where  ⇒ the cosine dropped (cosine_hints.shadowed_no_cosine:
+    no ray is blocked                       the other vertices depend on which rays were)
   interreflected = Σ_b c_b B_b            ⇒ the bounce's weight (c_b = s^b), the direct light
                                             counted again, Y_k instead of T^{b−1}(hit), … for
                                             any number of bounces (hints.bounce_alternatives)
@@ -152,7 +154,12 @@ def _shadowed_hints(got, exp, refdir: Path, scales) -> list[hints.Hint]:
                  TEXTS["shadowed-no-clamp"], hints.PATTERN_MATCH),
                 ("abs-cosine", exp + hints.abs_cosine_pattern(unsh) - unsh,
                  TEXTS["shadowed-abs-cosine"], hints.PATTERN_MATCH)]
-    return hints.diagnose(got, exp, scales=scales, alternatives=alts)
+    hs = hints.diagnose(got, exp, scales=scales, alternatives=alts)
+    if not hs and unsh is not None:
+        text = cosine_hints.shadowed_no_cosine(got, exp, unsh)
+        if text:
+            hs = [hints.Hint("no-cosine", text)]
+    return hs
 
 
 def _interreflected_hints(case, got, exp, refdir: Path, exp_dir: Path, scales) -> list[hints.Hint]:
