@@ -9,6 +9,7 @@ add_library(prtlab_render STATIC
   vk_check.cpp
   vk_context.cpp
   vk_resources.cpp
+  gpu_wait.cpp
   vk_pipeline.cpp
   shader_compiler.cpp
   shader_library.cpp

@@ -44,6 +44,7 @@
 #include <glm/vec3.hpp>
 
 #include "mesh/mesh.h"
+#include "render/gpu_wait.h"
 #include "render/shader_compiler.h"
 #include "render/shader_library.h"
 #include "render/vk_pipeline.h"
@@ -130,6 +131,13 @@ class MeshPass {
   /// save compiles — the old pipeline is gone by then (viewer/viewer.h).
   bool shaders_changed() const;
   void invalidate_pipelines();
+  /// What a frame that never ends names (render/gpu_wait.h): the lesson's shader files the
+  /// compiled pipelines read from disk, and what to look for in them.
+  std::string hang_note() const {
+    std::vector<std::string> files;
+    for (const auto& v : variants_) files.insert(files.end(), v.files.begin(), v.files.end());
+    return lesson_shader_hang_note(files);
+  }
 
  private:
   struct Variant {

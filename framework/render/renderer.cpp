@@ -325,7 +325,8 @@ void HeadlessRenderer::set_glossy_f16(const std::vector<uint16_t>& half_matrices
 Image HeadlessRenderer::render(const FrameSettings& f) {
   Impl& m = *impl_;
   m.prepare(f);
-  m.pool.submit_and_wait([&](VkCommandBuffer cmd) { m.record(cmd, f, true); });
+  m.pool.submit_and_wait([&](VkCommandBuffer cmd) { m.record(cmd, f, true); },
+                         m.mesh_pass.hang_note());
   m.ctx.instance.check_validation("while rendering");
   const Target& t = *m.target;
   Image img(t.width, t.height);
@@ -341,10 +342,11 @@ Image HeadlessRenderer::render(const FrameSettings& f) {
 double HeadlessRenderer::time_frames(const FrameSettings& f, int frames, bool warm_up) {
   Impl& m = *impl_;
   m.prepare(f);
-  if (warm_up) m.pool.submit_and_wait([&](VkCommandBuffer cmd) { m.record(cmd, f, false); });
+  const std::string note = m.mesh_pass.hang_note();
+  if (warm_up) m.pool.submit_and_wait([&](VkCommandBuffer cmd) { m.record(cmd, f, false); }, note);
   auto t0 = std::chrono::steady_clock::now();
   for (int i = 0; i < frames; ++i)
-    m.pool.submit_and_wait([&](VkCommandBuffer cmd) { m.record(cmd, f, false); });
+    m.pool.submit_and_wait([&](VkCommandBuffer cmd) { m.record(cmd, f, false); }, note);
   auto t1 = std::chrono::steady_clock::now();
   m.ctx.instance.check_validation("while benchmarking");
   return std::chrono::duration<double, std::milli>(t1 - t0).count() / std::max(frames, 1);

@@ -2,6 +2,7 @@
 
 #include <cstring>
 
+#include "render/gpu_wait.h"
 #include "render/vk_check.h"
 
 namespace prt::vk {
@@ -166,7 +167,8 @@ VkCommandBuffer CommandPool::allocate() const {
   return cmd;
 }
 
-void CommandPool::submit_and_wait(const std::function<void(VkCommandBuffer)>& record) const {
+void CommandPool::submit_and_wait(const std::function<void(VkCommandBuffer)>& record,
+                                  const std::string& hang_note) const {
   VkCommandBuffer cmd = allocate();
   struct Free {
     VkDevice d;
@@ -185,7 +187,7 @@ void CommandPool::submit_and_wait(const std::function<void(VkCommandBuffer)>& re
   si.pCommandBuffers = &cmd;
   PRT_VK(vkQueueSubmit(device_->queue(), 1, &si, fence.get()));
   VkFence f = fence.get();
-  PRT_VK(vkWaitForFences(device_->handle(), 1, &f, VK_TRUE, UINT64_MAX));
+  wait_fence_or_exit(device_->handle(), f, hang_note);
 }
 
 void upload_buffer(const Device& device, const CommandPool& pool, const Buffer& dst,

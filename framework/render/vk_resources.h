@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <utility>
 
 #include <vulkan/vulkan.h>
@@ -125,7 +126,10 @@ class CommandPool {
   VkCommandPool handle() const { return pool_.get(); }
   VkCommandBuffer allocate() const;
   /// Record with `record`, submit, wait on a fence; the command buffer is freed afterwards.
-  void submit_and_wait(const std::function<void(VkCommandBuffer)>& record) const;
+  /// The wait is bounded (render/gpu_wait.h): past it the process ends, printing
+  /// `hang_note` (which shaders the commands run).
+  void submit_and_wait(const std::function<void(VkCommandBuffer)>& record,
+                       const std::string& hang_note = {}) const;
 
  private:
   const Device* device_;

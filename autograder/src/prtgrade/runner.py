@@ -13,6 +13,11 @@ from . import sandbox
 
 STEP_TIMEOUT_S = {"project": 60, "precompute": 180, "render": 180, "rotate-light": 30,
                   "extract-lights": 60}
+# A shader that never ends: prtlab waits PRTLAB_GPU_TIMEOUT_S for a frame, then names the
+# lesson's shader and exits 3 (render/gpu_wait.h) — set well inside the step's own limit, so the
+# student reads that message instead of a bare timeout. A grading frame takes the reference
+# under a second on lavapipe (256², ≤ 10³ vertices): 30 s is a hang.
+GPU_TIMEOUT_S, GPU_TIMEOUT_SHARE = 30.0, 0.5
 
 
 class GraderError(Exception):
@@ -113,7 +118,8 @@ class Binary:
         if not self.trusted and self.deadline is not None:
             timeout = max(1.0, min(timeout, self.deadline - time.monotonic()))
         limits = sandbox.Limits(timeout_s=timeout)
-        env = {**(env or {}), "PRTLAB_CACHE": str(cache)}
+        env = {"PRTLAB_GPU_TIMEOUT_S": f"{max(1.0, min(GPU_TIMEOUT_S, GPU_TIMEOUT_SHARE * timeout)):g}",
+               **(env or {}), "PRTLAB_CACHE": str(cache)}
         if os.environ.get("PRTGRADE_LP_THREADS"):
             env["LP_NUM_THREADS"] = os.environ["PRTGRADE_LP_THREADS"]
         argv = [str(self.path), command] + [str(a) for a in args]

@@ -81,6 +81,40 @@ def test_shader_dir_override_and_compile_error_location(prt_dir, tmp_path):
     assert "oops" in p.stderr
 
 
+def test_a_frame_that_never_ends_is_stopped_and_names_the_shader(prt_dir, tmp_path):
+    # A GPU runs a loop whose counter never advances for ever. Before, every frame waited on
+    # vkWaitForFences(UINT64_MAX), so `prtlab render` (and `make demo`) hung until killed and the
+    # grader saw its step timeout only. Now the wait is bounded (render/gpu_wait.h): exit 3
+    # naming the lesson's shader. lavapipe's compiler stops loops (the ++k forgotten ends after
+    # 65 535 iterations, parts/shader.py's TEXT_STUCK; two nested loops of 60 000 finished in
+    # 2 s too), so a frame of hours stands in for the hang: 60 000 iterations of 400 sin each
+    # per vertex, ~1e11 for the sphere's 1 986 vertices. The subprocess limit only keeps a
+    # regression from hanging the test run.
+    bad = tmp_path / "shaders"
+    bad.mkdir()
+    body = "".join(f"    x = fract(sin(x) * 43758.5453 + {i}.0);\n" for i in range(400))
+    (bad / "prt_diffuse.glsl").write_text(
+        "vec3 prt_shade_diffuse(uint vertex, uint coeffs) {\n"
+        "  float x = prt_transfer(vertex, 0u);\n"
+        "  for (uint i = 0u; i < 60000u; ++i) {\n" + body + "  }\n  return vec3(x);\n}\n")
+    env = dict(os.environ, PRTLAB_SHADER_DIR=str(bad), PRTLAB_GPU_TIMEOUT_S="2")
+    if not PRTLAB_REF.exists():
+        pytest.skip(f"{PRTLAB_REF} not built")
+    try:
+        p = subprocess.run([str(PRTLAB_REF), "render", str(SCENE), "--prt", str(prt_dir),
+                            "--out", str(tmp_path / "x.png"), "--width", "32", "--height", "32"],
+                           capture_output=True, text=True, timeout=120, cwd=REPO, env=env)
+    except subprocess.TimeoutExpired:
+        pytest.fail("prtlab render did not stop a frame that never ends")
+    assert p.returncode == 3, p.stderr
+    assert "the GPU did not finish a frame within 2 s (PRTLAB_GPU_TIMEOUT_S)" in p.stderr, p.stderr
+    assert f"{bad}/prt_diffuse.glsl" in p.stderr and "++k" in p.stderr, p.stderr
+    assert not (tmp_path / "x.png").exists()
+    bad_env = dict(env, PRTLAB_GPU_TIMEOUT_S="soon")
+    p = run(PRTLAB_REF, "render", SCENE, "--prt", prt_dir, "--out", tmp_path / "y.png", env=bad_env)
+    assert p.returncode == 2 and "PRTLAB_GPU_TIMEOUT_S" in p.stderr, p.stderr
+
+
 def test_another_scenes_arrays_are_an_input_error(prt_dir, tmp_path):
     # The DIR's meta.json records what it was computed from (prtdir/prt_dir.h): arrays of the
     # sphere are refused for the default scene before a vertex is compared.

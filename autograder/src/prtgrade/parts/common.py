@@ -23,6 +23,13 @@ MAX_WORK_FILES = CASE_INODES
 # Framework checks that stop a student's mistake as an internal error (exit 3): (what the
 # output says, the hint that names the mistake in the lesson's terms).
 STEP_HINTS = [
+    ("the GPU did not finish a frame",
+     "your shader never finishes (render/gpu_wait.h stopped it): the line above names the file. "
+     "Look for a loop whose counter never advances — for (uint k = 0u; k < coeffs; ++k), the "
+     "++k forgotten — or a condition that stays true"),
+    ("the GPU device was lost",
+     "the GPU driver reset the device while your shader ran: most likely a loop in your shader "
+     "never ends (a counter never incremented: for (uint k = 0u; k < coeffs; ++k))"),
     ("interpolate() needs a hit",
      "your transfer_bounce called prev.interpolate() on a sample whose ray escaped: only the "
      "occluded samples (vis.occluded[i] != 0) have a hit — the bounce sums over those alone, "
