@@ -102,6 +102,13 @@ def _alternatives(M: np.ndarray, light: np.ndarray, exp: np.ndarray):
             ("row0", np.repeat(exp[:, :1], kc, axis=1),
              "every row of your result equals row 0: the row offset j*coeffs is missing from "
              "the index into M (M[k] instead of M[j*coeffs + k])")]
+    # light_rgb read channel-major (light_rgb[c*coeffs + k]): the flat [kc, 3] buffer taken
+    # for [3, kc], so "L[k, c]" is the flat buffer's entry c*kc + k.
+    flat = np.asarray(light[:kc], dtype=np.float64).ravel()
+    alts.append(("channel-major", numpy_product(M, flat.reshape(3, kc).T, kc),
+                 "your result equals M·l with the light read channel-major "
+                 "(light_rgb[c*coeffs + k]): light_rgb is [coeffs, 3], coefficient-major — "
+                 "the three channels of coefficient k are light_rgb[k*3 + c], c = 0, 1, 2"))
     for c in range(3):
         alts.append((f"channel:{'RGB'[c]}", np.repeat(exp[..., c:c + 1], 3, axis=-1),
                      f"every channel equals the {'RGB'[c]} channel: only one colour channel "

@@ -13,6 +13,9 @@ expected image, so expected data made at another size still grades. Hints (hints
   draws (measured: 0.2 of the peak apart on the sphere-on-plane case's large floor
   triangles). Rendered only when the image looks like a power curve of the reference, one
   encoding at a time until one matches.
+  k never advanced (the ++k forgotten): a large multiple of the band-0-only render (TEXT_STUCK)
+  the loop over the wrong k: band 0 skipped, k < order, order + 1, order², 2·order + 1
+  (coefficient_ranges), each Σ_{lo ≤ k < hi} T_k·L_k rendered — tried when nothing else matched.
 """
 from __future__ import annotations
 
@@ -30,6 +33,41 @@ TEXT_FIRST9 = ("your image equals the reference rendered with only the first 9 c
                "(order 2): the loop stops at 9 instead of coeffs — at order {order} the light "
                "and transfer have {k} coefficients, and bands 3 and up carry the sharper light "
                "and shadows")
+# A loop over the wrong range of k: the coefficient count taken for the order (k < order, k <
+# order + 1), the order squared for (order+1)², band 0 skipped. Each candidate is Σ_{lo ≤ k < hi}
+# T_k·L_k per vertex, rendered (render_vertex_colours: the rasterizer interpolates the sum,
+# which is linear, so this is the image such a shader draws).
+TEXT_RANGE = ("your image equals the reference's sum over k = {lo} … {last} only ({n} of the {k} "
+              "coefficients){why}: the loop must run over k = 0 … coeffs − 1{tail}")
+TEXT_COUNT = (" — coeffs is already the coefficient count (order+1)² = {k} at order {order}, not "
+              "the order")
+
+
+# k never advances (`for (uint k = 0u; k < coeffs;)`): T_0·L_0 is added until something stops the
+# loop. lavapipe's compiler ends every loop after 65 535 iterations (measured: the sphere's
+# centre at 65 114× its band-0 term, the interpolation of vertices at 65 535×), so the image is a
+# large multiple s of the band-0-only render; a GPU hangs instead (render/gpu_wait.h stops it).
+# The residual: 65 535 float32 additions of one value drift by up to ~n·ε/2 ≈ 4e-3 relative,
+# differently per vertex; 2e-2 leaves room. s ≥ 100: far more repeats than any coefficient count.
+STUCK_MIN_SCALE, STUCK_RESIDUAL = 100.0, 2e-2
+TEXT_STUCK = ("your image is {s:.0f}× the reference's band-0 term T_0·L_0 alone: k never "
+              "advances, so the loop adds T_0·L_0 over and over until the driver stops it "
+              "(lavapipe ends any loop after 65 535 iterations; a GPU hangs or resets) — the ++k "
+              "of for (uint k = 0u; k < coeffs; ++k) is missing")
+
+
+def coefficient_ranges(order: int, k: int, has_first9: bool) -> dict[str, tuple[int, int, str]]:
+    """{key: (lo, hi, why)} of the loop-range mistakes worth a render, for k = (order+1)²
+    coefficients; the first 9 (TEXT_FIRST9's own image) left out where it is rendered."""
+    out = {"skips-band0": (1, k, ": band 0, the constant term, is left out (k starts at 1)")}
+    for hi, why in ((order, ", k < order"), (order + 1, ", k < order + 1"),
+                    (order * order, ", k < order²: band {order} left out"),
+                    (2 * order + 1, ", k < 2·order + 1")):
+        if 1 <= hi < k and not (hi == 9 and has_first9) and f"first-{hi}" not in out:
+            out[f"first-{hi}"] = (0, hi, why.format(order=order))
+    return out
+
+
 # Worth rendering the display encodings when the pixels fit got ≈ ref^p with p near 1/2.2:
 # the gamma mutant's pixels fit p = 0.47 with an rms log residual of 0.039 (interpolation
 # across triangles); 0.2 and p in [0.3, 0.75] leave room for sRGB's curve and other meshes.
@@ -95,6 +133,35 @@ def _encoding_hint(case, got, ref, diff, exp_dir: Path, student, work: Path):
     return None
 
 
+def _range_hint(case, got, ref, diff, exp_dir: Path, student, work: Path, has_first9: bool):
+    """A loop that never advances (TEXT_STUCK) or the loop-range mistake (coefficient_ranges)
+    whose render matches the student's image, or None; one render per candidate, the first
+    match ends the search."""
+    T = np.load(exp_dir / "ref" / f"transfer_{case.params['mode']}.npy").astype(np.float64)
+    L = np.load(exp_dir / "ref" / "light.npy").astype(np.float64)
+    order = int(case.params["order"])
+    k = min(shbasis.sh_count(order), T.shape[1], L.shape[0])
+    size = (ref.shape[1], ref.shape[0])
+    band0 = render_vertex_colours(student, T[:, :1] @ L[:1], case.params["mode"], work,
+                                  "hint-band0", size, keys_from=exp_dir / "ref" / "meta.json")
+    if band0 is not None and band0.shape == ref.shape:
+        s, res = hints.scale_fit(got[diff], band0[diff])
+        if s >= STUCK_MIN_SCALE and res <= STUCK_RESIDUAL:
+            return hints.Hint("k-stuck", TEXT_STUCK.format(s=s))
+    for key, (lo, hi, why) in coefficient_ranges(order, k, has_first9).items():
+        img = render_vertex_colours(student, T[:, lo:hi] @ L[lo:hi], case.params["mode"], work,
+                                    f"hint-{key}", size, keys_from=exp_dir / "ref" / "meta.json")
+        if img is None or img.shape != ref.shape:
+            continue
+        tail = TEXT_COUNT.format(k=k, order=order) if lo == 0 else ""
+        text = TEXT_RANGE.format(lo=lo, last=hi - 1, n=hi - lo, k=k, why=why, tail=tail)
+        hs = hints.diagnose(got[diff], ref[diff], alt_tol=1e-3,
+                            alternatives=[(key, img[diff], text)])
+        if hs and hs[0].key == key:
+            return hs[0]
+    return None
+
+
 def _hints(case, got, ref, exp_dir: Path, function: str, student, work: Path) -> list[str]:
     diff = np.abs(got - ref).max(axis=-1) > 1e-6 * max(1.0, float(np.abs(ref).max()))
     if not diff.any():
@@ -112,6 +179,9 @@ def _hints(case, got, ref, exp_dir: Path, function: str, student, work: Path) ->
                         alternatives=[(k, a[diff], t) for k, a, t in alts])
     if function == "prt_shade_diffuse" and (not hs or hs[0].key == "scale"):
         enc = _encoding_hint(case, got, ref, diff, exp_dir, student, work)
+        if enc is None and not hs:
+            enc = _range_hint(case, got, ref, diff, exp_dir, student, work,
+                              any(a[0] == "first-9" for a in alts))
         hs = [enc] if enc is not None else hs
     return [h.text for h in hs]
 
