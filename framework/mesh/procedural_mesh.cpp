@@ -185,6 +185,7 @@ uint64_t sphere_vertices(double segments, double rings) {
 uint64_t grid_vertices(double n) { return uint64_t(n + 1) * uint64_t(n + 1); }
 
 constexpr double kMaxCount = 4096;
+constexpr double kMinSize = 1e-6, kMaxSize = 1e6;  // lengths: radius, size, ...
 
 const std::vector<Entry>& entries() {
   using P = PrimitiveParam;
@@ -329,8 +330,10 @@ Mesh make_primitive(const std::string& name, const std::map<std::string, double>
         throw InputError(file, param_field(p.name),
                          "must be a whole number in [" + fmt(p.min_value) + ", " + fmt(kMaxCount) +
                              "], got " + fmt(v));
-    } else if (!(v > p.min_value) || v > 1e6) {
-      throw InputError(file, param_field(p.name), "must be in (0, 1e6], got " + fmt(v));
+    } else if (!(v > p.min_value) || !(v >= kMinSize) || v > kMaxSize) {
+      // Before: any positive size was taken; radius 1e-300 is 0 in float32, so every position
+      // was the origin (a sphere drawn as nothing, exit 0). Twelve decades, as transform/scale.
+      throw InputError(file, param_field(p.name), "must be in [1e-6, 1e6], got " + fmt(v));
     }
   }
   if (name == "torus" && !(values["minor_radius"] < values["major_radius"]))

@@ -284,6 +284,11 @@ TEST(PrimitiveRegistry, ErrorsNameTheSceneField) {
   EXPECT_EQ(e.substr(0, e.find(" | ")), "/objects/2/params/segments");
   e = error("sphere", {{"radius", -1}});
   EXPECT_EQ(e.substr(0, e.find(" | ")), "/objects/2/params/radius");
+  // Before: accepted, every float32 position 0.
+  e = error("sphere", {{"radius", 1e-300}});
+  EXPECT_EQ(e, "/objects/2/params/radius | must be in [1e-6, 1e6], got 1e-300") << e;
+  e = error("plane", {{"size", 1e7}});
+  EXPECT_EQ(e, "/objects/2/params/size | must be in [1e-6, 1e6], got 1e+07") << e;
   e = error("torus", {{"minor_radius", 2}});
   EXPECT_EQ(e.substr(0, e.find(" | ")), "/objects/2/params/minor_radius");
   e = error("plane", {{"divisions", 1e7}});
