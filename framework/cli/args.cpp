@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 
 #include "cli/command.h"
@@ -97,6 +98,18 @@ glm::dvec3 Args::get_vec3(const std::string& opt, const glm::dvec3& fallback) co
     v[i] = x;
     start = comma + 1;
   }
+  return v;
+}
+
+glm::dvec3 Args::get_angles_deg(const std::string& opt, const glm::dvec3& fallback) const {
+  const glm::dvec3 v = get_vec3(opt, fallback);
+  for (int i = 0; i < 3; ++i)
+    if (!(std::fabs(v[i]) <= 360)) {  // before: 1e300 was taken as some rotation
+      char num[32];
+      std::snprintf(num, sizeof num, "%g", v[i]);
+      throw UsageError{"option " + opt + ": angle " + "XYZ"[i] + " = " + num + " (in '" + get(opt) +
+                       "') is outside ±360 degrees"};
+    }
   return v;
 }
 

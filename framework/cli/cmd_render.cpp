@@ -126,7 +126,7 @@ int run_render(const Context& ctx, const std::vector<std::string>& argv) {
   f.background_only = background_only;
   f.shading = hybrid_shading_arg(args);
   f.lights = static_cast<int>(args.get_int("--lights", -1, 0, 4));
-  const glm::dvec3 deg = args.get_vec3("--light-rotation", scene.render.light_rotation_deg);
+  const glm::dvec3 deg = args.get_angles_deg("--light-rotation", scene.render.light_rotation_deg);
   f.light_rotation = rotation_from_euler_xyz_deg(deg);
   const double exposure = args.get_double("--exposure", scene.render.exposure);
   if (!(std::fabs(exposure) <= 64))  // as the scene's render.exposure (docs/scenes.md)

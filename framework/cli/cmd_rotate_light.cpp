@@ -30,7 +30,8 @@ int run_rotate_light(const Context& ctx, const std::vector<std::string>& argv) {
   for (const char* opt : {"--rotate-deg", "--out"})
     if (!args.has(opt)) throw UsageError{std::string("missing ") + opt};
   const std::string in_path = args.positional()[0], out_path = args.get("--out");
-  const glm::dvec3 deg = args.get_vec3("--rotate-deg", glm::dvec3(0.0));  // required: checked above
+  const glm::dvec3 deg =
+      args.get_angles_deg("--rotate-deg", glm::dvec3(0.0));  // required: checked above
 
   NpyArray light = read_npy_checked(in_path, {-1, 3});
   check_npy_magnitude(light, in_path, kMaxArrayMagnitude);  // finite in, finite out (core/limits.h)

@@ -52,6 +52,9 @@ class Args {
   /// Parse "X,Y,Z" as three finite numbers (e.g. Euler angles in degrees); UsageError naming
   /// the option otherwise.
   glm::dvec3 get_vec3(const std::string& opt, const glm::dvec3& fallback) const;
+  /// get_vec3 for XYZ Euler angles in degrees: each within ±360, as the scene's rotate_deg
+  /// (docs/scenes.md); UsageError naming the option and the angle otherwise.
+  glm::dvec3 get_angles_deg(const std::string& opt, const glm::dvec3& fallback) const;
   /// Exactly n positional arguments, else UsageError("expected …").
   void expect_positional(size_t n, const char* what) const;
 

@@ -81,6 +81,9 @@ def test_every_subcommand_rejects_unknown_options():
         assert "usage:" in p.stderr, name
 
 
+SPHERE_SCENE = "assignments/scenes/sphere.json"
+
+
 @pytest.mark.parametrize("args", [
     ["info"],                                   # missing PATH
     ["info", "a.json", "b.json"],               # two PATHs
@@ -92,6 +95,8 @@ def test_every_subcommand_rejects_unknown_options():
     ["rotate-light", "l.npy", "--rotate-deg", "1,2", "--out", "o.npy"],
     ["rotate-light", "l.npy", "--rotate-deg", "1,x,3", "--out", "o.npy"],
     ["rotate-light", "--rotate-deg", "1,2,3", "--out", "o.npy"],   # missing LIGHT
+    ["rotate-light", "l.npy", "--rotate-deg", "0,1e300,0", "--out", "o.npy"],  # was taken
+    ["render", SPHERE_SCENE, "--prt", "p", "--out", "o.png", "--light-rotation", "0,0,-361"],
     # the ENVMAP argument (cli/envmap_arg.h, one loader for both commands): a scene names its
     # own layout, and --layout takes latlong or cubemap-cross only
     ["project", "assignments/scenes/sphere.json", "--order", "2", "--out", "l.npy",
