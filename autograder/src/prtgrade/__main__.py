@@ -52,7 +52,10 @@ def _cmd_grade(a) -> int:
         return 2
     kw = dict(hidden=a.hidden, seed=a.seed, jobs=a.jobs, parts=parts, keep=a.keep,
               rubric_path=_rubric_path(a), deadline_s=a.deadline)
-    binary = Path(a.binary) if a.binary else None
+    binary = Path(a.binary).resolve() if a.binary else None  # steps run in case folders
+    if binary is not None and not (binary.is_file() and os.access(binary, os.X_OK)):
+        print(f"--binary: {a.binary} is not an executable file", file=sys.stderr)
+        return 2
     out = Path(a.out)
     try:
         when = late.parse_time(a.submitted_at) if a.submitted_at else None
