@@ -167,7 +167,8 @@ def test_a_part_with_only_hidden_cases_cannot_ship(tmp_path):
         'mode = "shadowed"\norder = 2\nsamples = 256\nenvmap = { kind = "lobes", seed = 11',
         'mode = "shadowed"\nhidden = true\norder = 2\nsamples = 256\nenvmap = { kind = "lobes", seed = 11'
     ).replace('mode = "unshadowed"\norder = 3', 'mode = "unshadowed"\nhidden = true\norder = 3'
-    ).replace('mode = "shadowed"\norder = 3', 'mode = "shadowed"\nhidden = true\norder = 3')
+    ).replace('mode = "shadowed"\norder = 3', 'mode = "shadowed"\nhidden = true\norder = 3'
+    ).replace('mode = "unshadowed"\norder = 2', 'mode = "unshadowed"\nhidden = true\norder = 2')
     assert not [c for c in cases.build_rubric(path=rubric_file(tmp_path, text)).cases
                 if c.part == "shader"]  # every shader case is hidden now
     cases.build_rubric(path=rubric_file(tmp_path, text), hidden=True)  # fine for grading

@@ -68,6 +68,20 @@ def coefficient_ranges(order: int, k: int, has_first9: bool) -> dict[str, tuple[
     return out
 
 
+# The reference's own SH ringing: an order-N light and transfer sum to slightly negative
+# radiance where the true value is near 0 (the sun case of rubric.toml: -3.7 % of the peak on
+# the dark side). Tone mapping clamps it in both images, so a shader returning max(B, 0) passes
+# FLIP; the linear image does not. Checked where the reference is below -1e-3 of its peak
+# (float32 sums of the same terms in another order differ by ~1e-6 of the peak: no sign
+# flips) on at least 100 pixels (a case with a few near-zero pixels is left alone); the
+# student's values there may differ by 5 % of the most negative value (float32 round-off: ~1e-4).
+NEGATIVE_OF_PEAK, NEGATIVE_MIN_PIXELS, NEGATIVE_RTOL = 1e-3, 100, 0.05
+TEXT_CLAMPED = ("on the {n} pixels where the reference is negative (SH ringing on the dark "
+                "side, down to {low:.3g}) your image is 0 or above: the result is clamped "
+                "(max(·, 0.0)). Return the sum as it is — the EXR keeps the slightly negative "
+                "ringing on purpose, and the display clamps it once on output")
+
+
 # Worth rendering the display encodings when the pixels fit got ≈ ref^p with p near 1/2.2:
 # the gamma mutant's pixels fit p = 0.47 with an rms log residual of 0.039 (interpolation
 # across triangles); 0.2 and p in [0.3, 0.75] leave room for sRGB's curve and other meshes.
@@ -219,10 +233,39 @@ def grade(case, part, student, exp_dir: Path, work: Path, function: str = "prt_s
     msg = [f"image vs reference: FLIP mean {mean:.4f} (≤ {s['flip_mean_max']}), "
            f"99th percentile {p99:.4f} (≤ {s['flip_p99_max']}), PSNR {psnr:.1f} dB "
            f"(≥ {s['psnr_min']})" + (": matches" if ok else ": differs")]
+    negative = _negative_check(got, ref)
+    if negative is not None:
+        neg_err, line, hint = negative
+        metrics["negative error"], metrics["negative error max"] = neg_err, NEGATIVE_RTOL
+        msg.append(line)
+        if neg_err > NEGATIVE_RTOL:
+            ok = False
+            if hint:
+                msg.append(f"Hint: {hint}")
+                return ok, "\n".join(msg), _details(metrics, ref_ldr, got_ldr, heat)
     if not ok:
         msg += [f"Hint: {h}" for h in _hints(case, got, ref, exp_dir, function, student, work)]
-    det = {"metrics": metrics,
-           "images": [("reference", images.png_data_uri(ref_ldr)),
-                      ("yours", images.png_data_uri(got_ldr)),
-                      ("FLIP error", images.png_data_uri(heat))]}
-    return ok, "\n".join(msg), det
+    return ok, "\n".join(msg), _details(metrics, ref_ldr, got_ldr, heat)
+
+
+def _details(metrics, ref_ldr, got_ldr, heat) -> dict:
+    return {"metrics": metrics,
+            "images": [("reference", images.png_data_uri(ref_ldr)),
+                       ("yours", images.png_data_uri(got_ldr)),
+                       ("FLIP error", images.png_data_uri(heat))]}
+
+
+def _negative_check(got, ref) -> tuple[float, str, str] | None:
+    """The linear image where the reference is negative (NEGATIVE_*), or None where it
+    hardly is: (error relative to the most negative value, the feedback line, a hint when
+    the student's image is clamped there)."""
+    neg = ref < -NEGATIVE_OF_PEAK * float(ref.max())
+    if int(neg.any(axis=2).sum()) < NEGATIVE_MIN_PIXELS:
+        return None
+    err = float(np.abs(got[neg] - ref[neg]).max() / np.abs(ref[neg]).max())
+    n = int(neg.any(axis=2).sum())
+    line = (f"linear radiance where the reference is negative ({n} pixels, down to "
+            f"{float(ref.min()):.4g}): error {err:.3g} of its magnitude (≤ {NEGATIVE_RTOL})" +
+            (": matches" if err <= NEGATIVE_RTOL else ": differs"))
+    clamped = float((got[neg] >= 0).mean()) >= 0.9
+    return err, line, TEXT_CLAMPED.format(n=n, low=float(ref.min())) if clamped else ""
