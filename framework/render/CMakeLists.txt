@@ -10,6 +10,7 @@ add_library(prtlab_render STATIC
   vk_context.cpp
   vk_resources.cpp
   gpu_wait.cpp
+  gpu_watchdog.cpp
   vk_pipeline.cpp
   shader_compiler.cpp
   shader_library.cpp

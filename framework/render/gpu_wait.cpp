@@ -32,13 +32,17 @@ void wait_fence_or_exit(VkDevice device, VkFence fence, const std::string& note)
   if (r == VK_SUCCESS) return;
   if (r != VK_TIMEOUT && r != VK_ERROR_DEVICE_LOST)
     throw_vk_error(r, "vkWaitForFences", __FILE__, __LINE__);
+  exit_gpu_hang(r == VK_ERROR_DEVICE_LOST, s, note);
+}
+
+void exit_gpu_hang(bool device_lost, double seconds, const std::string& note) {
   char limit[64];
-  std::snprintf(limit, sizeof limit, "%g s", s);
+  std::snprintf(limit, sizeof limit, "%g s", seconds);
   const std::string what =
-      r == VK_TIMEOUT ? std::string("the GPU did not finish a frame within ") + limit +
-                            " (PRTLAB_GPU_TIMEOUT_S)"
-                      : "the GPU device was lost (VK_ERROR_DEVICE_LOST: the driver reset it, "
-                        "usually after a shader ran too long)";
+      !device_lost ? std::string("the GPU did not finish a frame within ") + limit +
+                         " (PRTLAB_GPU_TIMEOUT_S)"
+                   : "the GPU device was lost (VK_ERROR_DEVICE_LOST: the driver reset it, "
+                     "usually after a shader ran too long)";
   std::fprintf(stderr, "prtlab: error: %s: %s\n", what.c_str(),
                note.empty() ? "a shader of the frame never ends?" : note.c_str());
   std::fflush(stderr);

@@ -33,6 +33,9 @@ constexpr double kDefaultGpuTimeoutS = 120;
 /// and _Exit(3). Any other failure throws VulkanError (vk_check.h).
 void wait_fence_or_exit(VkDevice device, VkFence fence, const std::string& note);
 
+/// Print the message above (device_lost: the VK_ERROR_DEVICE_LOST wording) and _Exit(3).
+[[noreturn]] void exit_gpu_hang(bool device_lost, double seconds, const std::string& note);
+
 /// The note of a frame that ran the lesson's shader `files` (duplicates listed once; none: the
 /// copy built into the binary) and what most likely never ends in it.
 std::string lesson_shader_hang_note(const std::vector<std::string>& files);

@@ -21,6 +21,8 @@
 #include "core/error.h"
 #include "core/file_io.h"
 #include "render/camera.h"
+#include "render/gpu_wait.h"
+#include "render/gpu_watchdog.h"
 #include "render/mesh_pass.h"
 #include "render/sky_pass.h"
 #include "render/vk_check.h"
@@ -118,6 +120,7 @@ class Session {
   vk::CommandPool pool_;
   std::unique_ptr<vk::Swapchain> swapchain_;
   vk::MeshPass mesh_pass_;
+  vk::GpuWatchdog watchdog_;
   vk::SkyPass sky_pass_;
   viewer::ImGuiLayer imgui_;
   std::unique_ptr<viewer::HybridLights> hybrid_;  ///< made at the first load of --prt data
@@ -284,8 +287,10 @@ FrameDraw Session::prepare_frame() {
 bool Session::present(FrameDraw d, const std::string& shot_path) {
   VkFence f = in_flight_.get();
   uint32_t index = 0;
+  watchdog_.arm(mesh_pass_.hang_note());  // acquire and present take no timeout on lavapipe
   const VkResult acq = vkAcquireNextImageKHR(device_.handle(), swapchain_->handle(), UINT64_MAX,
                                              acquired_.get(), VK_NULL_HANDLE, &index);
+  watchdog_.disarm();
   if (acq == VK_ERROR_OUT_OF_DATE_KHR) {  // resized: the render passes stay compatible
     vkDeviceWaitIdle(device_.handle());
     swapchain_.reset();
@@ -304,9 +309,11 @@ bool Session::present(FrameDraw d, const std::string& shot_path) {
   record_frame(cmd_, *swapchain_, index, d, sky_pass_, mesh_pass_, hybrid_.get(), imgui_);
   if (shot) shot->record(cmd_, swapchain_->image(index));
   PRT_VK(vkEndCommandBuffer(cmd_));
+  watchdog_.arm(mesh_pass_.hang_note());
   vk::submit_and_present(device_, *swapchain_, cmd_, index, acquired_.get(), rendered_.get(), f);
+  watchdog_.disarm();
   if (shot) {
-    PRT_VK(vkWaitForFences(device_.handle(), 1, &f, VK_TRUE, UINT64_MAX));
+    vk::wait_fence_or_exit(device_.handle(), f, mesh_pass_.hang_note());
     shot->write();
   }
   instance_.check_validation("while drawing a frame");
@@ -336,8 +343,10 @@ int Session::run() {
     const viewer::FrameInput in = input_.read(window_.handle());
     apply_input(in, dt);
     poll_reloads();
-    VkFence f = in_flight_.get();  // the previous frame is done with the buffers we replace
-    PRT_VK(vkWaitForFences(device_.handle(), 1, &f, VK_TRUE, UINT64_MAX));
+    // The previous frame is done with the buffers we replace. Bounded (render/gpu_wait.h): a
+    // saved shader whose loop never ends would freeze the window for good.
+    VkFence f = in_flight_.get();
+    vk::wait_fence_or_exit(device_.handle(), f, mesh_pass_.hang_note());
     update_data();
     const FrameDraw d = prepare_frame();
     // Drawn with compiled shaders and arrays that loaded: what a reload screenshot waits for.

@@ -237,3 +237,33 @@ def test_new_prt_arrays_are_picked_up_and_bad_ones_reported_once(prt_dir, tmp_pa
     assert a[inside].mean() > 20, "the sphere should be lit before the new arrays"
     assert (b[inside] == 0).all(), np.unique(b[inside].reshape(-1, 3), axis=0)[:8]
     assert (b[outside] == a[outside]).all(), "only the mesh should change with the transfer"
+
+
+@pytest.mark.vulkan
+@pytest.mark.display
+def test_a_frame_that_never_ends_stops_the_viewer_naming_the_shader(prt_dir, tmp_path):
+    """The viewer waited for each frame without a bound (vkWaitForFences(UINT64_MAX)): a saved
+    shader whose loop never ends froze its window for good. Now it stops after
+    PRTLAB_GPU_TIMEOUT_S with exit 3 naming the shader, as `prtlab render` does
+    (render/tests/test_render_cli.py: the same frame of hours stands in for the hang, since
+    lavapipe ends a loop without ++k after 65 535 rounds)."""
+    if shutil.which("xvfb-run") is None:
+        pytest.skip("xvfb-run not installed (apt install xvfb)")
+    shaders = tmp_path / "shaders"
+    shutil.copytree(REPO / "reference" / "shaders", shaders)
+    body = "".join(f"    x = fract(sin(x) * 43758.5453 + {i}.0);\n" for i in range(400))
+    (shaders / "prt_diffuse.glsl").write_text(
+        "vec3 prt_shade_diffuse(uint vertex, uint coeffs) {\n"
+        "  float x = prt_transfer(vertex, 0u);\n"
+        "  for (uint i = 0u; i < 60000u; ++i) {\n" + body + "  }\n  return vec3(x);\n}\n")
+    env = dict(os.environ, PRTLAB_SHADER_DIR=str(shaders), PRTLAB_GPU_TIMEOUT_S="2")
+    try:
+        p = subprocess.run(["xvfb-run", "-a", str(PRTLAB_REF), "view", str(SCENE), "--prt",
+                            str(prt_dir), "--frames", "3", "--screenshot",
+                            str(tmp_path / "shot.png")], capture_output=True, text=True,
+                           cwd=REPO, env=env, timeout=STEP_TIMEOUT_S)
+    except subprocess.TimeoutExpired:
+        pytest.fail("prtlab view did not stop a frame that never ends")
+    assert p.returncode == 3, p.stderr
+    assert "the GPU did not finish a frame within 2 s (PRTLAB_GPU_TIMEOUT_S)" in p.stderr, p.stderr
+    assert f"{shaders}/prt_diffuse.glsl" in p.stderr, p.stderr
