@@ -17,6 +17,7 @@ add_library(prtlab_transfer STATIC
   light.cpp
   light_rotation.cpp
   transfer_solver.cpp
+  vertex_order.cpp
   hit_store.cpp
   brute_force.cpp
   cache.cpp
@@ -81,7 +82,7 @@ function(prtlab_add_lesson lib)
 endfunction()
 
 prtlab_add_test(test_transfer
-  SOURCES tests/transfer_test.cpp
+  SOURCES tests/transfer_test.cpp tests/vertex_order_test.cpp
   LIBS prtlab_transfer)
 
 # The lesson API's boundary, tested: lessons that call framework functions which compute a part

@@ -13,7 +13,9 @@
 #include "core/parallel.h"
 #include "core/progress.h"
 #include "sh/sh.h"
+#include "transfer/gather_prefetch.h"
 #include "transfer/out_guard.h"
+#include "transfer/vertex_order.h"
 
 namespace prt {
 namespace {
@@ -49,27 +51,27 @@ void set_ray(const SampleDirs& d, size_t sample, const glm::vec3& o, Ray& out) {
 }
 
 /// A batch's trace order (transfer_solver.h, "Ray order"), as the ray generator walks it: per
-/// sample, which of the batch's vertices see it above their horizon (bit k: vertex b + k).
-/// Sample i's rays are its set bits in vertex order, after the rays of samples 0 … i−1.
+/// sample, which of the batch's vertices see it above their horizon (bit k: its k-th vertex).
+/// Sample i's rays are its set bits in batch order, after the rays of samples 0 … i−1.
 struct BatchOrder {
   static_assert(TransferSolver::kBatchVertices == 16, "one bit per batch vertex in a uint16_t");
   std::vector<uint16_t> above;  ///< per sample
   glm::vec3 origin[16];         ///< per batch vertex: vertex_origin_embree
   size_t rays = 0;              ///< the batch's ray count (set bits of `above`)
 
-  /// Fills the order of the batch of vertices [b, e). The horizon test is vertex_rays()'s
-  /// n·ω > 0 with glm::dot's sum, (n.x·x + n.y·y) + n.z·z in double, so both generators keep
-  /// the same samples bit for bit (NaN counts as above, as there). The normals sit in local
-  /// arrays (a batch slot past e has n = 0: below every horizon, and masked off anyway): the
-  /// compiler keeps them in registers across the 16 tests of a sample — read through a
-  /// struct beside byte stores it reloaded every one (perf annotate: most of the generator).
-  void fill(const SampleDirs& d, const Mesh& mesh, const Visibility& vis, size_t b, size_t e) {
-    const size_t nb = e - b;
+  /// Fills the order of the batch of vertices verts[0 … nb) (nb ≤ 16). The horizon test is
+  /// vertex_rays()'s n·ω > 0 with glm::dot's sum, (n.x·x + n.y·y) + n.z·z in double, so both
+  /// generators keep the same samples bit for bit (NaN counts as above, as there). The normals sit
+  /// in local arrays (a batch slot past e has n = 0: below every horizon, and masked off anyway):
+  /// the compiler keeps them in registers across the 16 tests of a sample — read through a struct
+  /// beside byte stores it reloaded every one (perf annotate: most of the generator).
+  void fill(const SampleDirs& d, const Mesh& mesh, const Visibility& vis, const uint32_t* verts,
+            size_t nb) {
     double nx[16] = {}, ny[16] = {}, nz[16] = {};
     for (size_t k = 0; k < nb; ++k) {
-      const glm::dvec3 n = glm::normalize(glm::dvec3(mesh.normals[b + k]));
+      const glm::dvec3 n = glm::normalize(glm::dvec3(mesh.normals[verts[k]]));
       nx[k] = n.x, ny[k] = n.y, nz[k] = n.z;
-      origin[k] = vis.vertex_origin_embree(b + k);
+      origin[k] = vis.vertex_origin_embree(verts[k]);
     }
     const unsigned valid = nb >= 16 ? 0xFFFFu : (1u << nb) - 1u;
     above.resize(d.count);
@@ -102,46 +104,6 @@ size_t emit_rays(const SampleDirs& d, const BatchOrder& o, Ray* rays, uint32_t* 
     }
   return n;
 }
-
-/// Prefetches for the bounce gathers (TransferSolver::bounce). The lesson's
-/// prev.interpolate(hit) loads the hit triangle's three vertex indices, then those vertices'
-/// rows of T^{b−1}: two dependent loads, both at random places of arrays larger than the L2
-/// cache (7 MB of rows at 100k vertices, order 2; 72 MB at 1M). Unprefetched, ~80% of a bounce
-/// was interpolate(), most of it waiting on those two misses (perf annotate). The framework
-/// knows every vertex's hit triangles before the lesson runs, so it asks for them ahead: the
-/// triangles' indices two vertices ahead, then (those indices in cache by then) the rows one
-/// vertex ahead. Prefetches change no value: the results are the same bits.
-class GatherPrefetch {
- public:
-  GatherPrefetch(const std::vector<uint32_t>& indices, const std::vector<double>& rows,
-                 size_t coeffs)
-      : indices_(indices.data()),
-        rows_(reinterpret_cast<const char*>(rows.data())),
-        row_bytes_(coeffs * sizeof(double)) {}
-
-  /// The index triples of the hit triangles of block vertex i.
-  void triangles(const HitBlockView& block, size_t i) const {
-    for (uint32_t r = block.begin(i); r < block.end(i); ++r)
-      __builtin_prefetch(indices_ + 3 * static_cast<size_t>(block.triangle(r)));
-  }
-  /// The rows of T^{b−1} of those triangles' vertices (every cache line a row touches).
-  void rows(const HitBlockView& block, size_t i) const {
-    for (uint32_t r = block.begin(i); r < block.end(i); ++r) {
-      const uint32_t* t = indices_ + 3 * static_cast<size_t>(block.triangle(r));
-      for (int k = 0; k < 3; ++k) {
-        const char* row = rows_ + static_cast<size_t>(t[k]) * row_bytes_;
-        for (size_t o = 0; o < row_bytes_; o += kLine) __builtin_prefetch(row + o);
-        __builtin_prefetch(row + row_bytes_ - 1);
-      }
-    }
-  }
-
- private:
-  static constexpr size_t kLine = 64;
-  const uint32_t* indices_;
-  const char* rows_;
-  size_t row_bytes_;
-};
 
 /// What one thread of shadowed() reuses from batch to batch (no allocation per batch).
 struct ShadowScratch {
@@ -176,6 +138,7 @@ TransferSolver::TransferSolver(const Mesh& mesh, std::vector<double> albedo,
   PRT_ASSERT(samples.coeffs == sh_count(samples.order) &&
                  samples.sh.size() == samples.count() * static_cast<size_t>(samples.coeffs),
              "consistent SampleSet");
+  set_vertex_order(VertexOrder::Spatial);
   const size_t ns = samples.count();
   dir_x_.resize(ns);
   dir_y_.resize(ns);
@@ -196,6 +159,16 @@ TransferSolver::TransferSolver(const Mesh& mesh, std::vector<double> albedo,
     r.id = 0;
     r.flags = 0;
   }
+}
+
+void TransferSolver::set_vertex_order(VertexOrder order) {
+  order_.resize(vertex_count());
+  if (order == VertexOrder::Spatial && vertex_count() > kBatchVertices) {
+    order_ = morton_order(mesh_.positions);
+  } else {
+    for (size_t p = 0; p < order_.size(); ++p) order_[p] = static_cast<uint32_t>(p);
+  }
+  hits_.clear();  // records are kept by position in the order: stale now
 }
 
 TransferVertex TransferSolver::vertex(size_t v) const {
@@ -224,7 +197,7 @@ size_t TransferSolver::batch_rays_embree(size_t b, size_t e, EmbreeRay* rays) co
   const SampleDirs d{dir_x_.data(), dir_y_.data(), dir_z_.data(), sample_rays_.data(),
                      samples_.count()};
   BatchOrder order;
-  order.fill(d, mesh_, *vis_, b, e);
+  order.fill(d, mesh_, *vis_, order_.data() + b, e - b);
   std::vector<uint32_t> slot(order.rays);
   return emit_rays(d, order, rays, slot.data());
 }
@@ -275,7 +248,8 @@ std::vector<double> TransferSolver::shadowed(const Lesson& lesson, bool keep_hit
       }
       // 1. All rays of the batch, in Embree's layout, in trace order, in one stream; then each
       //    result to its [vertex][sample] flag (and hit record).
-      s.order.fill(dirs, mesh_, *vis_, b, e);
+      const uint32_t* verts = order_.data() + b;  // the batch's vertices ("Vertex order")
+      s.order.fill(dirs, mesh_, *vis_, verts, nb);
       uint8_t* occ = s.occluded.data();
       const uint32_t* slot = s.slot.data();
       std::fill(occ, occ + nb * ns, uint8_t{0});
@@ -326,12 +300,13 @@ std::vector<double> TransferSolver::shadowed(const Lesson& lesson, bool keep_hit
 
       // 3. The lesson, vertex by vertex, on its row of flags.
       GuardedOut row(nc);
-      for (size_t v = b; v < e; ++v) {
-        const VertexVisibility vis{occ + (v - b) * ns, nullptr};
+      for (size_t k = 0; k < nb; ++k) {
+        const size_t v = verts[k];
+        const VertexVisibility vis{occ + k * ns, nullptr};
         lesson.transfer_shadowed(vertex(v), samples_, vis, row.reset());
         keep_vertex_row(row, "transfer_shadowed", lesson.name, v, &out[v * nc]);
+        check_finite("transfer_shadowed", &out[v * nc], nc, coeffs(), v);
       }
-      check_finite("transfer_shadowed", &out[b * nc], (e - b) * nc, coeffs(), b);
       traced += n_rays;
       blocked += n_blocked;
       progress.add(e - b);
@@ -366,10 +341,11 @@ std::vector<double> TransferSolver::bounce(const Lesson& lesson, const std::vect
       const size_t n = e - b;
       for (size_t i = 0; i < std::min<size_t>(2, n); ++i) prefetch.triangles(block, i);
       prefetch.rows(block, 0);
-      for (size_t v = b; v < e; ++v) {
-        if (v - b + 2 < n) prefetch.triangles(block, v - b + 2);
-        if (v - b + 1 < n) prefetch.rows(block, v - b + 1);
-        const uint32_t r0 = block.begin(v - b), r1 = block.end(v - b);
+      for (size_t k = 0; k < n; ++k) {
+        const size_t v = order_[b + k];
+        if (k + 2 < n) prefetch.triangles(block, k + 2);
+        if (k + 1 < n) prefetch.rows(block, k + 1);
+        const uint32_t r0 = block.begin(k), r1 = block.end(k);
         for (uint32_t r = r0; r < r1; ++r) {
           const uint32_t i = block.sample(r);
           occluded[i] = 1;
@@ -378,13 +354,13 @@ std::vector<double> TransferSolver::bounce(const Lesson& lesson, const std::vect
         VertexVisibility vis{occluded.data(), hits.data()};
         lesson.transfer_bounce(vertex(v), samples_, vis, field, row.reset());
         keep_vertex_row(row, "transfer_bounce", lesson.name, v, &out[v * nc]);
+        check_finite(stage, &out[v * nc], nc, coeffs(), v);
         for (uint32_t r = r0; r < r1; ++r) {
           const uint32_t i = block.sample(r);
           occluded[i] = 0;
           hits[i] = SampleHit{};
         }
       }
-      check_finite(stage, &out[b * nc], (e - b) * nc, coeffs(), b);
       progress.add(e - b);
     });
   }

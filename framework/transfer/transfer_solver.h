@@ -10,17 +10,22 @@
 //   3. check its output: a NaN or Inf raises NumericError naming the stage, vertex and
 //      coefficient ("transfer_shadowed: vertex 12, coefficient 3 is NaN").
 //
-// Ray order. A batch is kBatchVertices = 16 consecutive vertices (one block of hit records,
-// hit_store.h), traced as one stream sample by sample: for ω_0, the rays of the batch's
-// vertices with n·ω_0 > 0 in vertex order, then for ω_1, … Embree cuts an incoherent stream
-// into packets of 8 consecutive rays (visibility.h), so a packet is ~8 nearly parallel rays
-// from neighbouring vertices (consecutive indices are neighbours on the procedural meshes; a
-// mesh whose vertex order is not spatially coherent gains less — not measured) and
-// consecutive packets (the next vertices, the next stratified direction) walk the same BVH
-// nodes, in cache. Vertex by vertex (each vertex's rays fanning over its
-// hemisphere, consecutive packets in different parts of the BVH) cost more per ray, more so
-// once the BVH leaves the L3. `prtlab bench scale`, order 2, 1024 samples, CPU ns per ray of
-// the shadowed pass: 176 → 136 at 100k vertices, 307 → 186 at 1M (docs/report.md, "Cost
+// Vertex order. The passes work through the vertices in Z-order of their positions
+// (vertex_order.h, morton_order; computed once, in the constructor): position p of the order is
+// vertex order[p], batches, parallel chunks and hit-record blocks and chunks are runs of
+// consecutive positions. A batch is then a compact patch of the surface whatever the mesh's own
+// vertex order, and the next batch lies beside it. set_vertex_order(VertexOrder::Mesh) works in
+// mesh order instead (the same bits: tested). Errors still name the vertex by its mesh index.
+//
+// Ray order. A batch is kBatchVertices = 16 consecutive positions of the vertex order (one
+// block of hit records, hit_store.h), traced as one stream sample by sample: for ω_0, the rays
+// of the batch's vertices with n·ω_0 > 0 in batch order, then for ω_1, … Embree cuts an
+// incoherent stream into packets of 8 consecutive rays (visibility.h), so a packet is ~8 nearly
+// parallel rays from neighbouring vertices and consecutive packets (the next vertices, the next
+// stratified direction) walk the same BVH nodes, in cache. Vertex by vertex (each vertex's rays
+// fanning over its hemisphere, consecutive packets in different parts of the BVH) cost more per
+// ray, more so once the BVH leaves the L3. `prtlab bench scale`, order 2, 1024 samples, CPU ns per
+// ray of the shadowed pass: 176 → 136 at 100k vertices, 307 → 186 at 1M (docs/report.md, "Cost
 // against size"). The generator: per sample a 16-bit mask of the batch's vertices above the
 // horizon (normals in registers), the rays written from the masks' set bits, and each result
 // read back through its [vertex][sample] slot. It replaced a per-sample compaction through
@@ -117,11 +122,19 @@ class TransferSolver {
   void vertex_rays(size_t v, std::vector<VisRay>& rays, std::vector<uint32_t>& sample_index) const;
   /// Vertices per batch of shadowed(): one stream of rays, traced in the order above.
   static constexpr size_t kBatchVertices = HitStore::kBlockVertices;
-  /// The rays of the batch of vertices [b, e) (b a multiple of kBatchVertices, e − b ≤ it)
-  /// in the order shadowed() traces them ("Ray order" above), in Embree's layout
-  /// (visibility.h EmbreeRay: Embree's coordinates, tnear 0, tfar +inf, the mask all ones; per
-  /// vertex the rays of vertex_rays(), bit for bit); returns their count. rays needs room for
-  /// (e − b) · samples.count() entries. What shadowed() traces; `prtlab bench` builds its
+
+  /// The order the passes work through the vertices in ("Vertex order" above).
+  enum class VertexOrder { Spatial, Mesh };
+  /// Applies to the following passes (drops kept hit records). Default: Spatial.
+  void set_vertex_order(VertexOrder order);
+  /// Position p → vertex index: a permutation of [0, vertex_count()).
+  const std::vector<uint32_t>& vertex_order() const { return order_; }
+
+  /// The rays of the batch of positions [b, e) of vertex_order() (b a multiple of
+  /// kBatchVertices, e − b ≤ it) in the order shadowed() traces them ("Ray order" above), in
+  /// Embree's layout (visibility.h EmbreeRay: Embree's coordinates, tnear 0, tfar +inf, the mask
+  /// all ones; per vertex the rays of vertex_rays(), bit for bit); returns their count. rays needs
+  /// room for (e − b) · samples.count() entries. What shadowed() traces; `prtlab bench` builds its
   /// raw-Embree rays with it.
   size_t batch_rays_embree(size_t b, size_t e, EmbreeRay* rays) const;
 
@@ -137,7 +150,8 @@ class TransferSolver {
   // (direction cast to float, tfar +inf, origin still 0: filled per vertex).
   std::vector<double> dir_x_, dir_y_, dir_z_;
   std::vector<EmbreeRay> sample_rays_;
-  HitStore hits_;  ///< when kept
+  std::vector<uint32_t> order_;  ///< vertex_order()
+  HitStore hits_;                ///< when kept, by position in order_
   uint64_t rays_traced_ = 0, rays_occluded_ = 0;
 };
 

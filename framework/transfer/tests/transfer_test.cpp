@@ -188,10 +188,10 @@ TEST(TransferSolver, BatchedRaysMatchSingleRaysPerVertexAndSample) {
   EXPECT_LT(blocked, traced * 9 / 10);
 }
 
-// `prtlab bench` builds its raw-Embree rays with batch_rays_embree: per batch, the rays of
-// vertex_rays() for the batch's vertices (converted as Visibility converts a VisRay: origin
-// minus embree_origin(), both cast to float), sample by sample and, within a sample, in vertex
-// order — the order transfer_solver.h documents.
+// `prtlab bench` builds its raw-Embree rays with batch_rays_embree: per batch (16 positions of
+// vertex_order()), the rays of vertex_rays() for the batch's vertices (converted as Visibility
+// converts a VisRay: origin minus embree_origin(), both cast to float), sample by sample and,
+// within a sample, in batch order — the order transfer_solver.h documents.
 TEST(TransferSolver, BatchRaysAreTheVertexRaysSampleBySample) {
   const Mesh mesh = make_open_box_with_object(2.0, 6, 0.5, 12, 6);
   const size_t nv = mesh.vertex_count(), batch = TransferSolver::kBatchVertices;
@@ -203,21 +203,22 @@ TEST(TransferSolver, BatchRaysAreTheVertexRaysSampleBySample) {
     return glm::vec3(static_cast<float>(p.x), static_cast<float>(p.y), static_cast<float>(p.z));
   };
   std::vector<EmbreeRay> rays(batch * ns);
+  const std::vector<uint32_t>& order = solver.vertex_order();
   for (size_t b = 0; b < nv; b += batch) {
     const size_t e = std::min(nv, b + batch);
-    // Expected: (sample, vertex) pairs in that order, with their floats.
+    // Expected: (sample, position) pairs in that order, with their floats.
     std::vector<std::pair<uint32_t, size_t>> expect;
-    for (size_t v = b; v < e; ++v) {
+    for (size_t p = b; p < e; ++p) {
       std::vector<VisRay> vr;
       std::vector<uint32_t> index;
-      solver.vertex_rays(v, vr, index);
-      for (uint32_t i : index) expect.emplace_back(i, v);
+      solver.vertex_rays(order[p], vr, index);
+      for (uint32_t i : index) expect.emplace_back(i, p);
     }
     std::sort(expect.begin(), expect.end());
     const size_t m = solver.batch_rays_embree(b, e, rays.data());
     ASSERT_EQ(m, expect.size()) << "batch at " << b;
     for (size_t r = 0; r < m; ++r) {
-      const auto [i, v] = expect[r];
+      const size_t i = expect[r].first, v = order[expect[r].second];
       const glm::vec3 o = as_float(vis.vertex_origin(v) - vis.embree_origin());
       const glm::vec3 d = as_float(samples.dirs[i]);
       const EmbreeRay& g = rays[r];
