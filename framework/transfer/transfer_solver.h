@@ -16,6 +16,9 @@
 // consecutive positions. A batch is then a compact patch of the surface whatever the mesh's own
 // vertex order, and the next batch lies beside it. set_vertex_order(VertexOrder::Mesh) works in
 // mesh order instead (the same bits: tested). Errors still name the vertex by its mesh index.
+// `bench scale`, order 2, 1024 samples, 1M vertices (grids stored row by row), CPU, two runs each
+// against mesh order at load 4-8: shadowed pass 136-165 -> 113-116 ns per ray, a bounce 96-125 ->
+// 81-91 ns per blocked ray; at 100k no change beyond the noise (docs/report.md, "Vertex order").
 //
 // Ray order. A batch is kBatchVertices = 16 consecutive positions of the vertex order (one
 // block of hit records, hit_store.h), traced as one stream sample by sample: for ω_0, the rays
