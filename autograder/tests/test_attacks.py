@@ -48,15 +48,20 @@ needs_budget = pytest.mark.skipif(
 
 
 def processes_with(token: str) -> list[int]:
-    """PIDs whose command line or environment holds token (the test's own marker)."""
+    """PIDs whose command line or environment holds token (the test's own marker). Each read
+    on its own: a root without CAP_SYS_PTRACE (a Docker container's) may not read another
+    uid's environ, and a failed read of it made the process (its cmdline readable by all)
+    invisible to the test."""
     pids = []
     for d in Path("/proc").iterdir():
         if not d.name.isdigit() or int(d.name) == os.getpid():
             continue
-        try:
-            blob = (d / "cmdline").read_bytes() + (d / "environ").read_bytes()
-        except OSError:
-            continue
+        blob = b""
+        for name in ("cmdline", "environ"):
+            try:
+                blob += (d / name).read_bytes()
+            except OSError:
+                pass
         if token.encode() in blob:
             pids.append(int(d.name))
     return pids

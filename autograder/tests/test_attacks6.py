@@ -394,3 +394,43 @@ def test_a_lights_json_nested_too_deep_is_the_students_error(tmp_path):
     (out / "lights.json").write_text("[" * 100_000)
     got = lights._load(out)
     assert isinstance(got, str) and "lights.json is not valid JSON" in got, got
+
+
+
+@needs_root
+@pytest.mark.container
+def test_a_parser_taken_over_by_its_image_leaves_no_process_behind(monkeypatch):
+    """Where the fallback has no PID namespace (Docker's default seccomp profile), the EXR
+    child ran as `nobody`, and the per-case uid kill after a step covers a case's own uid
+    only: a child that a crafted image took over double-forked a process that outlived the
+    parse and the submission (and it shared nobody's RLIMIT_NPROC with every other such
+    step). The child now runs as a uid of its own, whose processes die after it.
+    The system's interpreter runs the stand-in (the fallback's child must reach it as its
+    user: a pyenv under root's 0700 home is out of its reach, child_works says so)."""
+    if sandbox.sandbox_user() is None:
+        pytest.skip("needs a root grader that drops privileges")
+    python = "/usr/bin/python3"
+    if not os.access(python, os.X_OK):
+        pytest.skip("no system interpreter for the stand-in child")
+    monkeypatch.setattr(sandbox, "mechanism", lambda: "unshare")
+    monkeypatch.setattr(sandbox, "_pid_ns_flags", lambda: [])
+    monkeypatch.setattr(exr_child.sys, "executable", python)
+    token = f"prtgrade-exr-survivor-{secrets.token_hex(4)}"
+    taken_over = r"""
+import os
+if os.fork() == 0:
+    os.setsid()
+    if os.fork() == 0:
+        os.closerange(0, 3)
+        os.execv("/bin/sh", ["sh", "-c", "while :; do sleep 1; done # @TOKEN@"])
+    os._exit(0)
+os.wait()
+""".replace("@TOKEN@", token)
+    monkeypatch.setattr(exr_child, "_CHILD", taken_over)
+    try:
+        with pytest.raises(ValueError, match="not a readable EXR"):  # it wrote no pixels
+            exr_child._parse_in_child(b"not an image", "image.exr")
+        time.sleep(0.3)
+        assert processes_with(token) == [], "a process of the parser outlived it"
+    finally:
+        kill_leftovers(token)

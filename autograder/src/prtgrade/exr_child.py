@@ -35,8 +35,9 @@ from .compare import MAX_NPY_BYTES, load_npy
 CHILD_TIMEOUT_S = 60.0
 # The child needs no process of its user's: one thread (NumPy's OpenBLAS would start one per
 # core), and a process limit above any student step's (sandbox.Limits.nproc, 512). RLIMIT_NPROC
-# counts a uid's processes machine-wide, and every bwrap step is `nobody`: a case running beside
-# (--jobs) that held its 512 made the child fail to start its threads.
+# counts a uid's processes machine-wide, and every bwrap step was `nobody`: a case running beside
+# (--jobs) that held its 512 made the child fail to start its threads (it runs as a uid of its
+# own now, the limit stays as a margin).
 CHILD_ENV = {"OPENBLAS_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
 CHILD_NPROC = 4096
 # Entries the child's directory may hold: in.exr, out.npy and a few more (a parser taken over
@@ -110,7 +111,10 @@ def _parse_in_child(data: bytes, name: str) -> np.ndarray:
     try:
         os.chmod(d, 0o755)
         (d / "in.exr").write_bytes(data)
-        sandbox.give_to_sandbox(d)
+        # A uid of its own (sandbox_identity), as a case's: its processes are its alone
+        # (RLIMIT_NPROC), and where the fallback has no PID namespace run_step kills them all
+        # after it (as `nobody` a process it double-forked outlived the parse). d becomes 0700.
+        sandbox.give_to_sandbox(d, own_identity=True)
         argv = [python, "-I", "-c", _CHILD, str(len(dirs)), *map(str, dirs),
                 str(d / "in.exr"), str(d / "out.npy")]
         # What the child may write (d lies on the host's disk, outside every budget): the
@@ -138,6 +142,7 @@ def _parse_in_child(data: bytes, name: str) -> np.ndarray:
                              f"dtype {pixels.dtype})")
         return pixels
     finally:
+        sandbox.take_back(d)
         shutil.rmtree(d, ignore_errors=True)
 
 
@@ -150,9 +155,9 @@ _PROBE_LOCK = threading.Lock()
 def child_works() -> str | None:
     """None when a sandboxed child parses a known 1×1 EXR right, else why not (probed once
     per grader process, under a lock: cases and batch workers run in threads). The fallback
-    sandbox runs the child as `nobody`, who must be able to run the interpreter and read NumPy
-    and OpenEXR where they are installed: a checkout or an interpreter under a 0700 home
-    directory is out of its reach.
+    sandbox runs the child as a uid of its own, which must be able to run the interpreter and
+    read NumPy and OpenEXR where they are installed: a checkout or an interpreter under a 0700
+    home directory is out of its reach.
     grade_submission asks before any student step of the grader runs: the answer decides for
     the whole process whether images are parsed in it, and a student's step running beside the
     probe (--jobs: one holding the sandbox user's processes, or all the CPU past the child's
