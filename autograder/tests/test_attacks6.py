@@ -434,3 +434,45 @@ os.wait()
         assert processes_with(token) == [], "a process of the parser outlived it"
     finally:
         kill_leftovers(token)
+
+
+@needs_root
+@pytest.mark.container
+def test_the_compile_runs_as_a_uid_of_its_own_and_leaves_the_build_to_the_grader(sandbox_dir,
+                                                                                monkeypatch):
+    """The student's compile (ninja in the slot's build) ran as `nobody`, sharing that uid's
+    RLIMIT_NPROC with every other slot's compile, and where the fallback has no PID namespace
+    nothing killed what it left (a compiler taken over by crafted source is the EXR parser's
+    case). It runs as a uid of its own now; after it the build is the grader's again (a case
+    later handed that uid must not own the binary the next cases run), and an incremental
+    build still rewrites it. A stand-in build.ninja records whom its step ran as."""
+    from grade_testutil import REPO
+    from prtgrade import workspace
+
+    if sandbox.sandbox_user() is None or not workspace.shutil.which("ninja"):
+        pytest.skip("needs a root grader that drops privileges, and ninja")
+    monkeypatch.setenv("PRTGRADE_STATE", str(sandbox_dir / "state"))
+    slot = workspace.Slot(REPO, 9)
+    slot.tree.mkdir(parents=True)
+    slot.template.mkdir(parents=True)
+    (slot.template / "src.txt").write_text("one\n")
+    (slot.template / "build.ninja").write_text(
+        "rule who\n  command = id -u > $out && cat $in >> $out\n"
+        "build uid.txt: who src.txt\nbuild prtlab: phony uid.txt\n")
+    try:
+        uids = []
+        for incremental in (False, True):
+            if incremental:  # a newer source: ninja rewrites uid.txt in the kept build
+                (slot.build / "src.txt").write_text("two\n")
+                os.utime(slot.build / "src.txt", (time.time() + 5, time.time() + 5))
+            r = slot.build_student([], timeout_s=60, incremental=incremental)
+            assert r.ok, r.describe() + "\n" + r.tail()
+            uid, text = (slot.build / "uid.txt").read_text().split("\n", 1)
+            assert text == ("two\n" if incremental else "one\n")
+            uids.append(int(uid))
+            owners = {p.lstat().st_uid for p in [slot.build, *slot.build.rglob("*")]}
+            assert owners == {os.getuid()}, owners
+            assert slot.build.stat().st_mode & 0o005 == 0o005  # the cases run its binary
+        assert sandbox.sandbox_user()[0] not in uids, uids
+    finally:
+        slot.release_build()

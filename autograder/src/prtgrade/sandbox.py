@@ -49,7 +49,9 @@ What a step gets under bwrap (docs/instructor-guide.md, "Safety"):
     timeout; on expiry bwrap is killed and the namespace with it.
 Captured output is truncated to Limits.keep_output bytes for the report.
 "nobody" above: a case's steps run as a uid of that case's own (sandbox_identity), under every
-mechanism where the grader drops privileges; nobody runs the rest (the compile, the EXR parser).
+mechanism where the grader drops privileges, and so do the student's compile and each EXR parse
+(a uid of their own for as long as they run); nobody only owns a budget tmpfs until a step's
+folder is given to its uid.
 
 This module chooses the mechanism and runs a step (run_step); beside it, one concept each:
   sandbox_budget     the budget tmpfs's mount mechanics (mount, find, release);
@@ -618,6 +620,26 @@ def take_back(path: Path) -> None:
     except OSError:
         pass
     IDENTITIES.release(path)  # its uid may serve another case now: the folder is root's
+
+
+def return_to_grader(path: Path) -> None:
+    """A folder that steps wrote (give_to_sandbox, own_identity) and the grader keeps, made the
+    grader's again: every entry chowned back (modes kept: the cases read and run what it holds),
+    the folder 0755, its identity released. A uid freed while it still owned the folder would
+    let the case handed that uid next rewrite it (the slot's build: the binary the next cases
+    run). Call it once nothing of its steps runs (run_step killed their processes)."""
+    if sandbox_user() is None:
+        return
+    me = (os.getuid(), os.getgid())
+    for root, dirs, files in os.walk(path):
+        for name in dirs + files:
+            try:
+                os.chown(os.path.join(root, name), *me, follow_symlinks=False)
+            except FileNotFoundError:
+                pass
+    os.chown(path, *me, follow_symlinks=False)
+    os.chmod(path, 0o755)
+    IDENTITIES.release(path)
 
 
 def protect(path: Path) -> None:

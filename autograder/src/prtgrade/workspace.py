@@ -8,8 +8,9 @@ Layout under the state directory ($PRTGRADE_STATE, default <repo>/.cache/prtgrad
                   with the submission's allowlisted files written over the stubs
   slot-<i>/build.template  the pristine build of `prtlab` from the stubs (root-owned)
   slot-<i>/tree/build  where the template is built and, per submission, a fresh copy of it
-                  (same path: CMake caches it), owned by the sandbox user, where ninja rebuilds
-                  only what the student touched; a tmpfs of the template's size + BUILD_BUDGET
+                  (same path: CMake caches it), where ninja rebuilds only what the student
+                  touched, as a uid of its own (owner of the build while it runs, the grader's
+                  after); a tmpfs of the template's size + BUILD_BUDGET
                   where the grader may mount (sandbox.mount_budget), so the compile's writes
                   have a total limit
 The student's compile runs sandboxed (runner.run_untrusted): under bubblewrap it sees its
@@ -427,7 +428,10 @@ class Slot:
     def build_student(self, log: list[str], timeout_s: float = STUDENT_BUILD_TIMEOUT_S,
                       incremental: bool = False) -> sandbox.StepResult:
         """Fresh copy of the template (or, incremental, the previous build), then ninja
-        prtlab as the sandbox user."""
+        prtlab as a uid of its own (sandbox_identity: as `nobody` it shared that uid's
+        RLIMIT_NPROC with every other slot's compile, and without a PID namespace nothing killed
+        what it left). After it the build is the grader's again (return_to_grader), so an
+        incremental build gives it to the next compile's uid anew."""
         # What the compile may hold: the template's size and files + what the compile adds (a
         # budget tmpfs where the grader may mount, else counted while it runs).
         files, size = sandbox.tree_usage([self.template], 1 << 40)
@@ -439,9 +443,12 @@ class Slot:
             if not incremental:
                 sandbox.mount_budget(self.build, quota.nbytes, quota.files)
             shutil.copytree(self.template, self.build, symlinks=True, dirs_exist_ok=True)
-            sandbox.give_to_sandbox(self.build)
-        return ninja(self.build, ["prtlab"], log, trusted=False, timeout_s=timeout_s, jobs=2,
-                     tree=self.tree, quota=quota)
+        sandbox.give_to_sandbox(self.build, own_identity=True)
+        try:
+            return ninja(self.build, ["prtlab"], log, trusted=False, timeout_s=timeout_s,
+                         jobs=2, tree=self.tree, quota=quota)
+        finally:
+            sandbox.return_to_grader(self.build)
 
     def release_build(self) -> None:
         """Unmount the build's budget tmpfs (the student's build is gone with it)."""
