@@ -534,3 +534,57 @@ def test_a_view_the_step_cannot_reach_is_the_graders_fault(tmp_path):
     locked = next(p for p in reversed(work.parents) if p.stat().st_mode & 0o001 == 0)
     with pytest.raises(sandbox.ViewUnreachable, match=f"cannot reach {work}: {locked} "):
         py("print('hello')", work)
+
+
+HOLD_DELETED = r"""
+import os, time
+held = []
+for i in range(4):  # 4 × 200 MiB, each below the 256 MiB file limit; sparse: sizes count
+    f = open(f"held{i}", "wb")
+    f.truncate(200 << 20)
+    os.unlink(f"held{i}")
+    held.append(f)
+print("HELD", flush=True)
+time.sleep(4)
+"""
+
+
+@pytest.mark.parametrize("mech", ["bwrap", "unshare"])
+@pytest.mark.container
+def test_files_a_step_deleted_but_holds_open_count_against_its_quota(sandbox_dir, monkeypatch,
+                                                                     mech):
+    """Where no budget tmpfs holds a step's writes, the quota walks its directories: a file
+    it unlinked while holding it open is in no directory, and four of 200 MiB went 800 MiB
+    past the 512 MiB quota in one step (the disk's growth alone never refuses: others write
+    there too). The gauge counts the bytes of such files that the step's processes hold open
+    on the counted file systems too (/proc/PID/fd, read as the step's uid: a Docker root has
+    no CAP_SYS_PTRACE over another uid)."""
+    if mech == "bwrap" and not sandbox.uses_bwrap():
+        pytest.skip(f"bubblewrap cannot create namespaces here (mechanism: {sandbox.mechanism()})")
+    monkeypatch.setattr(sandbox, "mechanism", forced(mech))
+    quota = sandbox.Quota([sandbox_dir], nbytes=512 << 20)
+    r = run_step(["/usr/bin/python3", "-c", HOLD_DELETED], cwd=sandbox_dir,
+                 limits=Limits(timeout_s=30), quota=quota)
+    assert "wrote more than 512 MiB" in r.refused, r.describe() + r.tail()
+    r = run_step(["/usr/bin/python3", "-c", HOLD_DELETED.replace("range(4)", "range(2)")],
+                 cwd=sandbox_dir, limits=Limits(timeout_s=30), quota=quota)
+    assert r.ok and "HELD" in r.stdout, r.describe() + r.tail()  # 400 MiB: within it
+
+
+def test_held_deleted_files_of_a_graders_own_user_step_count_by_its_session(tmp_path):
+    """Where the steps run as the grader's own user (no root: an instructor's laptop) the
+    gauge cannot tell a step's processes by their uid: it counts those of the step's session
+    (run_step starts each in its own), and no other process's files."""
+    from prtgrade import sandbox_quota
+
+    code = (f"import os, sys, time; f = open({str(tmp_path / 'x')!r}, 'wb'); "
+            "f.truncate(3 << 20); os.unlink(f.name); print('HELD', flush=True); time.sleep(20)")
+    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE,
+                         start_new_session=True)
+    try:
+        assert p.stdout is not None and p.stdout.readline().strip() == b"HELD"
+        assert sandbox_quota.held_deleted_bytes([tmp_path], None, {p.pid}) == 3 << 20
+        assert sandbox_quota.held_deleted_bytes([tmp_path], None, {os.getsid(0)}) == 0
+    finally:
+        p.kill()
+        p.wait()

@@ -858,11 +858,12 @@ def run_step(argv: list[str], cwd: Path, limits: Limits | None = None,
     own_tmp: Path | None = None  # counted_tmp(): removed after the step
     fallback = False
     case_uid: tuple[int, int] | None = None  # the fallback's case identity: reaped after it
+    owner: tuple[int, int] | None = None  # the step's uid when not the grader's (the quota)
     if trusted:
         cmd = list(argv)
     elif uses_bwrap() and not network:
         view = view or View(rw=[cwd])
-        user = step_user(cwd)
+        user = owner = step_user(cwd)
         if mechanism() == "bwrap-userns" and user is not None:
             check_view(view, cwd, user)
         own_tmp = counted_tmp(view, quota, cwd)
@@ -875,7 +876,7 @@ def run_step(argv: list[str], cwd: Path, limits: Limits | None = None,
         cmd = bwrap_command(argv, cwd, view, limits, mechanism(), info_fd=info_w,
                             seccomp_fd=seccomp_fd)
     else:
-        user = step_user(cwd)
+        user = owner = step_user(cwd)
         if user is not None and not shutil.which("setpriv"):
             raise RuntimeError("setpriv(1) is needed to drop privileges (util-linux)")
         if user is not None and user != sandbox_user():
@@ -909,7 +910,7 @@ def run_step(argv: list[str], cwd: Path, limits: Limits | None = None,
                 os.close(info_w)
                 ns_pid = _read_child_pid(info_r, min(10.0, limits.timeout_s))
             timed_out, over = wait_watched(proc, start + limits.timeout_s, quota,
-                                            ns_pid or proc.pid)
+                                            ns_pid or proc.pid, owner)
             if timed_out or over:
                 try:
                     os.killpg(proc.pid, signal.SIGKILL)

@@ -7,15 +7,19 @@ inode count enforces the first two in the kernel; elsewhere run_step counts them
 runs (wait_watched, Gauge: a statvfs of their file systems and of the private /tmp every
 POLL_S, a walk of the directories when that says the step may be over and every WATCH_S) and
 kills it once over, and runner.run_untrusted counts once more after it. What a step can write
-past a limit is what it writes during one poll and one walk.
+past a limit is what it writes during one poll and one walk. Each count of sizes adds the
+unlinked files its processes still hold open there (held_deleted_bytes).
 """
 from __future__ import annotations
 
+import ctypes
 import errno
 import os
 import select
+import stat
 import subprocess
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -106,6 +110,82 @@ def private_tmp_usage(pid: int) -> tuple[int, int]:
     return max(0, st.f_files - st.f_ffree - 1), (st.f_blocks - st.f_bfree) * st.f_frsize
 
 
+@contextmanager
+def _fs_identity(owner: tuple[int, int] | None):
+    """This thread's file-system uid and gid set to owner's for the block (setfsuid and
+    setfsgid are per thread: the grader's other threads keep theirs). /proc/PID/fd of another
+    uid's process needs CAP_SYS_PTRACE, which a Docker container's root lacks; as the process's
+    own uid (its permitted capabilities none) it needs nothing. Nothing where the grader is not
+    root or owner is None."""
+    if owner is None or os.geteuid() != 0:
+        yield
+        return
+    libc = ctypes.CDLL(None, use_errno=True)
+    libc.setfsgid(owner[1])
+    libc.setfsuid(owner[0])
+    try:
+        yield
+    finally:
+        libc.setfsuid(0)  # first: root's file-system capabilities come back with fsuid 0
+        libc.setfsgid(0)
+
+
+def _step_processes(owner: tuple[int, int] | None, sessions: set[int]) -> list[str]:
+    """PIDs of a step's processes: every process of owner's uid (a case's own), else (the
+    steps run as the grader's user) those of its sessions."""
+    pids = []
+    for p in os.listdir("/proc"):
+        if not p.isdigit():
+            continue
+        try:
+            if owner is not None:
+                if os.stat(f"/proc/{p}").st_uid == owner[0]:
+                    pids.append(p)
+            else:
+                with open(f"/proc/{p}/stat") as f:
+                    if int(f.read().rsplit(")", 1)[1].split()[3]) in sessions:  # session
+                        pids.append(p)
+        except (OSError, ValueError, IndexError):
+            pass
+    return pids
+
+
+def held_deleted_bytes(dirs: list[Path], owner: tuple[int, int] | None,
+                       sessions: set[int]) -> int:
+    """Bytes of the regular files on the file systems of dirs that a step's processes hold open
+    though no directory names them any more (unlinked: nlink 0), each file once: no walk sees
+    them, and four of 200 MiB went 800 MiB past a 512 MiB quota. What it cannot see: a file
+    held by a mapping alone (its descriptor closed) or by a descriptor in flight in a unix
+    socket (SCM_RIGHTS); both die with the step."""
+    devs = set()
+    for d in dirs:
+        try:
+            devs.add(os.stat(d).st_dev)
+        except OSError:
+            pass
+    if not devs:
+        return 0
+    seen: set[tuple[int, int]] = set()
+    total = 0
+    with _fs_identity(owner):
+        for pid in _step_processes(owner, sessions):
+            try:
+                fds = os.listdir(f"/proc/{pid}/fd")
+            except OSError:
+                continue
+            for fd in fds:
+                try:
+                    st = os.stat(f"/proc/{pid}/fd/{fd}")
+                except OSError:
+                    continue
+                key = (st.st_dev, st.st_ino)
+                if (st.st_nlink == 0 and stat.S_ISREG(st.st_mode) and st.st_dev in devs
+                        and key not in seen):
+                    seen.add(key)
+                    total += st.st_size
+    return total
+
+
 def quota_usage(quota: Quota, pid: int | None) -> tuple[int, int]:
     """(entries, bytes) in the step's directories (tree_usage, stopping past quota.files) and
     its private /tmp (pid: the process whose /tmp that is)."""
@@ -167,8 +247,12 @@ class Gauge:
     no inodes, or removals elsewhere hide the growth). The kill is always a count's: growth
     elsewhere on the disk costs counts (the baseline is reset by each), never a refusal."""
 
-    def __init__(self, quota: Quota, pid: int | None):
+    def __init__(self, quota: Quota, pid: int | None, owner: tuple[int, int] | None = None,
+                 sessions: set[int] | None = None):
         self.quota, self.pid = quota, pid
+        # Whose open files count too (held_deleted_bytes): the step's uid where it has one of
+        # its own, else its sessions; neither: none.
+        self.owner, self.sessions = owner, sessions or set()
         self.files = self.nbytes = 0
         self.base = fs_used(quota.dirs)
         self.files_due = self.bytes_due = time.monotonic()  # the first poll counts
@@ -196,6 +280,8 @@ class Gauge:
             return ""
         self.base = fs_used(self.quota.dirs)  # before the walk: what it makes meanwhile shows
         self.files, counted = tree_usage(self.quota.dirs, self.quota.files, sizes=nbytes)
+        if nbytes and (self.owner is not None or self.sessions):
+            counted += held_deleted_bytes(self.quota.dirs, self.owner, self.sessions)
         self.nbytes = counted if nbytes else self.nbytes
         tf, tb = private_tmp_usage(self.pid) if self.pid is not None else (0, 0)
         done = time.monotonic()
@@ -206,17 +292,18 @@ class Gauge:
 
 
 def wait_watched(proc: subprocess.Popen, deadline: float, quota: Quota | None,
-                 pid: int | None) -> tuple[bool, str]:
+                 pid: int | None, owner: tuple[int, int] | None = None) -> tuple[bool, str]:
     """Wait for proc until the deadline, checking its writes against quota (Gauge: every
-    POLL_S cheaply, a count when it may be over and every WATCH_S).
-    Returns (timed out, the quota's refusal or "")."""
+    POLL_S cheaply, a count when it may be over and every WATCH_S). owner: the step's own
+    (uid, gid), whose processes' unlinked open files count too (else those of proc's and
+    pid's sessions). Returns (timed out, the quota's refusal or "")."""
     if quota is None:
         try:
             proc.wait(timeout=max(0.0, deadline - time.monotonic()))
             return False, ""
         except subprocess.TimeoutExpired:
             return True, ""
-    gauge = Gauge(quota, pid)
+    gauge = Gauge(quota, pid, owner, None if owner is not None else {proc.pid, pid or proc.pid})
     try:  # one poll(2) a POLL_S (Popen.wait's timeout sleeps and polls ~5 times in 10 ms)
         exited = os.pidfd_open(proc.pid)
     except OSError:
