@@ -110,24 +110,46 @@ def private_tmp_usage(pid: int) -> tuple[int, int]:
     return max(0, st.f_files - st.f_ffree - 1), (st.f_blocks - st.f_bfree) * st.f_frsize
 
 
+# setresuid and setresgid as raw system calls act on the calling thread alone (glibc's
+# wrappers change every thread of the process): (setresuid, setresgid) per machine.
+_SETRES = {"x86_64": (117, 119), "aarch64": (147, 149)}
+
+
 @contextmanager
 def _fs_identity(owner: tuple[int, int] | None):
-    """This thread's file-system uid and gid set to owner's for the block (setfsuid and
-    setfsgid are per thread: the grader's other threads keep theirs). /proc/PID/fd of another
-    uid's process needs CAP_SYS_PTRACE, which a Docker container's root lacks; as the process's
-    own uid (its permitted capabilities none) it needs nothing. Nothing where the grader is not
-    root or owner is None."""
+    """This thread's effective (and so file-system) uid and gid set to owner's for the block;
+    the grader's other threads keep theirs. /proc/PID/fd of another uid's process needs
+    CAP_SYS_PTRACE, which a Docker container's root lacks (it may list the folder, DAC
+    override, but stat no entry); as the process's own uid it needs nothing, and as the owner
+    of a bwrap-userns step's user namespace (setfsuid alone does not make the thread that:
+    the kernel asks its euid) it has CAP_SYS_PTRACE there. Where the raw calls are not known
+    (another machine), setfsuid/setfsgid: the fallback's steps, not bwrap-userns's.
+    Nothing where the grader is not root or owner is None."""
     if owner is None or os.geteuid() != 0:
         yield
         return
     libc = ctypes.CDLL(None, use_errno=True)
-    libc.setfsgid(owner[1])
-    libc.setfsuid(owner[0])
+    calls = _SETRES.get(os.uname().machine)
+    if calls is None:
+        libc.setfsgid(owner[1])
+        libc.setfsuid(owner[0])
+        try:
+            yield
+        finally:
+            libc.setfsuid(0)  # first: root's file-system capabilities come back with fsuid 0
+            libc.setfsgid(0)
+        return
+    setresuid, setresgid = calls
+    keep = ctypes.c_long(-1)
+    libc.syscall(setresgid, keep, ctypes.c_long(owner[1]), keep)
+    libc.syscall(setresuid, keep, ctypes.c_long(owner[0]), keep)
     try:
         yield
-    finally:
-        libc.setfsuid(0)  # first: root's file-system capabilities come back with fsuid 0
-        libc.setfsgid(0)
+    finally:  # the real and saved uid stayed 0: euid 0 first, root's capabilities with it
+        libc.syscall(setresuid, keep, ctypes.c_long(0), keep)
+        libc.syscall(setresgid, keep, ctypes.c_long(0), keep)
+        if os.geteuid() != 0 or os.getegid() != 0:
+            raise RuntimeError("the quota's scan could not take back the grader's identity")
 
 
 def _step_processes(owner: tuple[int, int] | None, sessions: set[int]) -> list[str]:
