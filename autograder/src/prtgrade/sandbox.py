@@ -49,7 +49,9 @@ What a step gets under bwrap (docs/instructor-guide.md, "Safety"):
     timeout; on expiry bwrap is killed and the namespace with it.
 Captured output is truncated to Limits.keep_output bytes for the report.
 "nobody" above: a case's steps run as a uid of that case's own (sandbox_identity), under every
-mechanism where the grader drops privileges; nobody runs the rest (the compile, the EXR parser).
+mechanism where the grader drops privileges, and so do the student's compile and each EXR parse
+(a uid of their own for as long as they run); nobody only owns a budget tmpfs until a step's
+folder is given to its uid.
 
 This module chooses the mechanism and runs a step (run_step); beside it, one concept each:
   sandbox_budget     the budget tmpfs's mount mechanics (mount, find, release);
@@ -620,6 +622,26 @@ def take_back(path: Path) -> None:
     IDENTITIES.release(path)  # its uid may serve another case now: the folder is root's
 
 
+def return_to_grader(path: Path) -> None:
+    """A folder that steps wrote (give_to_sandbox, own_identity) and the grader keeps, made the
+    grader's again: every entry chowned back (modes kept: the cases read and run what it holds),
+    the folder 0755, its identity released. A uid freed while it still owned the folder would
+    let the case handed that uid next rewrite it (the slot's build: the binary the next cases
+    run). Call it once nothing of its steps runs (run_step killed their processes)."""
+    if sandbox_user() is None:
+        return
+    me = (os.getuid(), os.getgid())
+    for root, dirs, files in os.walk(path):
+        for name in dirs + files:
+            try:
+                os.chown(os.path.join(root, name), *me, follow_symlinks=False)
+            except FileNotFoundError:
+                pass
+    os.chown(path, *me, follow_symlinks=False)
+    os.chmod(path, 0o755)
+    IDENTITIES.release(path)
+
+
 def protect(path: Path) -> None:
     """Expected data: only the grader (its owner) may enter."""
     path.mkdir(parents=True, exist_ok=True)
@@ -836,11 +858,12 @@ def run_step(argv: list[str], cwd: Path, limits: Limits | None = None,
     own_tmp: Path | None = None  # counted_tmp(): removed after the step
     fallback = False
     case_uid: tuple[int, int] | None = None  # the fallback's case identity: reaped after it
+    owner: tuple[int, int] | None = None  # the step's uid when not the grader's (the quota)
     if trusted:
         cmd = list(argv)
     elif uses_bwrap() and not network:
         view = view or View(rw=[cwd])
-        user = step_user(cwd)
+        user = owner = step_user(cwd)
         if mechanism() == "bwrap-userns" and user is not None:
             check_view(view, cwd, user)
         own_tmp = counted_tmp(view, quota, cwd)
@@ -853,7 +876,7 @@ def run_step(argv: list[str], cwd: Path, limits: Limits | None = None,
         cmd = bwrap_command(argv, cwd, view, limits, mechanism(), info_fd=info_w,
                             seccomp_fd=seccomp_fd)
     else:
-        user = step_user(cwd)
+        user = owner = step_user(cwd)
         if user is not None and not shutil.which("setpriv"):
             raise RuntimeError("setpriv(1) is needed to drop privileges (util-linux)")
         if user is not None and user != sandbox_user():
@@ -887,7 +910,7 @@ def run_step(argv: list[str], cwd: Path, limits: Limits | None = None,
                 os.close(info_w)
                 ns_pid = _read_child_pid(info_r, min(10.0, limits.timeout_s))
             timed_out, over = wait_watched(proc, start + limits.timeout_s, quota,
-                                            ns_pid or proc.pid)
+                                            ns_pid or proc.pid, owner)
             if timed_out or over:
                 try:
                     os.killpg(proc.pid, signal.SIGKILL)
