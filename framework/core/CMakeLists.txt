@@ -87,5 +87,7 @@ add_test(NAME EmbedFiles.BlockTooSmallIsABuildError
                  -DFILES=${CMAKE_CURRENT_SOURCE_DIR}/tests/data/identity_probe/b/prt_diffuse.glsl
                  -DBLOCK_SIZE=64 -DSECTION=.s -P ${PRTLAB_EMBED_SCRIPT})
 set_tests_properties(EmbedFiles.BlockTooSmallIsABuildError PROPERTIES
-  PASS_REGULAR_EXPRESSION "take [0-9]+ bytes embedded, more than the 64 the binary reserves"
+  # CMake wraps a message's lines where the path makes them long: any run of spaces and newlines.
+  PASS_REGULAR_EXPRESSION
+  "take[ \n]+[0-9]+[ \n]+bytes[ \n]+embedded,[ \n]+more[ \n]+than[ \n]+the[ \n]+64[ \n]+the[ \n]+binary[ \n]+reserves"
   LABELS test_core)
