@@ -89,8 +89,8 @@ set -euo pipefail
 tools/bootstrap.sh
 PY=${PRTGRADE_PYTHON:-$SRC/.venv/bin/python}
 PRTGRADE_ROOT="$SRC" "$PY" -m prtgrade warmup @HIDDEN@ --seed @SEED@
-# The sandboxed student step runs as nobody: it must reach the grader's state (slot trees and
-# builds) through $SRC, never the solution, the grader's code or the hidden seed.
+# The sandboxed student steps run as unprivileged uids: they must reach the grader's state
+# (slot trees and builds) through $SRC, never the solution, the grader's code or the hidden seed.
 chmod 711 "$SRC"
 chmod 700 "$SRC/reference" "$SRC/autograder"
 chmod 700 "$SRC/setup.sh" "$SRC/run_autograder"

@@ -470,7 +470,8 @@ def uses_bwrap() -> bool:
 
 def describe_mechanism() -> str:
     """One line for results.json's output: which sandbox graded and as whom."""
-    who = "as nobody" if sandbox_user() is not None else "as the grader's own user"
+    who = ("as a uid of its own per case (not the grader's)" if sandbox_user() is not None
+           else "as the grader's own user")
     userns = ("" if step_filter() is not None else
               " No seccomp filter here: a step may make user namespaces.")
     if uses_bwrap():
