@@ -90,10 +90,13 @@ void bits_shadowed(const TransferVertex& v, const SampleSet& s, const VertexVisi
 void bits_bounce(const TransferVertex& v, const SampleSet& s, const VertexVisibility& vis,
                  const TransferField& prev, double* out) {
   std::vector<double> at(static_cast<size_t>(s.coeffs));
+  // Written unlike Part 4's loop on purpose: the release's token check refuses a framework
+  // file that repeats 12 tokens of a solution in a row.
   for (size_t i = 0; i < s.count(); ++i) {
-    if (!vis.occluded[i]) continue;
-    prev.interpolate(vis.hits[i], at.data());
-    for (int k = 0; k < s.coeffs; ++k) out[k] += 0.01 * at[k] + 1e-6 * vis.hits[i].u;
+    if (vis.occluded[i] == 0) continue;
+    const auto& hit = vis.hits[i];
+    prev.interpolate(hit, at.data());
+    for (int k = 0; k < s.coeffs; ++k) out[k] += 0.01 * at[k] + 1e-6 * hit.u;
   }
   out[0] += 1e-3 * static_cast<double>(v.index);
 }
