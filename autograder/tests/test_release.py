@@ -394,6 +394,34 @@ def test_real_release_grader_imports_without_instructor_modules(real):
     assert r.returncode == 0, r.stderr[-3000:]
 
 
+def test_real_release_grader_tests_all_collect(real):
+    """Every grader test the release ships imports there: test_attacks_docker.py imported its
+    fixtures from test_attacks.py, which the release leaves out, and the student's `make test`
+    stopped at collection (release-check on 9578c5f). A test that imports a left-out test is
+    left out too (release.select)."""
+    _, out, sel = real
+    env = {**os.environ, "PYTHONPATH": str(out / "autograder/src")}
+    r = subprocess.run([sys.executable, "-m", "pytest", "--collect-only", "-q", "-p",
+                        "no:cacheprovider", "autograder/tests"], cwd=out, env=env,
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, (r.stdout + r.stderr)[-3000:]
+    assert "autograder/tests/test_attacks_docker.py" in sel.left_out
+
+
+def test_a_test_importing_a_left_out_test_is_left_out(tmp_path):
+    tests = tmp_path / "autograder/tests"
+    tests.mkdir(parents=True)
+    (tests / "test_a.py").write_text("from prtgrade import shmath\n")
+    (tests / "test_b.py").write_text("import os\nfrom test_a import fixture  # noqa\n")
+    (tests / "test_c.py").write_text("import test_b\n")
+    (tests / "test_d.py").write_text("def f():\n    from test_a import g\n")
+    rels = [f"autograder/tests/test_{n}.py" for n in "abcd"]
+    sel = release.select(tmp_path, rels)
+    assert sel.files == ["autograder/tests/test_d.py"], sel.left_out  # inside a function: fine
+    assert "(test_a)" in sel.left_out["autograder/tests/test_b.py"]
+    assert "(test_b)" in sel.left_out["autograder/tests/test_c.py"]
+
+
 def test_real_release_has_no_solution_code(real):
     """Issue 11: no file of the release other than the stubs (and their comments neither, at
     the recorded hint level) shares more than MAX_SHARED_TOKENS tokens with a SOLUTION block.

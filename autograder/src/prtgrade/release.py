@@ -113,7 +113,24 @@ def select(tree: Path, rels: list[str]) -> Selection:
                                    "needs it, on the reference side only")
         else:
             sel.files.append(r)
-    return sel
+    # A test that imports a left-out test (its fixtures: `from test_attacks import attack`)
+    # fails to import in the release, and stops the student's `make test` at collection.
+    while True:
+        gone = {Path(r).stem for r in sel.left_out
+                if r.startswith("autograder/tests/") and r.endswith(".py")}
+        needs = {r: m for r in sel.files if r.startswith("autograder/tests/") and r.endswith(".py")
+                 for m in gone if _imports_test((tree / r).read_text(encoding="utf-8"), m)}
+        if not needs:
+            return sel
+        for r, m in needs.items():
+            sel.files.remove(r)
+            sel.left_out[r] = f"a grader test that imports a test left out ({m})"
+
+
+def _imports_test(text: str, module: str) -> bool:
+    """Whether Python source imports the test module (a sibling in autograder/tests) at its
+    top level."""
+    return bool(re.search(rf"(?m)^(?:from\s+{module}\s+import\b|import\s+{module}\b)", text))
 
 
 def strip_hidden(rubric_text: str) -> str:
