@@ -394,6 +394,12 @@ AS_A_CONTAINERS_ROOT = ["setpriv", "--bounding-set=-all," + ",".join("+" + c for
 
 
 @pytest.mark.skipif(not shutil.which("setpriv"), reason="setpriv (util-linux) missing")
+def _shipped(here: Path, *names: str) -> list[str]:
+    """The test files of names that are here: a student release leaves the attack files out
+    (they import instructor-only modules), and pytest stops at a path that is not there."""
+    return [str(here / n) for n in names if (here / n).is_file()]
+
+
 def test_as_a_containers_root():
     """The tests marked `container` once more, as a Docker container's root: run as a full
     root (bwrap), they never saw bwrap-userns, the mechanism of a container's grader. As such
@@ -415,8 +421,8 @@ def test_as_a_containers_root():
     here = Path(__file__).parent
     r = subprocess.run(AS_A_CONTAINERS_ROOT + [
         sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-m", "container",
-        "-k", "not unshare", str(here / "test_sandbox.py"), str(here / "test_attacks.py"),
-        str(here / "test_attacks_docker.py")],
+        "-k", "not unshare", *_shipped(here, "test_sandbox.py", "test_attacks.py",
+                                       "test_attacks_docker.py")],
         capture_output=True, text=True, timeout=600, cwd=here.parents[1])
     tail = (r.stdout + r.stderr)[-6000:]
     assert r.returncode == 0 and " passed" in r.stdout and "skipped" not in r.stdout, tail
@@ -488,8 +494,8 @@ def test_under_dockers_default_seccomp():
     here = Path(__file__).parent
     r = subprocess.run(docker + [
         sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-m", "container", "-rs",
-        str(here / "test_sandbox.py"), str(here / "test_attacks.py"),
-        str(here / "test_attacks_docker.py"), str(here / "test_attacks6.py")],
+        *_shipped(here, "test_sandbox.py", "test_attacks.py", "test_attacks_docker.py",
+                  "test_attacks6.py")],
         capture_output=True, text=True, timeout=600, cwd=here.parents[1])
     tail = (r.stdout + r.stderr)[-6000:]
     assert r.returncode == 0 and " passed" in r.stdout and "failed" not in r.stdout, tail

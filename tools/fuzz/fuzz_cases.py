@@ -758,7 +758,9 @@ def gen_npy(work: Path, rng: random.Random, n: int) -> list[Case]:
             cases.append(Case(f"npy/random-{i:04d}", ["sh-eval", "--lmax", str(rng.randint(0, 4)), "--dirs", str(p),
                                                       "--out", str(out)], [str(p)], outputs=[str(out)]))
         elif cmd == 1:
-            deg = ",".join(str(rng.uniform(-400, 400)) for _ in range(3))
+            # Within the ±360 the CLI takes (an angle outside it is a usage error naming the
+            # option, not the file: the case is about the .npy).
+            deg = ",".join(str(rng.uniform(-360, 360)) for _ in range(3))
             cases.append(Case(f"npy/random-{i:04d}", ["rotate-light", str(p), "--rotate-deg", deg,
                                                       "--out", str(out)], [str(p)], outputs=[str(out)]))
         else:
