@@ -260,10 +260,10 @@ def _negative_check(got, ref) -> tuple[float, str, str] | None:
     hardly is: (error relative to the most negative value, the feedback line, a hint when
     the student's image is clamped there)."""
     neg = ref < -NEGATIVE_OF_PEAK * float(ref.max())
-    if int(neg.any(axis=2).sum()) < NEGATIVE_MIN_PIXELS:
+    n = int(neg.any(axis=2).sum())
+    if n < NEGATIVE_MIN_PIXELS:
         return None
     err = float(np.abs(got[neg] - ref[neg]).max() / np.abs(ref[neg]).max())
-    n = int(neg.any(axis=2).sum())
     line = (f"linear radiance where the reference is negative ({n} pixels, down to "
             f"{float(ref.min()):.4g}): error {err:.3g} of its magnitude (≤ {NEGATIVE_RTOL})" +
             (": matches" if err <= NEGATIVE_RTOL else ": differs"))
