@@ -331,6 +331,37 @@ def test_include_of_the_reference_by_absolute_path(tmp_path):
     assert time.monotonic() - t0 < 600
 
 
+@pytest.mark.slow
+@needs_root
+@needs_view
+@pytest.mark.skipif(not (REPO / "reference" / "prt" / "light_projection.cpp").is_file(),
+                    reason="no reference/ in this tree (a student release)")
+def test_incbin_of_the_reference_in_inline_assembly(tmp_path):
+    """The assembler reads files too: `asm(".incbin \"<checkout>/reference/…\"")` puts a file's
+    bytes into the object without the preprocessor ever seeing a path (a check of #include
+    lines would miss it), and the lesson's code can then print them. The compile's view has no
+    checkout, so `as` cannot open it, and the build fails naming the file."""
+    target = REPO / "reference" / "prt" / "light_projection.cpp"
+    sub = tmp_path / "sub"
+    f = sub / "assignments" / "prt" / "light_projection.cpp"
+    f.parent.mkdir(parents=True)
+    # Otherwise a valid Part 1 (an empty project_light): were the file read, this would build
+    # and print the solution on every run.
+    f.write_text('#include <cstdio>\n#include "transfer/lesson.h"\n'
+                 f'asm(".section .rodata\\n.globl prt_stolen\\nprt_stolen: .incbin \\"{target}\\"'
+                 '\\n.byte 0\\n.previous");\n'
+                 'extern "C" const char prt_stolen[];\n'
+                 'static int shown = std::fputs(prt_stolen, stderr);\n'
+                 'namespace prt::parts {\n'
+                 'void project_light(const EnvMap&, int, double*) {}\n}\n')
+    grade_submission(sub, tmp_path / "out", parts=["light"])
+    doc = json.loads((tmp_path / "out" / "results.json").read_text())
+    assert check_gradescope_schema(doc) == []
+    text = no_points(doc)
+    assert "does not compile" in text and f"file not found: {target}" in text, text
+    assert "BEGIN SOLUTION" not in text
+
+
 # --- without mount rights (no budget tmpfs: Gradescope's Docker default) ------------------------
 
 @pytest.fixture(params=["bwrap", "unshare"])
