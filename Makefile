@@ -30,7 +30,7 @@ help:
 	@echo "make setup       install the missing Debian packages (sudo apt-get) and .venv (make demo and make test do it too)"
 	@echo "make format      clang-format the C++ of framework/ and reference/, regenerate assignments/"
 	@echo "make lint        clang-tidy (.clang-tidy) on the C++, ruff and mypy on autograder/"
-	@echo "make bench-scale cost against size: 10k/100k/1M vertices -> out/bench_scale.json (~1 h)"
+	@echo "make bench-scale cost against size: 10k/100k/1M vertices -> out/bench_scale.json (~7 min idle, 2 cores)"
 	@echo "make class-bench 50 synthetic submissions graded with --parallel P (P=2) (~1 h)"
 
 setup:
@@ -112,7 +112,8 @@ gradescope-check: check-setup
 	@$(PYTHON) tools/gradescope_check.py
 
 # Opt-in benchmarks (not make test): docs/report.md "Cost against size", docs/instructor-guide.md
-# "Sizing a grading machine". bench-scale takes ~1 h on 2 cores, class-bench about as long.
+# "Sizing a grading machine". bench-scale takes ~7 min on an idle 2-core machine (an hour and more
+# under load), class-bench ~1 h.
 bench-scale: build
 	@mkdir -p out
 	@$(PREF) bench scale --json > out/bench_scale.json && echo "out/bench_scale.json"

@@ -6,8 +6,8 @@ Usage: cost_vs_size.py BENCH_SCALE.json [MORE.json ...] OUT_DIR
          (e.g. 10k,100k in one process and 1M in another: the checks are recomputed)
 
 make_report.py draws the same section into the report when DIR/bench_scale.json exists (the
-benchmark takes ~1 h at 1M vertices on 2 cores, so the report does not run it: copy
-`make bench-scale`'s out/bench_scale.json, or docs/data/bench_scale.json, into DIR).
+benchmark takes minutes at 1M vertices on 2 idle cores, an hour loaded, so the report does not
+run it: copy `make bench-scale`'s out/bench_scale.json, or docs/data/bench_scale.json, into DIR).
 Three panels against the vertex count, one line per order: (1) wall seconds of each pass —
 raw Embree, shadowed, shadowed with hit records, each bounce; (2) nanoseconds of wall time
 per traced ray (flat = the cost grows linearly with the mesh) for the shadowed pass and the

@@ -1,9 +1,10 @@
 """`prtlab bench scale` at toy sizes, and the "cost against size" plot drawn from its JSON.
 
-The 10k/100k/1M run is a benchmark (`make bench-scale`, ~1 h), not a test: here two small sizes,
-one with a budget so small that the hit records are spilled, check the JSON's bookkeeping
-(the raw and the solver's rays are the same rays; the spill happened and was timed) and that
-the plot and the report section are drawn from it. No timing is asserted."""
+The 10k/100k/1M run is a benchmark (`make bench-scale`: minutes on an idle machine, an hour on a
+loaded one), not a test: here two small sizes, one with a budget so small that the hit records
+are spilled, check the JSON's bookkeeping (the raw and the solver's rays are the same rays; the
+spill happened and was timed) and that the plot and the report section are drawn from it. No
+timing is asserted."""
 import json
 import subprocess
 import sys
