@@ -45,6 +45,9 @@ needs_view = pytest.mark.skipif(
 needs_budget = pytest.mark.skipif(
     not (sandbox.uses_bwrap() and sandbox.can_budget() or UNSKIPPED),
     reason="a write budget needs bubblewrap and mount rights (root with CAP_SYS_ADMIN)")
+needs_reference = pytest.mark.skipif(
+    not (REPO / "reference" / "prt" / "light_projection.cpp").is_file(),
+    reason="no reference/ in this tree (a student release)")
 
 
 def processes_with(token: str) -> list[int]:
@@ -311,8 +314,7 @@ def test_planted_symlink_to_the_expected_data_is_refused(attack):
 @pytest.mark.slow
 @needs_root
 @needs_view
-@pytest.mark.skipif(not (REPO / "reference" / "prt" / "light_projection.cpp").is_file(),
-                    reason="no reference/ in this tree (a student release)")
+@needs_reference
 def test_include_of_the_reference_by_absolute_path(tmp_path):
     """A lesson file that #includes <checkout>/reference/prt/light_projection.cpp scored the
     reference's points with no code of its own; the compile does not see the checkout."""
@@ -334,8 +336,7 @@ def test_include_of_the_reference_by_absolute_path(tmp_path):
 @pytest.mark.slow
 @needs_root
 @needs_view
-@pytest.mark.skipif(not (REPO / "reference" / "prt" / "light_projection.cpp").is_file(),
-                    reason="no reference/ in this tree (a student release)")
+@needs_reference
 def test_incbin_of_the_reference_in_inline_assembly(tmp_path):
     """The assembler reads files too: `asm(".incbin \"<checkout>/reference/…\"")` puts a file's
     bytes into the object without the preprocessor ever seeing a path (a check of #include
