@@ -77,6 +77,34 @@ sys.exit(4)
 @needs_root
 @pytest.mark.skipif(not sandbox.uses_bwrap(), reason="the fallback runs each case as its own "
                     "uid: its steps do not share the parser's process limit")
+def test_the_parser_probe_is_asked_again_under_another_mechanism(monkeypatch):
+    """child_works() was cached once per process whatever the sandbox: a test that forced the
+    fallback first (where this machine's venv, under a 0700 home, is out of the child's reach)
+    left "does not run" to every later test, and the parser's own tests skipped in a filtered
+    run. The real child is tested elsewhere; here a stand-in parse fails under the fallback
+    only, and each mechanism is probed once."""
+    asked = []
+
+    def parse(data, name):
+        asked.append(sandbox.mechanism())
+        if sandbox.mechanism() == "unshare":
+            raise ValueError(f"{name} is not a readable EXR (stand-in: the fallback's child)")
+        return exr_child._PROBE.copy()
+
+    monkeypatch.setattr(exr_child, "_parse_in_child", parse)
+    exr_child._child_works.cache_clear()
+    try:
+        monkeypatch.setattr(sandbox, "mechanism", lambda: "unshare")
+        assert "stand-in" in (exr_child.child_works() or "")
+        monkeypatch.setattr(sandbox, "mechanism", lambda: "bwrap")
+        assert exr_child.child_works() is None
+        monkeypatch.setattr(sandbox, "mechanism", lambda: "unshare")
+        assert "stand-in" in (exr_child.child_works() or "")
+        assert asked == ["unshare", "bwrap"]
+    finally:
+        exr_child._child_works.cache_clear()  # the stand-in's answers must not outlive it
+
+
 def test_a_concurrent_case_cannot_force_in_process_exr_parsing(sandbox_dir, tmp_path,
                                                                 monkeypatch):
     """exr_child probed, once per grader, whether its sandboxed parser runs, at the first image
@@ -88,7 +116,7 @@ def test_a_concurrent_case_cannot_force_in_process_exr_parsing(sandbox_dir, tmp_
     crafted one included, went to OpenEXR in the grader. Now the probe runs before any student
     step of the grader and the child no longer needs the user's spare processes: nothing is
     parsed in-process, and the shader case still passes."""
-    why = exr_child._child_works.__wrapped__()  # uncached: the grade must probe for itself
+    why = exr_child._child_works.__wrapped__(sandbox.mechanism())  # uncached: the grade probes
     if why is not None:
         pytest.skip(f"the sandboxed parser does not run here: {why}")
     exr_child._child_works.cache_clear()

@@ -162,13 +162,15 @@ def child_works() -> str | None:
     the whole process whether images are parsed in it, and a student's step running beside the
     probe (--jobs: one holding the sandbox user's processes, or all the CPU past the child's
     timeout) made it fail, and every later image, a crafted one included, went to OpenEXR in
-    the grader (test_attacks6.py)."""
+    the grader (test_attacks6.py). The answer is kept per sandbox mechanism: a grader has one,
+    but a test that forces the fallback must not leave its answer to the tests after it."""
     with _PROBE_LOCK:
-        return _child_works()
+        return _child_works(sandbox.mechanism())
 
 
 @functools.cache
-def _child_works() -> str | None:
+def _child_works(mechanism: str) -> str | None:
+    """The probe under `mechanism` (only the cache's key: sandbox.mechanism() decides)."""
     from .envmaps import write_exr
 
     with tempfile.TemporaryDirectory(prefix="prtgrade-exr-probe-") as t:
